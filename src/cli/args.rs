@@ -1,0 +1,69 @@
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Parser, Debug)]
+#[command(name = "gsd", version, about = "Goal state divergence between a robot's model and a human's model of it", long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+    /// A pair (manifest or folder with pair.toml) to open in the explorer.
+    pub pair: Option<PathBuf>,
+    /// Explorer theme: a bundled name (dark, light, high-contrast) or a TOML file.
+    #[arg(long, global = true)]
+    pub theme: Option<String>,
+}
+
+/// Where the pair comes from: a manifest, or the files directly.
+#[derive(Args, Debug, Clone, Default)]
+pub struct PairArgs {
+    /// A `pair.toml`, or a folder holding one.
+    pub pair: Option<PathBuf>,
+    #[arg(long, value_name = "D")]
+    pub robot_domain: Option<PathBuf>,
+    #[arg(long, value_name = "P")]
+    pub robot_problem: Option<PathBuf>,
+    /// Defaults to the robot's domain.
+    #[arg(long, value_name = "D2")]
+    pub human_domain: Option<PathBuf>,
+    #[arg(long, value_name = "P2")]
+    pub human_problem: Option<PathBuf>,
+    /// Candidate modifications when the pair names none: `default` (SPEC §3: add or remove
+    /// each differing atom for both) or `restore-human` (the paper's: add to the human each
+    /// atom of the robot's initial state it lacks).
+    #[arg(long, value_name = "SET", default_value = "default")]
+    pub candidates: String,
+    /// Cap on reachable states per model.
+    #[arg(long, default_value_t = gsd::engine::DEFAULT_MAX_STATES)]
+    pub max_states: usize,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Parse and ground both models; print counts.
+    Check {
+        #[command(flatten)]
+        pair: PairArgs,
+    },
+    /// The initial-state differences and the atoms the two models can ever disagree on.
+    Diff {
+        #[command(flatten)]
+        pair: PairArgs,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Exact lower and upper goal-state-divergence bounds (MnGD, MxGD) with witnesses.
+    Bounds {
+        #[command(flatten)]
+        pair: PairArgs,
+        /// Apply a modification by name (repeatable).
+        #[arg(long = "apply", value_name = "NAME")]
+        apply: Vec<String>,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Open the interactive explorer.
+    Tui {
+        #[command(flatten)]
+        pair: PairArgs,
+    },
+}

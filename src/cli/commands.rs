@@ -1,0 +1,309 @@
+use super::args::{Cli, Command, PairArgs};
+use super::{EXIT_BAD_INPUT, EXIT_LIMIT};
+use gsd::diag::{Diagnostic, Diagnostics};
+use gsd::engine::{Bounds, Engine, EngineError, ExplicitEngine, Limits, Witness};
+use gsd::ground::Side;
+use gsd::pair::{self, Disk, Pair, PairFiles};
+use serde_json::{Value, json};
+use std::io::IsTerminal;
+use std::sync::Arc;
+
+/// A command's failure: what to print and the exit code.
+pub enum Failure {
+    Input(Diagnostics),
+    Limit(String),
+}
+
+impl From<Diagnostics> for Failure {
+    fn from(d: Diagnostics) -> Self {
+        Failure::Input(d)
+    }
+}
+impl From<Diagnostic> for Failure {
+    fn from(d: Diagnostic) -> Self {
+        Failure::Input(d.into())
+    }
+}
+impl From<EngineError> for Failure {
+    fn from(e: EngineError) -> Self {
+        Failure::Limit(e.to_string())
+    }
+}
+
+pub fn run(cli: Cli) -> i32 {
+    let result = match cli.command {
+        Some(Command::Check { pair }) => check(&pair),
+        Some(Command::Diff { pair, json }) => diff(&pair, json),
+        Some(Command::Bounds { pair, apply, json }) => bounds(&pair, &apply, json),
+        Some(Command::Tui { .. }) | None => bounds(
+            &PairArgs {
+                pair: cli
+                    .pair
+                    .clone()
+                    .or_else(|| Some("samples/greenhouse".into())),
+                ..Default::default()
+            },
+            &[],
+            false,
+        ),
+    };
+    match result {
+        Ok(()) => 0,
+        Err(Failure::Input(d)) => {
+            eprintln!("{}", d.render(std::io::stderr().is_terminal()));
+            EXIT_BAD_INPUT
+        }
+        Err(Failure::Limit(msg)) => {
+            eprintln!("error: {msg}");
+            EXIT_LIMIT
+        }
+    }
+}
+
+pub fn load(args: &PairArgs) -> Result<Pair, Failure> {
+    let direct =
+        args.robot_domain.is_some() || args.robot_problem.is_some() || args.human_problem.is_some();
+    let mut pair = match (&args.pair, direct) {
+        (Some(_), true) => return Err(Diagnostic::plain("give either a pair manifest or the files (--robot-domain ...), not both").into()),
+        (Some(p), false) => pair::load_manifest(p, &Disk)?,
+        (None, true) => {
+            let need = |o: &Option<std::path::PathBuf>, flag: &str| o.clone().ok_or_else(|| Diagnostic::plain(format!("missing {flag}")));
+            let files = PairFiles {
+                manifest: None,
+                robot_domain: need(&args.robot_domain, "--robot-domain")?,
+                robot_problem: need(&args.robot_problem, "--robot-problem")?,
+                human_domain: args.human_domain.clone(),
+                human_problem: need(&args.human_problem, "--human-problem")?,
+            };
+            pair::load_files(files, &Disk)?
+        }
+        (None, false) => return Err(Diagnostic::plain("no pair given: pass a pair.toml (or its folder), or --robot-domain D --robot-problem P --human-problem P2").into()),
+    };
+    match args.candidates.as_str() {
+        "default" => {}
+        "restore-human" if pair.default_modifications => {
+            let m = pair::restore_human_candidates(&pair.grounding);
+            pair.set_modifications(m);
+        }
+        "restore-human" => {}
+        other => {
+            return Err(
+                Diagnostic::plain(format!("unknown candidate set `{other}`"))
+                    .help("expected `default` or `restore-human`")
+                    .into(),
+            );
+        }
+    }
+    Ok(pair)
+}
+
+fn engine(args: &PairArgs, pair: Pair) -> ExplicitEngine {
+    ExplicitEngine::new(
+        Arc::new(pair),
+        Limits {
+            max_states: args.max_states,
+            cancel: None,
+        },
+    )
+}
+
+fn check(args: &PairArgs) -> Result<(), Failure> {
+    let pair = load(args)?;
+    let g = &pair.grounding;
+    println!("pair {}", pair.name);
+    println!("objects {}", g.universe.num_objects());
+    println!(
+        "atoms {} ({} static, {} state variables)",
+        g.table.len(),
+        g.table.num_static(),
+        g.table.num_vars()
+    );
+    for side in Side::BOTH {
+        let m = g.model(side);
+        println!(
+            "{} ground actions {}  initial atoms {}",
+            side.name(),
+            m.actions.len(),
+            m.init.len()
+        );
+    }
+    println!(
+        "modifications {}{}",
+        pair.modifications.len(),
+        if pair.default_modifications {
+            " (defaults: add or remove each differing atom)"
+        } else {
+            ""
+        }
+    );
+    Ok(())
+}
+
+/// Atoms whose value can differ between some state of one model and some state of the other:
+/// the initial differences plus every atom either model's actions can change.
+fn diff(args: &PairArgs, as_json: bool) -> Result<(), Failure> {
+    let pair = load(args)?;
+    let g = &pair.grounding;
+    let t = &g.table;
+    let (r, h) = (pair.model_init(Side::Robot), pair.model_init(Side::Human));
+    let robot_only: Vec<&str> = r
+        .iter()
+        .filter(|a| !h.contains(a))
+        .map(|&a| t.name(a))
+        .collect();
+    let human_only: Vec<&str> = h
+        .iter()
+        .filter(|a| !r.contains(a))
+        .map(|&a| t.name(a))
+        .collect();
+    let mut changeable = vec![false; t.len()];
+    for side in Side::BOTH {
+        for a in &g.model(side).actions {
+            for &x in a
+                .add
+                .iter()
+                .chain(&a.del)
+                .chain(a.cond.iter().flat_map(|c| c.add.iter().chain(&c.del)))
+            {
+                changeable[x as usize] = true;
+            }
+        }
+    }
+    let may_differ: Vec<&str> = (0..t.len())
+        .filter(|&i| {
+            changeable[i]
+                || robot_only.contains(&t.name(i as u32))
+                || human_only.contains(&t.name(i as u32))
+        })
+        .map(|i| t.name(i as u32))
+        .collect();
+    if as_json {
+        let v = json!({"robot_only": robot_only, "human_only": human_only, "shared": r.iter().filter(|a| h.contains(a)).count(), "may_differ": may_differ});
+        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        return Ok(());
+    }
+    println!(
+        "initial state: {} atoms shared",
+        r.iter().filter(|a| h.contains(a)).count()
+    );
+    println!("only the robot's model has ({}):", robot_only.len());
+    for a in &robot_only {
+        println!("  R {a}");
+    }
+    println!("only the human's model has ({}):", human_only.len());
+    for a in &human_only {
+        println!("  H {a}");
+    }
+    println!(
+        "atoms the models can ever disagree on ({} of {}):",
+        may_differ.len(),
+        t.len()
+    );
+    for a in &may_differ {
+        println!("  {a}");
+    }
+    Ok(())
+}
+
+pub fn witness_json(pair: &Pair, w: &Witness) -> Value {
+    let names =
+        |v: &[u32]| -> Vec<&str> { v.iter().map(|&a| pair.grounding.table.name(a)).collect() };
+    json!({"human_only": names(&w.human_only), "robot_only": names(&w.robot_only), "human_plan": w.human_plan, "robot_plan": w.robot_plan})
+}
+
+pub fn bounds_json(pair: &Pair, b: &Bounds, applied: &[String]) -> Value {
+    json!({
+        "status": b.status.name(),
+        "lower": b.lower_value(),
+        "upper": b.upper_value(),
+        "fluents": b.fluents,
+        "human_final_states": b.human_final_states,
+        "robot_final_states": b.robot_final_states,
+        "applied": applied,
+        "lower_witness": b.lower.as_ref().map(|w| witness_json(pair, w)),
+        "upper_witness": b.upper.as_ref().map(|w| witness_json(pair, w)),
+    })
+}
+
+fn bounds(args: &PairArgs, apply: &[String], as_json: bool) -> Result<(), Failure> {
+    let pair = load(args)?;
+    let design = pair.design_from_names(apply)?;
+    let applied = pair.design_names(&design);
+    let eng = engine(args, pair);
+    let b = eng.bounds(&design)?;
+    let pair = eng.pair();
+    if as_json {
+        println!(
+            "{}",
+            serde_json::to_string(&bounds_json(pair, &b, &applied)).unwrap_or_default()
+        );
+        return Ok(());
+    }
+    println!(
+        "pair {}  design {}",
+        pair.name,
+        if applied.is_empty() {
+            "(none)".to_string()
+        } else {
+            applied.join(", ")
+        }
+    );
+    println!(
+        "fluents {}  final states: human {}, robot {}",
+        b.fluents, b.human_final_states, b.robot_final_states
+    );
+    match (&b.lower, &b.upper) {
+        (Some(lo), Some(hi)) => {
+            println!(
+                "MnGD (lower) {}   MxGD (upper) {}   gap {}",
+                lo.value,
+                hi.value,
+                hi.value - lo.value
+            );
+            for (label, w) in [("lower", lo), ("upper", hi)] {
+                print_witness(pair, label, w);
+            }
+        }
+        _ => println!("status {}: {}", b.status.name(), unsolvable_text(b.status)),
+    }
+    Ok(())
+}
+
+pub fn unsolvable_text(s: gsd::engine::Status) -> &'static str {
+    use gsd::engine::Status::*;
+    match s {
+        Ok => "both models have a plan",
+        HumanUnsolvable => {
+            "the human's model has no plan, so the bounds are undefined (a design may restore what the human does not know)"
+        }
+        RobotUnsolvable => "the robot's model has no plan, so the bounds are undefined",
+        BothUnsolvable => "neither model has a plan, so the bounds are undefined",
+    }
+}
+
+fn print_witness(pair: &Pair, label: &str, w: &Witness) {
+    let t = &pair.grounding.table;
+    println!("{label} witness ({} atoms differ):", w.value);
+    for &a in &w.human_only {
+        println!("  H only  {}", t.name(a));
+    }
+    for &a in &w.robot_only {
+        println!("  R only  {}", t.name(a));
+    }
+    println!(
+        "  human plan: {}",
+        if w.human_plan.is_empty() {
+            "(empty)".into()
+        } else {
+            w.human_plan.join(" ")
+        }
+    );
+    println!(
+        "  robot plan: {}",
+        if w.robot_plan.is_empty() {
+            "(empty)".into()
+        } else {
+            w.robot_plan.join(" ")
+        }
+    );
+}

@@ -1,0 +1,309 @@
+//! Engines compute final-state sets, the two bounds and their witnesses for a design.
+//!
+//! [`Engine`] is the interface the CLI, the TUI and the design search use; [`ExplicitEngine`]
+//! is exact explicit-state search with a cache of reachable sets keyed by initial state, so
+//! designs that lead to the same initial state share one search.
+
+pub mod bits;
+pub mod divergence;
+pub mod reach;
+pub mod task;
+
+use crate::ground::{AtomId, Side};
+use crate::pair::{Design, Pair};
+use divergence::StateSet;
+use reach::{Interrupt, Reach};
+use std::collections::HashMap;
+use std::sync::atomic::AtomicBool;
+use std::sync::{Arc, Mutex};
+use task::StateTask;
+
+/// Default cap on the states explored per model.
+pub const DEFAULT_MAX_STATES: usize = 5_000_000;
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum EngineError {
+    /// A model has more reachable states than the cap.
+    StateLimit {
+        side: Side,
+        limit: usize,
+    },
+    Cancelled,
+}
+
+impl std::fmt::Display for EngineError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            EngineError::StateLimit { side, limit } => write!(
+                f,
+                "the {} model has more than {limit} reachable states (raise --max-states, or make the problem smaller)",
+                side.name()
+            ),
+            EngineError::Cancelled => write!(f, "cancelled"),
+        }
+    }
+}
+
+impl std::error::Error for EngineError {}
+
+/// Which models have a plan.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    Ok,
+    HumanUnsolvable,
+    RobotUnsolvable,
+    BothUnsolvable,
+}
+
+impl Status {
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::HumanUnsolvable => "human-unsolvable",
+            Status::RobotUnsolvable => "robot-unsolvable",
+            Status::BothUnsolvable => "both-unsolvable",
+        }
+    }
+    fn of(human: bool, robot: bool) -> Status {
+        match (human, robot) {
+            (true, true) => Status::Ok,
+            (false, true) => Status::HumanUnsolvable,
+            (true, false) => Status::RobotUnsolvable,
+            (false, false) => Status::BothUnsolvable,
+        }
+    }
+}
+
+/// A pair of final states attaining a bound, with a shortest plan to each.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Witness {
+    pub value: usize,
+    pub human_state: Vec<AtomId>,
+    pub robot_state: Vec<AtomId>,
+    /// Atoms the human expects and the robot's state lacks.
+    pub human_only: Vec<AtomId>,
+    /// Atoms of the robot's state the human does not expect.
+    pub robot_only: Vec<AtomId>,
+    pub human_plan: Vec<String>,
+    pub robot_plan: Vec<String>,
+}
+
+/// The bounds for one design.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Bounds {
+    pub status: Status,
+    pub fluents: usize,
+    pub human_final_states: usize,
+    pub robot_final_states: usize,
+    pub lower: Option<Witness>,
+    pub upper: Option<Witness>,
+}
+
+impl Bounds {
+    pub fn lower_value(&self) -> Option<usize> {
+        self.lower.as_ref().map(|w| w.value)
+    }
+    pub fn upper_value(&self) -> Option<usize> {
+        self.upper.as_ref().map(|w| w.value)
+    }
+}
+
+/// The final states of one model under one design, as bitsets over F.
+pub struct FinalStates {
+    pub set: StateSet,
+    reach: Arc<Reach>,
+    /// Model action index per step, resolved by `plan_to`.
+    side: Side,
+}
+
+impl FinalStates {
+    pub fn len(&self) -> usize {
+        self.set.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.set.is_empty()
+    }
+    /// Atom ids of final state `i`.
+    pub fn atoms(&self, i: usize) -> Vec<AtomId> {
+        bits::ones(self.set.get(i)).map(|a| a as AtomId).collect()
+    }
+    pub fn side(&self) -> Side {
+        self.side
+    }
+    /// Number of states the search visited for this model.
+    pub fn explored(&self) -> usize {
+        self.reach.store.len()
+    }
+}
+
+/// What every engine offers.
+pub trait Engine: Send + Sync {
+    fn name(&self) -> &'static str;
+    fn pair(&self) -> &Pair;
+    /// `RG(Λ(M, ξ))` for one side.
+    fn final_states(&self, side: Side, design: &Design) -> Result<Arc<FinalStates>, EngineError>;
+    /// A shortest plan reaching final state `index` of `final_states(side, design)`.
+    fn plan_to(
+        &self,
+        side: Side,
+        design: &Design,
+        index: usize,
+    ) -> Result<Vec<String>, EngineError>;
+    /// Both bounds with witnesses.
+    fn bounds(&self, design: &Design) -> Result<Bounds, EngineError> {
+        let h = self.final_states(Side::Human, design)?;
+        let r = self.final_states(Side::Robot, design)?;
+        let fluents = self.pair().grounding.table.len();
+        let status = Status::of(!h.is_empty(), !r.is_empty());
+        let mut out = Bounds {
+            status,
+            fluents,
+            human_final_states: h.len(),
+            robot_final_states: r.len(),
+            lower: None,
+            upper: None,
+        };
+        if status != Status::Ok {
+            return Ok(out);
+        }
+        let witness = |(hi, ri, v): divergence::Extreme| -> Result<Witness, EngineError> {
+            let hs = h.atoms(hi);
+            let rs = r.atoms(ri);
+            let human_only = hs
+                .iter()
+                .filter(|a| rs.binary_search(a).is_err())
+                .copied()
+                .collect();
+            let robot_only = rs
+                .iter()
+                .filter(|a| hs.binary_search(a).is_err())
+                .copied()
+                .collect();
+            Ok(Witness {
+                value: v as usize,
+                human_plan: self.plan_to(Side::Human, design, hi)?,
+                robot_plan: self.plan_to(Side::Robot, design, ri)?,
+                human_state: hs,
+                robot_state: rs,
+                human_only,
+                robot_only,
+            })
+        };
+        let lo = divergence::min_divergence(&h.set, &r.set).expect("both non-empty");
+        let hi =
+            divergence::max_divergence(&h.set, &r.set, fluents as u32).expect("both non-empty");
+        out.lower = Some(witness(lo)?);
+        out.upper = Some(witness(hi)?);
+        Ok(out)
+    }
+}
+
+/// Limits an engine respects.
+#[derive(Clone, Debug)]
+pub struct Limits {
+    pub max_states: usize,
+    pub cancel: Option<Arc<AtomicBool>>,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            max_states: DEFAULT_MAX_STATES,
+            cancel: None,
+        }
+    }
+}
+
+/// Exact explicit-state engine.
+pub struct ExplicitEngine {
+    pair: Arc<Pair>,
+    limits: Limits,
+    cache: Mutex<HashMap<(Side, Vec<AtomId>), Arc<FinalStates>>>,
+}
+
+/// Cached final-state sets are dropped once their explored states pass this many.
+const CACHE_STATE_BUDGET: usize = 20_000_000;
+
+impl ExplicitEngine {
+    pub fn new(pair: Arc<Pair>, limits: Limits) -> Self {
+        ExplicitEngine {
+            pair,
+            limits,
+            cache: Mutex::new(HashMap::new()),
+        }
+    }
+
+    pub fn pair_arc(&self) -> &Arc<Pair> {
+        &self.pair
+    }
+
+    fn compute(&self, side: Side, init: &[AtomId]) -> Result<FinalStates, EngineError> {
+        let g = &self.pair.grounding;
+        let task = StateTask::new(&g.table, g.model(side), init);
+        let reach = Reach::explore(&task, self.limits.max_states, self.limits.cancel.as_deref())
+            .map_err(|e| match e {
+                Interrupt::StateLimit(limit) => EngineError::StateLimit { side, limit },
+                Interrupt::Cancelled => EngineError::Cancelled,
+            })?;
+        let fw = bits::words_for(g.table.len());
+        let mut set = StateSet::new(fw);
+        let base = bits::from_indices(fw, task.static_true.iter().map(|&a| a as usize));
+        let mut full = base.clone();
+        for &id in &reach.goals {
+            full.copy_from_slice(&base);
+            for v in bits::ones(reach.store.get(id)) {
+                bits::set(&mut full, g.table.atom_of_var[v] as usize);
+            }
+            set.push(&full);
+        }
+        Ok(FinalStates {
+            set,
+            reach: Arc::new(reach),
+            side,
+        })
+    }
+}
+
+impl Engine for ExplicitEngine {
+    fn name(&self) -> &'static str {
+        "explicit"
+    }
+    fn pair(&self) -> &Pair {
+        &self.pair
+    }
+    fn final_states(&self, side: Side, design: &Design) -> Result<Arc<FinalStates>, EngineError> {
+        let init = self.pair.initial_state(side, design);
+        let key = (side, init);
+        if let Some(f) = self
+            .cache
+            .lock()
+            .map_err(|_| EngineError::Cancelled)?
+            .get(&key)
+        {
+            return Ok(f.clone());
+        }
+        let f = Arc::new(self.compute(side, &key.1)?);
+        let mut cache = self.cache.lock().map_err(|_| EngineError::Cancelled)?;
+        let held: usize = cache.values().map(|f| f.explored()).sum();
+        if held + f.explored() > CACHE_STATE_BUDGET {
+            cache.clear();
+        }
+        cache.insert(key, f.clone());
+        Ok(f)
+    }
+    fn plan_to(
+        &self,
+        side: Side,
+        design: &Design,
+        index: usize,
+    ) -> Result<Vec<String>, EngineError> {
+        let f = self.final_states(side, design)?;
+        let model = self.pair.grounding.model(side);
+        let id = f.reach.goals[index];
+        Ok(f.reach
+            .path_to(id)
+            .into_iter()
+            .map(|a| model.actions[a as usize].name.clone())
+            .collect())
+    }
+}

@@ -1,0 +1,171 @@
+//! A ground model specialised to one initial state: static atoms folded away, actions as
+//! bit masks over the state variables. This is the successor generator's input.
+
+use super::bits::{self, words_for};
+use crate::ground::{AtomId, FluentTable, GroundModel};
+
+#[derive(Clone, Debug)]
+pub struct MaskEffect {
+    pub pos: Vec<u64>,
+    pub neg: Vec<u64>,
+    pub add: Vec<u64>,
+    pub del: Vec<u64>,
+}
+
+#[derive(Clone, Debug)]
+pub struct MaskAction {
+    /// Index into the ground model's actions.
+    pub index: u32,
+    pub cost: u64,
+    pub pre_pos: Vec<u64>,
+    pub pre_neg: Vec<u64>,
+    pub add: Vec<u64>,
+    pub del: Vec<u64>,
+    pub cond: Vec<MaskEffect>,
+}
+
+/// One model from one initial state, over the state variables (the non-static atoms).
+#[derive(Clone, Debug)]
+pub struct StateTask {
+    pub words: usize,
+    pub init: Vec<u64>,
+    pub actions: Vec<MaskAction>,
+    /// Goal disjuncts over the variables; a disjunct whose static part is false is dropped.
+    pub goal: Vec<(Vec<u64>, Vec<u64>)>,
+    /// The static atoms true in this initial state (the same in every reachable state).
+    pub static_true: Vec<AtomId>,
+}
+
+impl StateTask {
+    pub fn new(table: &FluentTable, model: &GroundModel, init: &[AtomId]) -> StateTask {
+        let words = words_for(table.num_vars());
+        let in_init = {
+            let mut v = vec![false; table.len()];
+            for &a in init {
+                v[a as usize] = true;
+            }
+            v
+        };
+        // Literals over static atoms are decided now: `None` if false.
+        let split = |pos: &[AtomId], neg: &[AtomId]| -> Option<(Vec<u64>, Vec<u64>)> {
+            let mut p = vec![0u64; words];
+            let mut n = vec![0u64; words];
+            for &a in pos {
+                match table.var_of[a as usize] {
+                    Some(v) => bits::set(&mut p, v as usize),
+                    None if !in_init[a as usize] => return None,
+                    None => {}
+                }
+            }
+            for &a in neg {
+                match table.var_of[a as usize] {
+                    Some(v) => bits::set(&mut n, v as usize),
+                    None if in_init[a as usize] => return None,
+                    None => {}
+                }
+            }
+            Some((p, n))
+        };
+        let mask = |atoms: &[AtomId]| {
+            bits::from_indices(
+                words,
+                atoms
+                    .iter()
+                    .filter_map(|&a| table.var_of[a as usize].map(|v| v as usize)),
+            )
+        };
+        let mut actions = Vec::new();
+        for (i, a) in model.actions.iter().enumerate() {
+            let Some((pre_pos, pre_neg)) = split(&a.pre_pos, &a.pre_neg) else {
+                continue;
+            };
+            let cond = a
+                .cond
+                .iter()
+                .filter_map(|c| {
+                    let (pos, neg) = split(&c.pos, &c.neg)?;
+                    Some(MaskEffect {
+                        pos,
+                        neg,
+                        add: mask(&c.add),
+                        del: mask(&c.del),
+                    })
+                })
+                .collect();
+            actions.push(MaskAction {
+                index: i as u32,
+                cost: a.cost,
+                pre_pos,
+                pre_neg,
+                add: mask(&a.add),
+                del: mask(&a.del),
+                cond,
+            });
+        }
+        let goal = model
+            .goal
+            .disjuncts
+            .iter()
+            .filter_map(|(p, n)| split(p, n))
+            .collect();
+        let init_mask = mask(init);
+        let static_true = init
+            .iter()
+            .copied()
+            .filter(|&a| table.is_static[a as usize])
+            .collect();
+        StateTask {
+            words,
+            init: init_mask,
+            actions,
+            goal,
+            static_true,
+        }
+    }
+
+    #[inline]
+    pub fn applicable(a: &MaskAction, s: &[u64]) -> bool {
+        s.iter()
+            .zip(&a.pre_pos)
+            .zip(&a.pre_neg)
+            .all(|((w, p), n)| w & p == *p && w & n == 0)
+    }
+
+    /// `(s \ del) ∪ add`, with conditional effects evaluated in `s`.
+    pub fn apply(a: &MaskAction, s: &[u64], out: &mut [u64]) {
+        for i in 0..s.len() {
+            out[i] = (s[i] & !a.del[i]) | a.add[i];
+        }
+        if a.cond.is_empty() {
+            return;
+        }
+        let mut add = vec![0u64; s.len()];
+        let mut del = vec![0u64; s.len()];
+        for c in &a.cond {
+            let fires = s
+                .iter()
+                .zip(&c.pos)
+                .zip(&c.neg)
+                .all(|((w, p), n)| w & p == *p && w & n == 0);
+            if fires {
+                for i in 0..s.len() {
+                    add[i] |= c.add[i];
+                    del[i] |= c.del[i];
+                }
+            }
+        }
+        // Unconditional and conditional effects together: adds win over deletes.
+        for i in 0..s.len() {
+            out[i] = (s[i] & !(a.del[i] | del[i])) | a.add[i] | add[i];
+        }
+    }
+
+    pub fn is_goal(&self, s: &[u64]) -> bool {
+        self.goal.iter().any(|(p, n)| {
+            s.iter()
+                .zip(p)
+                .zip(n)
+                .all(|((w, p), n)| w & p == *p && w & n == 0)
+        })
+    }
+}

@@ -1,0 +1,232 @@
+//! Lifted conditions in negation normal form, and their disjunctive normal form.
+//!
+//! Universal quantifiers are expanded over the objects of their type; existential ones in a
+//! precondition become extra parameters of the ground action (as Fast Downward's translator
+//! does), elsewhere they expand into a disjunction.
+
+use super::universe::Universe;
+use crate::diag::{Diagnostic, Source};
+use crate::pddl::{Condition, Term, Typed};
+use std::sync::Arc;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum LTerm {
+    Var(usize),
+    Obj(u32),
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct LAtom {
+    pub predicate: u32,
+    pub args: Vec<LTerm>,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Lit {
+    Atom(LAtom, bool),
+    Eq(LTerm, LTerm, bool),
+}
+
+#[derive(Clone, Debug)]
+pub enum Formula {
+    Lit(Lit),
+    And(Vec<Formula>),
+    Or(Vec<Formula>),
+}
+
+/// Names in scope while converting: variable name to its term, and the types of variables
+/// introduced as parameters.
+pub struct Scope {
+    pub names: Vec<(String, LTerm)>,
+    pub var_types: Vec<Vec<u32>>,
+    /// Whether an `exists` in positive position may become a new parameter.
+    pub exists_as_params: bool,
+}
+
+impl Scope {
+    pub fn new(params: &[Typed], universe: &Universe, exists_as_params: bool) -> Self {
+        let mut s = Scope {
+            names: Vec::new(),
+            var_types: Vec::new(),
+            exists_as_params,
+        };
+        for p in params {
+            s.names
+                .push((p.name.name.clone(), LTerm::Var(s.var_types.len())));
+            s.var_types.push(universe.objects_of(&p.ty));
+        }
+        s
+    }
+    fn lookup(&self, name: &str) -> Option<LTerm> {
+        self.names
+            .iter()
+            .rev()
+            .find(|(n, _)| n == name)
+            .map(|(_, t)| *t)
+    }
+}
+
+/// The most disjuncts a condition may expand to before we refuse it.
+pub const MAX_DISJUNCTS: usize = 4096;
+
+pub struct Converter<'u> {
+    pub universe: &'u Universe,
+    pub source: Arc<Source>,
+}
+
+impl Converter<'_> {
+    pub fn term(&self, t: &Term, scope: &Scope) -> Result<LTerm, Diagnostic> {
+        match t {
+            Term::Var(n) => scope.lookup(&n.name).ok_or_else(|| {
+                Diagnostic::at(
+                    &self.source,
+                    n.span,
+                    format!("unbound variable `{}`", n.name),
+                )
+            }),
+            Term::Const(n) => self
+                .universe
+                .object(&n.name)
+                .map(LTerm::Obj)
+                .ok_or_else(|| {
+                    Diagnostic::at(&self.source, n.span, format!("unknown object `{}`", n.name))
+                        .label("not an object or constant of this pair")
+                }),
+        }
+    }
+
+    pub fn convert(
+        &self,
+        c: &Condition,
+        positive: bool,
+        scope: &mut Scope,
+    ) -> Result<Formula, Diagnostic> {
+        Ok(match c {
+            Condition::Atom(a) => {
+                let predicate = self.universe.predicate(&a.predicate.name).ok_or_else(|| {
+                    Diagnostic::at(
+                        &self.source,
+                        a.predicate.span,
+                        format!("unknown predicate `{}`", a.predicate.name),
+                    )
+                })?;
+                let args = a
+                    .args
+                    .iter()
+                    .map(|t| self.term(t, scope))
+                    .collect::<Result<_, _>>()?;
+                Formula::Lit(Lit::Atom(LAtom { predicate, args }, positive))
+            }
+            Condition::Equal(a, b, _) => Formula::Lit(Lit::Eq(
+                self.term(a, scope)?,
+                self.term(b, scope)?,
+                positive,
+            )),
+            Condition::Not(inner, _) => self.convert(inner, !positive, scope)?,
+            Condition::And(cs, _) | Condition::Or(cs, _) => {
+                let parts = cs
+                    .iter()
+                    .map(|c| self.convert(c, positive, scope))
+                    .collect::<Result<Vec<_>, _>>()?;
+                let conj = matches!(c, Condition::And(..)) == positive;
+                if conj {
+                    Formula::And(parts)
+                } else {
+                    Formula::Or(parts)
+                }
+            }
+            Condition::Imply(a, b, span) => {
+                let rewritten =
+                    Condition::Or(vec![Condition::Not(a.clone(), *span), (**b).clone()], *span);
+                self.convert(&rewritten, positive, scope)?
+            }
+            Condition::Exists(vars, body, _) | Condition::Forall(vars, body, _) => {
+                let existential = matches!(c, Condition::Exists(..)) == positive;
+                if existential && scope.exists_as_params {
+                    let n = scope.names.len();
+                    for v in vars {
+                        scope
+                            .names
+                            .push((v.name.name.clone(), LTerm::Var(scope.var_types.len())));
+                        scope.var_types.push(self.universe.objects_of(&v.ty));
+                    }
+                    let f = self.convert(body, positive, scope)?;
+                    scope.names.truncate(n);
+                    f
+                } else {
+                    let mut parts = Vec::new();
+                    self.expand(vars, 0, body, positive, scope, &mut parts)?;
+                    if existential {
+                        Formula::Or(parts)
+                    } else {
+                        Formula::And(parts)
+                    }
+                }
+            }
+        })
+    }
+
+    fn expand(
+        &self,
+        vars: &[Typed],
+        i: usize,
+        body: &Condition,
+        positive: bool,
+        scope: &mut Scope,
+        out: &mut Vec<Formula>,
+    ) -> Result<(), Diagnostic> {
+        if i == vars.len() {
+            out.push(self.convert(body, positive, scope)?);
+            return Ok(());
+        }
+        for o in self.universe.objects_of(&vars[i].ty) {
+            scope.names.push((vars[i].name.name.clone(), LTerm::Obj(o)));
+            let r = self.expand(vars, i + 1, body, positive, scope, out);
+            scope.names.pop();
+            r?;
+            if out.len() > MAX_DISJUNCTS {
+                return Err(Diagnostic::plain(format!(
+                    "a quantifier expands to more than {MAX_DISJUNCTS} cases"
+                )));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Disjunctive normal form: a list of conjunctions of literals. `None` when it grows past
+/// [`MAX_DISJUNCTS`].
+pub fn dnf(f: &Formula) -> Option<Vec<Vec<Lit>>> {
+    match f {
+        Formula::Lit(l) => Some(vec![vec![l.clone()]]),
+        Formula::Or(parts) => {
+            let mut out = Vec::new();
+            for p in parts {
+                out.extend(dnf(p)?);
+                if out.len() > MAX_DISJUNCTS {
+                    return None;
+                }
+            }
+            Some(out)
+        }
+        Formula::And(parts) => {
+            let mut acc: Vec<Vec<Lit>> = vec![Vec::new()];
+            for p in parts {
+                let d = dnf(p)?;
+                if acc.len() * d.len() > MAX_DISJUNCTS {
+                    return None;
+                }
+                let mut next = Vec::with_capacity(acc.len() * d.len());
+                for a in &acc {
+                    for b in &d {
+                        let mut c = a.clone();
+                        c.extend(b.iter().cloned());
+                        next.push(c);
+                    }
+                }
+                acc = next;
+            }
+            Some(acc)
+        }
+    }
+}

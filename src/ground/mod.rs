@@ -1,0 +1,815 @@
+//! Relaxed-reachability grounding of both models over one shared table of ground atoms.
+//!
+//! Starting from the union of both initial states and every atom a candidate modification
+//! could add, the actions of both domains are instantiated until no new atom appears (the
+//! delete relaxation, as Fast Downward's translator does). One grounding then serves every
+//! design: a modification only changes initial states.
+
+mod formula;
+pub mod task;
+pub mod universe;
+
+pub use task::*;
+pub use universe::Universe;
+
+use crate::diag::{Diagnostic, Diagnostics, Source};
+use crate::pddl::{CostValue, Domain, Effect, Problem};
+use formula::{Converter, LAtom, LTerm, Lit, Scope, dnf};
+use std::collections::{HashMap, HashSet};
+use std::sync::Arc;
+
+/// Which model of the pair.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Side {
+    Robot = 0,
+    Human = 1,
+}
+
+impl Side {
+    pub const BOTH: [Side; 2] = [Side::Robot, Side::Human];
+    pub fn index(self) -> usize {
+        self as usize
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::Robot => "robot",
+            Side::Human => "human",
+        }
+    }
+}
+
+/// The grounded pair: shared table, one ground model per side.
+#[derive(Clone, Debug)]
+pub struct Grounding {
+    pub universe: Universe,
+    pub table: FluentTable,
+    /// Indexed by [`Side::index`].
+    pub models: [GroundModel; 2],
+}
+
+impl Grounding {
+    pub fn model(&self, side: Side) -> &GroundModel {
+        &self.models[side.index()]
+    }
+}
+
+/// One disjunct of a lifted precondition, ready to be joined against reachable facts.
+struct Variant {
+    var_objects: Vec<Vec<u32>>,
+    /// Variables that must be bound (the named parameters and existential variables used).
+    needed: Vec<usize>,
+    pos: Vec<LAtom>,
+    neg: Vec<LAtom>,
+    eqs: Vec<(LTerm, LTerm, bool)>,
+}
+
+struct Schema<'a> {
+    side: Side,
+    name: String,
+    params: usize,
+    variants: Vec<Variant>,
+    action: &'a crate::pddl::Action,
+    source: Arc<Source>,
+}
+
+type Facts = HashMap<u32, Vec<Vec<u32>>>;
+
+fn lift_schemas<'a>(
+    u: &Universe,
+    side: Side,
+    d: &'a Domain,
+    errs: &mut Diagnostics,
+) -> Vec<Schema<'a>> {
+    let conv = Converter {
+        universe: u,
+        source: d.source.clone(),
+    };
+    let mut out = Vec::new();
+    for a in &d.actions {
+        let mut scope = Scope::new(&a.params, u, true);
+        let disjuncts = match &a.precondition {
+            None => Some(vec![Vec::new()]),
+            Some(c) => match conv.convert(c, true, &mut scope) {
+                Ok(f) => dnf(&f),
+                Err(e) => {
+                    errs.push(e);
+                    continue;
+                }
+            },
+        };
+        let Some(disjuncts) = disjuncts else {
+            errs.push(Diagnostic::at(&d.source, a.name.span, format!("the precondition of `{}` has more than {} cases in disjunctive normal form", a.name.name, formula::MAX_DISJUNCTS)).label("too many disjuncts"));
+            continue;
+        };
+        let mut variants = Vec::new();
+        for conj in disjuncts {
+            let mut v = Variant {
+                var_objects: scope.var_types.clone(),
+                needed: (0..a.params.len()).collect(),
+                pos: Vec::new(),
+                neg: Vec::new(),
+                eqs: Vec::new(),
+            };
+            for lit in conj {
+                let vars: Vec<usize> = match &lit {
+                    Lit::Atom(at, _) => at
+                        .args
+                        .iter()
+                        .filter_map(|t| {
+                            if let LTerm::Var(i) = t {
+                                Some(*i)
+                            } else {
+                                None
+                            }
+                        })
+                        .collect(),
+                    Lit::Eq(a, b, _) => [a, b]
+                        .iter()
+                        .filter_map(|t| {
+                            if let LTerm::Var(i) = t {
+                                Some(*i)
+                            } else {
+                                None
+                            }
+                        })
+                        .collect(),
+                };
+                for i in vars {
+                    if !v.needed.contains(&i) {
+                        v.needed.push(i);
+                    }
+                }
+                match lit {
+                    Lit::Atom(at, true) => v.pos.push(at),
+                    Lit::Atom(at, false) => v.neg.push(at),
+                    Lit::Eq(a, b, p) => v.eqs.push((a, b, p)),
+                }
+            }
+            variants.push(v);
+        }
+        out.push(Schema {
+            side,
+            name: a.name.name.clone(),
+            params: a.params.len(),
+            variants,
+            action: a,
+            source: d.source.clone(),
+        });
+    }
+    out
+}
+
+fn bind(t: LTerm, b: &[Option<u32>]) -> Option<u32> {
+    match t {
+        LTerm::Obj(o) => Some(o),
+        LTerm::Var(i) => b[i],
+    }
+}
+
+/// Every binding of the variant's variables that satisfies its positive atoms in `facts`,
+/// its equalities and the parameters' types.
+fn enumerate(v: &Variant, facts: &Facts, nobjects: usize, out: &mut dyn FnMut(&[Option<u32>])) {
+    let allowed: Vec<Vec<bool>> = v
+        .var_objects
+        .iter()
+        .map(|objs| {
+            let mut m = vec![false; nobjects];
+            for &o in objs {
+                m[o as usize] = true;
+            }
+            m
+        })
+        .collect();
+    // Join order: greedily the atom with most already-bound variables, then fewest facts.
+    let mut order: Vec<usize> = Vec::new();
+    let mut bound = vec![false; v.var_objects.len()];
+    let mut left: Vec<usize> = (0..v.pos.len()).collect();
+    while !left.is_empty() {
+        let score = |i: &usize| {
+            let a = &v.pos[*i];
+            let unbound = a
+                .args
+                .iter()
+                .filter(|t| matches!(t, LTerm::Var(x) if !bound[*x]))
+                .count();
+            let n = facts.get(&a.predicate).map_or(0, Vec::len);
+            (unbound, n)
+        };
+        let (k, &best) = left
+            .iter()
+            .enumerate()
+            .min_by_key(|(_, i)| score(i))
+            .expect("non-empty");
+        left.remove(k);
+        for t in &v.pos[best].args {
+            if let LTerm::Var(x) = t {
+                bound[*x] = true;
+            }
+        }
+        order.push(best);
+    }
+    let mut binding = vec![None; v.var_objects.len()];
+    join(v, &order, 0, facts, &allowed, &mut binding, out);
+}
+
+fn join(
+    v: &Variant,
+    order: &[usize],
+    k: usize,
+    facts: &Facts,
+    allowed: &[Vec<bool>],
+    b: &mut Vec<Option<u32>>,
+    out: &mut dyn FnMut(&[Option<u32>]),
+) {
+    if k == order.len() {
+        free_vars(v, 0, allowed, b, out);
+        return;
+    }
+    let atom = &v.pos[order[k]];
+    let Some(fs) = facts.get(&atom.predicate) else {
+        return;
+    };
+    'facts: for f in fs {
+        let mut newly = Vec::new();
+        for (t, &o) in atom.args.iter().zip(f) {
+            match *t {
+                LTerm::Obj(c) if c != o => {
+                    for i in newly.drain(..) {
+                        b[i] = None;
+                    }
+                    continue 'facts;
+                }
+                LTerm::Obj(_) => {}
+                LTerm::Var(i) => match b[i] {
+                    Some(x) if x != o => {
+                        for j in newly.drain(..) {
+                            b[j] = None;
+                        }
+                        continue 'facts;
+                    }
+                    Some(_) => {}
+                    None => {
+                        if !allowed[i][o as usize] {
+                            for j in newly.drain(..) {
+                                b[j] = None;
+                            }
+                            continue 'facts;
+                        }
+                        b[i] = Some(o);
+                        newly.push(i);
+                    }
+                },
+            }
+        }
+        join(v, order, k + 1, facts, allowed, b, out);
+        for i in newly {
+            b[i] = None;
+        }
+    }
+}
+
+fn free_vars(
+    v: &Variant,
+    k: usize,
+    allowed: &[Vec<bool>],
+    b: &mut Vec<Option<u32>>,
+    out: &mut dyn FnMut(&[Option<u32>]),
+) {
+    let Some(&var) = v.needed.iter().skip(k).find(|&&i| b[i].is_none()) else {
+        let eq_ok = v
+            .eqs
+            .iter()
+            .all(|&(x, y, p)| (bind(x, b) == bind(y, b)) == p);
+        if eq_ok {
+            out(b);
+        }
+        return;
+    };
+    for &o in &v.var_objects[var] {
+        if allowed[var][o as usize] {
+            b[var] = Some(o);
+            free_vars(v, k, allowed, b, out);
+        }
+    }
+    b[var] = None;
+}
+
+fn ground_atom(a: &LAtom, b: &[Option<u32>]) -> GroundAtom {
+    GroundAtom {
+        predicate: a.predicate,
+        args: a
+            .args
+            .iter()
+            .map(|&t| bind(t, b).unwrap_or(u32::MAX))
+            .collect(),
+    }
+}
+
+/// A ground effect literal under a conjunction of ground conditions.
+struct EffLit {
+    cond: Vec<(GroundAtom, bool)>,
+    atom: GroundAtom,
+    add: bool,
+}
+
+struct EffectCtx<'a> {
+    conv: &'a Converter<'a>,
+    cost_values: &'a HashMap<(String, Vec<u32>), i64>,
+    use_costs: bool,
+}
+
+/// Instantiate an action's effect under a binding: foralls expanded, conditions in DNF.
+fn ground_effect(
+    cx: &EffectCtx,
+    e: &Effect,
+    scope: &mut Scope,
+    cond: &[(GroundAtom, bool)],
+    out: &mut Vec<EffLit>,
+    cost: &mut u64,
+) -> Result<(), Diagnostic> {
+    let u = cx.conv.universe;
+    match e {
+        Effect::Add(a) | Effect::Delete(a) => {
+            let f = cx
+                .conv
+                .convert(&crate::pddl::Condition::Atom(a.clone()), true, scope)?;
+            if let formula::Formula::Lit(Lit::Atom(la, _)) = f {
+                let atom = ground_atom(&la, &[]);
+                out.push(EffLit {
+                    cond: cond.to_vec(),
+                    atom,
+                    add: matches!(e, Effect::Add(_)),
+                });
+            }
+        }
+        Effect::And(es, _) => {
+            for e in es {
+                ground_effect(cx, e, scope, cond, out, cost)?;
+            }
+        }
+        Effect::Forall(vars, body, _) => {
+            fn rec(
+                cx: &EffectCtx,
+                vars: &[crate::pddl::Typed],
+                i: usize,
+                body: &Effect,
+                scope: &mut Scope,
+                cond: &[(GroundAtom, bool)],
+                out: &mut Vec<EffLit>,
+                cost: &mut u64,
+            ) -> Result<(), Diagnostic> {
+                if i == vars.len() {
+                    return ground_effect(cx, body, scope, cond, out, cost);
+                }
+                for o in cx.conv.universe.objects_of(&vars[i].ty) {
+                    scope.names.push((vars[i].name.name.clone(), LTerm::Obj(o)));
+                    let r = rec(cx, vars, i + 1, body, scope, cond, out, cost);
+                    scope.names.pop();
+                    r?;
+                }
+                Ok(())
+            }
+            rec(cx, vars, 0, body, scope, cond, out, cost)?;
+        }
+        Effect::When(c, body, span) => {
+            let f = cx.conv.convert(c, true, scope)?;
+            let Some(disjuncts) = dnf(&f) else {
+                return Err(Diagnostic::at(
+                    &cx.conv.source,
+                    *span,
+                    "this condition has too many cases in disjunctive normal form",
+                ));
+            };
+            for conj in disjuncts {
+                let mut c2 = cond.to_vec();
+                let mut ok = true;
+                for lit in conj {
+                    match lit {
+                        Lit::Atom(a, p) => c2.push((ground_atom(&a, &[]), p)),
+                        Lit::Eq(x, y, p) => ok &= (bind(x, &[]) == bind(y, &[])) == p,
+                    }
+                }
+                if ok {
+                    ground_effect(cx, body, scope, &c2, out, cost)?;
+                }
+            }
+        }
+        Effect::IncreaseCost(v, span) => {
+            if !cond.is_empty() {
+                return Err(Diagnostic::at(
+                    &cx.conv.source,
+                    *span,
+                    "a cost inside `when` is not supported",
+                )
+                .label("conditional cost"));
+            }
+            if cx.use_costs {
+                let n = match v {
+                    CostValue::Number(n, _) => *n,
+                    CostValue::Function(f) => {
+                        let mut args = Vec::new();
+                        for t in &f.args {
+                            match cx.conv.term(t, scope)? {
+                                LTerm::Obj(o) => args.push(o),
+                                LTerm::Var(_) => {
+                                    return Err(Diagnostic::at(
+                                        &cx.conv.source,
+                                        f.span,
+                                        "unbound variable in a cost",
+                                    ));
+                                }
+                            }
+                        }
+                        match cx
+                            .cost_values
+                            .get(&(f.predicate.name.clone(), args.clone()))
+                        {
+                            Some(v) => *v,
+                            None => {
+                                let shown: Vec<&str> = args
+                                    .iter()
+                                    .map(|&o| u.symbols.objects[o as usize].as_str())
+                                    .collect();
+                                return Err(Diagnostic::at(
+                                    &cx.conv.source,
+                                    f.span,
+                                    format!(
+                                        "no value for `({} {})` in the problem's `:init`",
+                                        f.predicate.name,
+                                        shown.join(" ")
+                                    ),
+                                )
+                                .label("cost function undefined"));
+                            }
+                        }
+                    }
+                };
+                if n < 0 {
+                    return Err(
+                        Diagnostic::at(&cx.conv.source, *span, "negative action cost")
+                            .label("costs must be non-negative"),
+                    );
+                }
+                *cost += n as u64;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Ground both models. `extra` are atoms that a modification may add: they seed the
+/// reachability like initial atoms.
+pub fn ground(
+    universe: Universe,
+    models: [(&Domain, &Problem); 2],
+    extra: &[GroundAtom],
+) -> Result<Grounding, Diagnostics> {
+    let u = &universe;
+    let mut errs = Diagnostics::default();
+    let mut inits: [Vec<GroundAtom>; 2] = Default::default();
+    for (i, (d, p)) in models.iter().enumerate() {
+        for a in &p.init {
+            match u.resolve_in(a, &p.source, Some(d)) {
+                Ok(g) => inits[i].push(g),
+                Err(e) => errs.push(e),
+            }
+        }
+    }
+    let mut schemas = Vec::new();
+    for (side, (d, _)) in Side::BOTH.iter().zip(models.iter()) {
+        schemas.extend(lift_schemas(u, *side, d, &mut errs));
+    }
+    // Goals, each in DNF over ground atoms.
+    let mut goals: [Vec<Vec<(GroundAtom, bool)>>; 2] = Default::default();
+    for (i, (_, p)) in models.iter().enumerate() {
+        let conv = Converter {
+            universe: u,
+            source: p.source.clone(),
+        };
+        let mut scope = Scope::new(&[], u, false);
+        let Some(g) = &p.goal else { continue };
+        match conv.convert(g, true, &mut scope).map(|f| dnf(&f)) {
+            Ok(Some(ds)) => {
+                for conj in ds {
+                    let mut c = Vec::new();
+                    let mut ok = true;
+                    for lit in conj {
+                        match lit {
+                            Lit::Atom(a, pos) => c.push((ground_atom(&a, &[]), pos)),
+                            Lit::Eq(x, y, pos) => ok &= (bind(x, &[]) == bind(y, &[])) == pos,
+                        }
+                    }
+                    if ok {
+                        c.sort();
+                        c.dedup();
+                        goals[i].push(c);
+                    }
+                }
+                goals[i].sort();
+                goals[i].dedup();
+            }
+            Ok(None) => errs.push(Diagnostic::at(
+                &p.source,
+                p.goal_span,
+                "the goal has too many cases in disjunctive normal form",
+            )),
+            Err(e) => errs.push(e),
+        }
+    }
+    if !errs.is_empty() {
+        return Err(errs);
+    }
+    if goals[0] != goals[1] {
+        return Err(goal_mismatch(u, &goals, models).into());
+    }
+
+    // Fixpoint of the delete relaxation.
+    let mut reached: HashSet<GroundAtom> = HashSet::new();
+    let mut facts: Facts = HashMap::new();
+    let add_fact = |a: GroundAtom, reached: &mut HashSet<GroundAtom>, facts: &mut Facts| -> bool {
+        if reached.insert(a.clone()) {
+            facts.entry(a.predicate).or_default().push(a.args);
+            true
+        } else {
+            false
+        }
+    };
+    for a in inits.iter().flatten().chain(extra) {
+        add_fact(a.clone(), &mut reached, &mut facts);
+    }
+    let cost_values: [HashMap<(String, Vec<u32>), i64>; 2] = [0, 1].map(|i| {
+        let p = models[i].1;
+        p.init_functions
+            .iter()
+            .filter_map(|f| {
+                let args: Option<Vec<u32>> = f
+                    .function
+                    .args
+                    .iter()
+                    .map(|t| u.object(&t.name().name))
+                    .collect();
+                Some(((f.function.predicate.name.clone(), args?), f.value))
+            })
+            .collect()
+    });
+    let nobj = u.num_objects();
+    let mut raw: [Vec<RawAction>; 2];
+    loop {
+        let mut changed = false;
+        raw = Default::default();
+        for s in &schemas {
+            let side = s.side.index();
+            let conv = Converter {
+                universe: u,
+                source: s.source.clone(),
+            };
+            let cx = EffectCtx {
+                conv: &conv,
+                cost_values: &cost_values[side],
+                use_costs: models[side].1.metric_minimize_total_cost,
+            };
+            for v in &s.variants {
+                let mut bindings = Vec::new();
+                enumerate(v, &facts, nobj, &mut |b| bindings.push(b.to_vec()));
+                for b in bindings {
+                    let mut scope = Scope::new(&[], u, false);
+                    for (i, p) in s.action.params.iter().enumerate() {
+                        scope
+                            .names
+                            .push((p.name.name.clone(), LTerm::Obj(b[i].unwrap_or(0))));
+                    }
+                    let mut effs = Vec::new();
+                    let mut cost = if cx.use_costs { 0 } else { 1 };
+                    if let Some(e) = &s.action.effect {
+                        if let Err(d) = ground_effect(&cx, e, &mut scope, &[], &mut effs, &mut cost)
+                        {
+                            errs.push(d);
+                            return Err(errs);
+                        }
+                    }
+                    let mut name = format!("({}", s.name);
+                    for o in b.iter().take(s.params) {
+                        name.push(' ');
+                        name.push_str(&u.symbols.objects[o.unwrap_or(0) as usize]);
+                    }
+                    name.push(')');
+                    for e in &effs {
+                        if e.add && e.cond.iter().all(|(a, p)| !p || reached.contains(a)) {
+                            changed |= add_fact(e.atom.clone(), &mut reached, &mut facts);
+                        }
+                    }
+                    let pre_pos = v.pos.iter().map(|a| ground_atom(a, &b)).collect();
+                    let pre_neg = v.neg.iter().map(|a| ground_atom(a, &b)).collect();
+                    raw[side].push(RawAction {
+                        name,
+                        cost,
+                        pre_pos,
+                        pre_neg,
+                        effs,
+                    });
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    // The table: every reached atom and every goal atom.
+    let mut all: Vec<GroundAtom> = reached.iter().cloned().collect();
+    all.extend(goals.iter().flatten().flatten().map(|g| g.0.clone()));
+    let changed_atoms: HashSet<&GroundAtom> = raw
+        .iter()
+        .flatten()
+        .flat_map(|a| a.effs.iter())
+        .filter(|e| reached.contains(&e.atom))
+        .map(|e| &e.atom)
+        .collect();
+    let table = FluentTable::new(&u.symbols, all, |a| changed_atoms.contains(a));
+    let id = |a: &GroundAtom| {
+        table
+            .id(a)
+            .expect("every atom of an action is in the table")
+    };
+    let mut models_out: [GroundModel; 2] = Default::default();
+    for side in 0..2 {
+        let mut seen = HashSet::new();
+        let mut acts = Vec::new();
+        for r in std::mem::take(&mut raw[side]) {
+            if let Some(a) = r.into_action(&reached, &id) {
+                if seen.insert(a.clone()) {
+                    acts.push(a);
+                }
+            }
+        }
+        acts.sort_by(|a, b| a.name.cmp(&b.name));
+        let mut init: Vec<AtomId> = inits[side].iter().map(&id).collect();
+        init.sort_unstable();
+        init.dedup();
+        let goal = Goal {
+            disjuncts: goals[side]
+                .iter()
+                .map(|c| {
+                    let pos = c.iter().filter(|l| l.1).map(|l| id(&l.0)).collect();
+                    let neg = c.iter().filter(|l| !l.1).map(|l| id(&l.0)).collect();
+                    (pos, neg)
+                })
+                .collect(),
+        };
+        let (d, p) = models[side];
+        models_out[side] = GroundModel {
+            init,
+            actions: acts,
+            goal,
+            objects: d.constants.len() + p.objects.len(),
+            uses_costs: p.metric_minimize_total_cost,
+        };
+    }
+    Ok(Grounding {
+        universe,
+        table,
+        models: models_out,
+    })
+}
+
+/// A ground action before the table fixes atom ids.
+struct RawAction {
+    name: String,
+    cost: u64,
+    pre_pos: Vec<GroundAtom>,
+    pre_neg: Vec<GroundAtom>,
+    effs: Vec<EffLit>,
+}
+
+impl RawAction {
+    /// Drop what can never hold: negative literals on unreachable atoms are true, effects
+    /// whose condition needs an unreachable atom never fire, deletes of unreachable atoms do
+    /// nothing.
+    fn into_action(
+        self,
+        reached: &HashSet<GroundAtom>,
+        id: &dyn Fn(&GroundAtom) -> AtomId,
+    ) -> Option<GroundAction> {
+        let ids = |v: &[GroundAtom]| -> Vec<AtomId> {
+            let mut out: Vec<AtomId> = v.iter().filter(|a| reached.contains(*a)).map(id).collect();
+            out.sort_unstable();
+            out.dedup();
+            out
+        };
+        if !self.pre_pos.iter().all(|a| reached.contains(a)) {
+            return None;
+        }
+        let pre_pos = ids(&self.pre_pos);
+        let pre_neg = ids(&self.pre_neg);
+        if pre_pos.iter().any(|a| pre_neg.contains(a)) {
+            return None;
+        }
+        let mut add = Vec::new();
+        let mut del = Vec::new();
+        let mut cond: Vec<CondEffect> = Vec::new();
+        for e in self.effs {
+            if !reached.contains(&e.atom) || !e.cond.iter().all(|(a, p)| !p || reached.contains(a))
+            {
+                continue;
+            }
+            let a = id(&e.atom);
+            if e.cond.is_empty() {
+                if e.add {
+                    add.push(a)
+                } else {
+                    del.push(a)
+                }
+                continue;
+            }
+            let mut pos: Vec<AtomId> = e.cond.iter().filter(|l| l.1).map(|l| id(&l.0)).collect();
+            let mut neg: Vec<AtomId> = e
+                .cond
+                .iter()
+                .filter(|l| !l.1 && reached.contains(&l.0))
+                .map(|l| id(&l.0))
+                .collect();
+            pos.sort_unstable();
+            pos.dedup();
+            neg.sort_unstable();
+            neg.dedup();
+            if pos.iter().any(|x| neg.contains(x)) {
+                continue;
+            }
+            match cond.iter_mut().find(|c| c.pos == pos && c.neg == neg) {
+                Some(c) => {
+                    if e.add {
+                        c.add.push(a)
+                    } else {
+                        c.del.push(a)
+                    }
+                }
+                None => cond.push(CondEffect {
+                    pos,
+                    neg,
+                    add: if e.add { vec![a] } else { vec![] },
+                    del: if e.add { vec![] } else { vec![a] },
+                }),
+            }
+        }
+        for v in [&mut add, &mut del] {
+            v.sort_unstable();
+            v.dedup();
+        }
+        for c in &mut cond {
+            c.add.sort_unstable();
+            c.add.dedup();
+            c.del.sort_unstable();
+            c.del.dedup();
+        }
+        Some(GroundAction {
+            name: self.name,
+            cost: self.cost,
+            pre_pos,
+            pre_neg,
+            add,
+            del,
+            cond,
+        })
+    }
+}
+
+fn goal_mismatch(
+    u: &Universe,
+    goals: &[Vec<Vec<(GroundAtom, bool)>>; 2],
+    models: [(&Domain, &Problem); 2],
+) -> Diagnostic {
+    let lits = |g: &Vec<Vec<(GroundAtom, bool)>>| -> HashSet<(GroundAtom, bool)> {
+        g.iter().flatten().cloned().collect()
+    };
+    let (r, h) = (lits(&goals[0]), lits(&goals[1]));
+    let show = |s: &HashSet<(GroundAtom, bool)>, o: &HashSet<(GroundAtom, bool)>| -> String {
+        let mut v: Vec<String> = s
+            .difference(o)
+            .map(|(a, p)| {
+                if *p {
+                    u.symbols.atom_name(a)
+                } else {
+                    format!("(not {})", u.symbols.atom_name(a))
+                }
+            })
+            .collect();
+        v.sort();
+        if v.is_empty() {
+            "nothing".into()
+        } else {
+            v.join(" ")
+        }
+    };
+    let (rp, hp) = (models[0].1, models[1].1);
+    Diagnostic::at(
+        &hp.source,
+        hp.goal_span,
+        "the human's goal differs from the robot's (the goal is the one the human gave: G^H = G^R)",
+    )
+    .label("this goal")
+    .note(&rp.source, rp.goal_span, "the robot's goal")
+    .help(format!(
+        "only the robot's goal has {}; only the human's goal has {}",
+        show(&r, &h),
+        show(&h, &r)
+    ))
+}

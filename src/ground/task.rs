@@ -1,0 +1,183 @@
+//! The grounded pair: one table of ground atoms shared by both models.
+
+use std::collections::HashMap;
+
+/// Index of a ground atom in the shared [`FluentTable`].
+pub type AtomId = u32;
+
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct GroundAtom {
+    pub predicate: u32,
+    pub args: Vec<u32>,
+}
+
+/// Predicate and object names, indexed densely.
+#[derive(Clone, Debug, Default)]
+pub struct Symbols {
+    pub predicates: Vec<String>,
+    pub objects: Vec<String>,
+}
+
+impl Symbols {
+    pub fn atom_name(&self, a: &GroundAtom) -> String {
+        let mut s = format!("({}", self.predicates[a.predicate as usize]);
+        for &o in &a.args {
+            s.push(' ');
+            s.push_str(&self.objects[o as usize]);
+        }
+        s.push(')');
+        s
+    }
+    pub fn predicate(&self, name: &str) -> Option<u32> {
+        self.predicates
+            .iter()
+            .position(|p| p == name)
+            .map(|i| i as u32)
+    }
+    pub fn object(&self, name: &str) -> Option<u32> {
+        self.objects
+            .iter()
+            .position(|p| p == name)
+            .map(|i| i as u32)
+    }
+}
+
+/// Every ground atom of both models (SPEC §1: F), static atoms included.
+///
+/// Atoms no action of either model changes are *static*: they keep their initial value in
+/// every reachable state, so states store only the others (the *variables*).
+#[derive(Clone, Debug, Default)]
+pub struct FluentTable {
+    pub atoms: Vec<GroundAtom>,
+    pub names: Vec<String>,
+    index: HashMap<GroundAtom, AtomId>,
+    pub is_static: Vec<bool>,
+    /// For each atom, its bit in a state, if it is not static.
+    pub var_of: Vec<Option<u32>>,
+    /// For each state bit, its atom.
+    pub atom_of_var: Vec<AtomId>,
+}
+
+impl FluentTable {
+    pub fn new(
+        symbols: &Symbols,
+        mut atoms: Vec<GroundAtom>,
+        changed: impl Fn(&GroundAtom) -> bool,
+    ) -> Self {
+        atoms.sort_by(|a, b| {
+            (
+                &symbols.predicates[a.predicate as usize],
+                a.args
+                    .iter()
+                    .map(|&o| &symbols.objects[o as usize])
+                    .collect::<Vec<_>>(),
+            )
+                .cmp(&(
+                    &symbols.predicates[b.predicate as usize],
+                    b.args
+                        .iter()
+                        .map(|&o| &symbols.objects[o as usize])
+                        .collect::<Vec<_>>(),
+                ))
+        });
+        atoms.dedup();
+        let names = atoms.iter().map(|a| symbols.atom_name(a)).collect();
+        let index = atoms
+            .iter()
+            .enumerate()
+            .map(|(i, a)| (a.clone(), i as AtomId))
+            .collect();
+        let is_static: Vec<bool> = atoms.iter().map(|a| !changed(a)).collect();
+        let mut var_of = vec![None; atoms.len()];
+        let mut atom_of_var = Vec::new();
+        for (i, s) in is_static.iter().enumerate() {
+            if !s {
+                var_of[i] = Some(atom_of_var.len() as u32);
+                atom_of_var.push(i as AtomId);
+            }
+        }
+        FluentTable {
+            atoms,
+            names,
+            index,
+            is_static,
+            var_of,
+            atom_of_var,
+        }
+    }
+    pub fn len(&self) -> usize {
+        self.atoms.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.atoms.is_empty()
+    }
+    pub fn id(&self, a: &GroundAtom) -> Option<AtomId> {
+        self.index.get(a).copied()
+    }
+    pub fn name(&self, id: AtomId) -> &str {
+        &self.names[id as usize]
+    }
+    pub fn id_by_name(&self, name: &str) -> Option<AtomId> {
+        self.names
+            .iter()
+            .position(|n| n == name)
+            .map(|i| i as AtomId)
+    }
+    pub fn num_static(&self) -> usize {
+        self.is_static.iter().filter(|s| **s).count()
+    }
+    pub fn num_vars(&self) -> usize {
+        self.atom_of_var.len()
+    }
+}
+
+/// A conditional effect `when (pos ∧ ¬neg) then add, del`, over atom ids.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct CondEffect {
+    pub pos: Vec<AtomId>,
+    pub neg: Vec<AtomId>,
+    pub add: Vec<AtomId>,
+    pub del: Vec<AtomId>,
+}
+
+/// A ground action. Preconditions may mention static atoms; engines fold those away once
+/// per initial state.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct GroundAction {
+    /// `(name obj ...)`, as a plan prints it.
+    pub name: String,
+    pub cost: u64,
+    pub pre_pos: Vec<AtomId>,
+    pub pre_neg: Vec<AtomId>,
+    pub add: Vec<AtomId>,
+    pub del: Vec<AtomId>,
+    pub cond: Vec<CondEffect>,
+}
+
+/// A goal in disjunctive normal form; a plain conjunctive goal has one disjunct.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Goal {
+    pub disjuncts: Vec<(Vec<AtomId>, Vec<AtomId>)>,
+}
+
+impl Goal {
+    pub fn is_conjunctive(&self) -> bool {
+        self.disjuncts.len() == 1
+    }
+    pub fn holds(&self, has: impl Fn(AtomId) -> bool) -> bool {
+        self.disjuncts
+            .iter()
+            .any(|(p, n)| p.iter().all(|&a| has(a)) && n.iter().all(|&a| !has(a)))
+    }
+}
+
+/// One grounded model (robot's or human's) over the shared table.
+#[derive(Clone, Debug, Default)]
+pub struct GroundModel {
+    /// Sorted atom ids of the initial state.
+    pub init: Vec<AtomId>,
+    pub actions: Vec<GroundAction>,
+    pub goal: Goal,
+    pub objects: usize,
+    pub uses_costs: bool,
+}

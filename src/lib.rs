@@ -1,0 +1,11 @@
+//! gsd: goal state divergence between a robot's planning model and a human's model of it.
+//!
+//! The library holds everything: the PDDL front end ([`pddl`]), grounding ([`ground`]), the
+//! model pair and its modifications ([`pair`]), the engines that compute the bounds
+//! ([`engine`]). The binary's CLI and TUI are thin layers over it.
+
+pub mod diag;
+pub mod engine;
+pub mod ground;
+pub mod pair;
+pub mod pddl;
