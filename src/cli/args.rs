@@ -61,6 +61,30 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Cheapest sets of modifications that bring the bounds within limits (SPEC §3).
+    Design {
+        #[command(flatten)]
+        pair: PairArgs,
+        /// Limit on MnGD (a number or `any`); default from the manifest's [search], else 0.
+        #[arg(long, value_name = "L")]
+        max_lower: Option<String>,
+        /// Limit on MxGD (a number or `any`); default from the manifest's [search], else 0.
+        #[arg(long, value_name = "K")]
+        max_upper: Option<String>,
+        #[arg(long, default_value = "auto", value_parser = ["auto", "main", "main-fl", "naive"])]
+        method: String,
+        /// Every cheapest design, not just one.
+        #[arg(long)]
+        all: bool,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Write the paper's compiled planning task (M^λ, flattened, or with design) as PDDL.
+    Compile(crate::cli::compile_cmd::CompileArgs),
+    /// Solve a PDDL task optimally with the built-in planner.
+    Plan(crate::cli::plan_cmd::PlanArgs),
+    /// Time the engines and design methods on the samples and the paper's benchmarks.
+    Bench(crate::cli::bench_cmd::BenchArgs),
     /// Open the interactive explorer.
     Tui {
         #[command(flatten)]

@@ -35,6 +35,24 @@ pub fn run(cli: Cli) -> i32 {
         Some(Command::Check { pair }) => check(&pair),
         Some(Command::Diff { pair, json }) => diff(&pair, json),
         Some(Command::Bounds { pair, apply, json }) => bounds(&pair, &apply, json),
+        Some(Command::Design {
+            pair,
+            max_lower,
+            max_upper,
+            method,
+            all,
+            json,
+        }) => super::design_cmd::run(
+            &pair,
+            max_lower.as_deref(),
+            max_upper.as_deref(),
+            &method,
+            all,
+            json,
+        ),
+        Some(Command::Compile(a)) => super::compile_cmd::run(&a),
+        Some(Command::Plan(a)) => super::plan_cmd::run(&a),
+        Some(Command::Bench(a)) => super::bench_cmd::run(&a),
         Some(Command::Tui { .. }) | None => bounds(
             &PairArgs {
                 pair: cli

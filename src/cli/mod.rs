@@ -1,7 +1,11 @@
 //! The command line: thin commands over the library.
 
 mod args;
+pub mod bench_cmd;
 mod commands;
+pub mod compile_cmd;
+pub mod design_cmd;
+pub mod plan_cmd;
 
 pub use args::Cli;
 pub use commands::run;

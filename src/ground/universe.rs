@@ -187,10 +187,12 @@ impl Universe {
             let n = match t {
                 Term::Const(n) => n,
                 Term::Var(n) => {
-                    return Err(
-                        Diagnostic::at(src, n.span, "expected an object, found a variable")
-                            .label("ground atoms name objects"),
-                    );
+                    return Err(Diagnostic::at(
+                        src,
+                        n.span,
+                        "expected an object, found a variable",
+                    )
+                    .label("ground atoms name objects"));
                 }
             };
             match self.object(&n.name) {

@@ -1,0 +1,306 @@
+//! The design problem (SPEC §3): the cheapest sets of candidate modifications after which
+//! both models have a plan, MnGD ≤ l and MxGD ≤ k.
+//!
+//! Every method returns the same cheapest cost and the same set of cheapest designs:
+//! - [`Method::Naive`] walks subsets by increasing cost (then size) and computes both bounds;
+//! - [`Method::Main`] / [`Method::MainFl`] are the paper's Algorithm 1, whose inner step
+//!   plans in the design compilation `M^λ_U` (see [`paper`]);
+//! - [`Method::Auto`] is the same cost-ordered walk as naive, but the inner test is
+//!   decomposed (MnGD = 0 iff the two final-state sets intersect, and no MxGD is computed
+//!   for a design whose MnGD already fails) and reachable sets are shared across designs
+//!   through the engine's cache keyed by initial state.
+
+mod order;
+pub mod paper;
+
+use crate::engine::{Engine, EngineError, Status};
+use crate::ground::Side;
+use crate::pair::{Design, Limit};
+use order::CostOrder;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    Auto,
+    Main,
+    MainFl,
+    Naive,
+}
+
+impl Method {
+    pub fn parse(s: &str) -> Option<Method> {
+        match s {
+            "auto" => Some(Method::Auto),
+            "main" => Some(Method::Main),
+            "main-fl" => Some(Method::MainFl),
+            "naive" => Some(Method::Naive),
+            _ => None,
+        }
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Auto => "auto",
+            Method::Main => "main",
+            Method::MainFl => "main-fl",
+            Method::Naive => "naive",
+        }
+    }
+    pub const ALL: [Method; 4] = [Method::Auto, Method::Main, Method::MainFl, Method::Naive];
+}
+
+#[derive(Clone, Debug)]
+pub struct SearchConfig {
+    pub max_lower: Limit,
+    pub max_upper: Limit,
+    pub method: Method,
+    /// Every cheapest design, not just the first found.
+    pub all: bool,
+    /// Stop with [`EngineError::Cancelled`] once this is set.
+    pub cancel: Option<Arc<AtomicBool>>,
+    /// Give up (as a resource limit) after checking this many designs.
+    pub max_designs: usize,
+}
+
+impl Default for SearchConfig {
+    fn default() -> Self {
+        SearchConfig {
+            max_lower: Limit::AtMost(0),
+            max_upper: Limit::AtMost(0),
+            method: Method::Auto,
+            all: false,
+            cancel: None,
+            max_designs: 1_000_000,
+        }
+    }
+}
+
+/// Reported to the caller as the search goes.
+#[derive(Clone, Debug)]
+pub struct Progress {
+    pub designs_checked: usize,
+    /// The design cost currently being searched (τ).
+    pub budget: u64,
+    pub elapsed: Duration,
+}
+
+/// Why no design qualifies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NoneReason {
+    /// Some designs make both models solvable; none meets the limits.
+    Bounds,
+    /// No subset of the candidates gives both models a plan.
+    Unsolvable,
+}
+
+impl NoneReason {
+    pub fn name(self) -> &'static str {
+        match self {
+            NoneReason::Bounds => "bounds",
+            NoneReason::Unsolvable => "unsolvable",
+        }
+    }
+}
+
+/// A qualifying design and its bounds.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Found {
+    pub design: Design,
+    pub lower: usize,
+    pub upper: usize,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    Found { cost: u64, designs: Vec<Found> },
+    None(NoneReason),
+}
+
+#[derive(Clone, Debug)]
+pub struct SearchResult {
+    pub outcome: Outcome,
+    pub method: Method,
+    pub designs_checked: usize,
+    pub elapsed: Duration,
+}
+
+/// Errors of the search: the engine's, or the design cap.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum SearchError {
+    Engine(EngineError),
+    DesignLimit(usize),
+    /// The paper's compilation could not be built (e.g. a disjunctive goal).
+    Compile(String),
+}
+
+impl From<EngineError> for SearchError {
+    fn from(e: EngineError) -> Self {
+        SearchError::Engine(e)
+    }
+}
+
+impl std::fmt::Display for SearchError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SearchError::Engine(e) => write!(f, "{e}"),
+            SearchError::DesignLimit(n) => write!(f, "gave up after checking {n} designs"),
+            SearchError::Compile(m) => write!(f, "{m}"),
+        }
+    }
+}
+
+impl std::error::Error for SearchError {}
+
+pub(crate) struct Ticker<'a> {
+    start: Instant,
+    checked: usize,
+    budget: u64,
+    cfg: &'a SearchConfig,
+    progress: &'a mut dyn FnMut(&Progress),
+}
+
+impl Ticker<'_> {
+    pub(crate) fn tick(&mut self, budget: u64) -> Result<(), SearchError> {
+        self.checked += 1;
+        self.budget = budget;
+        if self
+            .cfg
+            .cancel
+            .as_ref()
+            .is_some_and(|c| c.load(Ordering::Relaxed))
+        {
+            return Err(EngineError::Cancelled.into());
+        }
+        if self.checked > self.cfg.max_designs {
+            return Err(SearchError::DesignLimit(self.cfg.max_designs));
+        }
+        (self.progress)(&Progress {
+            designs_checked: self.checked,
+            budget,
+            elapsed: self.start.elapsed(),
+        });
+        Ok(())
+    }
+}
+
+/// Run the design search.
+pub fn search(
+    engine: &dyn Engine,
+    cfg: &SearchConfig,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<SearchResult, SearchError> {
+    let mut t = Ticker {
+        start: Instant::now(),
+        checked: 0,
+        budget: 0,
+        cfg,
+        progress,
+    };
+    let outcome = match cfg.method {
+        Method::Naive => walk(engine, cfg, &mut t, false)?,
+        Method::Auto => walk(engine, cfg, &mut t, true)?,
+        Method::Main | Method::MainFl => {
+            paper::main(engine, cfg, cfg.method == Method::MainFl, &mut t)?
+        }
+    };
+    Ok(SearchResult {
+        outcome,
+        method: cfg.method,
+        designs_checked: t.checked,
+        elapsed: t.start.elapsed(),
+    })
+}
+
+/// Both bounds of a design if it qualifies; `None` if it does not. `solvable` is set when
+/// both models have a plan.
+fn qualifies(
+    engine: &dyn Engine,
+    cfg: &SearchConfig,
+    d: &Design,
+    decomposed: bool,
+    solvable: &mut bool,
+) -> Result<Option<(usize, usize)>, SearchError> {
+    if decomposed {
+        // The inner step decomposed: final-state sets first, MnGD = 0 iff they intersect;
+        // MxGD only for a design whose MnGD passes.
+        let h = engine.final_states(Side::Human, d)?;
+        let r = engine.final_states(Side::Robot, d)?;
+        if h.is_empty() || r.is_empty() {
+            return Ok(None);
+        }
+        *solvable = true;
+        let lo =
+            crate::engine::divergence::min_divergence(&h.set, &r.set).map_or(0, |e| e.2 as usize);
+        if !cfg.max_lower.allows(lo) {
+            return Ok(None);
+        }
+        let f = engine.pair().grounding.table.len() as u32;
+        let hi = crate::engine::divergence::max_divergence(&h.set, &r.set, f)
+            .map_or(0, |e| e.2 as usize);
+        return Ok(cfg.max_upper.allows(hi).then_some((lo, hi)));
+    }
+    let b = engine.bounds(d)?;
+    if b.status != Status::Ok {
+        return Ok(None);
+    }
+    *solvable = true;
+    let (lo, hi) = (b.lower_value().unwrap_or(0), b.upper_value().unwrap_or(0));
+    Ok((cfg.max_lower.allows(lo) && cfg.max_upper.allows(hi)).then_some((lo, hi)))
+}
+
+/// Subsets by increasing cost, then size: the first cost at which some design qualifies is
+/// the answer; with `all`, every design of that cost is checked.
+fn walk(
+    engine: &dyn Engine,
+    cfg: &SearchConfig,
+    t: &mut Ticker,
+    decomposed: bool,
+) -> Result<Outcome, SearchError> {
+    let pair = engine.pair();
+    let costs: Vec<u64> = pair.modifications.iter().map(|m| m.cost).collect();
+    let mut found: Vec<Found> = Vec::new();
+    let mut best: Option<u64> = None;
+    let mut solvable = false;
+    for (d, cost) in CostOrder::new(costs) {
+        if best.is_some_and(|b| cost > b) {
+            break;
+        }
+        t.tick(cost)?;
+        if let Some((lower, upper)) = qualifies(engine, cfg, &d, decomposed, &mut solvable)? {
+            best = Some(cost);
+            found.push(Found {
+                design: d,
+                lower,
+                upper,
+            });
+            if !cfg.all {
+                break;
+            }
+        }
+    }
+    Ok(finish(engine, best, found, solvable))
+}
+
+pub(crate) fn finish(
+    engine: &dyn Engine,
+    best: Option<u64>,
+    mut found: Vec<Found>,
+    solvable: bool,
+) -> Outcome {
+    match best {
+        Some(cost) => {
+            let pair = engine.pair();
+            found.sort_by_key(|f| pair.design_names(&f.design));
+            Outcome::Found {
+                cost,
+                designs: found,
+            }
+        }
+        None => Outcome::None(if solvable {
+            NoneReason::Bounds
+        } else {
+            NoneReason::Unsolvable
+        }),
+    }
+}
