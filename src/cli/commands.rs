@@ -266,9 +266,14 @@ fn bounds(args: &PairArgs, apply: &[String], as_json: bool) -> Result<(), Failur
             applied.join(", ")
         }
     );
+    let explored = |side| eng.final_states(side, &design).map(|f| f.explored()).unwrap_or(0);
     println!(
-        "fluents {}  final states: human {}, robot {}",
-        b.fluents, b.human_final_states, b.robot_final_states
+        "fluents {}  final states: human {}, robot {}  (reachable states: human {}, robot {})",
+        b.fluents,
+        b.human_final_states,
+        b.robot_final_states,
+        explored(Side::Human),
+        explored(Side::Robot)
     );
     match (&b.lower, &b.upper) {
         (Some(lo), Some(hi)) => {
