@@ -47,45 +47,103 @@ const STATIC_PRED: &str = "st";
 
 fn random_lit(rng: &mut Rng, allow_static: bool, has_param: bool) -> Lit {
     loop {
-        let (pred, unary) = if allow_static && rng.chance(20) { (STATIC_PRED, true) } else { FLUENT_PREDS[rng.below(4) as usize] };
+        let (pred, unary) = if allow_static && rng.chance(20) {
+            (STATIC_PRED, true)
+        } else {
+            FLUENT_PREDS[rng.below(4) as usize]
+        };
         if unary && !has_param {
             continue;
         }
-        return Lit { pred, unary, positive: rng.chance(65) };
+        return Lit {
+            pred,
+            unary,
+            positive: rng.chance(65),
+        };
     }
 }
 
 fn random_action(rng: &mut Rng, i: usize) -> Action {
     let has_param = rng.chance(70);
-    let pre = (0..rng.below(3)).map(|_| random_lit(rng, true, has_param)).collect();
+    let pre = (0..rng.below(3))
+        .map(|_| random_lit(rng, true, has_param))
+        .collect();
     let mut add = Vec::new();
     let mut del = Vec::new();
     for _ in 0..1 + rng.below(2) {
         let l = random_lit(rng, false, has_param);
-        if rng.chance(60) { add.push(l) } else { del.push(l) }
+        if rng.chance(60) {
+            add.push(l)
+        } else {
+            del.push(l)
+        }
     }
-    Action { name: format!("act{i}"), has_param, pre, add, del }
+    Action {
+        name: format!("act{i}"),
+        has_param,
+        pre,
+        add,
+        del,
+    }
 }
 
 fn lit_text(l: &Lit, arg: &str) -> String {
-    let atom = if l.unary { format!("({} {arg})", l.pred) } else { format!("({})", l.pred) };
-    if l.positive { atom } else { format!("(not {atom})") }
+    let atom = if l.unary {
+        format!("({} {arg})", l.pred)
+    } else {
+        format!("({})", l.pred)
+    };
+    if l.positive {
+        atom
+    } else {
+        format!("(not {atom})")
+    }
 }
 
 fn domain_text(actions: &[Action]) -> String {
-    let mut s = String::from("(define (domain rnd)\n (:requirements :strips :typing :negative-preconditions)\n (:types obj)\n (:predicates (a ?x - obj) (b ?x - obj) (c) (d) (st ?x - obj))\n");
+    let mut s = String::from(
+        "(define (domain rnd)\n (:requirements :strips :typing :negative-preconditions)\n (:types obj)\n (:predicates (a ?x - obj) (b ?x - obj) (c) (d) (st ?x - obj))\n",
+    );
     for a in actions {
         let params = if a.has_param { "?x - obj" } else { "" };
         let pre: Vec<String> = a.pre.iter().map(|l| lit_text(l, "?x")).collect();
-        let mut eff: Vec<String> = a.add.iter().map(|l| lit_text(&Lit { positive: true, ..l.clone() }, "?x")).collect();
-        eff.extend(a.del.iter().map(|l| lit_text(&Lit { positive: false, ..l.clone() }, "?x")));
-        s += &format!(" (:action {}\n  :parameters ({params})\n  :precondition (and {})\n  :effect (and {}))\n", a.name, pre.join(" "), eff.join(" "));
+        let mut eff: Vec<String> = a
+            .add
+            .iter()
+            .map(|l| {
+                lit_text(
+                    &Lit {
+                        positive: true,
+                        ..l.clone()
+                    },
+                    "?x",
+                )
+            })
+            .collect();
+        eff.extend(a.del.iter().map(|l| {
+            lit_text(
+                &Lit {
+                    positive: false,
+                    ..l.clone()
+                },
+                "?x",
+            )
+        }));
+        s += &format!(
+            " (:action {}\n  :parameters ({params})\n  :precondition (and {})\n  :effect (and {}))\n",
+            a.name,
+            pre.join(" "),
+            eff.join(" ")
+        );
     }
     s + ")\n"
 }
 
 fn problem_text(objects: &[String], init: &BTreeSet<String>, goal: &[(String, bool)]) -> String {
-    let g: Vec<String> = goal.iter().map(|(a, p)| if *p { a.clone() } else { format!("(not {a})") }).collect();
+    let g: Vec<String> = goal
+        .iter()
+        .map(|(a, p)| if *p { a.clone() } else { format!("(not {a})") })
+        .collect();
     format!(
         "(define (problem p) (:domain rnd)\n (:objects {} - obj)\n (:init {})\n (:goal (and {})))\n",
         objects.join(" "),
@@ -97,11 +155,26 @@ fn problem_text(objects: &[String], init: &BTreeSet<String>, goal: &[(String, bo
 type State = BTreeSet<String>;
 
 /// Ground by substitution over every object of the pair, then explore exhaustively.
-fn naive_finals(actions: &[Action], objects: &[String], init: &State, goal: &[(String, bool)]) -> Vec<State> {
+fn naive_finals(
+    actions: &[Action],
+    objects: &[String],
+    init: &State,
+    goal: &[(String, bool)],
+) -> Vec<State> {
     let mut ground: Vec<(Vec<(String, bool)>, Vec<String>, Vec<String>)> = Vec::new();
-    let inst = |l: &Lit, o: &str| if l.unary { format!("({} {o})", l.pred) } else { format!("({})", l.pred) };
+    let inst = |l: &Lit, o: &str| {
+        if l.unary {
+            format!("({} {o})", l.pred)
+        } else {
+            format!("({})", l.pred)
+        }
+    };
     for a in actions {
-        let args: Vec<&str> = if a.has_param { objects.iter().map(String::as_str).collect() } else { vec![""] };
+        let args: Vec<&str> = if a.has_param {
+            objects.iter().map(String::as_str).collect()
+        } else {
+            vec![""]
+        };
         for o in args {
             ground.push((
                 a.pre.iter().map(|l| (inst(l, o), l.positive)).collect(),
@@ -184,7 +257,9 @@ struct Case {
 }
 
 fn random_case(rng: &mut Rng) -> Case {
-    let robot_actions: Vec<Action> = (0..2 + rng.below(3) as usize).map(|i| random_action(rng, i)).collect();
+    let robot_actions: Vec<Action> = (0..2 + rng.below(3) as usize)
+        .map(|i| random_action(rng, i))
+        .collect();
     let mut human_actions = robot_actions.clone();
     match rng.below(4) {
         0 if human_actions.len() > 1 => {
@@ -193,7 +268,9 @@ fn random_case(rng: &mut Rng) -> Case {
         1 => {
             let i = rng.below(human_actions.len() as u64) as usize;
             let has = human_actions[i].has_param;
-            human_actions[i].pre = (0..rng.below(3)).map(|_| random_lit(rng, true, has)).collect();
+            human_actions[i].pre = (0..rng.below(3))
+                .map(|_| random_lit(rng, true, has))
+                .collect();
         }
         2 => human_actions.push(random_action(rng, 9)),
         _ => {}
@@ -206,7 +283,13 @@ fn random_case(rng: &mut Rng) -> Case {
     if rng.chance(30) {
         human_objects.push("o9".into());
     }
-    let union: Vec<String> = robot_objects.iter().chain(&human_objects).cloned().collect::<BTreeSet<_>>().into_iter().collect();
+    let union: Vec<String> = robot_objects
+        .iter()
+        .chain(&human_objects)
+        .cloned()
+        .collect::<BTreeSet<_>>()
+        .into_iter()
+        .collect();
     let robot_init = random_init(rng, &robot_objects);
     let mut human_init = robot_init.clone();
     for a in random_init(rng, &human_objects) {
@@ -214,9 +297,18 @@ fn random_case(rng: &mut Rng) -> Case {
             human_init.insert(a);
         }
     }
-    human_init.retain(|a| human_objects.iter().any(|o| !a.contains(' ') || a.ends_with(&format!(" {o})"))) && rng.chance(85));
+    human_init.retain(|a| {
+        human_objects
+            .iter()
+            .any(|o| !a.contains(' ') || a.ends_with(&format!(" {o})")))
+            && rng.chance(85)
+    });
     let pool = ["(c)", "(d)", "(a o1)", "(b o1)"];
-    let goal: Vec<(String, bool)> = (0..1 + rng.below(2)).map(|_| (pool[rng.below(4) as usize].to_string(), rng.chance(75))).collect::<BTreeSet<_>>().into_iter().collect();
+    let goal: Vec<(String, bool)> = (0..1 + rng.below(2))
+        .map(|_| (pool[rng.below(4) as usize].to_string(), rng.chance(75)))
+        .collect::<BTreeSet<_>>()
+        .into_iter()
+        .collect();
     let atom = |rng: &mut Rng| {
         let o = &union[rng.below(union.len() as u64) as usize];
         match rng.below(4) {
@@ -229,7 +321,17 @@ fn random_case(rng: &mut Rng) -> Case {
     let add = (0..rng.below(2)).map(|_| atom(rng)).collect();
     let remove = (0..rng.below(2)).map(|_| atom(rng)).collect();
     let target = ["both", "robot", "human"][rng.below(3) as usize];
-    Case { robot_actions, human_actions, robot_objects, human_objects, robot_init, human_init, goal, modification: (add, remove, target), apply: rng.chance(50) }
+    Case {
+        robot_actions,
+        human_actions,
+        robot_objects,
+        human_objects,
+        robot_init,
+        human_init,
+        goal,
+        modification: (add, remove, target),
+        apply: rng.chance(50),
+    }
 }
 
 /// `Λ` written from SPEC §3: removes first, then adds (adds win).
@@ -248,7 +350,10 @@ fn apply(init: &State, c: &Case, side: &str) -> State {
 }
 
 fn quoted(v: &[String]) -> String {
-    v.iter().map(|a| format!("\"{a}\"")).collect::<Vec<_>>().join(", ")
+    v.iter()
+        .map(|a| format!("\"{a}\""))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 #[test]
@@ -262,8 +367,16 @@ fn engine_bounds_equal_naive_all_pairs_on_random_pairs() {
         let d = dir.path();
         std::fs::write(d.join("robot-domain.pddl"), domain_text(&c.robot_actions)).expect("write");
         std::fs::write(d.join("human-domain.pddl"), domain_text(&c.human_actions)).expect("write");
-        std::fs::write(d.join("robot.pddl"), problem_text(&c.robot_objects, &c.robot_init, &c.goal)).expect("write");
-        std::fs::write(d.join("human.pddl"), problem_text(&c.human_objects, &c.human_init, &c.goal)).expect("write");
+        std::fs::write(
+            d.join("robot.pddl"),
+            problem_text(&c.robot_objects, &c.robot_init, &c.goal),
+        )
+        .expect("write");
+        std::fs::write(
+            d.join("human.pddl"),
+            problem_text(&c.human_objects, &c.human_init, &c.goal),
+        )
+        .expect("write");
         let (add, remove, target) = &c.modification;
         std::fs::write(
             d.join("pair.toml"),
@@ -274,28 +387,72 @@ fn engine_bounds_equal_naive_all_pairs_on_random_pairs() {
             ),
         )
         .expect("write");
-        let pair = load_manifest(&d.join("pair.toml"), &Disk).unwrap_or_else(|e| panic!("case {case_no}: {e}"));
-        let design = if c.apply { pair.design_from_names(&["m"]).expect("m exists") } else { Default::default() };
+        let pair = load_manifest(&d.join("pair.toml"), &Disk)
+            .unwrap_or_else(|e| panic!("case {case_no}: {e}"));
+        let design = if c.apply {
+            pair.design_from_names(&["m"]).expect("m exists")
+        } else {
+            Default::default()
+        };
         let engine = ExplicitEngine::new(Arc::new(pair), Limits::default());
         let b = engine.bounds(&design).expect("small");
 
-        let union: Vec<String> = c.robot_objects.iter().chain(&c.human_objects).cloned().collect::<BTreeSet<_>>().into_iter().collect();
-        let h = naive_finals(&c.human_actions, &union, &apply(&c.human_init, &c, "human"), &c.goal);
-        let r = naive_finals(&c.robot_actions, &union, &apply(&c.robot_init, &c, "robot"), &c.goal);
+        let union: Vec<String> = c
+            .robot_objects
+            .iter()
+            .chain(&c.human_objects)
+            .cloned()
+            .collect::<BTreeSet<_>>()
+            .into_iter()
+            .collect();
+        let h = naive_finals(
+            &c.human_actions,
+            &union,
+            &apply(&c.human_init, &c, "human"),
+            &c.goal,
+        );
+        let r = naive_finals(
+            &c.robot_actions,
+            &union,
+            &apply(&c.robot_init, &c, "robot"),
+            &c.goal,
+        );
         let expected = naive_bounds(&h, &r);
         let got = match b.status {
             Status::Ok => Some((b.lower_value().expect("ok"), b.upper_value().expect("ok"))),
             _ => None,
         };
-        assert_eq!(got, expected, "case {case_no}: bounds differ\n{}\n{}", domain_text(&c.robot_actions), problem_text(&c.robot_objects, &c.robot_init, &c.goal));
-        assert_eq!((b.human_final_states, b.robot_final_states), (h.len(), r.len()), "case {case_no}: final-state counts");
-        assert_eq!(b.status == Status::HumanUnsolvable || b.status == Status::BothUnsolvable, h.is_empty(), "case {case_no}");
+        assert_eq!(
+            got,
+            expected,
+            "case {case_no}: bounds differ\n{}\n{}",
+            domain_text(&c.robot_actions),
+            problem_text(&c.robot_objects, &c.robot_init, &c.goal)
+        );
+        assert_eq!(
+            (b.human_final_states, b.robot_final_states),
+            (h.len(), r.len()),
+            "case {case_no}: final-state counts"
+        );
+        assert_eq!(
+            b.status == Status::HumanUnsolvable || b.status == Status::BothUnsolvable,
+            h.is_empty(),
+            "case {case_no}"
+        );
         if let (Some(lo), Some(hi)) = (&b.lower, &b.upper) {
             solvable += 1;
             nonzero_gap += usize::from(hi.value > lo.value);
             // The witness is a real pair of final states at the stated distance.
-            assert_eq!(lo.human_only.len() + lo.robot_only.len(), lo.value, "case {case_no}");
-            assert_eq!(hi.human_only.len() + hi.robot_only.len(), hi.value, "case {case_no}");
+            assert_eq!(
+                lo.human_only.len() + lo.robot_only.len(),
+                lo.value,
+                "case {case_no}"
+            );
+            assert_eq!(
+                hi.human_only.len() + hi.robot_only.len(),
+                hi.value,
+                "case {case_no}"
+            );
         }
     }
     // The generator must exercise the interesting cases, or the test proves little.

@@ -266,7 +266,11 @@ fn bounds(args: &PairArgs, apply: &[String], as_json: bool) -> Result<(), Failur
             applied.join(", ")
         }
     );
-    let explored = |side| eng.final_states(side, &design).map(|f| f.explored()).unwrap_or(0);
+    let explored = |side| {
+        eng.final_states(side, &design)
+            .map(|f| f.explored())
+            .unwrap_or(0)
+    };
     println!(
         "fluents {}  final states: human {}, robot {}  (reachable states: human {}, robot {})",
         b.fluents,
