@@ -1,0 +1,646 @@
+//! The compiled tasks of SPEC §4, built from a grounded pair as an [`ir::Task`].
+//!
+//! Fluents: for every atom `f` of the table F, a robot copy `(r-f ...)`, a human copy
+//! `(h-f ...)` and a compare fluent `(k-f ...)` (κ in the paper), all over domain constants;
+//! housekeeping fluents are 0-ary with underscores (`robot_can_act`), so they never collide
+//! with a copy (a copy's name has `-` as its second character).
+
+use super::ir::{self, Action, Block, Group, Lit, Task, When, ident};
+use super::{Bound, Costs, Kind};
+use crate::ground::{AtomId, Side};
+use crate::pair::{Design, Pair};
+
+const ROBOT_CAN_ACT: &str = "(robot_can_act)";
+const HUMAN_CAN_ACT: &str = "(human_can_act)";
+const DESIGN_ALLOWED: &str = "(design_allowed)";
+const UNSEEN: &str = "(unseen_design)";
+
+/// What to build; checked by the caller (conjunctive goal, costs that fit, ids in range).
+pub(super) struct Job<'a> {
+    pub pair: &'a Pair,
+    pub kind: Kind,
+    /// The design applied to both initial states (bound tasks only).
+    pub design: &'a Design,
+    /// Designs the design task must not find again.
+    pub excluded: &'a [Design],
+    pub flat: bool,
+    pub costs: Costs,
+    /// Cost of one counted check.
+    pub check_cost: u64,
+}
+
+/// The built task, and which action chooses which modification.
+pub(super) struct Built {
+    pub task: Task,
+    pub design_actions: Vec<(String, u32)>,
+}
+
+/// The robot, human and compare copy of every atom, as written.
+struct Copies {
+    r: Vec<String>,
+    h: Vec<String>,
+    k: Vec<String>,
+}
+
+impl Copies {
+    fn of(pair: &Pair) -> Copies {
+        let g = &pair.grounding;
+        let sym = &g.universe.symbols;
+        let name = |prefix: &str, a: AtomId| {
+            let atom = &g.table.atoms[a as usize];
+            let mut s = format!("({prefix}-{}", sym.predicates[atom.predicate as usize]);
+            for &o in &atom.args {
+                s.push(' ');
+                s.push_str(&sym.objects[o as usize]);
+            }
+            s.push(')');
+            s
+        };
+        let ids = 0..g.table.len() as AtomId;
+        Copies {
+            r: ids.clone().map(|a| name("r", a)).collect(),
+            h: ids.clone().map(|a| name("h", a)).collect(),
+            k: ids.map(|a| name("k", a)).collect(),
+        }
+    }
+    fn side(&self, side: Side) -> &[String] {
+        match side {
+            Side::Robot => &self.r,
+            Side::Human => &self.h,
+        }
+    }
+}
+
+fn lits(copy: &[String], atoms: &[AtomId], pos: bool) -> impl Iterator<Item = Lit> + '_ {
+    atoms.iter().map(move |&a| Lit {
+        atom: copy[a as usize].clone(),
+        pos,
+    })
+}
+
+fn budget(t: u64) -> String {
+    format!("(budget_{t})")
+}
+fn spent(t: u64) -> String {
+    format!("(spent_{t})")
+}
+fn chosen(m: usize) -> String {
+    format!("(chosen_{m})")
+}
+
+struct Builder<'a> {
+    job: &'a Job<'a>,
+    c: Copies,
+    model_cost: u64,
+}
+
+pub(super) fn build(job: &Job) -> Built {
+    let b = Builder {
+        job,
+        c: Copies::of(job.pair),
+        model_cost: match job.costs {
+            Costs::Exact => 0,
+            Costs::Paper => 1,
+        },
+    };
+    let design_block = b.design_block();
+    let design_actions = design_block
+        .as_ref()
+        .map(|(blk, ids)| {
+            blk.actions
+                .iter()
+                .zip(ids)
+                .map(|(a, &m)| (a.name.clone(), m))
+                .collect()
+        })
+        .unwrap_or_default();
+    let mut blocks = Vec::new();
+    if let Some((blk, _)) = design_block {
+        blocks.push(blk);
+        blocks.push(b.design_completed());
+    }
+    blocks.push(b.model_block(Side::Human));
+    blocks.push(b.model_block(Side::Robot));
+    blocks.push(b.flips());
+    blocks.push(b.checks());
+    let names = b.names();
+    let task = Task {
+        header: b.header(),
+        domain_name: names.0,
+        problem_name: names.1,
+        constants: job.pair.grounding.universe.symbols.objects.clone(),
+        predicates: b.predicates(),
+        blocks,
+        init: b.init(),
+        goal: b.goal(),
+    };
+    Built {
+        task,
+        design_actions,
+    }
+}
+
+impl Builder<'_> {
+    fn is_design(&self) -> bool {
+        matches!(self.job.kind, Kind::Design { .. })
+    }
+    fn budget(&self) -> u64 {
+        match self.job.kind {
+            Kind::Design { budget } => budget,
+            Kind::Bound(_) => 0,
+        }
+    }
+
+    fn names(&self) -> (String, String) {
+        let kind = match self.job.kind {
+            Kind::Bound(Bound::Lower) => "lower",
+            Kind::Bound(Bound::Upper) => "upper",
+            Kind::Design { .. } => "design",
+        };
+        let fl = if self.job.flat { "-fl" } else { "" };
+        let domain = format!("gsd-{kind}{fl}");
+        let problem = format!("{}-{kind}{fl}", ident(&self.job.pair.name));
+        (domain, problem)
+    }
+
+    fn header(&self) -> Vec<String> {
+        let j = self.job;
+        let n = j.pair.grounding.table.len();
+        let form = if j.flat {
+            "flattened (human and robot actions interleave; checks only after both stop)"
+        } else {
+            "ordered (the human's phase, then the robot's)"
+        };
+        let mut h = vec![format!(
+            "gsd: the goal-state-divergence compilation of SPEC 4 for pair `{}`, {form}.",
+            j.pair.name
+        )];
+        let designed = if j.design.is_empty() {
+            "none".to_string()
+        } else {
+            j.pair.design_names(j.design).join(", ")
+        };
+        let p = j.check_cost;
+        let model = match j.costs {
+            Costs::Exact => "model actions cost 0",
+            Costs::Paper => "model actions cost 1 (the paper's costs)",
+        };
+        match j.kind {
+            Kind::Bound(Bound::Lower) => {
+                h.push(format!("M^lambda for the lower bound MnGD; design applied: {designed}."));
+                h.push(format!("{model}, a disagreement check costs {p}, an agreement check 0."));
+                h.push(match j.costs {
+                    Costs::Exact => "MnGD = the optimal plan cost.".to_string(),
+                    Costs::Paper => format!("MnGD = floor(optimal plan cost / {p})."),
+                });
+            }
+            Kind::Bound(Bound::Upper) => {
+                h.push(format!("M^lambda for the upper bound MxGD; design applied: {designed}."));
+                h.push(format!("{model}, an agreement check costs {p}, a disagreement check 0."));
+                h.push(match j.costs {
+                    Costs::Exact => format!("MxGD = {n} - the optimal plan cost."),
+                    Costs::Paper => format!("MxGD = {n} - floor(optimal plan cost / {p})."),
+                });
+            }
+            Kind::Design { budget } => {
+                h.push(format!(
+                    "M^lambda_U, the design compilation: modifications costing exactly {budget} in total, then the two models; agreement checks only."
+                ));
+                h.push(format!(
+                    "A plan exists iff some design of cost {budget}, other than the {} excluded, gives MnGD = 0; its design actions name the design.",
+                    j.excluded.len()
+                ));
+            }
+        }
+        h.push(format!(
+            "|F| = {n}: every ground atom of both models (static atoms included) is compared."
+        ));
+        h
+    }
+
+    fn predicates(&self) -> Vec<Group<String>> {
+        let g = &self.job.pair.grounding;
+        let sym = &g.universe.symbols;
+        let mut preds: Vec<u32> = Vec::new();
+        for a in &g.table.atoms {
+            if !preds.contains(&a.predicate) {
+                preds.push(a.predicate);
+            }
+        }
+        let decl = |prefix: &str| -> Vec<String> {
+            preds
+                .iter()
+                .map(|&p| {
+                    let mut s = format!("({prefix}-{}", sym.predicates[p as usize]);
+                    for i in 0..g.universe.arity[p as usize] {
+                        s.push_str(&format!(" ?x{}", i + 1));
+                    }
+                    s.push(')');
+                    s
+                })
+                .collect()
+        };
+        let mut out = vec![
+            Group {
+                title: "F^R: the robot's copy of every atom of F.".into(),
+                items: decl("r"),
+            },
+            Group {
+                title: "F^H: the human's copy.".into(),
+                items: decl("h"),
+            },
+            Group {
+                title: "F^kappa: the atom has been compared.".into(),
+                items: decl("k"),
+            },
+            Group {
+                title: "Phases: which model may act.".into(),
+                items: vec![ROBOT_CAN_ACT.into(), HUMAN_CAN_ACT.into()],
+            },
+        ];
+        if self.is_design() {
+            let mut items = vec![DESIGN_ALLOWED.to_string(), UNSEEN.to_string()];
+            for t in 1..=self.budget() {
+                items.push(budget(t));
+                items.push(spent(t));
+            }
+            for (m, md) in self.job.pair.modifications.iter().enumerate() {
+                items.push(format!("{} ; {}", chosen(m), ir::comment(&md.name)));
+            }
+            out.push(Group {
+                title: "Design: the phase, the unseen-design guard, budget steps F^tau (left) and F^tau+ (spent), one fluent per modification F^D (chosen).".into(),
+                items,
+            });
+        }
+        out
+    }
+
+    /// The ground actions of one model over its copy, guarded by its can-act fluent.
+    fn model_block(&self, side: Side) -> Block {
+        let copy = self.c.side(side);
+        let (can, prefix) = match side {
+            Side::Robot => (ROBOT_CAN_ACT, "r"),
+            Side::Human => (HUMAN_CAN_ACT, "h"),
+        };
+        let model = self.job.pair.grounding.model(side);
+        let actions = model
+            .actions
+            .iter()
+            .enumerate()
+            .map(|(j, a)| {
+                let mut pre = vec![Lit::pos(can)];
+                pre.extend(lits(copy, &a.pre_pos, true));
+                pre.extend(lits(copy, &a.pre_neg, false));
+                let mut eff: Vec<Lit> = lits(copy, &a.add, true).collect();
+                eff.extend(lits(copy, &a.del, false));
+                let mut when = Vec::new();
+                for c in &a.cond {
+                    let mut e: Vec<Lit> = lits(copy, &c.add, true).collect();
+                    e.extend(lits(copy, &c.del, false));
+                    if c.pos.is_empty() && c.neg.is_empty() {
+                        eff.extend(e);
+                    } else {
+                        let mut cond: Vec<Lit> = lits(copy, &c.pos, true).collect();
+                        cond.extend(lits(copy, &c.neg, false));
+                        when.push(When { cond, eff: e });
+                    }
+                }
+                Action {
+                    name: format!("{prefix}{j}-{}", ident(&a.name)),
+                    note: format!("{} {}", side.name(), a.name),
+                    pre,
+                    eff,
+                    when,
+                    cost: self.model_cost,
+                }
+            })
+            .collect();
+        Block {
+            title: format!(
+                "The {}'s ground actions over F^{}, enabled by {}; cost {} each.",
+                side.name(),
+                if side == Side::Robot { "R" } else { "H" },
+                &can[1..can.len() - 1],
+                self.model_cost
+            ),
+            actions,
+        }
+    }
+
+    /// `flip_H` and `flip_R`: a model stops, in a goal state.
+    fn flips(&self) -> Block {
+        let (gp, gn) = &self.job.pair.grounding.model(Side::Robot).goal.disjuncts[0];
+        let goal = |copy: &[String]| -> Vec<Lit> {
+            lits(copy, gp, true).chain(lits(copy, gn, false)).collect()
+        };
+        let mut pre_h = vec![Lit::pos(HUMAN_CAN_ACT)];
+        pre_h.extend(goal(&self.c.h));
+        let mut eff_h = vec![Lit::neg(HUMAN_CAN_ACT)];
+        if !self.job.flat {
+            eff_h.push(Lit::pos(ROBOT_CAN_ACT));
+        }
+        let mut pre_r = vec![Lit::pos(ROBOT_CAN_ACT)];
+        pre_r.extend(goal(&self.c.r));
+        let actions = vec![
+            Action {
+                name: "flip_h".into(),
+                note: if self.job.flat {
+                    "the human's model stops in a goal state".into()
+                } else {
+                    "the human's model stops in a goal state; the robot's phase begins".into()
+                },
+                pre: pre_h,
+                eff: eff_h,
+                when: Vec::new(),
+                cost: 0,
+            },
+            Action {
+                name: "flip_r".into(),
+                note: "the robot's model stops in a goal state".into(),
+                pre: pre_r,
+                eff: vec![Lit::neg(ROBOT_CAN_ACT)],
+                when: Vec::new(),
+                cost: 0,
+            },
+        ];
+        Block {
+            title: "Flips, cost 0: a model may stop once its copy satisfies the goal.".into(),
+            actions,
+        }
+    }
+
+    /// The compare actions, chained: atom i is compared only after atom i - 1 (SPEC 4.1,
+    /// pitfall 1), and only once both models have stopped.
+    fn checks(&self) -> Block {
+        let (agree_cost, differ_cost) = match self.job.kind {
+            Kind::Bound(Bound::Lower) => (0, self.job.check_cost),
+            Kind::Bound(Bound::Upper) => (self.job.check_cost, 0),
+            Kind::Design { .. } => (0, 0),
+        };
+        let names = &self.job.pair.grounding.table.names;
+        let mut actions = Vec::new();
+        for i in 0..names.len() {
+            let (r, h, k) = (&self.c.r[i], &self.c.h[i], &self.c.k[i]);
+            let mut common = vec![
+                Lit::neg(ROBOT_CAN_ACT),
+                Lit::neg(HUMAN_CAN_ACT),
+                Lit::neg(k),
+            ];
+            if i > 0 {
+                common.push(Lit::pos(&self.c.k[i - 1]));
+            }
+            let mut kinds = vec![
+                ("agree-true", "true in both", true, true, agree_cost),
+                ("agree-false", "false in both", false, false, agree_cost),
+            ];
+            if !self.is_design() {
+                kinds.push(("differ-robot", "only the robot's", true, false, differ_cost));
+                kinds.push(("differ-human", "only the human's", false, true, differ_cost));
+            }
+            for (tag, what, rv, hv, cost) in kinds {
+                let mut pre = common.clone();
+                pre.push(Lit {
+                    atom: r.clone(),
+                    pos: rv,
+                });
+                pre.push(Lit {
+                    atom: h.clone(),
+                    pos: hv,
+                });
+                actions.push(Action {
+                    name: format!("check{i}-{tag}"),
+                    note: format!("atom {i} {}: {what}", names[i]),
+                    pre,
+                    eff: vec![Lit::pos(k)],
+                    when: Vec::new(),
+                    cost,
+                });
+            }
+        }
+        let title = match self.job.kind {
+            Kind::Design { .. } => "Agreement checks (the disagreement checks are removed), cost 0, chained in table order; both models must have stopped.".to_string(),
+            _ => format!(
+                "Checks, chained in table order (atom i after atom i-1); both models must have stopped. Agreement costs {agree_cost}, disagreement {differ_cost}."
+            ),
+        };
+        Block { title, actions }
+    }
+
+    /// One action per modification and first budget step: a modification of cost c takes
+    /// the steps t..t+c-1, right after the steps already spent, and modifications are chosen
+    /// in index order (not chosen after a later one), so each design has exactly one design
+    /// phase. A modification of cost 0 has one action and takes no step. The action applies
+    /// the modification's removes; its adds happen in `design_completed`, after every remove,
+    /// so adds win over removes (SPEC 3) whatever the order.
+    fn design_block(&self) -> Option<(Block, Vec<u32>)> {
+        let Kind::Design { budget: tau } = self.job.kind else {
+            return None;
+        };
+        let mods = &self.job.pair.modifications;
+        let mut actions = Vec::new();
+        let mut ids = Vec::new();
+        for (m, md) in mods.iter().enumerate() {
+            let mut base = vec![Lit::pos(DESIGN_ALLOWED), Lit::neg(&chosen(m))];
+            base.extend((m + 1..mods.len()).map(|later| Lit::neg(&chosen(later))));
+            let mut removes = Vec::new();
+            for side in Side::BOTH {
+                if md.target.applies_to(side) {
+                    removes.extend(lits(self.c.side(side), &md.remove, false));
+                }
+            }
+            let starts: Vec<Option<u64>> = if md.cost == 0 {
+                vec![None]
+            } else if md.cost > tau {
+                Vec::new()
+            } else {
+                (1..=tau - md.cost + 1).map(Some).collect()
+            };
+            for start in starts {
+                let mut pre = base.clone();
+                let mut eff = vec![Lit::pos(&chosen(m))];
+                eff.extend(removes.iter().cloned());
+                let name = match start {
+                    None => format!("design{m}-{}", ident(&md.name)),
+                    Some(t) => {
+                        if t > 1 {
+                            pre.push(Lit::pos(&spent(t - 1)));
+                        }
+                        for s in t..t + md.cost {
+                            pre.push(Lit::pos(&budget(s)));
+                            eff.push(Lit::neg(&budget(s)));
+                            eff.push(Lit::pos(&spent(s)));
+                        }
+                        format!("design{m}-step{t}-{}", ident(&md.name))
+                    }
+                };
+                let steps = match start {
+                    None => "no budget step".to_string(),
+                    Some(t) if md.cost == 1 => format!("budget step {t}"),
+                    Some(t) => format!("budget steps {t}..{}", t + md.cost - 1),
+                };
+                actions.push(Action {
+                    name,
+                    note: format!(
+                        "modification `{}` (cost {}, target {}), {steps}",
+                        md.name,
+                        md.cost,
+                        md.target.name()
+                    ),
+                    pre,
+                    eff,
+                    when: Vec::new(),
+                    cost: 0,
+                });
+                ids.push(m as u32);
+            }
+        }
+        let block = Block {
+            title: format!(
+                "Design actions, cost 0: choose modifications costing exactly {tau} in total (in index order, budget steps in order); each applies its removes to the initial copies it targets."
+            ),
+            actions,
+        };
+        Some((block, ids))
+    }
+
+    /// Ends the design phase: applies the chosen modifications' adds (after all removes:
+    /// adds win), opens the models' phase, and marks a design found before as seen.
+    fn design_completed(&self) -> Block {
+        let tau = self.budget();
+        let mods = &self.job.pair.modifications;
+        let mut pre = vec![Lit::pos(DESIGN_ALLOWED)];
+        pre.extend((1..=tau).map(|t| Lit::pos(&spent(t))));
+        let mut eff = vec![Lit::neg(DESIGN_ALLOWED), Lit::pos(HUMAN_CAN_ACT)];
+        if self.job.flat {
+            eff.push(Lit::pos(ROBOT_CAN_ACT));
+        }
+        let mut when = Vec::new();
+        for (m, md) in mods.iter().enumerate() {
+            let mut adds = Vec::new();
+            for side in Side::BOTH {
+                if md.target.applies_to(side) {
+                    adds.extend(lits(self.c.side(side), &md.add, true));
+                }
+            }
+            if !adds.is_empty() {
+                when.push(When {
+                    cond: vec![Lit::pos(&chosen(m))],
+                    eff: adds,
+                });
+            }
+        }
+        for d in self.job.excluded {
+            let cond = (0..mods.len())
+                .map(|m| Lit {
+                    atom: chosen(m),
+                    pos: d.contains(m as u32),
+                })
+                .collect();
+            when.push(When {
+                cond,
+                eff: vec![Lit::neg(UNSEEN)],
+            });
+        }
+        let excluded: Vec<String> = self
+            .job
+            .excluded
+            .iter()
+            .map(|d| format!("[{}]", self.job.pair.design_names(d).join(", ")))
+            .collect();
+        Block {
+            title: "design_completed, cost 0: the whole budget spent; the chosen modifications' adds (one conditional effect each), then one conditional effect per design found before, which deletes unseen_design.".into(),
+            actions: vec![Action {
+                name: "design_completed".into(),
+                note: if excluded.is_empty() {
+                    "no design excluded".into()
+                } else {
+                    format!("excluded: {}", excluded.join(" "))
+                },
+                pre,
+                eff,
+                when,
+                cost: 0,
+            }],
+        }
+    }
+
+    fn init(&self) -> Vec<Group<String>> {
+        let pair = self.job.pair;
+        let mut out = Vec::new();
+        let design = self.is_design();
+        for side in Side::BOTH {
+            let atoms = if design {
+                pair.model_init(side).to_vec()
+            } else {
+                pair.initial_state(side, self.job.design)
+            };
+            let copy = self.c.side(side);
+            out.push(Group {
+                title: format!(
+                    "The {}'s initial state{}, {} copy.",
+                    side.name(),
+                    if design || self.job.design.is_empty() {
+                        ""
+                    } else {
+                        " after the design"
+                    },
+                    side.name()
+                ),
+                items: atoms.iter().map(|&a| copy[a as usize].clone()).collect(),
+            });
+        }
+        let mut flags = Vec::new();
+        if design {
+            flags.push(DESIGN_ALLOWED.to_string());
+            flags.push(UNSEEN.to_string());
+            flags.extend((1..=self.budget()).map(budget));
+        } else {
+            flags.push(HUMAN_CAN_ACT.to_string());
+            if self.job.flat {
+                flags.push(ROBOT_CAN_ACT.to_string());
+            }
+        }
+        out.push(Group {
+            title: if design {
+                "The design phase is open; no design seen yet; the whole budget is left.".into()
+            } else if self.job.flat {
+                "Both models may act.".into()
+            } else {
+                "The human's phase comes first.".into()
+            },
+            items: flags,
+        });
+        out
+    }
+
+    fn goal(&self) -> Vec<Group<Lit>> {
+        let (gp, gn) = &self.job.pair.grounding.model(Side::Robot).goal.disjuncts[0];
+        let goal = |copy: &[String]| -> Vec<Lit> {
+            lits(copy, gp, true).chain(lits(copy, gn, false)).collect()
+        };
+        let mut out = vec![
+            Group {
+                title: "G over the robot's copy.".into(),
+                items: goal(&self.c.r),
+            },
+            Group {
+                title: "G over the human's copy.".into(),
+                items: goal(&self.c.h),
+            },
+            Group {
+                title: "F^kappa: every atom compared.".into(),
+                items: self.c.k.iter().map(|k| Lit::pos(k)).collect(),
+            },
+        ];
+        if self.is_design() {
+            let mut items: Vec<Lit> = (1..=self.budget()).map(|t| Lit::pos(&spent(t))).collect();
+            items.push(Lit::pos(UNSEEN));
+            out.push(Group {
+                title: "F^tau+: the whole budget spent; unseen_design: not a design found before."
+                    .into(),
+                items,
+            });
+        }
+        out
+    }
+}

@@ -1,0 +1,252 @@
+//! A built-in optimal planner: uniform-cost search (Dijkstra) over a ground task with
+//! non-negative action costs.
+//!
+//! It closes the loop on the compilations of SPEC §4 ([`crate::compile`]): their optimal plan
+//! cost is a bound, so the planner must be exact, and their model actions cost 0, so it must
+//! handle zero-cost actions (it does: the goal test happens when a state is expanded, never
+//! when it is generated). No heuristic: on the compiled tasks every admissible delete-relaxation
+//! heuristic is 0 (the counted checks are reachable at no cost once negative preconditions are
+//! relaxed), so A* would only add overhead.
+//!
+//! The successor generator and the packed-state table are the engine's ([`StateTask`],
+//! [`StateStore`]). Ties between equally cheap states go to the newest one, which makes the
+//! search depth-first on zero-cost plateaus: a task whose every plan costs 0 (the design
+//! compilation) is answered as soon as one goal state is reached.
+
+use crate::diag::{Diagnostic, Diagnostics, Source};
+use crate::engine::reach::{Interrupt, StateStore};
+use crate::engine::task::StateTask;
+use crate::ground::{self, GroundModel, Grounding, Side, Universe};
+use crate::pddl::{self, Domain, Problem};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+use std::path::Path;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// An optimal plan.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Solution {
+    /// The sum of the plan's action costs (1 per action when the task has no `:metric`).
+    pub cost: u64,
+    /// Ground action names, `(name obj ...)`, in order.
+    pub plan: Vec<String>,
+}
+
+/// What a finished search found, with its effort.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Search {
+    /// `None`: the reachable state space was exhausted without reaching the goal.
+    pub solution: Option<Solution>,
+    /// States expanded (goal-tested and their successors generated).
+    pub expanded: usize,
+    /// Distinct states stored.
+    pub states: usize,
+}
+
+/// Why a task could not be solved: bad input, or a search interrupted by a limit.
+#[derive(Clone, Debug)]
+pub enum PlanError {
+    Input(Diagnostics),
+    Interrupted(Interrupt),
+}
+
+impl From<Diagnostics> for PlanError {
+    fn from(d: Diagnostics) -> Self {
+        PlanError::Input(d)
+    }
+}
+
+impl From<Interrupt> for PlanError {
+    fn from(i: Interrupt) -> Self {
+        PlanError::Interrupted(i)
+    }
+}
+
+impl std::fmt::Display for PlanError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PlanError::Input(d) => write!(f, "{d}"),
+            PlanError::Interrupted(Interrupt::StateLimit(n)) => write!(
+                f,
+                "the search stored more than {n} states (raise --max-states, or make the task smaller)"
+            ),
+            PlanError::Interrupted(Interrupt::Cancelled) => write!(f, "cancelled"),
+        }
+    }
+}
+
+/// One open-list entry: cheapest first, then newest first (`Reverse` on the cost only).
+type Entry = (Reverse<u64>, u32);
+
+/// Uniform-cost search from `task.init`. `model` is the ground model `task` was built from (it
+/// names the actions of the plan). Stops with [`Interrupt::StateLimit`] once more than
+/// `max_states` states are stored, and with [`Interrupt::Cancelled`] soon after `cancel` is set.
+pub fn search(
+    task: &StateTask,
+    model: &GroundModel,
+    max_states: usize,
+    cancel: Option<&AtomicBool>,
+) -> Result<Search, Interrupt> {
+    let mut store = StateStore::new(task.words);
+    // Per state: best known cost, parent `(state, action index)`, expanded yet.
+    let mut g: Vec<u64> = vec![0];
+    let mut parent: Vec<(u32, u32)> = vec![(0, u32::MAX)];
+    let mut closed: Vec<bool> = vec![false];
+    store.insert(&task.init);
+    let mut open: BinaryHeap<Entry> = BinaryHeap::new();
+    open.push((Reverse(0), 0));
+    let mut cur = vec![0u64; task.words];
+    let mut next = vec![0u64; task.words];
+    let mut expanded = 0usize;
+    while let Some((Reverse(cost), id)) = open.pop() {
+        let i = id as usize;
+        if closed[i] || cost > g[i] {
+            continue; // a stale entry: the state was reached more cheaply since
+        }
+        closed[i] = true;
+        if expanded % 4096 == 0 && cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+            return Err(Interrupt::Cancelled);
+        }
+        expanded += 1;
+        cur.copy_from_slice(store.get(id));
+        if task.is_goal(&cur) {
+            let plan = path_to(&parent, id)
+                .into_iter()
+                .map(|a| model.actions[a as usize].name.clone())
+                .collect();
+            return Ok(Search {
+                solution: Some(Solution { cost, plan }),
+                expanded,
+                states: store.len(),
+            });
+        }
+        for a in &task.actions {
+            if !StateTask::applicable(a, &cur) {
+                continue;
+            }
+            StateTask::apply(a, &cur, &mut next);
+            let ng = cost.saturating_add(a.cost);
+            let (nid, new) = store.insert(&next);
+            let n = nid as usize;
+            if new {
+                if store.len() > max_states {
+                    return Err(Interrupt::StateLimit(max_states));
+                }
+                g.push(ng);
+                parent.push((id, a.index));
+                closed.push(false);
+            } else if closed[n] || ng >= g[n] {
+                continue;
+            } else {
+                g[n] = ng;
+                parent[n] = (id, a.index);
+            }
+            open.push((Reverse(ng), nid));
+        }
+    }
+    Ok(Search {
+        solution: None,
+        expanded,
+        states: store.len(),
+    })
+}
+
+/// [`search`], keeping only the answer.
+pub fn solve(
+    task: &StateTask,
+    model: &GroundModel,
+    max_states: usize,
+    cancel: Option<&AtomicBool>,
+) -> Result<Option<Solution>, Interrupt> {
+    search(task, model, max_states, cancel).map(|s| s.solution)
+}
+
+/// Action indices from the root (state 0) to `id`.
+fn path_to(parent: &[(u32, u32)], mut id: u32) -> Vec<u32> {
+    let mut out = Vec::new();
+    while id != 0 {
+        let (p, a) = parent[id as usize];
+        out.push(a);
+        id = p;
+    }
+    out.reverse();
+    out
+}
+
+/// Ground one planning task with the pair grounder (the task as both "models"; model 0 is
+/// the one to solve).
+pub fn ground_task(domain: &Domain, problem: &Problem) -> Result<Grounding, Diagnostics> {
+    let models = [(domain, problem), (domain, problem)];
+    let universe = Universe::build(models)?;
+    ground::ground(universe, models, &[])
+}
+
+/// Search a grounded task (model 0) from its own initial state.
+pub fn search_grounding(
+    g: &Grounding,
+    max_states: usize,
+    cancel: Option<&AtomicBool>,
+) -> Result<Search, Interrupt> {
+    let model = g.model(Side::Robot);
+    let task = StateTask::new(&g.table, model, &model.init);
+    search(&task, model, max_states, cancel)
+}
+
+/// Parse, ground and solve a task given as PDDL text. `names` are the paths shown in
+/// diagnostics.
+pub fn solve_text(
+    domain: &str,
+    problem: &str,
+    names: (&Path, &Path),
+    max_states: usize,
+    cancel: Option<&AtomicBool>,
+) -> Result<Search, PlanError> {
+    solve_sources(
+        Source::new(names.0, domain),
+        Source::new(names.1, problem),
+        max_states,
+        cancel,
+    )
+}
+
+/// Read, parse, ground and solve a task from two PDDL files.
+pub fn solve_files(domain: &Path, problem: &Path, max_states: usize) -> Result<Search, PlanError> {
+    let d = Source::read(domain).map_err(Diagnostics::from)?;
+    let p = Source::read(problem).map_err(Diagnostics::from)?;
+    solve_sources(d, p, max_states, None)
+}
+
+fn solve_sources(
+    domain: Arc<Source>,
+    problem: Arc<Source>,
+    max_states: usize,
+    cancel: Option<&AtomicBool>,
+) -> Result<Search, PlanError> {
+    let (d, p) = match (pddl::parse_domain(&domain), pddl::parse_problem(&problem)) {
+        (Ok(d), Ok(p)) => (d, p),
+        (d, p) => {
+            let mut errs = Diagnostics::default();
+            for e in [d.err(), p.err()].into_iter().flatten() {
+                errs.0.extend(e.0);
+            }
+            return Err(errs.into());
+        }
+    };
+    if p.domain_name.name != d.name.name {
+        return Err(Diagnostics::from(
+            Diagnostic::at(
+                &p.source,
+                p.domain_name.span,
+                format!(
+                    "the problem is for domain `{}`, the domain file defines `{}`",
+                    p.domain_name.name, d.name.name
+                ),
+            )
+            .label("domain name differs"),
+        )
+        .into());
+    }
+    let g = ground_task(&d, &p)?;
+    Ok(search_grounding(&g, max_states, cancel)?)
+}

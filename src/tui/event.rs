@@ -1,0 +1,58 @@
+//! The one queue every input of the explorer goes through: terminal input, worker results,
+//! file-system changes and finished reloads. One event loop drains it, so no state is ever
+//! touched from two threads.
+
+use super::source::Snapshot;
+use crate::design::{Progress, SearchError, SearchResult};
+use crate::diag::Diagnostics;
+use crate::engine::{Bounds, EngineError};
+use crate::pair::{Design, Pair};
+use crossterm::event::{KeyEvent, MouseEvent};
+use std::path::PathBuf;
+use std::time::Duration;
+
+/// Everything the event loop reacts to.
+#[derive(Debug)]
+pub enum Event {
+    Key(KeyEvent),
+    Mouse(MouseEvent),
+    Resize(u16, u16),
+    /// A job of the background worker finished (or was cancelled).
+    Done(Done),
+    /// The search reported progress.
+    Progress { generation: u64, progress: Progress },
+    /// The watcher saw these paths change.
+    Files(Vec<PathBuf>),
+    /// The watcher itself failed.
+    WatchError(String),
+    /// A background reload finished.
+    Reloaded(Box<Reload>),
+}
+
+/// A finished job of the worker, tagged with the generation it was submitted as.
+#[derive(Debug)]
+pub struct Done {
+    pub generation: u64,
+    pub took: Duration,
+    pub outcome: JobOutcome,
+}
+
+#[derive(Debug)]
+pub enum JobOutcome {
+    Bounds {
+        design: Design,
+        result: Result<Bounds, EngineError>,
+    },
+    Search(Result<SearchResult, SearchError>),
+    /// The job panicked: an internal error, reported instead of taking the explorer down.
+    Panicked(String),
+}
+
+/// What a reload found.
+#[derive(Debug)]
+pub enum Reload {
+    /// The files read the same as at the last load: nothing to do.
+    Unchanged,
+    Loaded { pair: Pair, seen: Snapshot },
+    Failed { errors: Diagnostics, seen: Snapshot },
+}
