@@ -4,9 +4,11 @@
 //! model pair and its modifications ([`pair`]), the engines that compute the bounds
 //! ([`engine`]). The binary's CLI and TUI are thin layers over it.
 
+pub mod compile;
 pub mod design;
 pub mod diag;
 pub mod engine;
 pub mod ground;
 pub mod pair;
 pub mod pddl;
+pub mod plan;

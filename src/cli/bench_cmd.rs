@@ -1,11 +1,242 @@
-//! `gsd bench`.
+//! `gsd bench`: times the bound computations and the design methods on the samples and on
+//! the paper's 125 pairs, per instance, and summarises per domain (median, max).
 
 use super::commands::Failure;
 use clap::Args;
+use gsd::design::{self, Method, Outcome, SearchConfig};
+use gsd::diag::Diagnostic;
+use gsd::engine::{Engine, ExplicitEngine, Limits, divergence};
+use gsd::ground::Side;
+use gsd::pair::{
+    Design, Disk, Pair, PairFiles, load_files, load_manifest, restore_human_candidates,
+};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 #[derive(Args, Debug)]
-pub struct BenchArgs {}
+pub struct BenchArgs {
+    /// Folder of samples (each with pair.toml).
+    #[arg(long, default_value = "samples")]
+    pub samples: PathBuf,
+    /// The paper's benchmark folder; skipped when absent.
+    #[arg(long, default_value = "../shared/paper-benchmarks")]
+    pub paper: PathBuf,
+    /// Methods to time (comma-separated): auto, main, main-fl, naive.
+    #[arg(long, default_value = "auto,main,main-fl,naive", value_delimiter = ',')]
+    pub methods: Vec<String>,
+    /// Only the first N pairs of each paper domain.
+    #[arg(long)]
+    pub per_domain: Option<usize>,
+    /// Print one row per instance, not only the per-domain summary.
+    #[arg(long)]
+    pub instances: bool,
+}
 
-pub fn run(_args: &BenchArgs) -> Result<(), Failure> {
-    Err(gsd::diag::Diagnostic::plain("`gsd bench` is not built yet").into())
+const COLUMNS: [&str; 3] = ["MnGD", "MnGD+design", "MxGD"];
+
+struct Row {
+    group: String,
+    name: String,
+    /// Per method, then the three bound columns; `None` when it failed.
+    times: Vec<Option<Duration>>,
+    note: String,
+}
+
+fn time<T>(f: impl FnOnce() -> T) -> (T, Duration) {
+    let t = Instant::now();
+    let v = f();
+    (v, t.elapsed())
+}
+
+fn fresh(pair: &Arc<Pair>) -> ExplicitEngine {
+    ExplicitEngine::new(pair.clone(), Limits::default())
+}
+
+fn lower_only(pair: &Arc<Pair>, d: &Design) -> Option<Duration> {
+    let e = fresh(pair);
+    let (r, t) = time(|| -> Option<()> {
+        let h = e.final_states(Side::Human, d).ok()?;
+        let r = e.final_states(Side::Robot, d).ok()?;
+        let _ = divergence::min_divergence(&h.set, &r.set);
+        Some(())
+    });
+    r.map(|_| t)
+}
+
+fn upper_only(pair: &Arc<Pair>, d: &Design) -> Option<Duration> {
+    let e = fresh(pair);
+    let f = pair.grounding.table.len() as u32;
+    let (r, t) = time(|| -> Option<()> {
+        let h = e.final_states(Side::Human, d).ok()?;
+        let r = e.final_states(Side::Robot, d).ok()?;
+        let _ = divergence::max_divergence(&h.set, &r.set, f);
+        Some(())
+    });
+    r.map(|_| t)
+}
+
+fn measure(group: &str, name: &str, pair: Pair, methods: &[Method]) -> Row {
+    let pair = Arc::new(pair);
+    let mut times = Vec::new();
+    let mut cheapest = Design::empty();
+    let mut note = String::new();
+    for &m in methods {
+        let e = fresh(&pair);
+        let cfg = SearchConfig {
+            method: m,
+            max_lower: pair.max_lower.unwrap_or(gsd::pair::Limit::AtMost(0)),
+            max_upper: pair.max_upper.unwrap_or(gsd::pair::Limit::AtMost(0)),
+            ..Default::default()
+        };
+        let (r, t) = time(|| design::search(&e, &cfg, &mut |_| {}));
+        match r {
+            Ok(res) => {
+                if let Outcome::Found { cost, designs } = &res.outcome {
+                    if m == Method::Auto || note.is_empty() {
+                        cheapest = designs[0].design.clone();
+                        note = format!("cost {cost}, {} checked", res.designs_checked);
+                    }
+                } else if note.is_empty() {
+                    note = "no design".into();
+                }
+                times.push(Some(t));
+            }
+            Err(err) => {
+                note = format!("{}: {err}", m.name());
+                times.push(None);
+            }
+        }
+    }
+    times.push(lower_only(&pair, &Design::empty()));
+    times.push(lower_only(&pair, &cheapest));
+    times.push(upper_only(&pair, &Design::empty()));
+    Row {
+        group: group.into(),
+        name: name.into(),
+        times,
+        note,
+    }
+}
+
+fn ms(d: Option<Duration>) -> String {
+    d.map_or("–".into(), |d| format!("{:.1}", d.as_secs_f64() * 1e3))
+}
+
+pub fn run(args: &BenchArgs) -> Result<(), Failure> {
+    let methods: Vec<Method> = args
+        .methods
+        .iter()
+        .map(|m| Method::parse(m).ok_or_else(|| Diagnostic::plain(format!("unknown method `{m}`"))))
+        .collect::<Result<_, _>>()?;
+    let mut rows = Vec::new();
+    let mut samples: Vec<PathBuf> = std::fs::read_dir(&args.samples)
+        .map(|rd| {
+            rd.flatten()
+                .map(|e| e.path())
+                .filter(|p| p.join("pair.toml").is_file())
+                .collect()
+        })
+        .unwrap_or_default();
+    samples.sort();
+    for s in samples {
+        let pair = load_manifest(&s, &Disk)?;
+        let name = pair.name.clone();
+        rows.push(measure("samples", &name, pair, &methods));
+    }
+    if args.paper.is_dir() {
+        for domain in [
+            "Blocksworld",
+            "Depot",
+            "Elevator",
+            "Logistics",
+            "Zenotravel",
+        ] {
+            let d = args.paper.join(domain);
+            let mut n = 0;
+            for i in 1..=5 {
+                for k in 1..=5 {
+                    if args.per_domain.is_some_and(|m| n >= m) {
+                        continue;
+                    }
+                    n += 1;
+                    let pair = paper_pair(&d, i, k)?;
+                    rows.push(measure(domain, &format!("prob{i}_copy{k}"), pair, &methods));
+                }
+            }
+        }
+    } else {
+        eprintln!(
+            "paper benchmarks not found at {}: timing the samples only",
+            args.paper.display()
+        );
+    }
+    let mut header: Vec<String> = methods.iter().map(|m| m.name().to_string()).collect();
+    header.extend(COLUMNS.iter().map(|s| s.to_string()));
+    if args.instances {
+        println!("| group | instance | {} | note |", header.join(" | "));
+        println!("|---|---|{}---|", "---:|".repeat(header.len()));
+        for r in &rows {
+            println!(
+                "| {} | {} | {} | {} |",
+                r.group,
+                r.name,
+                r.times
+                    .iter()
+                    .map(|t| ms(*t))
+                    .collect::<Vec<_>>()
+                    .join(" | "),
+                r.note
+            );
+        }
+        println!();
+    }
+    println!(
+        "Milliseconds per instance, median / max over each group (fresh engine per measurement)."
+    );
+    println!();
+    println!("| group | n | {} |", header.join(" | "));
+    println!("|---|---:|{}", "---:|".repeat(header.len()));
+    let mut groups: Vec<&str> = rows.iter().map(|r| r.group.as_str()).collect();
+    groups.dedup();
+    for g in groups {
+        let rs: Vec<&Row> = rows.iter().filter(|r| r.group == g).collect();
+        let cells: Vec<String> = (0..header.len())
+            .map(|c| {
+                let mut v: Vec<Duration> = rs.iter().filter_map(|r| r.times[c]).collect();
+                if v.len() < rs.len() {
+                    return format!("{} failed", rs.len() - v.len());
+                }
+                v.sort();
+                format!(
+                    "{} / {}",
+                    ms(v.get(v.len() / 2).copied()),
+                    ms(v.last().copied())
+                )
+            })
+            .collect();
+        println!("| {g} | {} | {} |", rs.len(), cells.join(" | "));
+    }
+    Ok(())
+}
+
+/// A paper pair with the paper's candidates: restore to the human each atom it lacks.
+pub fn paper_pair(domain_dir: &Path, i: usize, k: usize) -> Result<Pair, Failure> {
+    let files = PairFiles {
+        manifest: None,
+        robot_domain: domain_dir.join("dom.pddl"),
+        robot_problem: domain_dir.join(format!("prob{i}.pddl")),
+        human_domain: None,
+        human_problem: domain_dir.join(format!("prob{i}_copy{k}.pddl")),
+    };
+    let mut pair = load_files(files, &Disk)?;
+    let restore = restore_human_candidates(&pair.grounding);
+    pair.set_modifications(restore);
+    pair.name = format!(
+        "{}/prob{i}_copy{k}",
+        domain_dir
+            .file_name()
+            .map_or(String::new(), |n| n.to_string_lossy().into_owned())
+    );
+    Ok(pair)
 }

@@ -71,7 +71,7 @@ impl Copies {
     }
 }
 
-fn lits(copy: &[String], atoms: &[AtomId], pos: bool) -> impl Iterator<Item = Lit> + '_ {
+fn lits<'a>(copy: &'a [String], atoms: &'a [AtomId], pos: bool) -> impl Iterator<Item = Lit> + 'a {
     atoms.iter().map(move |&a| Lit {
         atom: copy[a as usize].clone(),
         pos,
@@ -187,16 +187,24 @@ impl Builder<'_> {
         };
         match j.kind {
             Kind::Bound(Bound::Lower) => {
-                h.push(format!("M^lambda for the lower bound MnGD; design applied: {designed}."));
-                h.push(format!("{model}, a disagreement check costs {p}, an agreement check 0."));
+                h.push(format!(
+                    "M^lambda for the lower bound MnGD; design applied: {designed}."
+                ));
+                h.push(format!(
+                    "{model}, a disagreement check costs {p}, an agreement check 0."
+                ));
                 h.push(match j.costs {
                     Costs::Exact => "MnGD = the optimal plan cost.".to_string(),
                     Costs::Paper => format!("MnGD = floor(optimal plan cost / {p})."),
                 });
             }
             Kind::Bound(Bound::Upper) => {
-                h.push(format!("M^lambda for the upper bound MxGD; design applied: {designed}."));
-                h.push(format!("{model}, an agreement check costs {p}, a disagreement check 0."));
+                h.push(format!(
+                    "M^lambda for the upper bound MxGD; design applied: {designed}."
+                ));
+                h.push(format!(
+                    "{model}, an agreement check costs {p}, a disagreement check 0."
+                ));
                 h.push(match j.costs {
                     Costs::Exact => format!("MxGD = {n} - the optimal plan cost."),
                     Costs::Paper => format!("MxGD = {n} - floor(optimal plan cost / {p})."),
@@ -388,6 +396,11 @@ impl Builder<'_> {
             ];
             if i > 0 {
                 common.push(Lit::pos(&self.c.k[i - 1]));
+            } else if self.is_design() {
+                // Neither model can act before the design phase ends either: without this
+                // guard (absent from the paper's formulation) the checks could compare the
+                // undesigned initial states.
+                common.push(Lit::neg(DESIGN_ALLOWED));
             }
             let mut kinds = vec![
                 ("agree-true", "true in both", true, true, agree_cost),
@@ -418,7 +431,7 @@ impl Builder<'_> {
             }
         }
         let title = match self.job.kind {
-            Kind::Design { .. } => "Agreement checks (the disagreement checks are removed), cost 0, chained in table order; both models must have stopped.".to_string(),
+            Kind::Design { .. } => "Agreement checks (the disagreement checks are removed), cost 0, chained in table order; both models must have stopped, after the design phase (the first check needs design_allowed false).".to_string(),
             _ => format!(
                 "Checks, chained in table order (atom i after atom i-1); both models must have stopped. Agreement costs {agree_cost}, disagreement {differ_cost}."
             ),
@@ -635,8 +648,9 @@ impl Builder<'_> {
         if self.is_design() {
             let mut items: Vec<Lit> = (1..=self.budget()).map(|t| Lit::pos(&spent(t))).collect();
             items.push(Lit::pos(UNSEEN));
+            items.push(Lit::neg(DESIGN_ALLOWED));
             out.push(Group {
-                title: "F^tau+: the whole budget spent; unseen_design: not a design found before."
+                title: "F^tau+: the whole budget spent; unseen_design: not a design found before; the design phase over (also when F is empty)."
                     .into(),
                 items,
             });

@@ -112,8 +112,6 @@ impl Bounds {
 pub struct FinalStates {
     pub set: StateSet,
     reach: Arc<Reach>,
-    /// Model action index per step, resolved by `plan_to`.
-    side: Side,
 }
 
 impl FinalStates {
@@ -126,9 +124,6 @@ impl FinalStates {
     /// Atom ids of final state `i`.
     pub fn atoms(&self, i: usize) -> Vec<AtomId> {
         bits::ones(self.set.get(i)).map(|a| a as AtomId).collect()
-    }
-    pub fn side(&self) -> Side {
-        self.side
     }
     /// Number of states the search visited for this model.
     pub fn explored(&self) -> usize {
@@ -218,7 +213,10 @@ impl Default for Limits {
 pub struct ExplicitEngine {
     pair: Arc<Pair>,
     limits: Limits,
-    cache: Mutex<HashMap<(Side, Vec<AtomId>), Arc<FinalStates>>>,
+    cache: Mutex<HashMap<(u8, Vec<AtomId>), Arc<FinalStates>>>,
+    /// Both sides have the same ground actions and goal (the same domain, as in the paper's
+    /// benchmarks): one search then serves both sides for equal initial states.
+    same_model: bool,
 }
 
 /// Cached final-state sets are dropped once their explored states pass this many.
@@ -226,10 +224,13 @@ const CACHE_STATE_BUDGET: usize = 20_000_000;
 
 impl ExplicitEngine {
     pub fn new(pair: Arc<Pair>, limits: Limits) -> Self {
+        let [r, h] = &pair.grounding.models;
+        let same_model = r.actions == h.actions && r.goal == h.goal;
         ExplicitEngine {
             pair,
             limits,
             cache: Mutex::new(HashMap::new()),
+            same_model,
         }
     }
 
@@ -259,7 +260,6 @@ impl ExplicitEngine {
         Ok(FinalStates {
             set,
             reach: Arc::new(reach),
-            side,
         })
     }
 }
@@ -273,7 +273,7 @@ impl Engine for ExplicitEngine {
     }
     fn final_states(&self, side: Side, design: &Design) -> Result<Arc<FinalStates>, EngineError> {
         let init = self.pair.initial_state(side, design);
-        let key = (side, init);
+        let key = (if self.same_model { 0 } else { 1 + side as u8 }, init);
         if let Some(f) = self
             .cache
             .lock()

@@ -1,0 +1,306 @@
+//! The paper's compilations (SPEC §4) as PDDL text: `M^λ` for either bound, its flattened
+//! variant, and the design compilation `M^λ_U`.
+//!
+//! They turn a bound into the optimal cost of one classical planning task, so that any
+//! optimal planner (ours in [`crate::plan`], or Fast Downward) reproduces the engine's numbers:
+//!
+//! - [`bound_task`] with [`Costs::Exact`] (the default): model actions cost 0, each counted
+//!   check costs 1; the optimal cost is MnGD ([`Bound::Lower`]: disagreement checks counted)
+//!   or `|F| − MxGD` ([`Bound::Upper`]: agreement checks counted).
+//! - [`Costs::Paper`]: the paper's magnitudes, model actions 1 and a counted check
+//!   `P = 2^(|F^R|+|F^H|) + 1 = 4^|F| + 1`, which dominates any pair of plans; the bound is
+//!   `⌊cost / P⌋` (or `|F|` minus it). Refused when a plan's cost could pass 2^31 − 1.
+//! - [`design_task`]: the design phase first (modifications costing exactly τ), then the
+//!   models, agreement checks only: a plan exists iff some design of cost τ, not excluded,
+//!   gives MnGD = 0; [`design_of_plan`] reads the design back.
+//!
+//! Non-unit costs in the design compilation: the budget τ is counted in cost units, one pair
+//! of fluents `budget_t`/`spent_t` per unit. A modification of cost c consumes c consecutive
+//! steps (right after those already spent) and the goal needs every `spent_t`, so the chosen
+//! modifications cost exactly τ. Modifications of cost 0 consume none. Modifications are chosen
+//! in index order, so each design has exactly one design phase (the paper's form lets a
+//! planner permute them: τ! orders of one design).
+//!
+//! The output is deterministic: everything follows the table's and the pair's order.
+
+mod build;
+mod ir;
+
+use crate::diag::Diagnostic;
+use crate::pair::{Design, Pair};
+
+/// Which bound the optimal cost gives.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Bound {
+    /// MnGD: disagreement checks are counted.
+    Lower,
+    /// MxGD: agreement checks are counted; the bound is `|F| − count`.
+    Upper,
+}
+
+impl Bound {
+    pub fn name(self) -> &'static str {
+        match self {
+            Bound::Lower => "lower",
+            Bound::Upper => "upper",
+        }
+    }
+    pub fn parse(s: &str) -> Option<Bound> {
+        match s {
+            "lower" => Some(Bound::Lower),
+            "upper" => Some(Bound::Upper),
+            _ => None,
+        }
+    }
+}
+
+/// Cost magnitudes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Costs {
+    /// Model actions 0, counted checks 1.
+    #[default]
+    Exact,
+    /// The paper's: model actions 1, counted checks `4^|F| + 1`.
+    Paper,
+}
+
+impl Costs {
+    pub fn name(self) -> &'static str {
+        match self {
+            Costs::Exact => "exact",
+            Costs::Paper => "paper",
+        }
+    }
+    pub fn parse(s: &str) -> Option<Costs> {
+        match s {
+            "exact" => Some(Costs::Exact),
+            "paper" => Some(Costs::Paper),
+            _ => None,
+        }
+    }
+}
+
+/// What a compiled task computes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Kind {
+    Bound(Bound),
+    /// The design compilation for a budget τ (in cost units).
+    Design {
+        budget: u64,
+    },
+}
+
+/// A compiled task: the two PDDL files and how to read a plan of it back.
+#[derive(Clone, Debug)]
+pub struct Compiled {
+    pub domain: String,
+    pub problem: String,
+    /// `|F|`: the atoms compared, static ones included.
+    pub fluents: usize,
+    pub kind: Kind,
+    pub flat: bool,
+    pub costs: Costs,
+    /// Cost of one counted check: 1 (exact), `4^|F| + 1` (paper); 0 in the design task.
+    pub check_cost: u64,
+    /// Design action name (lower case, no parentheses) to modification index, sorted.
+    design_actions: Vec<(String, u32)>,
+}
+
+impl Compiled {
+    /// The bound an optimal plan of this cost shows; `None` for a cost no optimal plan has.
+    /// For the design task a plan means MnGD = 0.
+    pub fn bound_from_cost(&self, cost: u64) -> Option<usize> {
+        let count = match self.kind {
+            Kind::Design { .. } => return Some(0),
+            Kind::Bound(_) => usize::try_from(cost / self.check_cost.max(1)).ok()?,
+        };
+        match self.kind {
+            Kind::Bound(Bound::Upper) => self.fluents.checked_sub(count),
+            _ => (count <= self.fluents).then_some(count),
+        }
+    }
+
+    /// How to turn the optimal cost into the bound, in words (`cost`, `fluents - cost`, ...).
+    pub fn cost_formula(&self) -> String {
+        let count = match self.costs {
+            Costs::Exact => "cost".to_string(),
+            Costs::Paper => format!("cost div {}", self.check_cost),
+        };
+        match self.kind {
+            Kind::Bound(Bound::Upper) => format!("fluents - {count}"),
+            Kind::Bound(Bound::Lower) => count,
+            Kind::Design { .. } => "cost".to_string(),
+        }
+    }
+
+    /// The bound this task computes: `upper` only for the MxGD task.
+    pub fn bound(&self) -> Bound {
+        match self.kind {
+            Kind::Bound(b) => b,
+            Kind::Design { .. } => Bound::Lower,
+        }
+    }
+}
+
+/// The largest plan cost allowed in paper mode: planners keep costs in 32-bit signed ints.
+pub const MAX_PLAN_COST: u64 = i32::MAX as u64;
+
+/// The design compilation refuses budgets that need more design actions than this.
+pub const MAX_DESIGN_ACTIONS: u64 = 200_000;
+
+/// `M^λ` (ordered, or flattened with `flat`) for one bound, with `design` applied to both
+/// initial states.
+pub fn bound_task(
+    pair: &Pair,
+    design: &Design,
+    bound: Bound,
+    flat: bool,
+    costs: Costs,
+) -> Result<Compiled, Diagnostic> {
+    check_goal(pair)?;
+    check_ids(pair, std::slice::from_ref(design))?;
+    let check_cost = match costs {
+        Costs::Exact => 1,
+        Costs::Paper => paper_check_cost(pair.grounding.table.len())?,
+    };
+    Ok(finish(
+        pair,
+        build::Job {
+            pair,
+            kind: Kind::Bound(bound),
+            design,
+            excluded: &[],
+            flat,
+            costs,
+            check_cost,
+        },
+    ))
+}
+
+/// `M^λ_U` for a budget τ, with the designs already found excluded (exact costs: every
+/// action costs 0, a plan's existence is the answer).
+pub fn design_task(
+    pair: &Pair,
+    budget: u64,
+    excluded: &[Design],
+    flat: bool,
+) -> Result<Compiled, Diagnostic> {
+    check_goal(pair)?;
+    check_ids(pair, excluded)?;
+    let actions: u64 = pair
+        .modifications
+        .iter()
+        .map(|m| match m.cost {
+            0 => 1,
+            c if c > budget => 0,
+            c => budget - c + 1,
+        })
+        .fold(0u64, u64::saturating_add);
+    if actions > MAX_DESIGN_ACTIONS {
+        return Err(Diagnostic::plain(format!(
+            "a design budget of {budget} over {} modifications needs {actions} design actions, more than {MAX_DESIGN_ACTIONS}",
+            pair.modifications.len()
+        ))
+        .help("the budget is in cost units: give a smaller one"));
+    }
+    let empty = Design::empty();
+    Ok(finish(
+        pair,
+        build::Job {
+            pair,
+            kind: Kind::Design { budget },
+            design: &empty,
+            excluded,
+            flat,
+            costs: Costs::Exact,
+            check_cost: 0,
+        },
+    ))
+}
+
+fn finish(pair: &Pair, job: build::Job) -> Compiled {
+    let built = build::build(&job);
+    let mut design_actions = built.design_actions;
+    design_actions.sort();
+    Compiled {
+        domain: built.task.domain_text(),
+        problem: built.task.problem_text(),
+        fluents: pair.grounding.table.len(),
+        kind: job.kind,
+        flat: job.flat,
+        costs: job.costs,
+        check_cost: job.check_cost,
+        design_actions,
+    }
+}
+
+/// The modifications a plan of a design task chose. Action names may come with or without
+/// parentheses, in any case (our planner prints `(name)`, Fast Downward `(name )`); other
+/// actions are ignored.
+pub fn design_of_plan(c: &Compiled, plan: &[String]) -> Design {
+    let mut ids = Vec::new();
+    for step in plan {
+        let name = step
+            .trim()
+            .trim_start_matches('(')
+            .trim_end_matches(')')
+            .trim()
+            .to_lowercase();
+        if let Ok(i) = c
+            .design_actions
+            .binary_search_by(|(n, _)| n.as_str().cmp(name.as_str()))
+        {
+            ids.push(c.design_actions[i].1);
+        }
+    }
+    Design::new(ids)
+}
+
+/// The paper's dominating check cost for `|F| = n`: `2^(|F^R|+|F^H|) + 1 = 4^n + 1`, refused
+/// when a plan (n counted checks plus two model plans, each shorter than `2^n` steps) could
+/// cost more than [`MAX_PLAN_COST`].
+pub fn paper_check_cost(n: usize) -> Result<u64, Diagnostic> {
+    let fits = |n: u32| -> Option<u64> {
+        let p = 1u64.checked_shl(2 * n).filter(|_| 2 * n < 63)? + 1;
+        let plans = 1u64.checked_shl(n + 1).filter(|_| n < 62)?;
+        let worst = p.checked_mul(n as u64)?.checked_add(plans)?;
+        (worst <= MAX_PLAN_COST).then_some(p)
+    };
+    u32::try_from(n).ok().and_then(fits).ok_or_else(|| {
+        Diagnostic::plain(format!(
+            "the paper's costs overflow 31-bit integers for |F| = {n} atoms: a counted check costs 2^(2*{n}) + 1, and a plan up to {n} of them, beyond {MAX_PLAN_COST}"
+        ))
+        .help("use `--costs exact` (the default): 0/1 costs give the same bounds")
+    })
+}
+
+/// The compilations need one conjunctive goal (the flips check it as a precondition).
+fn check_goal(pair: &Pair) -> Result<(), Diagnostic> {
+    let goal = &pair.grounding.model(crate::ground::Side::Robot).goal;
+    let p = &pair.problems[0];
+    match goal.disjuncts.len() {
+        1 => Ok(()),
+        0 => Err(Diagnostic::at(&p.source, p.goal_span, "the goal can never hold, so neither model has a plan: there is nothing to compile").label("unsatisfiable goal")),
+        n => Err(Diagnostic::at(
+            &p.source,
+            p.goal_span,
+            format!("the compilation needs a conjunctive goal; this one has {n} cases in disjunctive normal form"),
+        )
+        .label("disjunctive goal")
+        .help("the flip actions test the goal as a precondition: rewrite it as one conjunction of literals (the bounds themselves, `gsd bounds`, handle any goal)")),
+    }
+}
+
+fn check_ids(pair: &Pair, designs: &[Design]) -> Result<(), Diagnostic> {
+    let n = pair.modifications.len();
+    match designs
+        .iter()
+        .flat_map(|d| d.ids())
+        .find(|&&i| i as usize >= n)
+    {
+        Some(i) => Err(Diagnostic::plain(format!(
+            "a design names modification #{i}, the pair has {n}"
+        ))),
+        None => Ok(()),
+    }
+}

@@ -1,0 +1,160 @@
+//! The background worker: one thread that computes bounds and runs design searches, so the
+//! event loop never waits on the engine.
+//!
+//! Every job gets a generation number. Submitting a job raises the shared cancel flag (the
+//! engine and the search both poll it), so a job still running stops early; the worker then
+//! skips every queued job but the newest. The event loop only accepts the result whose
+//! generation it last submitted, so a superseded result can never overwrite a newer one.
+
+use super::event::{Done, Event, JobOutcome};
+use crate::design::{self, SearchConfig};
+use crate::engine::{Engine, ExplicitEngine};
+use crate::pair::Design;
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{Receiver, Sender, channel};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+/// How often the search may report progress (the event loop redraws on each report).
+const PROGRESS_EVERY: Duration = Duration::from_millis(40);
+
+/// Measures job durations. Tests freeze it so nothing they see depends on wall time.
+#[derive(Clone, Copy, Debug)]
+pub enum Clock {
+    System,
+    /// Every duration reads as zero.
+    Frozen(Instant),
+}
+
+impl Clock {
+    pub fn now(self) -> Instant {
+        match self {
+            Clock::System => Instant::now(),
+            Clock::Frozen(t) => t,
+        }
+    }
+    pub fn since(self, t: Instant) -> Duration {
+        self.now().saturating_duration_since(t)
+    }
+}
+
+/// What the worker can be asked to do.
+pub enum Job {
+    Bounds {
+        engine: Arc<ExplicitEngine>,
+        design: Design,
+    },
+    Search {
+        engine: Arc<ExplicitEngine>,
+        config: SearchConfig,
+    },
+}
+
+/// The event loop's handle on the worker thread.
+pub struct Worker {
+    jobs: Option<Sender<(u64, Job)>>,
+    cancel: Arc<AtomicBool>,
+    generation: u64,
+    thread: Option<JoinHandle<()>>,
+}
+
+impl Worker {
+    /// Start the worker; results go to `events`. `cancel` must be the flag the engines were
+    /// built with.
+    pub fn spawn(events: Sender<Event>, cancel: Arc<AtomicBool>, clock: Clock) -> Worker {
+        let (tx, rx) = channel();
+        let flag = cancel.clone();
+        let thread = std::thread::Builder::new()
+            .name("gsd-worker".into())
+            .spawn(move || work(rx, events, flag, clock))
+            .ok();
+        Worker {
+            jobs: Some(tx),
+            cancel,
+            generation: 0,
+            thread,
+        }
+    }
+
+    /// Queue a job that supersedes whatever runs; returns its generation.
+    pub fn submit(&mut self, job: Job) -> u64 {
+        self.generation += 1;
+        self.cancel.store(true, Ordering::SeqCst);
+        if let Some(tx) = &self.jobs {
+            let _ = tx.send((self.generation, job));
+        }
+        self.generation
+    }
+
+    /// Stop the running job without queuing another.
+    pub fn cancel(&self) {
+        self.cancel.store(true, Ordering::SeqCst);
+    }
+
+    pub fn cancel_flag(&self) -> &Arc<AtomicBool> {
+        &self.cancel
+    }
+}
+
+impl Drop for Worker {
+    fn drop(&mut self) {
+        self.cancel.store(true, Ordering::SeqCst);
+        self.jobs.take();
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+fn work(rx: Receiver<(u64, Job)>, events: Sender<Event>, cancel: Arc<AtomicBool>, clock: Clock) {
+    while let Ok(mut next) = rx.recv() {
+        // Only the newest queued job matters: the others were superseded while queued.
+        while let Ok(newer) = rx.try_recv() {
+            next = newer;
+        }
+        let (generation, job) = next;
+        cancel.store(false, Ordering::SeqCst);
+        let start = clock.now();
+        let outcome = catch_unwind(AssertUnwindSafe(|| run(job, generation, &events)))
+            .unwrap_or_else(|p| JobOutcome::Panicked(panic_message(p.as_ref())));
+        let done = Done {
+            generation,
+            took: clock.since(start),
+            outcome,
+        };
+        if events.send(Event::Done(done)).is_err() {
+            return;
+        }
+    }
+}
+
+fn run(job: Job, generation: u64, events: &Sender<Event>) -> JobOutcome {
+    match job {
+        Job::Bounds { engine, design } => {
+            let result = engine.bounds(&design);
+            JobOutcome::Bounds { design, result }
+        }
+        Job::Search { engine, config } => {
+            let mut last: Option<Instant> = None;
+            let mut report = |p: &design::Progress| {
+                if last.is_none_or(|t| t.elapsed() >= PROGRESS_EVERY) {
+                    last = Some(Instant::now());
+                    let _ = events.send(Event::Progress {
+                        generation,
+                        progress: p.clone(),
+                    });
+                }
+            };
+            JobOutcome::Search(design::search(engine.as_ref(), &config, &mut report))
+        }
+    }
+}
+
+fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
+    p.downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| p.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into())
+}
