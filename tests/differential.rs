@@ -1,9 +1,10 @@
 //! Differential test: on random small pairs, the engine's bounds equal a naive all-pairs
 //! computation written here from the definitions (SPEC §1–§3), independent of the library's
 //! grounder and engine: this side grounds by substituting every object, explores with sets
-//! of atom names, and compares every pair of final states.
+//! of atom names, and compares every pair of final states. Both reachability searches
+//! (explicit and symbolic) are checked, and every witness plan is replayed.
 
-use gsd::engine::{Engine, ExplicitEngine, Limits, Status};
+use gsd::engine::{Engine, ExplicitEngine, Limits, Reachability, Status};
 use gsd::pair::{Disk, load_manifest};
 use std::collections::{BTreeSet, HashSet, VecDeque};
 use std::sync::Arc;
@@ -210,6 +211,36 @@ fn naive_finals(
     finals
 }
 
+/// Replay a plan (`(actN o)` names) from `init` with the naive semantics; `None` if a step
+/// is not applicable.
+fn replay(actions: &[Action], init: &State, plan: &[String]) -> Option<State> {
+    let mut s = init.clone();
+    for step in plan {
+        let inner = step.trim_start_matches('(').trim_end_matches(')');
+        let mut parts = inner.split(' ');
+        let name = parts.next()?;
+        let arg = parts.next().unwrap_or("");
+        let a = actions.iter().find(|a| a.name == name)?;
+        let inst = |l: &Lit| {
+            if l.unary {
+                format!("({} {arg})", l.pred)
+            } else {
+                format!("({})", l.pred)
+            }
+        };
+        if !a.pre.iter().all(|l| s.contains(&inst(l)) == l.positive) {
+            return None;
+        }
+        for l in &a.del {
+            s.remove(&inst(l));
+        }
+        for l in &a.add {
+            s.insert(inst(l));
+        }
+    }
+    Some(s)
+}
+
 fn naive_bounds(h: &[State], r: &[State]) -> Option<(usize, usize)> {
     if h.is_empty() || r.is_empty() {
         return None;
@@ -394,8 +425,17 @@ fn engine_bounds_equal_naive_all_pairs_on_random_pairs() {
         } else {
             Default::default()
         };
-        let engine = ExplicitEngine::new(Arc::new(pair), Limits::default());
+        let pair = Arc::new(pair);
+        let engine = ExplicitEngine::new(pair.clone(), Limits::default());
         let b = engine.bounds(&design).expect("small");
+        let symbolic = ExplicitEngine::new(
+            pair.clone(),
+            Limits {
+                reachability: Reachability::Symbolic,
+                ..Limits::default()
+            },
+        );
+        let sb = symbolic.bounds(&design).expect("small");
 
         let union: Vec<String> = c
             .robot_objects
@@ -439,6 +479,54 @@ fn engine_bounds_equal_naive_all_pairs_on_random_pairs() {
             h.is_empty(),
             "case {case_no}"
         );
+        assert_eq!(
+            (sb.status, sb.lower_value(), sb.upper_value()),
+            (b.status, b.lower_value(), b.upper_value()),
+            "case {case_no}: symbolic\n{}\n{}\n{}\n{:?}",
+            domain_text(&c.robot_actions),
+            problem_text(
+                &c.robot_objects,
+                &apply(&c.robot_init, &c, "robot"),
+                &c.goal
+            ),
+            problem_text(&c.human_objects, &c.human_init, &c.goal),
+            c.modification
+        );
+        assert_eq!(
+            (sb.human_final_states, sb.robot_final_states),
+            (h.len(), r.len()),
+            "case {case_no}: symbolic final states"
+        );
+        // Witness plans of both engines replay, with the naive semantics, to the witness states.
+        let names = |v: &[u32]| -> State {
+            v.iter()
+                .map(|&a| pair.grounding.table.name(a).to_string())
+                .collect()
+        };
+        for bounds in [&b, &sb] {
+            for w in bounds.lower.iter().chain(&bounds.upper) {
+                let hs = replay(
+                    &c.human_actions,
+                    &apply(&c.human_init, &c, "human"),
+                    &w.human_plan,
+                );
+                let rs = replay(
+                    &c.robot_actions,
+                    &apply(&c.robot_init, &c, "robot"),
+                    &w.robot_plan,
+                );
+                assert_eq!(
+                    hs,
+                    Some(names(&w.human_state)),
+                    "case {case_no}: human witness plan"
+                );
+                assert_eq!(
+                    rs,
+                    Some(names(&w.robot_state)),
+                    "case {case_no}: robot witness plan"
+                );
+            }
+        }
         if let (Some(lo), Some(hi)) = (&b.lower, &b.upper) {
             solvable += 1;
             nonzero_gap += usize::from(hi.value > lo.value);

@@ -148,7 +148,7 @@ fn mutated_pairs_ground_or_fail_cleanly() {
                 std::sync::Arc::new(pair),
                 gsd::engine::Limits {
                     max_states: 10_000,
-                    cancel: None,
+                    ..Default::default()
                 },
             );
             let _ = gsd::engine::Engine::bounds(&engine, &gsd::pair::Design::empty());

@@ -35,6 +35,10 @@ pub struct PairArgs {
     /// Cap on reachable states per model.
     #[arg(long, default_value_t = gsd::engine::DEFAULT_MAX_STATES)]
     pub max_states: usize,
+    /// Reachability search: `explicit` (the default, fastest here) or `symbolic` (BDDs;
+    /// models with conditional effects still search explicitly).
+    #[arg(long, default_value = "explicit", value_parser = ["explicit", "symbolic"])]
+    pub engine: String,
 }
 
 #[derive(Subcommand, Debug)]

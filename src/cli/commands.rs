@@ -1,7 +1,7 @@
 use super::args::{Cli, Command, PairArgs};
 use super::{EXIT_BAD_INPUT, EXIT_LIMIT};
 use gsd::diag::{Diagnostic, Diagnostics};
-use gsd::engine::{Bounds, Engine, EngineError, ExplicitEngine, Limits, Witness};
+use gsd::engine::{Bounds, Engine, EngineError, ExplicitEngine, Limits, Reachability, Witness};
 use gsd::ground::Side;
 use gsd::pair::{self, Disk, Pair, PairFiles};
 use serde_json::{Value, json};
@@ -116,13 +116,20 @@ pub fn load(args: &PairArgs) -> Result<Pair, Failure> {
 }
 
 fn engine(args: &PairArgs, pair: Pair) -> ExplicitEngine {
-    ExplicitEngine::new(
-        Arc::new(pair),
-        Limits {
-            max_states: args.max_states,
-            cancel: None,
-        },
-    )
+    ExplicitEngine::new(Arc::new(pair), limits(args))
+}
+
+/// The engine limits the pair arguments ask for.
+pub fn limits(args: &PairArgs) -> Limits {
+    let reachability = match args.engine.as_str() {
+        "symbolic" => Reachability::Symbolic,
+        _ => Reachability::Explicit,
+    };
+    Limits {
+        max_states: args.max_states,
+        cancel: None,
+        reachability,
+    }
 }
 
 fn check(args: &PairArgs) -> Result<(), Failure> {

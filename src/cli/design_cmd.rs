@@ -4,7 +4,7 @@ use super::args::PairArgs;
 use super::commands::{Failure, load};
 use gsd::design::{self, Method, Outcome, SearchConfig, SearchError, SearchResult};
 use gsd::diag::Diagnostic;
-use gsd::engine::{ExplicitEngine, Limits};
+use gsd::engine::ExplicitEngine;
 use gsd::pair::{Limit, Pair};
 use serde_json::json;
 use std::sync::Arc;
@@ -38,13 +38,7 @@ pub fn run(
         all,
         ..Default::default()
     };
-    let engine = ExplicitEngine::new(
-        Arc::new(pair),
-        Limits {
-            max_states: args.max_states,
-            cancel: None,
-        },
-    );
+    let engine = ExplicitEngine::new(Arc::new(pair), super::commands::limits(args));
     let result = design::search(&engine, &cfg, &mut |_| {}).map_err(|e| match e {
         SearchError::Compile(m) => Failure::Input(Diagnostic::plain(m).into()),
         other => Failure::Limit(other.to_string()),

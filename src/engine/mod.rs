@@ -7,6 +7,7 @@
 pub mod bits;
 pub mod divergence;
 pub mod reach;
+pub mod symbolic;
 pub mod task;
 
 use crate::ground::{AtomId, Side};
@@ -16,6 +17,7 @@ use reach::{Interrupt, Reach};
 use std::collections::HashMap;
 use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex};
+use symbolic::SymReach;
 use task::StateTask;
 
 /// Default cap on the states explored per model.
@@ -108,10 +110,17 @@ impl Bounds {
     }
 }
 
+/// How final states were found, and so how plans to them are rebuilt.
+enum Search {
+    Explicit(Reach),
+    /// With each final state's packed words over the state variables.
+    Symbolic(SymReach, Vec<Vec<u64>>),
+}
+
 /// The final states of one model under one design, as bitsets over F.
 pub struct FinalStates {
     pub set: StateSet,
-    reach: Arc<Reach>,
+    search: Search,
 }
 
 impl FinalStates {
@@ -125,9 +134,23 @@ impl FinalStates {
     pub fn atoms(&self, i: usize) -> Vec<AtomId> {
         bits::ones(self.set.get(i)).map(|a| a as AtomId).collect()
     }
-    /// Number of states the search visited for this model.
+    /// Number of states the search visited for this model (reachable states).
     pub fn explored(&self) -> usize {
-        self.reach.store.len()
+        match &self.search {
+            Search::Explicit(r) => r.store.len(),
+            Search::Symbolic(s, _) => s.count_reached() as usize,
+        }
+    }
+    /// Whether the symbolic engine found these states.
+    pub fn symbolic(&self) -> bool {
+        matches!(self.search, Search::Symbolic(..))
+    }
+    /// Ground action indices of a shortest plan to final state `i`.
+    pub fn plan(&self, i: usize) -> Vec<u32> {
+        match &self.search {
+            Search::Explicit(r) => r.path_to(r.goals[i]),
+            Search::Symbolic(s, goals) => s.plan_to(&goals[i]),
+        }
     }
 }
 
@@ -193,11 +216,27 @@ pub trait Engine: Send + Sync {
     }
 }
 
+/// Which search finds the reachable states.
+///
+/// Explicit search is the default: on the paper's benchmarks it is 10–100× faster than the
+/// symbolic search (measured with `gsd bounds --engine symbolic`), whose BDDs grow with a
+/// poor variable order. Symbolic search is exact too and is there to be chosen.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Reachability {
+    #[default]
+    Explicit,
+    /// BDD-based; models with conditional effects still use the explicit search.
+    Symbolic,
+}
+
 /// Limits an engine respects.
 #[derive(Clone, Debug)]
 pub struct Limits {
+    /// Cap on reachable states per model (explicit), and on final states enumerated and
+    /// BDD nodes (symbolic).
     pub max_states: usize,
     pub cancel: Option<Arc<AtomicBool>>,
+    pub reachability: Reachability,
 }
 
 impl Default for Limits {
@@ -205,11 +244,12 @@ impl Default for Limits {
         Limits {
             max_states: DEFAULT_MAX_STATES,
             cancel: None,
+            reachability: Reachability::Explicit,
         }
     }
 }
 
-/// Exact explicit-state engine.
+/// The exact engine: explicit-state search, or symbolic search for large models.
 pub struct ExplicitEngine {
     pair: Arc<Pair>,
     limits: Limits,
@@ -240,27 +280,47 @@ impl ExplicitEngine {
 
     fn compute(&self, side: Side, init: &[AtomId]) -> Result<FinalStates, EngineError> {
         let g = &self.pair.grounding;
-        let task = StateTask::new(&g.table, g.model(side), init);
-        let reach = Reach::explore(&task, self.limits.max_states, self.limits.cancel.as_deref())
-            .map_err(|e| match e {
-                Interrupt::StateLimit(limit) => EngineError::StateLimit { side, limit },
-                Interrupt::Cancelled => EngineError::Cancelled,
-            })?;
+        let model = g.model(side);
+        let task = StateTask::new(&g.table, model, init);
+        let interrupt = |e| match e {
+            Interrupt::StateLimit(limit) => EngineError::StateLimit { side, limit },
+            Interrupt::Cancelled => EngineError::Cancelled,
+        };
+        let cancel = self.limits.cancel.as_deref();
+        let max = self.limits.max_states;
+        let explicit = if self.limits.reachability == Reachability::Symbolic
+            && symbolic::supports(&g.table, model)
+        {
+            None
+        } else {
+            Some(Reach::explore(&task, max, cancel).map_err(interrupt)?)
+        };
+        let (search, goal_words): (Search, Vec<Vec<u64>>) = match explicit {
+            Some(r) => {
+                let goals = r.goals.iter().map(|&id| r.store.get(id).to_vec()).collect();
+                (Search::Explicit(r), goals)
+            }
+            None => {
+                let s = SymReach::explore(&g.table, &task, max, cancel).map_err(interrupt)?;
+                if s.count_goal_states() > max as f64 {
+                    return Err(EngineError::StateLimit { side, limit: max });
+                }
+                let goals = s.goal_states(task.words);
+                (Search::Symbolic(s, goals.clone()), goals)
+            }
+        };
         let fw = bits::words_for(g.table.len());
         let mut set = StateSet::new(fw);
         let base = bits::from_indices(fw, task.static_true.iter().map(|&a| a as usize));
         let mut full = base.clone();
-        for &id in &reach.goals {
+        for w in &goal_words {
             full.copy_from_slice(&base);
-            for v in bits::ones(reach.store.get(id)) {
+            for v in bits::ones(w) {
                 bits::set(&mut full, g.table.atom_of_var[v] as usize);
             }
             set.push(&full);
         }
-        Ok(FinalStates {
-            set,
-            reach: Arc::new(reach),
-        })
+        Ok(FinalStates { set, search })
     }
 }
 
@@ -299,9 +359,7 @@ impl Engine for ExplicitEngine {
     ) -> Result<Vec<String>, EngineError> {
         let f = self.final_states(side, design)?;
         let model = self.pair.grounding.model(side);
-        let id = f.reach.goals[index];
-        Ok(f.reach
-            .path_to(id)
+        Ok(f.plan(index)
             .into_iter()
             .map(|a| model.actions[a as usize].name.clone())
             .collect())

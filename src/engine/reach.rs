@@ -44,8 +44,12 @@ impl StateStore {
     pub fn insert(&mut self, state: &[u64]) -> (u32, bool) {
         let h = self.hasher.hash_one(state);
         let (arena, words) = (&self.arena, self.words);
-        let slice = |id: u32| &arena[id as usize * words..(id as usize + 1) * words];
-        if let Some(&id) = self.table.find(h, |&id| slice(id) == state) {
+        // States are a word or two: an inline loop beats a call to memcmp.
+        let same = |id: u32| {
+            let base = id as usize * words;
+            (0..words).all(|i| arena[base + i] == state[i])
+        };
+        if let Some(&id) = self.table.find(h, |&id| same(id)) {
             return (id, false);
         }
         let id = (self.arena.len() / self.words) as u32;
