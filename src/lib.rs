@@ -12,3 +12,4 @@ pub mod ground;
 pub mod pair;
 pub mod pddl;
 pub mod plan;
+pub mod tui;

@@ -253,6 +253,8 @@ struct Manifest {
     name: Option<String>,
     description: Option<String>,
     files: PairFiles,
+    /// Where the manifest names each file, for errors about the file itself.
+    file_spans: Vec<(PathBuf, Span)>,
     mods: Vec<ModSpec>,
     max_lower: Option<Limit>,
     max_upper: Option<Limit>,
@@ -373,6 +375,14 @@ fn read_manifest(src: &Arc<Source>) -> Result<Manifest, Diagnostics> {
         human_domain: m.human.domain.as_ref().map(rel),
         human_problem: rel(&m.human.problem),
     };
+    let mut file_spans = vec![
+        (rel(&m.robot.domain), span_of(&m.robot.domain)),
+        (rel(&m.robot.problem), span_of(&m.robot.problem)),
+        (rel(&m.human.problem), span_of(&m.human.problem)),
+    ];
+    if let Some(d) = &m.human.domain {
+        file_spans.push((rel(d), span_of(d)));
+    }
     let mut mods = Vec::new();
     let mut names = BTreeSet::new();
     for md in &m.modification {
@@ -433,10 +443,32 @@ fn read_manifest(src: &Arc<Source>) -> Result<Manifest, Diagnostics> {
         name: m.name,
         description: m.description,
         files,
+        file_spans,
         mods,
         max_lower,
         max_upper,
     })
+}
+
+/// Reads through another source; a file that cannot be read is reported at the manifest
+/// line that names it.
+struct NamedIn<'a> {
+    inner: &'a dyn FileSource,
+    manifest: Arc<Source>,
+    spans: &'a [(PathBuf, Span)],
+}
+
+impl FileSource for NamedIn<'_> {
+    fn read(&self, path: &Path) -> Result<Arc<Source>, Diagnostic> {
+        self.inner
+            .read(path)
+            .map_err(|e| match self.spans.iter().find(|(p, _)| p == path) {
+                Some((_, span)) => {
+                    Diagnostic::at(&self.manifest, *span, e.message).label("named here")
+                }
+                None => e,
+            })
+    }
 }
 
 /// Load a pair from a manifest path, or a folder that holds `pair.toml`.
@@ -453,6 +485,11 @@ pub fn load_manifest(path: &Path, fs: &dyn FileSource) -> Result<Pair, Diagnosti
             .and_then(|p| p.file_name())
             .map_or("pair".into(), |n| n.to_string_lossy().into_owned())
     });
+    let named = NamedIn {
+        inner: fs,
+        manifest: src.clone(),
+        spans: &m.file_spans,
+    };
     build(
         name,
         m.description,
@@ -460,7 +497,7 @@ pub fn load_manifest(path: &Path, fs: &dyn FileSource) -> Result<Pair, Diagnosti
         m.mods,
         m.max_lower,
         m.max_upper,
-        fs,
+        &named,
     )
 }
 
@@ -473,10 +510,10 @@ pub fn load_files(files: PairFiles, fs: &dyn FileSource) -> Result<Pair, Diagnos
     build(name, None, files, Vec::new(), None, None, fs)
 }
 
-fn parse_pddl(
-    fs: &dyn FileSource,
-    files: &PairFiles,
-) -> Result<([Arc<Domain>; 2], [Arc<Problem>; 2]), Diagnostics> {
+/// Both domains and both problems, robot first.
+type Parsed = ([Arc<Domain>; 2], [Arc<Problem>; 2]);
+
+fn parse_pddl(fs: &dyn FileSource, files: &PairFiles) -> Result<Parsed, Diagnostics> {
     let mut errs = Diagnostics::default();
     let mut domain = |p: &Path| -> Option<Arc<Domain>> {
         match fs

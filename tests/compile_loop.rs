@@ -5,10 +5,13 @@
 //! exclusions it enumerates exactly those designs. Fast Downward (`../shared/tools/fd-check`)
 //! agrees on the samples where it can be installed.
 
+mod common;
+
+use common::{Rng, Shape, load_random, random_pair};
 use gsd::compile::{self, Bound, Compiled, Costs};
-use gsd::diag::{Diagnostic, Source};
+use gsd::diag::Source;
 use gsd::engine::{Engine, ExplicitEngine, Limits, Status};
-use gsd::pair::{self, Design, Disk, FileSource, Pair};
+use gsd::pair::{self, Design, Disk, Pair};
 use std::collections::{BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -209,200 +212,6 @@ fn output_is_deterministic() {
     }
 }
 
-// ---------------------------------------------------------------------------------------
-// Random small pairs.
-
-/// splitmix64: a fixed, seedable sequence.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-    fn chance(&mut self, percent: u64) -> bool {
-        self.next() % 100 < percent
-    }
-}
-
-/// The shape of a random pair: 0-ary predicates `p0..`, unary `q0..` over objects o1, o2.
-struct Shape {
-    nullary: usize,
-    unary: usize,
-}
-
-impl Shape {
-    /// An atom inside an action; `param` says whether `?x` is bound.
-    fn lifted(&self, rng: &mut Rng, param: bool) -> String {
-        if param && self.unary > 0 && rng.chance(50) {
-            format!("(q{} ?x)", rng.below(self.unary))
-        } else {
-            format!("(p{})", rng.below(self.nullary))
-        }
-    }
-    fn ground_atoms(&self) -> Vec<String> {
-        let mut v: Vec<String> = (0..self.nullary).map(|i| format!("(p{i})")).collect();
-        for i in 0..self.unary {
-            v.push(format!("(q{i} o1)"));
-            v.push(format!("(q{i} o2)"));
-        }
-        v
-    }
-    fn action(&self, rng: &mut Rng, name: &str) -> String {
-        let param = self.unary > 0 && rng.chance(50);
-        let lit = |rng: &mut Rng, s: &Shape| {
-            let a = s.lifted(rng, param);
-            if rng.chance(30) {
-                format!("(not {a})")
-            } else {
-                a
-            }
-        };
-        let pre: Vec<String> = (0..rng.below(3)).map(|_| lit(rng, self)).collect();
-        let mut eff: Vec<String> = (0..1 + rng.below(3)).map(|_| lit(rng, self)).collect();
-        if rng.chance(25) {
-            let c = lit(rng, self);
-            let e = lit(rng, self);
-            eff.push(format!("(when {c} {e})"));
-        }
-        format!(
-            "  (:action {name} :parameters ({}) :precondition (and {}) :effect (and {}))\n",
-            if param { "?x" } else { "" },
-            pre.join(" "),
-            eff.join(" ")
-        )
-    }
-    fn domain(&self, actions: &[String]) -> String {
-        let mut preds: Vec<String> = (0..self.nullary).map(|i| format!("(p{i})")).collect();
-        preds.extend((0..self.unary).map(|i| format!("(q{i} ?x)")));
-        format!(
-            "(define (domain rnd)\n  (:requirements :strips :negative-preconditions :conditional-effects)\n  (:predicates {})\n{})\n",
-            preds.join(" "),
-            actions.concat()
-        )
-    }
-}
-
-fn problem(init: &[String], goal: &str) -> String {
-    format!(
-        "(define (problem rnd-p) (:domain rnd) (:objects o1 o2)\n  (:init {})\n  (:goal {goal}))\n",
-        init.join(" ")
-    )
-}
-
-/// PDDL and manifest text kept in memory.
-struct Mem(HashMap<PathBuf, String>);
-
-impl FileSource for Mem {
-    fn read(&self, path: &Path) -> Result<Arc<Source>, Diagnostic> {
-        self.0
-            .get(path)
-            .map(|t| Source::new(path, t.clone()))
-            .ok_or_else(|| Diagnostic::plain(format!("no file {}", path.display())))
-    }
-}
-
-/// A random pair with small state spaces, as files; `goal` overrides the random goal.
-fn random_pair(seed: u64, goal: Option<&str>) -> Mem {
-    let mut rng = Rng(seed);
-    let shape = Shape {
-        nullary: 2 + rng.below(3),
-        unary: rng.below(2),
-    };
-    let robot: Vec<String> = (0..2 + rng.below(4))
-        .map(|i| shape.action(&mut rng, &format!("a{i}")))
-        .collect();
-    let human_domain = rng.chance(50).then(|| {
-        let mut acts: Vec<String> = Vec::new();
-        for (i, a) in robot.iter().enumerate() {
-            match rng.below(10) {
-                0 => {}
-                1..=3 => acts.push(shape.action(&mut rng, &format!("a{i}"))),
-                _ => acts.push(a.clone()),
-            }
-        }
-        if rng.chance(30) {
-            acts.push(shape.action(&mut rng, "extra"));
-        }
-        shape.domain(&acts)
-    });
-    let atoms = shape.ground_atoms();
-    let r_init: Vec<String> = atoms.iter().filter(|_| rng.chance(40)).cloned().collect();
-    let mut h_init = r_init.clone();
-    for _ in 0..rng.below(3) {
-        let a = &atoms[rng.below(atoms.len())];
-        match h_init.iter().position(|x| x == a) {
-            Some(i) => {
-                h_init.remove(i);
-            }
-            None => h_init.push(a.clone()),
-        }
-    }
-    let goal = goal.map(str::to_string).unwrap_or_else(|| {
-        let lits: Vec<String> = (0..1 + rng.below(2))
-            .map(|_| {
-                let a = atoms[rng.below(atoms.len())].clone();
-                if rng.chance(20) {
-                    format!("(not {a})")
-                } else {
-                    a
-                }
-            })
-            .collect();
-        format!("(and {})", lits.join(" "))
-    });
-    let mut manifest = String::from(
-        "name = \"random\"\n[robot]\ndomain = \"d.pddl\"\nproblem = \"r.pddl\"\n[human]\nproblem = \"h.pddl\"\n",
-    );
-    if human_domain.is_some() {
-        manifest.push_str("domain = \"hd.pddl\"\n");
-    }
-    if rng.chance(75) {
-        for m in 0..1 + rng.below(4) {
-            let pick = |rng: &mut Rng| -> Vec<String> {
-                (0..rng.below(3))
-                    .map(|_| format!("\"{}\"", atoms[rng.below(atoms.len())]))
-                    .collect()
-            };
-            let add = pick(&mut rng);
-            let remove = pick(&mut rng);
-            let target = ["both", "robot", "human"][rng.below(3)];
-            let cost = [0, 1, 1, 1, 2][rng.below(5)];
-            manifest.push_str(&format!(
-                "[[modification]]\nname = \"m{m}\"\ncost = {cost}\nadd = [{}]\nremove = [{}]\ntarget = \"{target}\"\n",
-                add.join(", "),
-                remove.join(", ")
-            ));
-        }
-    }
-    let dir = PathBuf::from("/mem/random");
-    let mut files = HashMap::new();
-    files.insert(dir.join("pair.toml"), manifest);
-    files.insert(dir.join("d.pddl"), shape.domain(&robot));
-    if let Some(hd) = human_domain {
-        files.insert(dir.join("hd.pddl"), hd);
-    }
-    files.insert(dir.join("r.pddl"), problem(&r_init, &goal));
-    files.insert(dir.join("h.pddl"), problem(&h_init, &goal));
-    Mem(files)
-}
-
-fn load_random(mem: &Mem) -> Pair {
-    let mut pair = pair::load_manifest(Path::new("/mem/random/pair.toml"), mem)
-        .unwrap_or_else(|e| panic!("random pair does not load: {e}\n{:?}", mem.0));
-    if pair.modifications.len() > 5 {
-        let keep = pair.modifications[..5].to_vec();
-        pair.set_modifications(keep);
-    }
-    pair
-}
-
 const RANDOM_PAIRS: u64 = 240;
 
 #[test]
@@ -458,6 +267,127 @@ fn disjunctive_goal_is_refused() {
         .expect_err("disjunctive goals are refused");
     assert!(e.message.contains("conjunctive"), "{e}");
     assert!(compile::design_task(&pair, 1, &[], false).is_err());
+}
+
+// ---------------------------------------------------------------------------------------
+// The planner alone, with action costs.
+
+/// A random single task with costs 0..3 per action.
+fn random_cost_task(seed: u64) -> (String, String) {
+    let mut rng = Rng(seed);
+    let shape = Shape {
+        nullary: 2 + rng.below(3),
+        unary: rng.below(2),
+    };
+    let actions: Vec<String> = (0..2 + rng.below(5))
+        .map(|i| {
+            let a = shape.action(&mut rng, &format!("a{i}"));
+            let cost = rng.below(4);
+            // `... :effect (and X))\n` becomes `... :effect (and X (increase (total-cost) c)))\n`.
+            let body = a.trim_end().strip_suffix("))").expect("action text");
+            format!("{body} (increase (total-cost) {cost})))\n")
+        })
+        .collect();
+    let domain = shape.domain(&actions, true);
+    let atoms = shape.ground_atoms();
+    let init: Vec<String> = atoms.iter().filter(|_| rng.chance(40)).cloned().collect();
+    let goal = atoms[rng.below(atoms.len())].clone();
+    let problem = format!(
+        "(define (problem rnd-p) (:domain rnd) (:objects o1 o2)\n  (:init {} (= (total-cost) 0))\n  (:goal {goal})\n  (:metric minimize (total-cost)))\n",
+        init.join(" ")
+    );
+    (domain, problem)
+}
+
+#[test]
+fn planner_is_optimal_with_costs() {
+    use gsd::engine::reach::Reach;
+    use gsd::engine::task::StateTask;
+    let (mut solved, mut nonzero) = (0, 0);
+    for seed in 0..300 {
+        let (dt, pt) = random_cost_task(seed);
+        let d = gsd::pddl::parse_domain(&Source::new("d.pddl", dt.clone()))
+            .unwrap_or_else(|e| panic!("{e}\n{dt}"));
+        let p = gsd::pddl::parse_problem(&Source::new("p.pddl", pt.clone()))
+            .unwrap_or_else(|e| panic!("{e}\n{pt}"));
+        let g = gsd::plan::ground_task(&d, &p).expect("grounds");
+        let model = &g.models[0];
+        let task = StateTask::new(&g.table, model, &model.init);
+        let found = gsd::plan::search(&task, model, MAX_STATES, None).expect("search");
+        // Independently: Bellman-Ford over the whole reachable graph.
+        let reach = Reach::explore(&task, MAX_STATES, None).expect("explore");
+        let n = reach.store.len();
+        let mut dist = vec![u64::MAX; n];
+        dist[0] = 0;
+        let mut next = vec![0u64; task.words];
+        let mut changed = true;
+        while changed {
+            changed = false;
+            for s in 0..n {
+                if dist[s] == u64::MAX {
+                    continue;
+                }
+                let cur = reach.store.get(s as u32).to_vec();
+                for a in &task.actions {
+                    if StateTask::applicable(a, &cur) {
+                        StateTask::apply(a, &cur, &mut next);
+                        let t = reach.store.find(&next).expect("reachable") as usize;
+                        if dist[s] + a.cost < dist[t] {
+                            dist[t] = dist[s] + a.cost;
+                            changed = true;
+                        }
+                    }
+                }
+            }
+        }
+        let best = reach.goals.iter().map(|&i| dist[i as usize]).min();
+        assert_eq!(
+            found.solution.as_ref().map(|s| s.cost),
+            best,
+            "seed {seed}\n{dt}\n{pt}"
+        );
+        // The plan is valid and costs what it says.
+        if let Some(sol) = &found.solution {
+            solved += 1;
+            nonzero += usize::from(sol.cost > 0);
+            let mut state = task.init.clone();
+            let mut cost = 0;
+            for step in &sol.plan {
+                let a = task
+                    .actions
+                    .iter()
+                    .find(|a| {
+                        &model.actions[a.index as usize].name == step
+                            && StateTask::applicable(a, &state)
+                    })
+                    .unwrap_or_else(|| panic!("seed {seed}: {step} is not applicable"));
+                StateTask::apply(a, &state.clone(), &mut state);
+                cost += a.cost;
+            }
+            assert!(
+                task.is_goal(&state),
+                "seed {seed}: the plan does not reach the goal"
+            );
+            assert_eq!(cost, sol.cost, "seed {seed}");
+        }
+    }
+    assert!(
+        solved >= 100 && nonzero >= 50,
+        "{solved} solved, {nonzero} with a positive cost"
+    );
+}
+
+#[test]
+fn planner_stops_when_cancelled() {
+    let (dt, pt) = random_cost_task(1);
+    let d = gsd::pddl::parse_domain(&Source::new("d.pddl", dt)).expect("parses");
+    let p = gsd::pddl::parse_problem(&Source::new("p.pddl", pt)).expect("parses");
+    let g = gsd::plan::ground_task(&d, &p).expect("grounds");
+    let flag = std::sync::atomic::AtomicBool::new(true);
+    assert_eq!(
+        gsd::plan::search_grounding(&g, MAX_STATES, Some(&flag)),
+        Err(gsd::engine::reach::Interrupt::Cancelled)
+    );
 }
 
 // ---------------------------------------------------------------------------------------

@@ -155,6 +155,9 @@ fn problem_text(objects: &[String], init: &BTreeSet<String>, goal: &[(String, bo
 
 type State = BTreeSet<String>;
 
+/// A ground action of the naive side: preconditions (atom, polarity), adds, deletes.
+type NaiveAction = (Vec<(String, bool)>, Vec<String>, Vec<String>);
+
 /// Ground by substitution over every object of the pair, then explore exhaustively.
 fn naive_finals(
     actions: &[Action],
@@ -162,7 +165,7 @@ fn naive_finals(
     init: &State,
     goal: &[(String, bool)],
 ) -> Vec<State> {
-    let mut ground: Vec<(Vec<(String, bool)>, Vec<String>, Vec<String>)> = Vec::new();
+    let mut ground: Vec<NaiveAction> = Vec::new();
     let inst = |l: &Lit, o: &str| {
         if l.unary {
             format!("({} {o})", l.pred)

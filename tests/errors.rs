@@ -152,7 +152,7 @@ fn manifest_errors_name_the_manifest_line() {
     );
     expect_error(
         &[("pair.toml", &MANIFEST.replace("robot.pddl", "missing.pddl"))],
-        &["cannot read", "missing.pddl"],
+        &["cannot read", "missing.pddl", "pair.toml:4:11"],
     );
     let m = format!("{MANIFEST}[[modification]]\nname = \"x\"\nadd = [\"(clear c)\"]\n");
     expect_error(
@@ -209,4 +209,32 @@ fn the_state_cap_is_a_resource_limit() {
         .assert()
         .code(3)
         .stderr(predicate::str::contains("more than 1 reachable states"));
+}
+
+#[test]
+fn undeclared_types_and_ill_typed_atoms() {
+    let bad = DOMAIN.replace(":parameters (?x - block)", ":parameters (?x - blok)");
+    expect_error(
+        &[("domain.pddl", &bad)],
+        &[
+            "unknown type `blok` (did you mean `block`?)",
+            "domain.pddl:6:",
+        ],
+    );
+    let domain = DOMAIN.replace("(:types block)", "(:types block table)");
+    let robot = PROBLEM
+        .replace("a b - block", "a - block b - table")
+        .replace("(clear a)", "(clear a) (clear b)");
+    let human = PROBLEM.replace("a b - block", "a - block b - table");
+    expect_error(
+        &[
+            ("domain.pddl", &domain),
+            ("robot.pddl", &robot),
+            ("human.pddl", &human),
+        ],
+        &[
+            "`b` is not of type `block`, which argument 1 of `clear` needs",
+            "robot.pddl:3:",
+        ],
+    );
 }

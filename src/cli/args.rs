@@ -14,7 +14,7 @@ pub struct Cli {
 }
 
 /// Where the pair comes from: a manifest, or the files directly.
-#[derive(Args, Debug, Clone, Default)]
+#[derive(Args, Debug, Clone)]
 pub struct PairArgs {
     /// A `pair.toml`, or a folder holding one.
     pub pair: Option<PathBuf>,

@@ -53,17 +53,8 @@ pub fn run(cli: Cli) -> i32 {
         Some(Command::Compile(a)) => super::compile_cmd::run(&a),
         Some(Command::Plan(a)) => super::plan_cmd::run(&a),
         Some(Command::Bench(a)) => super::bench_cmd::run(&a),
-        Some(Command::Tui { .. }) | None => bounds(
-            &PairArgs {
-                pair: cli
-                    .pair
-                    .clone()
-                    .or_else(|| Some("samples/greenhouse".into())),
-                ..Default::default()
-            },
-            &[],
-            false,
-        ),
+        Some(Command::Tui { pair }) => explore(pair.pair, cli.theme),
+        None => explore(cli.pair, cli.theme),
     };
     match result {
         Ok(()) => 0,
@@ -76,6 +67,11 @@ pub fn run(cli: Cli) -> i32 {
             EXIT_LIMIT
         }
     }
+}
+
+/// The explorer, on a pair or (with none) on the greenhouse sample built into the binary.
+fn explore(pair: Option<std::path::PathBuf>, theme: Option<String>) -> Result<(), Failure> {
+    gsd::tui::run(pair, theme).map_err(|e| Failure::Input(Diagnostic::plain(e.to_string()).into()))
 }
 
 pub fn load(args: &PairArgs) -> Result<Pair, Failure> {
@@ -103,7 +99,9 @@ pub fn load(args: &PairArgs) -> Result<Pair, Failure> {
             let m = pair::restore_human_candidates(&pair.grounding);
             pair.set_modifications(m);
         }
-        "restore-human" => {}
+        "restore-human" => {
+            return Err(Diagnostic::plain("--candidates restore-human replaces the default candidates, but this pair names its own modifications").help("remove the [[modification]] entries, or drop --candidates").into());
+        }
         other => {
             return Err(
                 Diagnostic::plain(format!("unknown candidate set `{other}`"))
@@ -152,15 +150,12 @@ fn check(args: &PairArgs) -> Result<(), Failure> {
             m.init.len()
         );
     }
-    println!(
-        "modifications {}{}",
-        pair.modifications.len(),
-        if pair.default_modifications {
-            " (defaults: add or remove each differing atom)"
-        } else {
-            ""
-        }
-    );
+    let origin = match (pair.default_modifications, args.candidates.as_str()) {
+        (true, "restore-human") => " (the paper's: restore to the human each atom it lacks)",
+        (true, _) => " (defaults: add or remove each differing atom)",
+        _ => "",
+    };
+    println!("modifications {}{origin}", pair.modifications.len());
     Ok(())
 }
 

@@ -7,8 +7,11 @@
 
 use super::ir::{self, Action, Block, Group, Lit, Task, When, ident};
 use super::{Bound, Costs, Kind};
+
+mod design;
 use crate::ground::{AtomId, Side};
 use crate::pair::{Design, Pair};
+pub(super) use design::first_steps;
 
 const ROBOT_CAN_ACT: &str = "(robot_can_act)";
 const HUMAN_CAN_ACT: &str = "(human_can_act)";
@@ -383,11 +386,13 @@ impl Builder<'_> {
         let (agree_cost, differ_cost) = match self.job.kind {
             Kind::Bound(Bound::Lower) => (0, self.job.check_cost),
             Kind::Bound(Bound::Upper) => (self.job.check_cost, 0),
-            Kind::Design { .. } => (0, 0),
+            // A design task with a check cost counts disagreements (the inner step of
+            // `Main` for l > 0); without one the disagreement checks are removed (l = 0).
+            Kind::Design { .. } => (0, self.job.check_cost),
         };
         let names = &self.job.pair.grounding.table.names;
         let mut actions = Vec::new();
-        for i in 0..names.len() {
+        for (i, name) in names.iter().enumerate() {
             let (r, h, k) = (&self.c.r[i], &self.c.h[i], &self.c.k[i]);
             let mut common = vec![
                 Lit::neg(ROBOT_CAN_ACT),
@@ -406,7 +411,7 @@ impl Builder<'_> {
                 ("agree-true", "true in both", true, true, agree_cost),
                 ("agree-false", "false in both", false, false, agree_cost),
             ];
-            if !self.is_design() {
+            if !self.is_design() || differ_cost > 0 {
                 kinds.push(("differ-robot", "only the robot's", true, false, differ_cost));
                 kinds.push(("differ-human", "only the human's", false, true, differ_cost));
             }
@@ -422,7 +427,7 @@ impl Builder<'_> {
                 });
                 actions.push(Action {
                     name: format!("check{i}-{tag}"),
-                    note: format!("atom {i} {}: {what}", names[i]),
+                    note: format!("atom {i} {name}: {what}"),
                     pre,
                     eff: vec![Lit::pos(k)],
                     when: Vec::new(),
@@ -431,150 +436,13 @@ impl Builder<'_> {
             }
         }
         let title = match self.job.kind {
+            Kind::Design { .. } if differ_cost > 0 => format!("Checks, chained in table order; both models must have stopped, after the design phase. Agreement costs 0, disagreement {differ_cost}: the optimal cost is the chosen design's MnGD."),
             Kind::Design { .. } => "Agreement checks (the disagreement checks are removed), cost 0, chained in table order; both models must have stopped, after the design phase (the first check needs design_allowed false).".to_string(),
             _ => format!(
                 "Checks, chained in table order (atom i after atom i-1); both models must have stopped. Agreement costs {agree_cost}, disagreement {differ_cost}."
             ),
         };
         Block { title, actions }
-    }
-
-    /// One action per modification and first budget step: a modification of cost c takes
-    /// the steps t..t+c-1, right after the steps already spent, and modifications are chosen
-    /// in index order (not chosen after a later one), so each design has exactly one design
-    /// phase. A modification of cost 0 has one action and takes no step. The action applies
-    /// the modification's removes; its adds happen in `design_completed`, after every remove,
-    /// so adds win over removes (SPEC 3) whatever the order.
-    fn design_block(&self) -> Option<(Block, Vec<u32>)> {
-        let Kind::Design { budget: tau } = self.job.kind else {
-            return None;
-        };
-        let mods = &self.job.pair.modifications;
-        let mut actions = Vec::new();
-        let mut ids = Vec::new();
-        for (m, md) in mods.iter().enumerate() {
-            let mut base = vec![Lit::pos(DESIGN_ALLOWED), Lit::neg(&chosen(m))];
-            base.extend((m + 1..mods.len()).map(|later| Lit::neg(&chosen(later))));
-            let mut removes = Vec::new();
-            for side in Side::BOTH {
-                if md.target.applies_to(side) {
-                    removes.extend(lits(self.c.side(side), &md.remove, false));
-                }
-            }
-            let starts: Vec<Option<u64>> = if md.cost == 0 {
-                vec![None]
-            } else if md.cost > tau {
-                Vec::new()
-            } else {
-                (1..=tau - md.cost + 1).map(Some).collect()
-            };
-            for start in starts {
-                let mut pre = base.clone();
-                let mut eff = vec![Lit::pos(&chosen(m))];
-                eff.extend(removes.iter().cloned());
-                let name = match start {
-                    None => format!("design{m}-{}", ident(&md.name)),
-                    Some(t) => {
-                        if t > 1 {
-                            pre.push(Lit::pos(&spent(t - 1)));
-                        }
-                        for s in t..t + md.cost {
-                            pre.push(Lit::pos(&budget(s)));
-                            eff.push(Lit::neg(&budget(s)));
-                            eff.push(Lit::pos(&spent(s)));
-                        }
-                        format!("design{m}-step{t}-{}", ident(&md.name))
-                    }
-                };
-                let steps = match start {
-                    None => "no budget step".to_string(),
-                    Some(t) if md.cost == 1 => format!("budget step {t}"),
-                    Some(t) => format!("budget steps {t}..{}", t + md.cost - 1),
-                };
-                actions.push(Action {
-                    name,
-                    note: format!(
-                        "modification `{}` (cost {}, target {}), {steps}",
-                        md.name,
-                        md.cost,
-                        md.target.name()
-                    ),
-                    pre,
-                    eff,
-                    when: Vec::new(),
-                    cost: 0,
-                });
-                ids.push(m as u32);
-            }
-        }
-        let block = Block {
-            title: format!(
-                "Design actions, cost 0: choose modifications costing exactly {tau} in total (in index order, budget steps in order); each applies its removes to the initial copies it targets."
-            ),
-            actions,
-        };
-        Some((block, ids))
-    }
-
-    /// Ends the design phase: applies the chosen modifications' adds (after all removes:
-    /// adds win), opens the models' phase, and marks a design found before as seen.
-    fn design_completed(&self) -> Block {
-        let tau = self.budget();
-        let mods = &self.job.pair.modifications;
-        let mut pre = vec![Lit::pos(DESIGN_ALLOWED)];
-        pre.extend((1..=tau).map(|t| Lit::pos(&spent(t))));
-        let mut eff = vec![Lit::neg(DESIGN_ALLOWED), Lit::pos(HUMAN_CAN_ACT)];
-        if self.job.flat {
-            eff.push(Lit::pos(ROBOT_CAN_ACT));
-        }
-        let mut when = Vec::new();
-        for (m, md) in mods.iter().enumerate() {
-            let mut adds = Vec::new();
-            for side in Side::BOTH {
-                if md.target.applies_to(side) {
-                    adds.extend(lits(self.c.side(side), &md.add, true));
-                }
-            }
-            if !adds.is_empty() {
-                when.push(When {
-                    cond: vec![Lit::pos(&chosen(m))],
-                    eff: adds,
-                });
-            }
-        }
-        for d in self.job.excluded {
-            let cond = (0..mods.len())
-                .map(|m| Lit {
-                    atom: chosen(m),
-                    pos: d.contains(m as u32),
-                })
-                .collect();
-            when.push(When {
-                cond,
-                eff: vec![Lit::neg(UNSEEN)],
-            });
-        }
-        let excluded: Vec<String> = self
-            .job
-            .excluded
-            .iter()
-            .map(|d| format!("[{}]", self.job.pair.design_names(d).join(", ")))
-            .collect();
-        Block {
-            title: "design_completed, cost 0: the whole budget spent; the chosen modifications' adds (one conditional effect each), then one conditional effect per design found before, which deletes unseen_design.".into(),
-            actions: vec![Action {
-                name: "design_completed".into(),
-                note: if excluded.is_empty() {
-                    "no design excluded".into()
-                } else {
-                    format!("excluded: {}", excluded.join(" "))
-                },
-                pre,
-                eff,
-                when,
-                cost: 0,
-            }],
-        }
     }
 
     fn init(&self) -> Vec<Group<String>> {

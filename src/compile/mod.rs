@@ -145,7 +145,7 @@ impl Compiled {
 /// The largest plan cost allowed in paper mode: planners keep costs in 32-bit signed ints.
 pub const MAX_PLAN_COST: u64 = i32::MAX as u64;
 
-/// The design compilation refuses budgets that need more design actions than this.
+/// The design compilation refuses budgets above this, or that need more design actions.
 pub const MAX_DESIGN_ACTIONS: u64 = 200_000;
 
 /// `M^λ` (ordered, or flattened with `flat`) for one bound, with `design` applied to both
@@ -185,15 +185,44 @@ pub fn design_task(
     excluded: &[Design],
     flat: bool,
 ) -> Result<Compiled, Diagnostic> {
+    design_task_with(pair, budget, excluded, flat, 0)
+}
+
+/// `M^λ_U` that keeps the disagreement checks at cost 1: its optimal cost is the least MnGD
+/// over the designs of cost τ not excluded, so `Main` can look for MnGD ≤ l with l > 0.
+pub fn design_task_counting(
+    pair: &Pair,
+    budget: u64,
+    excluded: &[Design],
+    flat: bool,
+) -> Result<Compiled, Diagnostic> {
+    design_task_with(pair, budget, excluded, flat, 1)
+}
+
+fn design_task_with(
+    pair: &Pair,
+    budget: u64,
+    excluded: &[Design],
+    flat: bool,
+    check_cost: u64,
+) -> Result<Compiled, Diagnostic> {
     check_goal(pair)?;
     check_ids(pair, excluded)?;
-    let actions: u64 = pair
-        .modifications
-        .iter()
-        .map(|m| match m.cost {
+    if budget > MAX_DESIGN_ACTIONS {
+        return Err(Diagnostic::plain(format!(
+            "a design budget of {budget} needs {budget} pairs of budget fluents, more than {MAX_DESIGN_ACTIONS}"
+        ))
+        .help("the budget is in cost units: give a smaller one"));
+    }
+    let costs: Vec<u64> = pair.modifications.iter().map(|m| m.cost).collect();
+    let sum = |c: &[u64]| c.iter().fold(0u64, |a, &b| a.saturating_add(b));
+    let actions: u64 = (0..costs.len())
+        .map(|m| match costs[m] {
             0 => 1,
-            c if c > budget => 0,
-            c => budget - c + 1,
+            c => {
+                let r = build::first_steps(budget, c, sum(&costs[..m]), sum(&costs[m + 1..]));
+                (r.end() + 1).saturating_sub(*r.start())
+            }
         })
         .fold(0u64, u64::saturating_add);
     if actions > MAX_DESIGN_ACTIONS {
@@ -213,7 +242,7 @@ pub fn design_task(
             excluded,
             flat,
             costs: Costs::Exact,
-            check_cost: 0,
+            check_cost,
         },
     ))
 }
@@ -267,8 +296,12 @@ pub fn paper_check_cost(n: usize) -> Result<u64, Diagnostic> {
         (worst <= MAX_PLAN_COST).then_some(p)
     };
     u32::try_from(n).ok().and_then(fits).ok_or_else(|| {
+        let p = match 1u128.checked_shl(2 * n as u32) {
+            Some(v) if n < 60 => format!(" = {}", v + 1),
+            _ => String::new(),
+        };
         Diagnostic::plain(format!(
-            "the paper's costs overflow 31-bit integers for |F| = {n} atoms: a counted check costs 2^(2*{n}) + 1, and a plan up to {n} of them, beyond {MAX_PLAN_COST}"
+            "the paper's costs overflow 31-bit integers for |F| = {n} atoms: a counted check costs 2^(2*{n}) + 1{p}, and a plan may pay for {n} of them, more than {MAX_PLAN_COST}"
         ))
         .help("use `--costs exact` (the default): 0/1 costs give the same bounds")
     })

@@ -132,6 +132,8 @@ pub enum SearchError {
     DesignLimit(usize),
     /// The paper's compilation could not be built (e.g. a disjunctive goal).
     Compile(String),
+    /// The built-in planner passed its state cap on a compiled task.
+    PlannerLimit(usize),
 }
 
 impl From<EngineError> for SearchError {
@@ -146,6 +148,10 @@ impl std::fmt::Display for SearchError {
             SearchError::Engine(e) => write!(f, "{e}"),
             SearchError::DesignLimit(n) => write!(f, "gave up after checking {n} designs"),
             SearchError::Compile(m) => write!(f, "{m}"),
+            SearchError::PlannerLimit(n) => write!(
+                f,
+                "the built-in planner passed {n} states on the compiled task"
+            ),
         }
     }
 }

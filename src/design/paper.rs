@@ -1,16 +1,116 @@
-//! Algorithm 1 of the paper (`Main`), with the inner step planned in `M^λ_U`.
+//! Algorithm 1 of the paper (`Main`, and `Main-fl` over the flattened compilation).
+//!
+//! For each budget τ (in cost units; with unit costs the paper's design size), the inner
+//! step plans in `M^λ_U` with the designs already found excluded; every design a plan
+//! chooses is then checked for MxGD ≤ k by planning in `M^λ` (upper bound) for that design.
+//! Both planning steps use the built-in optimal planner on the PDDL text the compiler writes,
+//! so this is the paper's pipeline end to end.
+//!
+//! Generalised beyond the paper: budgets count cost units, so non-unit costs work; for
+//! l > 0 the design task keeps the disagreement checks at cost 1, its optimal cost is the
+//! least MnGD among the remaining designs of cost τ, and the inner loop stops at τ once that
+//! exceeds l.
 
-use super::{Found, Outcome, SearchConfig, SearchError, Ticker};
-use crate::engine::Engine;
+use super::{Found, Outcome, SearchConfig, SearchError, Ticker, finish, order::CostOrder};
+use crate::compile::{self, Bound, Compiled, Costs};
+use crate::engine::reach::Interrupt;
+use crate::engine::{DEFAULT_MAX_STATES, Engine, EngineError};
+use crate::ground::Side;
+use crate::pair::{Design, Limit};
+use crate::plan::{self, PlanError};
+use std::path::Path;
+
+fn solve(c: &Compiled, cfg: &SearchConfig) -> Result<Option<plan::Solution>, SearchError> {
+    let cancel = cfg.cancel.as_deref();
+    let names = (
+        Path::new("compiled/domain.pddl"),
+        Path::new("compiled/problem.pddl"),
+    );
+    match plan::solve_text(&c.domain, &c.problem, names, DEFAULT_MAX_STATES, cancel) {
+        Ok(s) => Ok(s.solution),
+        Err(PlanError::Interrupted(Interrupt::Cancelled)) => Err(EngineError::Cancelled.into()),
+        Err(PlanError::Interrupted(Interrupt::StateLimit(n))) => Err(SearchError::PlannerLimit(n)),
+        Err(PlanError::Input(d)) => Err(SearchError::Compile(d.to_string())),
+    }
+}
+
+/// Every total cost some subset of the candidates has, in increasing order.
+fn reachable_costs(costs: &[u64]) -> Vec<u64> {
+    let mut sums = std::collections::BTreeSet::from([0u64]);
+    for &c in costs {
+        let next: Vec<u64> = sums.iter().map(|s| s + c).collect();
+        sums.extend(next);
+    }
+    sums.into_iter().collect()
+}
 
 pub(crate) fn main(
-    _engine: &dyn Engine,
-    _cfg: &SearchConfig,
-    _flat: bool,
-    _t: &mut Ticker,
+    engine: &dyn Engine,
+    cfg: &SearchConfig,
+    flat: bool,
+    t: &mut Ticker,
 ) -> Result<Outcome, SearchError> {
-    let _: Vec<Found> = Vec::new();
-    Err(SearchError::Compile(
-        "the paper's method needs the design compilation".into(),
-    ))
+    let pair = engine.pair();
+    let compile_err = |d: crate::diag::Diagnostic| SearchError::Compile(d.to_string());
+    let costs: Vec<u64> = pair.modifications.iter().map(|m| m.cost).collect();
+    let mut solvable = false;
+    for tau in reachable_costs(&costs) {
+        let mut found: Vec<Design> = Vec::new();
+        let mut qualifying: Vec<Found> = Vec::new();
+        loop {
+            t.tick(tau)?;
+            let task = match cfg.max_lower {
+                Limit::AtMost(0) => compile::design_task(pair, tau, &found, flat),
+                _ => compile::design_task_counting(pair, tau, &found, flat),
+            }
+            .map_err(compile_err)?;
+            let Some(sol) = solve(&task, cfg)? else { break };
+            let lower = match cfg.max_lower {
+                Limit::AtMost(0) => 0,
+                _ => sol.cost as usize,
+            };
+            if !cfg.max_lower.allows(lower) {
+                // Optimal: no design of this cost left has a small enough MnGD.
+                break;
+            }
+            solvable = true;
+            let design = compile::design_of_plan(&task, &sol.plan);
+            found.push(design.clone());
+            let up = compile::bound_task(pair, &design, Bound::Upper, flat, Costs::Exact)
+                .map_err(compile_err)?;
+            let Some(up_sol) = solve(&up, cfg)? else {
+                return Err(SearchError::Compile(format!(
+                    "the upper-bound task has no plan for a design whose design task had one: {:?}",
+                    pair.design_names(&design)
+                )));
+            };
+            let upper = up.bound_from_cost(up_sol.cost).unwrap_or(usize::MAX);
+            if cfg.max_upper.allows(upper) {
+                qualifying.push(Found {
+                    design,
+                    lower,
+                    upper,
+                });
+                if !cfg.all {
+                    break;
+                }
+            }
+        }
+        if !qualifying.is_empty() {
+            return Ok(finish(engine, Some(tau), qualifying, true));
+        }
+    }
+    // Whether any design gives both models a plan decides the reason; the engine answers
+    // that (a design with MnGD > l is invisible to the design task).
+    if !solvable {
+        for (d, _) in CostOrder::new(costs) {
+            if !engine.final_states(Side::Human, &d)?.is_empty()
+                && !engine.final_states(Side::Robot, &d)?.is_empty()
+            {
+                solvable = true;
+                break;
+            }
+        }
+    }
+    Ok(finish(engine, None, Vec::new(), solvable))
 }

@@ -23,11 +23,7 @@ impl StateSet {
         }
     }
     pub fn len(&self) -> usize {
-        if self.words == 0 {
-            0
-        } else {
-            self.data.len() / self.words
-        }
+        self.data.len().checked_div(self.words).unwrap_or(0)
     }
     pub fn is_empty(&self) -> bool {
         self.data.is_empty()

@@ -249,11 +249,14 @@ impl Default for Limits {
     }
 }
 
+/// A model (0 when both sides share one, else 1 + side) and an initial state.
+type CacheKey = (u8, Vec<AtomId>);
+
 /// The exact engine: explicit-state search, or symbolic search for large models.
 pub struct ExplicitEngine {
     pair: Arc<Pair>,
     limits: Limits,
-    cache: Mutex<HashMap<(u8, Vec<AtomId>), Arc<FinalStates>>>,
+    cache: Mutex<HashMap<CacheKey, Arc<FinalStates>>>,
     /// Both sides have the same ground actions and goal (the same domain, as in the paper's
     /// benchmarks): one search then serves both sides for equal initial states.
     same_model: bool,

@@ -94,7 +94,7 @@ impl Reach {
         let mut cur = vec![0u64; task.words];
         let mut i = 0usize;
         while i < store.len() {
-            if i % 4096 == 0 && cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+            if i.is_multiple_of(4096) && cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
                 return Err(Interrupt::Cancelled);
             }
             cur.copy_from_slice(store.get(i as u32));

@@ -348,6 +348,7 @@ fn ground_effect(
             }
         }
         Effect::Forall(vars, body, _) => {
+            #[allow(clippy::too_many_arguments)]
             fn rec(
                 cx: &EffectCtx,
                 vars: &[crate::pddl::Typed],
@@ -580,12 +581,11 @@ pub fn ground(
                     }
                     let mut effs = Vec::new();
                     let mut cost = if cx.use_costs { 0 } else { 1 };
-                    if let Some(e) = &s.action.effect {
-                        if let Err(d) = ground_effect(&cx, e, &mut scope, &[], &mut effs, &mut cost)
-                        {
-                            errs.push(d);
-                            return Err(errs);
-                        }
+                    if let Some(e) = &s.action.effect
+                        && let Err(d) = ground_effect(&cx, e, &mut scope, &[], &mut effs, &mut cost)
+                    {
+                        errs.push(d);
+                        return Err(errs);
                     }
                     let mut name = format!("({}", s.name);
                     for o in b.iter().take(s.params) {
@@ -635,10 +635,10 @@ pub fn ground(
         let mut seen = HashSet::new();
         let mut acts = Vec::new();
         for r in std::mem::take(&mut raw[side]) {
-            if let Some(a) = r.into_action(&reached, &id) {
-                if seen.insert(a.clone()) {
-                    acts.push(a);
-                }
+            if let Some(a) = r.into_action(&reached, &id)
+                && seen.insert(a.clone())
+            {
+                acts.push(a);
             }
         }
         acts.sort_by(|a, b| a.name.cmp(&b.name));

@@ -12,6 +12,8 @@ pub struct Universe {
     pub symbols: Symbols,
     predicate_ids: HashMap<String, u32>,
     pub arity: Vec<usize>,
+    /// Parameter types of each predicate, as first declared.
+    param_types: Vec<Vec<TypeRef>>,
     object_ids: HashMap<String, u32>,
     /// Type name to the objects that have it (subtypes included).
     type_objects: HashMap<String, Vec<u32>>,
@@ -55,6 +57,7 @@ impl Universe {
         // Predicates.
         let mut predicate_ids = HashMap::new();
         let mut arity = Vec::new();
+        let mut param_types: Vec<Vec<TypeRef>> = Vec::new();
         let mut predicates = Vec::new();
         let mut declared_at: HashMap<String, (Arc<Source>, crate::diag::Span)> = HashMap::new();
         for (d, _) in models {
@@ -73,6 +76,7 @@ impl Universe {
                     None => {
                         predicate_ids.insert(p.name.name.clone(), predicates.len() as u32);
                         arity.push(p.params.len());
+                        param_types.push(p.params.iter().map(|t| t.ty.clone()).collect());
                         predicates.push(p.name.name.clone());
                         declared_at.insert(p.name.name.clone(), (d.source.clone(), p.span));
                     }
@@ -117,10 +121,10 @@ impl Universe {
             let mut all = BTreeSet::new();
             let mut stack: Vec<String> = tys.iter().cloned().collect();
             while let Some(t) = stack.pop() {
-                if all.insert(t.clone()) {
-                    if let Some(ps) = parents.get(&t) {
-                        stack.extend(ps.iter().cloned());
-                    }
+                if all.insert(t.clone())
+                    && let Some(ps) = parents.get(&t)
+                {
+                    stack.extend(ps.iter().cloned());
                 }
             }
             all.insert("object".to_string());
@@ -135,6 +139,7 @@ impl Universe {
             },
             predicate_ids,
             arity,
+            param_types,
             object_ids,
             type_objects,
         };
@@ -196,7 +201,25 @@ impl Universe {
                 }
             };
             match self.object(&n.name) {
-                Some(o) => args.push(o),
+                Some(o) => {
+                    let ty = &self.param_types[pid as usize][args.len()];
+                    if self.objects_of(ty).binary_search(&o).is_err() {
+                        let want: Vec<&str> =
+                            ty.alternatives.iter().map(|t| t.name.as_str()).collect();
+                        return Err(Diagnostic::at(
+                            src,
+                            n.span,
+                            format!(
+                                "`{}` is not of type `{}`, which argument {} of `{pname}` needs",
+                                n.name,
+                                want.join(" or "),
+                                args.len() + 1
+                            ),
+                        )
+                        .label("wrong type"));
+                    }
+                    args.push(o)
+                }
                 None => {
                     let msg = match did_you_mean(
                         &n.name,

@@ -703,7 +703,73 @@ pub fn parse_problem(src: &Arc<Source>) -> Result<Problem, Diagnostics> {
 }
 
 /// Names, arities and variables in a domain's action bodies.
+/// Every type named in the domain is declared (or `object`).
+fn check_types(p: &mut Parser, d: &Domain) {
+    let mut known: Vec<&str> = vec!["object"];
+    for t in &d.types {
+        known.push(&t.name.name);
+        known.extend(t.ty.alternatives.iter().map(|n| n.name.as_str()));
+    }
+    // Parents named in `:types` count as declared (PDDL allows `a b - c` with c implicit).
+    let mut lists: Vec<&[Typed]> = vec![&d.constants];
+    lists.extend(d.predicates.iter().map(|pr| pr.params.as_slice()));
+    lists.extend(d.actions.iter().map(|a| a.params.as_slice()));
+    fn cond_vars<'a>(c: &'a Condition, out: &mut Vec<&'a [Typed]>) {
+        match c {
+            Condition::Exists(v, b, _) | Condition::Forall(v, b, _) => {
+                out.push(v);
+                cond_vars(b, out);
+            }
+            Condition::Not(b, _) => cond_vars(b, out),
+            Condition::And(cs, _) | Condition::Or(cs, _) => {
+                cs.iter().for_each(|c| cond_vars(c, out))
+            }
+            Condition::Imply(a, b, _) => {
+                cond_vars(a, out);
+                cond_vars(b, out);
+            }
+            Condition::Atom(_) | Condition::Equal(..) => {}
+        }
+    }
+    fn eff_vars<'a>(e: &'a Effect, out: &mut Vec<&'a [Typed]>) {
+        match e {
+            Effect::Forall(v, b, _) => {
+                out.push(v);
+                eff_vars(b, out);
+            }
+            Effect::When(c, b, _) => {
+                cond_vars(c, out);
+                eff_vars(b, out);
+            }
+            Effect::And(es, _) => es.iter().for_each(|e| eff_vars(e, out)),
+            _ => {}
+        }
+    }
+    for a in &d.actions {
+        if let Some(c) = &a.precondition {
+            cond_vars(c, &mut lists);
+        }
+        if let Some(e) = &a.effect {
+            eff_vars(e, &mut lists);
+        }
+    }
+    for list in lists {
+        for t in list {
+            for ty in &t.ty.alternatives {
+                if !known.contains(&ty.name.as_str()) {
+                    let msg = match did_you_mean(&ty.name, known.iter().copied()) {
+                        Some(m) => format!("unknown type `{}` (did you mean `{m}`?)", ty.name),
+                        None => format!("unknown type `{}`", ty.name),
+                    };
+                    p.err(ty.span, msg, "not declared in `:types`");
+                }
+            }
+        }
+    }
+}
+
 fn check_domain(p: &mut Parser, d: &Domain) {
+    check_types(p, d);
     let preds: HashMap<&str, usize> = d
         .predicates
         .iter()

@@ -105,7 +105,7 @@ pub fn search(
             continue; // a stale entry: the state was reached more cheaply since
         }
         closed[i] = true;
-        if expanded % 4096 == 0 && cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+        if expanded.is_multiple_of(4096) && cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
             return Err(Interrupt::Cancelled);
         }
         expanded += 1;

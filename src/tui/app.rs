@@ -9,7 +9,7 @@ use super::theme::Theme;
 use super::watch::Watcher;
 use super::worker::{Clock, Job, Worker};
 use crate::design::{Outcome, Progress, SearchConfig, SearchResult};
-use crate::diag::Diagnostics;
+use crate::diag::{Diagnostic, Diagnostics};
 use crate::engine::{Bounds, EngineError, ExplicitEngine, Limits};
 use crate::ground::{AtomId, Side};
 use crate::pair::{Design, Limit, Modification, Pair, Target};
@@ -48,6 +48,8 @@ pub enum Pane {
     Mods,
     Suggestions,
     Atoms,
+    /// The witness: focused, it shows every atom and plan step and scrolls.
+    Witness,
 }
 
 /// Which bound's witness is shown.
@@ -212,6 +214,8 @@ pub struct App {
     pub(crate) current: Option<Computed>,
     pub(crate) previous: Option<Computed>,
     pub(crate) running: Option<Running>,
+    /// The kind (search or not) and duration of the last finished job.
+    pub(crate) last_job: Option<(bool, Duration)>,
     pub(crate) search: SearchState,
     /// Diagnostics of the last reload, which failed; the last good pair stays loaded.
     pub(crate) diagnostics: Option<Diagnostics>,
@@ -219,6 +223,7 @@ pub struct App {
     pub(crate) sel_mod: usize,
     pub(crate) sel_atom: usize,
     pub(crate) sel_found: usize,
+    pub(crate) witness_scroll: usize,
     pub(crate) bound: Bound,
     pub(crate) show_shared: bool,
     pub(crate) overlay: Option<Overlay>,
@@ -226,6 +231,8 @@ pub struct App {
     pub(crate) theme: usize,
     pub(crate) size: (u16, u16),
     pub(crate) notice: Option<Notice>,
+    /// Where `w` last wrote; proposed again next time.
+    pub(crate) last_write: Option<PathBuf>,
     pub(crate) quit: bool,
     pub(crate) clock: Clock,
     max_states: usize,
@@ -236,6 +243,7 @@ pub struct App {
     reload_again: bool,
     reloads: usize,
     failed_reloads: usize,
+    skipped_reloads: usize,
     tx: Sender<Event>,
     rx: Receiver<Event>,
     worker: Worker,
@@ -274,6 +282,7 @@ impl App {
                 Limits {
                     max_states: opts.max_states,
                     cancel: Some(cancel.clone()),
+                    ..Default::default()
                 },
             )),
             pair,
@@ -284,12 +293,14 @@ impl App {
             current: None,
             previous: None,
             running: None,
+            last_job: None,
             search: SearchState::Idle,
             diagnostics: None,
             focus: Pane::Mods,
             sel_mod: 0,
             sel_atom: 0,
             sel_found: 0,
+            witness_scroll: 0,
             bound: Bound::Upper,
             show_shared: false,
             overlay: None,
@@ -297,6 +308,7 @@ impl App {
             theme: 0,
             size: opts.size,
             notice: None,
+            last_write: None,
             quit: false,
             clock: opts.clock,
             max_states: opts.max_states,
@@ -306,6 +318,7 @@ impl App {
             reload_again: false,
             reloads: 0,
             failed_reloads: 0,
+            skipped_reloads: 0,
             tx,
             rx,
             worker,
@@ -395,9 +408,9 @@ impl App {
     pub fn should_quit(&self) -> bool {
         self.quit
     }
-    /// Successful and failed reloads so far.
-    pub fn reloads(&self) -> (usize, usize) {
-        (self.reloads, self.failed_reloads)
+    /// Reloads so far: done, failed, and skipped because no file's text had changed.
+    pub fn reloads(&self) -> (usize, usize, usize) {
+        (self.reloads, self.failed_reloads, self.skipped_reloads)
     }
     /// Whether the worker or a reload is still busy.
     pub fn busy(&self) -> bool {
@@ -508,12 +521,15 @@ impl App {
             Event::Key(k) => self.on_key(k),
             Event::Mouse(m) => self.on_mouse(m),
             Event::Resize(w, h) => self.size = (w, h),
-            Event::Done(d) => self.on_done(d),
+            Event::Done(d) => self.on_done(*d),
             Event::Progress {
                 generation,
                 progress,
             } => {
-                if self.running.as_ref().is_some_and(|r| r.generation == generation)
+                if self
+                    .running
+                    .as_ref()
+                    .is_some_and(|r| r.generation == generation)
                     && let SearchState::Running { progress: p, .. } = &mut self.search
                 {
                     *p = Some(progress);
@@ -647,6 +663,7 @@ impl App {
             Limits {
                 max_states: self.max_states,
                 cancel: Some(self.cancel.clone()),
+                ..Default::default()
             },
         ));
         self.pair = pair;
@@ -731,9 +748,11 @@ impl App {
         {
             return; // superseded
         }
-        self.running = None;
+        let search = self.running.take().is_some_and(|r| r.search);
+        self.last_job = Some((search, done.took));
         match done.outcome {
             JobOutcome::Bounds { design, result } => {
+                let result = *result;
                 if result == Err(EngineError::Cancelled) {
                     // Cancelled without a newer job: e.g. Esc pressed as it started.
                 } else {
@@ -767,6 +786,7 @@ impl App {
                         }
                     }
                     Err(crate::design::SearchError::Engine(EngineError::Cancelled)) => {
+                        self.notice = None;
                         SearchState::Failed("cancelled".into())
                     }
                     Err(e) => SearchState::Failed(e.to_string()),
@@ -816,16 +836,26 @@ impl App {
         let spawned = std::thread::Builder::new()
             .name("gsd-reload".into())
             .spawn(move || {
-                let now = super::source::read_all(&files);
-                let same = now.iter().all(|(p, t)| seen.get(p) == Some(t));
-                let r = if same && !force {
-                    Reload::Unchanged
-                } else {
+                let load = || {
+                    let now = super::source::read_all(&files);
+                    let same = now.iter().all(|(p, t)| seen.get(p) == Some(t));
+                    if same && !force {
+                        return Reload::Unchanged;
+                    }
                     match source.load() {
-                        (Ok(pair), seen) => Reload::Loaded { pair, seen },
+                        (Ok(pair), seen) => Reload::Loaded {
+                            pair: Box::new(pair),
+                            seen,
+                        },
                         (Err(errors), seen) => Reload::Failed { errors, seen },
                     }
                 };
+                // A loader bug must not leave the explorer waiting for a reload forever.
+                let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(load))
+                    .unwrap_or_else(|_| Reload::Failed {
+                        errors: Diagnostic::plain("internal error while reloading").into(),
+                        seen: Snapshot::new(),
+                    });
                 let _ = tx.send(Event::Reloaded(Box::new(r)));
             });
         if spawned.is_err() {
@@ -837,8 +867,9 @@ impl App {
     fn on_reloaded(&mut self, r: Reload) {
         self.reloading = false;
         match r {
-            Reload::Unchanged => {}
-            Reload::Loaded { mut pair, seen } => {
+            Reload::Unchanged => self.skipped_reloads += 1,
+            Reload::Loaded { pair, seen } => {
+                let mut pair = *pair;
                 self.seen.extend(seen);
                 let names = self.design_names();
                 let mut lost_extras = Vec::new();
@@ -861,7 +892,10 @@ impl App {
                 let mut msg = format!("reloaded {}", self.pair.name);
                 if !dropped.is_empty() {
                     let d: Vec<&str> = dropped.iter().map(|s| s.as_str()).collect();
-                    msg.push_str(&format!("; dropped toggles no longer listed: {}", d.join(", ")));
+                    msg.push_str(&format!(
+                        "; dropped toggles no longer listed: {}",
+                        d.join(", ")
+                    ));
                 }
                 if !lost_extras.is_empty() {
                     msg.push_str(&format!(

@@ -18,9 +18,12 @@ pub enum Event {
     Mouse(MouseEvent),
     Resize(u16, u16),
     /// A job of the background worker finished (or was cancelled).
-    Done(Done),
+    Done(Box<Done>),
     /// The search reported progress.
-    Progress { generation: u64, progress: Progress },
+    Progress {
+        generation: u64,
+        progress: Progress,
+    },
     /// The watcher saw these paths change.
     Files(Vec<PathBuf>),
     /// The watcher itself failed.
@@ -41,7 +44,7 @@ pub struct Done {
 pub enum JobOutcome {
     Bounds {
         design: Design,
-        result: Result<Bounds, EngineError>,
+        result: Box<Result<Bounds, EngineError>>,
     },
     Search(Result<SearchResult, SearchError>),
     /// The job panicked: an internal error, reported instead of taking the explorer down.
@@ -53,6 +56,12 @@ pub enum JobOutcome {
 pub enum Reload {
     /// The files read the same as at the last load: nothing to do.
     Unchanged,
-    Loaded { pair: Pair, seen: Snapshot },
-    Failed { errors: Diagnostics, seen: Snapshot },
+    Loaded {
+        pair: Box<Pair>,
+        seen: Snapshot,
+    },
+    Failed {
+        errors: Diagnostics,
+        seen: Snapshot,
+    },
 }

@@ -43,6 +43,7 @@ impl App {
                 Pane::Mods => self.toggle(self.sel_mod),
                 Pane::Suggestions => self.apply_found(self.sel_found),
                 Pane::Atoms => self.atom_action(None),
+                Pane::Witness => {}
             },
             Action::ToggleNth(n) => {
                 if n < self.pair.modifications.len() {
@@ -77,7 +78,12 @@ impl App {
             Action::Redo => self.redo(),
             Action::Write => {
                 self.overlay = Some(Overlay::Write {
-                    path: manifest::default_path(&self.source).display().to_string(),
+                    path: self
+                        .last_write
+                        .clone()
+                        .unwrap_or_else(|| manifest::default_path(&self.source))
+                        .display()
+                        .to_string(),
                     confirm: Vec::new(),
                     error: None,
                 })
@@ -87,6 +93,7 @@ impl App {
             Action::Help => self.overlay = Some(Overlay::Help { scroll: 0 }),
             Action::Quit => self.quit = true,
             Action::SwitchBound => {
+                self.witness_scroll = 0;
                 self.bound = match self.bound {
                     Bound::Lower => Bound::Upper,
                     Bound::Upper => Bound::Lower,
@@ -136,6 +143,7 @@ impl App {
             v.push(Pane::Suggestions);
         }
         v.push(Pane::Atoms);
+        v.push(Pane::Witness);
         v
     }
 
@@ -166,6 +174,15 @@ impl App {
             Pane::Atoms => {
                 let n = self.atom_rows().len();
                 (&mut self.sel_atom, n)
+            }
+            Pane::Witness => {
+                let areas = Areas::compute(Rect::new(0, 0, self.size.0, self.size.1), self);
+                let area = match (areas.witness_upper, self.bound) {
+                    (Some(upper), Bound::Upper) => upper,
+                    _ => areas.witness,
+                };
+                let n = super::ui::max_scroll(self, area) + 1;
+                (&mut self.witness_scroll, n)
             }
         };
         if len == 0 {
@@ -351,6 +368,7 @@ impl App {
                 return;
             }
         }
+        self.last_write = Some(out.clone());
         let mut msg = format!("wrote {}", out.display());
         if !self.design.is_empty() {
             let args: Vec<String> = self
@@ -412,7 +430,12 @@ impl App {
 
     fn click(&mut self, areas: &Areas, at: Position) {
         self.notice = None;
-        if let Some(i) = layout::row_at(areas.mods_list, at, self.sel_mod, self.pair.modifications.len()) {
+        if let Some(i) = layout::row_at(
+            areas.mods_list,
+            at,
+            self.sel_mod,
+            self.pair.modifications.len(),
+        ) {
             self.focus = Pane::Mods;
             self.toggle(i);
         } else if let Some(i) = areas
@@ -436,6 +459,12 @@ impl App {
             } else if at.y == inner_top + 1 {
                 self.bound = Bound::Upper;
             }
+        } else if areas.witness_upper.is_some_and(|r| r.contains(at)) {
+            self.bound = Bound::Upper;
+            self.focus = Pane::Witness;
+        } else if areas.witness_upper.is_some() && areas.witness.contains(at) {
+            self.bound = Bound::Lower;
+            self.focus = Pane::Witness;
         } else if let Some(p) = areas.pane_at(at) {
             self.focus = p;
         }

@@ -140,7 +140,11 @@ pub const BINDINGS: &[Binding] = &[
         help: "redo",
     },
     Binding {
-        keys: &[(KeyCode::Char('b'), NONE), (KeyCode::Left, NONE), (KeyCode::Right, NONE)],
+        keys: &[
+            (KeyCode::Char('b'), NONE),
+            (KeyCode::Left, NONE),
+            (KeyCode::Right, NONE),
+        ],
         label: "b ← →",
         action: Action::SwitchBound,
         help: "show the witness of the other bound (MnGD / MxGD)",
@@ -194,7 +198,11 @@ pub const BINDINGS: &[Binding] = &[
         help: "explain GSD, MnGD, MxGD and the design problem, with this pair's numbers",
     },
     Binding {
-        keys: &[(KeyCode::Char('?'), NONE), (KeyCode::Char('?'), SHIFT), (KeyCode::F(1), NONE)],
+        keys: &[
+            (KeyCode::Char('?'), NONE),
+            (KeyCode::Char('?'), SHIFT),
+            (KeyCode::F(1), NONE),
+        ],
         label: "? F1",
         action: Action::Help,
         help: "this help",
@@ -207,7 +215,8 @@ pub const BINDINGS: &[Binding] = &[
     },
 ];
 
-const NTH: [Binding; 9] = nth!(0 => '1', 1 => '2', 2 => '3', 3 => '4', 4 => '5', 5 => '6', 6 => '7', 7 => '8', 8 => '9');
+const NTH: [Binding; 9] =
+    nth!(0 => '1', 1 => '2', 2 => '3', 3 => '4', 4 => '5', 5 => '6', 6 => '7', 7 => '8', 8 => '9');
 
 /// The action a key asks for on the main screen.
 pub fn action_for(key: KeyEvent) -> Option<Action> {

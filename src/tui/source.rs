@@ -70,10 +70,9 @@ pub struct Recording {
 impl FileSource for Recording {
     fn read(&self, path: &Path) -> Result<Arc<Source>, Diagnostic> {
         let r = Disk.read(path);
-        self.seen.borrow_mut().insert(
-            path.to_path_buf(),
-            r.as_ref().ok().map(|s| s.text.clone()),
-        );
+        self.seen
+            .borrow_mut()
+            .insert(path.to_path_buf(), r.as_ref().ok().map(|s| s.text.clone()));
         r
     }
 }
@@ -172,6 +171,15 @@ pub fn short_path(path: &Path, files: &PairFiles) -> String {
         .or_else(|| files.robot_domain.parent());
     match dir.and_then(|d| path.strip_prefix(d).ok()) {
         Some(rel) if !rel.as_os_str().is_empty() => rel.display().to_string(),
-        _ => path.display().to_string(),
+        _ => {
+            // Outside the pair's folder: the file and its folder are enough to tell it.
+            let parts: Vec<_> = path.components().collect();
+            if parts.len() > 2 {
+                let tail: PathBuf = parts[parts.len() - 2..].iter().collect();
+                format!("…/{}", tail.display())
+            } else {
+                path.display().to_string()
+            }
+        }
     }
 }

@@ -15,7 +15,10 @@ use std::path::Path;
 pub const BUNDLED: [(&str, &str); 3] = [
     ("dark", include_str!("../../themes/dark.toml")),
     ("light", include_str!("../../themes/light.toml")),
-    ("high-contrast", include_str!("../../themes/high-contrast.toml")),
+    (
+        "high-contrast",
+        include_str!("../../themes/high-contrast.toml"),
+    ),
 ];
 
 /// One style as a theme file writes it.
@@ -236,7 +239,10 @@ impl Theme {
 
     /// Every bundled theme, the default first.
     pub fn all_bundled() -> Vec<Theme> {
-        BUNDLED.iter().filter_map(|(n, _)| Theme::bundled(n)).collect()
+        BUNDLED
+            .iter()
+            .filter_map(|(n, _)| Theme::bundled(n))
+            .collect()
     }
 
     /// A theme by bundled name, or from a TOML file.

@@ -5,6 +5,9 @@
 //! engine and the search both poll it), so a job still running stops early; the worker then
 //! skips every queued job but the newest. The event loop only accepts the result whose
 //! generation it last submitted, so a superseded result can never overwrite a newer one.
+//!
+//! The worker lowers the flag when it starts a job; `cancelled_upto` keeps a cancel that
+//! arrives before that moment (Esc right after `s`) from being lost.
 
 use super::event::{Done, Event, JobOutcome};
 use crate::design::{self, SearchConfig};
@@ -12,7 +15,7 @@ use crate::engine::{Engine, ExplicitEngine};
 use crate::pair::Design;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::mpsc::{Receiver, Sender, channel};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
@@ -56,6 +59,8 @@ pub enum Job {
 pub struct Worker {
     jobs: Option<Sender<(u64, Job)>>,
     cancel: Arc<AtomicBool>,
+    /// Every job up to this generation is cancelled.
+    cancelled_upto: Arc<AtomicU64>,
     generation: u64,
     thread: Option<JoinHandle<()>>,
 }
@@ -66,13 +71,16 @@ impl Worker {
     pub fn spawn(events: Sender<Event>, cancel: Arc<AtomicBool>, clock: Clock) -> Worker {
         let (tx, rx) = channel();
         let flag = cancel.clone();
+        let cancelled_upto = Arc::new(AtomicU64::new(0));
+        let upto = cancelled_upto.clone();
         let thread = std::thread::Builder::new()
             .name("gsd-worker".into())
-            .spawn(move || work(rx, events, flag, clock))
+            .spawn(move || work(rx, events, flag, upto, clock))
             .ok();
         Worker {
             jobs: Some(tx),
             cancel,
+            cancelled_upto,
             generation: 0,
             thread,
         }
@@ -80,6 +88,7 @@ impl Worker {
 
     /// Queue a job that supersedes whatever runs; returns its generation.
     pub fn submit(&mut self, job: Job) -> u64 {
+        self.cancelled_upto.store(self.generation, Ordering::SeqCst);
         self.generation += 1;
         self.cancel.store(true, Ordering::SeqCst);
         if let Some(tx) = &self.jobs {
@@ -90,6 +99,7 @@ impl Worker {
 
     /// Stop the running job without queuing another.
     pub fn cancel(&self) {
+        self.cancelled_upto.store(self.generation, Ordering::SeqCst);
         self.cancel.store(true, Ordering::SeqCst);
     }
 
@@ -108,7 +118,13 @@ impl Drop for Worker {
     }
 }
 
-fn work(rx: Receiver<(u64, Job)>, events: Sender<Event>, cancel: Arc<AtomicBool>, clock: Clock) {
+fn work(
+    rx: Receiver<(u64, Job)>,
+    events: Sender<Event>,
+    cancel: Arc<AtomicBool>,
+    cancelled_upto: Arc<AtomicU64>,
+    clock: Clock,
+) {
     while let Ok(mut next) = rx.recv() {
         // Only the newest queued job matters: the others were superseded while queued.
         while let Ok(newer) = rx.try_recv() {
@@ -116,6 +132,9 @@ fn work(rx: Receiver<(u64, Job)>, events: Sender<Event>, cancel: Arc<AtomicBool>
         }
         let (generation, job) = next;
         cancel.store(false, Ordering::SeqCst);
+        if cancelled_upto.load(Ordering::SeqCst) >= generation {
+            cancel.store(true, Ordering::SeqCst);
+        }
         let start = clock.now();
         let outcome = catch_unwind(AssertUnwindSafe(|| run(job, generation, &events)))
             .unwrap_or_else(|p| JobOutcome::Panicked(panic_message(p.as_ref())));
@@ -124,7 +143,7 @@ fn work(rx: Receiver<(u64, Job)>, events: Sender<Event>, cancel: Arc<AtomicBool>
             took: clock.since(start),
             outcome,
         };
-        if events.send(Event::Done(done)).is_err() {
+        if events.send(Event::Done(Box::new(done))).is_err() {
             return;
         }
     }
@@ -133,7 +152,7 @@ fn work(rx: Receiver<(u64, Job)>, events: Sender<Event>, cancel: Arc<AtomicBool>
 fn run(job: Job, generation: u64, events: &Sender<Event>) -> JobOutcome {
     match job {
         Job::Bounds { engine, design } => {
-            let result = engine.bounds(&design);
+            let result = Box::new(engine.bounds(&design));
             JobOutcome::Bounds { design, result }
         }
         Job::Search { engine, config } => {

@@ -1,0 +1,265 @@
+//! Drawing. Everything here reads the [`App`] immutably and writes a ratatui frame; what goes
+//! where is decided once by [`layout::Areas`].
+
+mod bounds;
+pub use bounds::max_scroll;
+pub mod layout;
+mod panes;
+mod popups;
+
+use super::app::{App, Bound, SearchState};
+use super::keys::{self, Action};
+use super::source::short_path;
+use crate::engine::Status;
+use layout::{Areas, MIN_HEIGHT, MIN_WIDTH};
+use ratatui::Frame;
+use ratatui::layout::{Alignment, Rect};
+use ratatui::style::Style;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Borders, Paragraph, Wrap};
+use std::time::Duration;
+
+/// Draw the whole screen.
+pub fn draw(frame: &mut Frame, app: &App) {
+    let area = frame.area();
+    let st = &app.theme().styles;
+    frame.render_widget(Block::default().style(st.text), area);
+    let areas = Areas::compute(area, app);
+    if areas.too_small {
+        too_small(frame, app, area);
+        return;
+    }
+    header(frame, app, areas.header);
+    panes::mods(frame, app, &areas);
+    panes::found(frame, app, &areas);
+    panes::atoms(frame, app, &areas);
+    bounds::bounds(frame, app, areas.bounds);
+    match areas.witness_upper {
+        Some(upper) => {
+            bounds::witness(frame, app, areas.witness, Bound::Lower, true);
+            bounds::witness(frame, app, upper, Bound::Upper, true);
+        }
+        None => bounds::witness(frame, app, areas.witness, app.bound, false),
+    }
+    if let Some(d) = areas.details {
+        panes::details(frame, app, d);
+    }
+    if let Some(d) = areas.diagnostics {
+        popups::diagnostics(frame, app, d);
+    }
+    status(frame, app, areas.status);
+    popups::overlay(frame, app, area);
+}
+
+fn too_small(frame: &mut Frame, app: &App, area: Rect) {
+    let st = &app.theme().styles;
+    let text = vec![
+        Line::styled("terminal too small", st.error),
+        Line::raw(format!(
+            "{}×{} here; the explorer needs at least {MIN_WIDTH}×{MIN_HEIGHT}",
+            area.width, area.height
+        )),
+        Line::raw("(enlarge the window; q quits)"),
+    ];
+    let h = (text.len() as u16).min(area.height);
+    let y = area.y + area.height.saturating_sub(h) / 2;
+    frame.render_widget(
+        Paragraph::new(text)
+            .alignment(Alignment::Center)
+            .wrap(Wrap { trim: true }),
+        Rect::new(area.x, y, area.width, h),
+    );
+}
+
+/// A pane's border block, highlighted when it has the keyboard.
+pub(crate) fn pane_block<'a>(app: &App, title: Line<'a>, focused: bool) -> Block<'a> {
+    let st = &app.theme().styles;
+    Block::default()
+        .borders(Borders::ALL)
+        .border_style(if focused { st.border_focus } else { st.border })
+        .title(title)
+}
+
+/// A duration as people read it.
+pub fn human_duration(d: Duration) -> String {
+    let us = d.as_micros();
+    if us < 1000 {
+        format!("{:.1} ms", us as f64 / 1000.0)
+    } else if us < 10_000_000 {
+        let ms = us as f64 / 1000.0;
+        if ms < 1000.0 {
+            format!("{ms:.1} ms")
+        } else {
+            format!("{:.2} s", ms / 1000.0)
+        }
+    } else {
+        format!("{:.0} s", d.as_secs_f64())
+    }
+}
+
+fn header(frame: &mut Frame, app: &App, area: Rect) {
+    let th = app.theme();
+    let (st, sy) = (&th.styles, &th.symbols);
+    let pair = app.pair();
+    let files = &pair.files;
+    let short = |p: &std::path::Path| short_path(p, files);
+    let mut l1 = vec![
+        Span::styled(format!(" {} ", pair.name), st.title),
+        Span::styled(format!(" {} ", sy.robot), st.robot),
+        Span::raw(format!(
+            "{} + {}",
+            short(&files.robot_domain),
+            short(&files.robot_problem)
+        )),
+        Span::styled(format!("  {} ", sy.human), st.human),
+        Span::raw(format!(
+            "{} + {}",
+            short(files.human_domain()),
+            short(&files.human_problem)
+        )),
+    ];
+    if app.source.is_embedded() {
+        l1.push(Span::styled("  (bundled)", st.muted));
+    }
+    if let Some(d) = &pair.description {
+        l1.push(Span::styled(format!("  — {d}"), st.muted));
+    }
+    let g = &pair.grounding;
+    let mut l2 = vec![
+        Span::styled(" |F| ", st.muted),
+        Span::raw(format!("{} atoms", g.table.len())),
+        Span::styled(" · actions ", st.muted),
+        Span::styled(format!("{} ", sy.robot), st.robot),
+        Span::raw(format!("{} ", app.info.actions[0])),
+        Span::styled(format!("{} ", sy.human), st.human),
+        Span::raw(format!("{}", app.info.actions[1])),
+        Span::styled(" · final states ", st.muted),
+    ];
+    match app.computed().and_then(|c| c.result.as_ref().ok()) {
+        Some(b) => {
+            l2.extend([
+                Span::styled(format!("{} ", sy.robot), st.robot),
+                Span::raw(format!("{} ", b.robot_final_states)),
+                Span::styled(format!("{} ", sy.human), st.human),
+                Span::raw(format!("{}", b.human_final_states)),
+            ]);
+            if b.status != Status::Ok {
+                l2.push(Span::styled(format!(" · {}", b.status.name()), st.error));
+            }
+        }
+        None => l2.push(Span::styled("…", st.busy)),
+    }
+    frame.render_widget(Paragraph::new(vec![Line::from(l1), Line::from(l2)]), area);
+}
+
+fn status(frame: &mut Frame, app: &App, area: Rect) {
+    let th = app.theme();
+    let st = &th.styles;
+    frame.render_widget(Block::default().style(st.status), area);
+    let mut left: Vec<Span> = Vec::new();
+    match (&app.running, app.search_state()) {
+        (Some(r), SearchState::Running { progress, .. }) if r.search => {
+            let (tried, tau) = progress
+                .as_ref()
+                .map_or((0, 0), |p| (p.designs_checked, p.budget));
+            left.push(Span::styled(
+                format!(
+                    " ⟳ searching: {tried} designs tried · budget τ = {tau} · {} · Esc cancels",
+                    human_duration(app.clock.since(r.started))
+                ),
+                st.busy,
+            ));
+        }
+        (Some(r), _) => left.push(Span::styled(
+            format!(
+                " ⟳ computing bounds for {} ({})",
+                design_label(&app.design_names()),
+                human_duration(app.clock.since(r.started))
+            ),
+            st.busy,
+        )),
+        (None, state) => match app.last_job {
+            Some((true, took)) if matches!(state, SearchState::Failed(_)) => {
+                if let SearchState::Failed(msg) = state {
+                    left.push(Span::styled(
+                        format!(" ✗ search {msg} after {}", human_duration(took)),
+                        st.busy,
+                    ));
+                }
+            }
+            Some((true, took)) => left.push(Span::styled(
+                format!(" ✓ search in {}", human_duration(took)),
+                st.ok,
+            )),
+            _ => {
+                if let Some(c) = app.computed() {
+                    left.push(Span::styled(
+                        format!(" ✓ bounds in {}", human_duration(c.took)),
+                        st.ok,
+                    ));
+                }
+            }
+        },
+    }
+    if let Some(n) = app.notice() {
+        left.push(Span::styled(
+            format!(" · {}", n.text),
+            if n.error { st.error } else { st.status },
+        ));
+    }
+    let hints = [
+        (Action::Toggle, "toggle"),
+        (Action::Search, "search"),
+        (Action::Undo, "undo"),
+        (Action::Write, "write"),
+        (Action::Explain, "explain"),
+        (Action::Help, "help"),
+        (Action::Quit, "quit"),
+    ];
+    let left_w: usize = left.iter().map(|s| s.width()).sum();
+    let room = (area.width as usize).saturating_sub(left_w + 2);
+    let mut right: Vec<Span> = Vec::new();
+    let mut used = 0;
+    for (a, what) in hints {
+        let k = keys::label_of(a).split(' ').next().unwrap_or("");
+        let w = k.chars().count() + what.len() + 2;
+        if used + w > room {
+            break;
+        }
+        used += w;
+        right.push(Span::styled(k.to_string(), st.status.patch(st.key)));
+        right.push(Span::styled(format!(" {what} "), st.status));
+    }
+    frame.render_widget(Paragraph::new(Line::from(left)), area);
+    frame.render_widget(
+        Paragraph::new(Line::from(right)).alignment(Alignment::Right),
+        area,
+    );
+}
+
+/// A design as `{a, b}`, or `none`.
+pub fn design_label(names: &[String]) -> String {
+    if names.is_empty() {
+        "no modification".into()
+    } else {
+        format!("{{{}}}", names.join(", "))
+    }
+}
+
+/// Pad or cut `s` to exactly `w` columns (ASCII-oriented: PDDL names are ASCII).
+pub(crate) fn fit(s: &str, w: usize) -> String {
+    let n = s.chars().count();
+    if n <= w {
+        format!("{s}{}", " ".repeat(w - n))
+    } else if w == 0 {
+        String::new()
+    } else {
+        let mut t: String = s.chars().take(w - 1).collect();
+        t.push('…');
+        t
+    }
+}
+
+pub(crate) fn style_if(cond: bool, yes: Style, no: Style) -> Style {
+    if cond { yes } else { no }
+}

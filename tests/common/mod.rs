@@ -1,0 +1,210 @@
+//! Random small pairs shared by the integration tests: 0-ary and unary predicates, actions
+//! with negative preconditions and conditional effects, a human domain that may differ,
+//! candidate modifications with costs 0–2 and every target.
+#![allow(dead_code)]
+
+use gsd::diag::{Diagnostic, Source};
+use gsd::pair::{self, FileSource, Pair};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+// ---------------------------------------------------------------------------------------
+// Random small pairs.
+
+/// splitmix64: a fixed, seedable sequence.
+pub struct Rng(pub u64);
+
+impl Rng {
+    pub fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    pub fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+    pub fn chance(&mut self, percent: u64) -> bool {
+        self.next() % 100 < percent
+    }
+}
+
+/// The shape of a random pair: 0-ary predicates `p0..`, unary `q0..` over objects o1, o2.
+pub struct Shape {
+    pub nullary: usize,
+    pub unary: usize,
+}
+
+impl Shape {
+    /// An atom inside an action; `param` says whether `?x` is bound.
+    pub fn lifted(&self, rng: &mut Rng, param: bool) -> String {
+        if param && self.unary > 0 && rng.chance(50) {
+            format!("(q{} ?x)", rng.below(self.unary))
+        } else {
+            format!("(p{})", rng.below(self.nullary))
+        }
+    }
+    pub fn ground_atoms(&self) -> Vec<String> {
+        let mut v: Vec<String> = (0..self.nullary).map(|i| format!("(p{i})")).collect();
+        for i in 0..self.unary {
+            v.push(format!("(q{i} o1)"));
+            v.push(format!("(q{i} o2)"));
+        }
+        v
+    }
+    pub fn action(&self, rng: &mut Rng, name: &str) -> String {
+        let param = self.unary > 0 && rng.chance(50);
+        let lit = |rng: &mut Rng, s: &Shape| {
+            let a = s.lifted(rng, param);
+            if rng.chance(30) {
+                format!("(not {a})")
+            } else {
+                a
+            }
+        };
+        let pre: Vec<String> = (0..rng.below(3)).map(|_| lit(rng, self)).collect();
+        let mut eff: Vec<String> = (0..1 + rng.below(3)).map(|_| lit(rng, self)).collect();
+        if rng.chance(25) {
+            let c = lit(rng, self);
+            let e = lit(rng, self);
+            eff.push(format!("(when {c} {e})"));
+        }
+        format!(
+            "  (:action {name} :parameters ({}) :precondition (and {}) :effect (and {}))\n",
+            if param { "?x" } else { "" },
+            pre.join(" "),
+            eff.join(" ")
+        )
+    }
+    /// With `costs`, the domain declares `:action-costs` and `(total-cost)`.
+    pub fn domain(&self, actions: &[String], costs: bool) -> String {
+        let mut preds: Vec<String> = (0..self.nullary).map(|i| format!("(p{i})")).collect();
+        preds.extend((0..self.unary).map(|i| format!("(q{i} ?x)")));
+        let (req, funcs) = if costs {
+            (" :action-costs", "  (:functions (total-cost) - number)\n")
+        } else {
+            ("", "")
+        };
+        format!(
+            "(define (domain rnd)\n  (:requirements :strips :negative-preconditions :conditional-effects{req})\n  (:predicates {})\n{funcs}{})\n",
+            preds.join(" "),
+            actions.concat()
+        )
+    }
+}
+
+pub fn problem(init: &[String], goal: &str) -> String {
+    format!(
+        "(define (problem rnd-p) (:domain rnd) (:objects o1 o2)\n  (:init {})\n  (:goal {goal}))\n",
+        init.join(" ")
+    )
+}
+
+/// PDDL and manifest text kept in memory.
+pub struct Mem(pub HashMap<PathBuf, String>);
+
+impl FileSource for Mem {
+    fn read(&self, path: &Path) -> Result<Arc<Source>, Diagnostic> {
+        self.0
+            .get(path)
+            .map(|t| Source::new(path, t.clone()))
+            .ok_or_else(|| Diagnostic::plain(format!("no file {}", path.display())))
+    }
+}
+
+/// A random pair with small state spaces, as files; `goal` overrides the random goal.
+pub fn random_pair(seed: u64, goal: Option<&str>) -> Mem {
+    let mut rng = Rng(seed);
+    let shape = Shape {
+        nullary: 2 + rng.below(3),
+        unary: rng.below(2),
+    };
+    let robot: Vec<String> = (0..2 + rng.below(4))
+        .map(|i| shape.action(&mut rng, &format!("a{i}")))
+        .collect();
+    let human_domain = rng.chance(50).then(|| {
+        let mut acts: Vec<String> = Vec::new();
+        for (i, a) in robot.iter().enumerate() {
+            match rng.below(10) {
+                0 => {}
+                1..=3 => acts.push(shape.action(&mut rng, &format!("a{i}"))),
+                _ => acts.push(a.clone()),
+            }
+        }
+        if rng.chance(30) {
+            acts.push(shape.action(&mut rng, "extra"));
+        }
+        shape.domain(&acts, false)
+    });
+    let atoms = shape.ground_atoms();
+    let r_init: Vec<String> = atoms.iter().filter(|_| rng.chance(40)).cloned().collect();
+    let mut h_init = r_init.clone();
+    for _ in 0..rng.below(3) {
+        let a = &atoms[rng.below(atoms.len())];
+        match h_init.iter().position(|x| x == a) {
+            Some(i) => {
+                h_init.remove(i);
+            }
+            None => h_init.push(a.clone()),
+        }
+    }
+    let goal = goal.map(str::to_string).unwrap_or_else(|| {
+        let lits: Vec<String> = (0..1 + rng.below(2))
+            .map(|_| {
+                let a = atoms[rng.below(atoms.len())].clone();
+                if rng.chance(20) {
+                    format!("(not {a})")
+                } else {
+                    a
+                }
+            })
+            .collect();
+        format!("(and {})", lits.join(" "))
+    });
+    let mut manifest = String::from(
+        "name = \"random\"\n[robot]\ndomain = \"d.pddl\"\nproblem = \"r.pddl\"\n[human]\nproblem = \"h.pddl\"\n",
+    );
+    if human_domain.is_some() {
+        manifest.push_str("domain = \"hd.pddl\"\n");
+    }
+    if rng.chance(75) {
+        for m in 0..1 + rng.below(4) {
+            let pick = |rng: &mut Rng| -> Vec<String> {
+                (0..rng.below(3))
+                    .map(|_| format!("\"{}\"", atoms[rng.below(atoms.len())]))
+                    .collect()
+            };
+            let add = pick(&mut rng);
+            let remove = pick(&mut rng);
+            let target = ["both", "robot", "human"][rng.below(3)];
+            let cost = [0, 1, 1, 1, 2][rng.below(5)];
+            manifest.push_str(&format!(
+                "[[modification]]\nname = \"m{m}\"\ncost = {cost}\nadd = [{}]\nremove = [{}]\ntarget = \"{target}\"\n",
+                add.join(", "),
+                remove.join(", ")
+            ));
+        }
+    }
+    let dir = PathBuf::from("/mem/random");
+    let mut files = HashMap::new();
+    files.insert(dir.join("pair.toml"), manifest);
+    files.insert(dir.join("d.pddl"), shape.domain(&robot, false));
+    if let Some(hd) = human_domain {
+        files.insert(dir.join("hd.pddl"), hd);
+    }
+    files.insert(dir.join("r.pddl"), problem(&r_init, &goal));
+    files.insert(dir.join("h.pddl"), problem(&h_init, &goal));
+    Mem(files)
+}
+
+pub fn load_random(mem: &Mem) -> Pair {
+    let mut pair = pair::load_manifest(Path::new("/mem/random/pair.toml"), mem)
+        .unwrap_or_else(|e| panic!("random pair does not load: {e}\n{:?}", mem.0));
+    if pair.modifications.len() > 5 {
+        let keep = pair.modifications[..5].to_vec();
+        pair.set_modifications(keep);
+    }
+    pair
+}

@@ -1,0 +1,126 @@
+//! The four design methods return the same cheapest cost and the same set of cheapest
+//! designs, on every sample and on random small design problems (costs 0–2, every target,
+//! several limits including l > 0). A brute force over all subsets, written here from the
+//! definition with the engine's bounds, is the reference.
+
+mod common;
+
+use common::{load_random, random_pair};
+use gsd::design::{self, Method, NoneReason, Outcome, SearchConfig};
+use gsd::engine::{Engine, ExplicitEngine, Limits, Status};
+use gsd::pair::{Design, Limit};
+use std::collections::BTreeSet;
+use std::sync::Arc;
+
+/// Cheapest qualifying designs by enumerating all subsets, or why none.
+fn brute_force(
+    engine: &ExplicitEngine,
+    l: Limit,
+    k: Limit,
+) -> Result<(u64, BTreeSet<Design>), NoneReason> {
+    let pair = engine.pair();
+    let n = pair.modifications.len() as u32;
+    let mut best: Option<(u64, BTreeSet<Design>)> = None;
+    let mut solvable = false;
+    for mask in 0u32..1 << n {
+        let d = Design::new((0..n).filter(|i| mask >> i & 1 == 1).collect());
+        let b = engine.bounds(&d).expect("small");
+        if b.status != Status::Ok {
+            continue;
+        }
+        solvable = true;
+        let (lo, hi) = (b.lower_value().expect("ok"), b.upper_value().expect("ok"));
+        if !(l.allows(lo) && k.allows(hi)) {
+            continue;
+        }
+        let c = pair.design_cost(&d);
+        match &mut best {
+            Some((bc, set)) if *bc == c => {
+                set.insert(d);
+            }
+            Some((bc, _)) if *bc < c => {}
+            _ => best = Some((c, BTreeSet::from([d]))),
+        }
+    }
+    best.ok_or(if solvable {
+        NoneReason::Bounds
+    } else {
+        NoneReason::Unsolvable
+    })
+}
+
+fn outcome_set(o: &Outcome) -> Result<(u64, BTreeSet<Design>), NoneReason> {
+    match o {
+        Outcome::Found { cost, designs } => {
+            Ok((*cost, designs.iter().map(|f| f.design.clone()).collect()))
+        }
+        Outcome::None(r) => Err(*r),
+    }
+}
+
+#[test]
+fn all_methods_agree_with_brute_force_on_random_design_problems() {
+    let limits = [
+        (Limit::AtMost(0), Limit::AtMost(0)),
+        (Limit::AtMost(0), Limit::Any),
+        (Limit::AtMost(1), Limit::AtMost(2)),
+        (Limit::Any, Limit::AtMost(1)),
+    ];
+    let (mut problems, mut found, mut none_bounds, mut none_unsolvable, mut ties) = (0, 0, 0, 0, 0);
+    for seed in 0..300u64 {
+        let pair = load_random(&random_pair(1000 + seed, None));
+        if pair.modifications.is_empty() {
+            continue;
+        }
+        let engine = ExplicitEngine::new(Arc::new(pair), Limits::default());
+        let (l, k) = limits[seed as usize % limits.len()];
+        let want = brute_force(&engine, l, k);
+        problems += 1;
+        match &want {
+            Ok((_, set)) => {
+                found += 1;
+                ties += usize::from(set.len() > 1);
+            }
+            Err(NoneReason::Bounds) => none_bounds += 1,
+            Err(NoneReason::Unsolvable) => none_unsolvable += 1,
+        }
+        for method in Method::ALL {
+            let cfg = SearchConfig {
+                max_lower: l,
+                max_upper: k,
+                method,
+                all: true,
+                ..Default::default()
+            };
+            let r = design::search(&engine, &cfg, &mut |_| {})
+                .unwrap_or_else(|e| panic!("seed {seed} {}: {e}", method.name()));
+            assert_eq!(
+                outcome_set(&r.outcome),
+                want,
+                "seed {seed} {} (l {l}, k {k})",
+                method.name()
+            );
+            // Without --all: one design, of the cheapest cost, among the cheapest.
+            let one = design::search(&engine, &SearchConfig { all: false, ..cfg }, &mut |_| {})
+                .expect("search");
+            if let (Outcome::Found { cost, designs }, Ok((c, set))) = (&one.outcome, &want) {
+                assert_eq!(
+                    (cost, designs.len()),
+                    (c, 1),
+                    "seed {seed} {}",
+                    method.name()
+                );
+                assert!(
+                    set.contains(&designs[0].design),
+                    "seed {seed} {}",
+                    method.name()
+                );
+            }
+        }
+    }
+    assert!(problems >= 200, "{problems} design problems");
+    assert!(
+        found >= 40 && ties >= 10 && none_bounds >= 5 && none_unsolvable >= 5,
+        "found {found}, ties {ties}, none: bounds {none_bounds}, unsolvable {none_unsolvable}"
+    );
+}

@@ -1,0 +1,457 @@
+//! The explorer driven without a terminal: key and mouse events in, a ratatui `TestBackend`
+//! buffer out. Expected numbers are computed independently through the library (engine and
+//! design search), never pasted. Nothing here depends on wall time: the explorer's clock is
+//! frozen and every wait is a bounded loop over the app's event processing.
+
+use crossterm::event::{KeyCode, KeyModifiers, MouseButton, MouseEvent, MouseEventKind};
+use gsd::design::{self, Method, Outcome, SearchConfig};
+use gsd::engine::{Bounds, Engine, ExplicitEngine, Limits};
+use gsd::pair::{self, Design, Disk, Limit, Modification, Pair, Target};
+use gsd::tui::app::{App, Options, Overlay};
+use gsd::tui::{Clock, PairSource, Theme};
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use ratatui::buffer::Buffer;
+use ratatui::style::Style;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// Generous: only a hung explorer takes this long.
+const WAIT: Duration = Duration::from_secs(60);
+
+fn sample(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("samples")
+        .join(name)
+}
+
+fn options(watch: bool) -> Options {
+    Options {
+        watch,
+        clock: Clock::Frozen(Instant::now()),
+        size: (80, 24),
+        ..Options::default()
+    }
+}
+
+fn open(source: PairSource, theme: &str, watch: bool) -> App {
+    let themes = Theme::cycle_from(Theme::bundled(theme).expect("bundled theme"));
+    let mut app = App::open(source, themes, options(watch)).expect("pair loads");
+    assert!(app.settle(WAIT), "start-up computation finished");
+    app
+}
+
+/// The greenhouse pair read from disk, for computing expectations independently.
+fn greenhouse() -> Pair {
+    pair::load_manifest(&sample("greenhouse"), &Disk).expect("greenhouse loads")
+}
+
+fn bounds_of(pair: &Pair, names: &[&str]) -> Bounds {
+    let d = pair.design_from_names(names).expect("known modifications");
+    ExplicitEngine::new(Arc::new(pair.clone()), Limits::default())
+        .bounds(&d)
+        .expect("bounds")
+}
+
+fn draw(app: &App, w: u16, h: u16) -> Buffer {
+    let mut t = Terminal::new(TestBackend::new(w, h)).expect("test terminal");
+    t.draw(|f| gsd::tui::ui::draw(f, app)).expect("draw");
+    t.backend().buffer().clone()
+}
+
+fn rows(buf: &Buffer) -> Vec<String> {
+    (0..buf.area.height)
+        .map(|y| {
+            (0..buf.area.width)
+                .map(|x| buf[(x, y)].symbol())
+                .collect::<String>()
+        })
+        .collect()
+}
+
+/// Cell position of the first occurrence of `text` (every symbol here is one column wide).
+fn find(buf: &Buffer, text: &str) -> Option<(u16, u16)> {
+    for y in 0..buf.area.height {
+        let cells: Vec<&str> = (0..buf.area.width).map(|x| buf[(x, y)].symbol()).collect();
+        let want: Vec<String> = text.chars().map(String::from).collect();
+        if let Some(x) = cells
+            .windows(want.len())
+            .position(|w| w.iter().zip(&want).all(|(a, b)| *a == b))
+        {
+            return Some((x as u16, y));
+        }
+    }
+    None
+}
+
+/// The number right after `label` on the row that has it, e.g. `MnGD (lower)   1`.
+fn value_after(buf: &Buffer, label: &str) -> Option<usize> {
+    rows(buf).iter().find_map(|r| {
+        let rest = &r[r.find(label)? + label.len()..];
+        rest.split_whitespace().next()?.parse().ok()
+    })
+}
+
+fn assert_bounds_shown(buf: &Buffer, b: &Bounds) {
+    assert_eq!(
+        value_after(buf, "MnGD (lower)"),
+        b.lower_value(),
+        "MnGD on screen"
+    );
+    assert_eq!(
+        value_after(buf, "MxGD (upper)"),
+        b.upper_value(),
+        "MxGD on screen"
+    );
+}
+
+/// The cell style at the start of `text` carries `style` (its colour and modifiers).
+fn assert_style(buf: &Buffer, text: &str, style: Style, what: &str) {
+    let (x, y) = find(buf, text).unwrap_or_else(|| panic!("`{text}` on screen ({what})"));
+    let cell = &buf[(x, y)];
+    if let Some(fg) = style.fg {
+        assert_eq!(cell.fg, fg, "{what}: colour of `{text}`");
+    }
+    assert!(
+        cell.modifier.contains(style.add_modifier),
+        "{what}: modifiers of `{text}` are {:?}, want {:?}",
+        cell.modifier,
+        style.add_modifier
+    );
+}
+
+#[test]
+fn startup_shows_both_bounds_and_toggling_recomputes_them() {
+    let reference = greenhouse();
+    let mut app = open(PairSource::Embedded, "dark", false);
+    let none = bounds_of(&reference, &[]);
+    assert_eq!(app.bounds(), Some(&none));
+    let screen = draw(&app, 80, 24);
+    assert_bounds_shown(&screen, &none);
+
+    let id = app
+        .pair()
+        .modification_id("remove-hose")
+        .expect("remove-hose") as usize;
+    app.key(KeyCode::Char(char::from(b'1' + id as u8)));
+    assert!(app.settle(WAIT));
+    let hose = bounds_of(&reference, &["remove-hose"]);
+    assert_eq!(app.design_names(), ["remove-hose"]);
+    assert_eq!(app.bounds(), Some(&hose));
+    let screen = draw(&app, 80, 24);
+    assert_bounds_shown(&screen, &hose);
+    // The previous design's values stay beside the new ones.
+    let was = |label: &str| {
+        rows(&screen).iter().find_map(|r| {
+            let rest = &r[r.find(label)?..];
+            rest[rest.find("was")? + 3..]
+                .split_whitespace()
+                .next()?
+                .parse::<usize>()
+                .ok()
+        })
+    };
+    assert_eq!(was("MnGD"), none.lower_value());
+    assert_eq!(was("MxGD"), none.upper_value());
+    // The witness of the selected (upper) bound lists the atoms that differ.
+    let table = &reference.grounding.table;
+    for &a in &hose.upper.as_ref().expect("witness").robot_only {
+        assert!(find(&screen, table.name(a)).is_some(), "{}", table.name(a));
+    }
+
+    // The benchmark hook measures the same path (its value is not asserted).
+    assert!(gsd::tui::bench_toggle(&reference).is_ok());
+}
+
+#[test]
+fn search_finds_the_designs_the_library_finds_and_applies_one() {
+    let reference = greenhouse();
+    let mut app = open(PairSource::Embedded, "dark", false);
+    app.key(KeyCode::Char('s'));
+    assert!(app.settle(WAIT));
+
+    let cfg = SearchConfig {
+        max_lower: reference.max_lower.unwrap_or(Limit::AtMost(0)),
+        max_upper: reference.max_upper.unwrap_or(Limit::AtMost(0)),
+        method: Method::Auto,
+        all: true,
+        ..SearchConfig::default()
+    };
+    let engine = ExplicitEngine::new(Arc::new(reference.clone()), Limits::default());
+    let expected: Vec<Vec<String>> = match design::search(&engine, &cfg, &mut |_| {})
+        .expect("search")
+        .outcome
+    {
+        Outcome::Found { designs, .. } => designs
+            .iter()
+            .map(|f| reference.design_names(&f.design))
+            .collect(),
+        Outcome::None(r) => panic!("the library finds no design: {r:?}"),
+    };
+    assert_eq!(app.found_designs(), Some(expected.clone()));
+    let screen = draw(&app, 120, 40);
+    for d in &expected {
+        let label = format!("{{{}}}", d.join(", "));
+        assert!(find(&screen, &label).is_some(), "{label} listed");
+    }
+
+    // Enter applies the selected (first) suggestion; then the user tweaks it by hand.
+    app.key(KeyCode::Enter);
+    assert!(app.settle(WAIT));
+    assert_eq!(app.design_names(), expected[0]);
+    let names: Vec<&str> = expected[0].iter().map(String::as_str).collect();
+    let applied = bounds_of(&reference, &names);
+    assert_eq!(app.bounds(), Some(&applied));
+    assert_bounds_shown(&draw(&app, 80, 24), &applied);
+
+    app.key(KeyCode::Char('0'));
+    assert!(app.settle(WAIT));
+    assert!(app.design().is_empty());
+    app.key(KeyCode::Char('u'));
+    assert!(app.settle(WAIT));
+    assert_eq!(
+        app.design_names(),
+        expected[0],
+        "undo restores the suggestion"
+    );
+    app.key(KeyCode::Char('u'));
+    assert!(app.settle(WAIT));
+    assert!(app.design().is_empty(), "undo restores the start");
+    app.key_with(KeyCode::Char('r'), KeyModifiers::CONTROL);
+    assert!(app.settle(WAIT));
+    assert_eq!(app.design_names(), expected[0], "redo");
+    assert_eq!(app.bounds(), Some(&applied));
+}
+
+/// Save like an editor that writes a temporary file and renames it over the original.
+fn save_by_rename(path: &Path, text: &str) {
+    let tmp = path.with_extension("swp-tmp");
+    std::fs::write(&tmp, text).expect("write temp");
+    std::fs::rename(&tmp, path).expect("rename");
+}
+
+#[test]
+fn reload_after_a_save_keeps_toggles_and_a_broken_file_shows_its_position() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    for f in std::fs::read_dir(sample("greenhouse")).expect("sample") {
+        let f = f.expect("entry").path();
+        std::fs::copy(&f, dir.path().join(f.file_name().expect("name"))).expect("copy");
+    }
+    let manifest = dir.path().join("pair.toml");
+    let robot = dir.path().join("robot.pddl");
+    let mut app = open(PairSource::Manifest(manifest.clone()), "dark", true);
+    app.key(KeyCode::Char('2')); // cover-lamps
+    assert!(app.settle(WAIT));
+    assert_eq!(app.design_names(), ["cover-lamps"]);
+
+    // Saving the same text again is no reason to reload.
+    let original = std::fs::read_to_string(&robot).expect("robot.pddl");
+    save_by_rename(&robot, &original);
+    assert!(
+        app.wait_until(WAIT, |a| a.reloads().2 >= 1),
+        "skipped reload"
+    );
+    assert_eq!(app.reloads().0, 0);
+
+    // A real change, saved by rename: the pail is at hand in the robot's world too.
+    let changed = original.replace("(stored tin-pail)", "(at-hand tin-pail)");
+    assert_ne!(changed, original);
+    save_by_rename(&robot, &changed);
+    assert!(
+        app.wait_until(WAIT, |a| a.reloads().0 == 1 && !a.busy()),
+        "reloaded"
+    );
+    assert_eq!(
+        app.design_names(),
+        ["cover-lamps"],
+        "toggles survive by name"
+    );
+    let reloaded = pair::load_manifest(&manifest, &Disk).expect("changed pair loads");
+    let expected = bounds_of(&reloaded, &["cover-lamps"]);
+    assert_eq!(app.bounds(), Some(&expected));
+    assert_bounds_shown(&draw(&app, 80, 24), &expected);
+
+    // A broken file, saved by truncate-and-write: its position shows, the last pair stays.
+    let broken = changed.replace("(at-hand garden-hose)", "(at-hand garden-hose) (frob)");
+    std::fs::write(&robot, &broken).expect("write");
+    assert!(
+        app.wait_until(WAIT, |a| a.reloads().1 == 1),
+        "failed reload reported"
+    );
+    let errors = match pair::load_manifest(&manifest, &Disk) {
+        Err(e) => e,
+        Ok(_) => panic!("the broken pair must not load"),
+    };
+    let (_, line, col) = errors.0[0].position().expect("a position");
+    let screen = draw(&app, 80, 24);
+    let at = format!("robot.pddl:{line}:{col}");
+    assert!(
+        find(&screen, &at).is_some(),
+        "{at} on screen:\n{}",
+        rows(&screen).join("\n")
+    );
+    assert_eq!(app.design_names(), ["cover-lamps"]);
+    assert_eq!(
+        app.bounds(),
+        Some(&expected),
+        "the last good pair stays loaded"
+    );
+    assert_bounds_shown(&screen, &expected);
+
+    // Fixing it clears the panel.
+    std::fs::write(&robot, &changed).expect("write");
+    assert!(app.wait_until(WAIT, |a| a.reloads().0 == 2 && !a.busy()));
+    assert!(app.diagnostics().is_none());
+}
+
+#[test]
+fn main_screen_snapshots_and_meaningful_styles() {
+    for theme in ["dark", "light", "high-contrast"] {
+        let app = open(PairSource::Embedded, theme, false);
+        let st = &app.theme().styles;
+        let sy = &app.theme().symbols;
+        for (w, h) in [(80, 24), (120, 40)] {
+            let mut t = Terminal::new(TestBackend::new(w, h)).expect("terminal");
+            t.draw(|f| gsd::tui::ui::draw(f, &app)).expect("draw");
+            insta::assert_snapshot!(format!("main_{theme}_{w}x{h}"), t.backend());
+            let buf = t.backend().buffer();
+            // Sides: the robot-only and human-only atoms and their markers.
+            let robot_row = format!("{} (stored tin-pail)", sy.robot);
+            let human_row = format!("{} (at-hand tin-pail)", sy.human);
+            assert_style(buf, &robot_row, st.robot, "robot marker");
+            assert_style(buf, "(stored tin-pail)", st.robot, "robot-only atom");
+            assert_style(buf, &human_row, st.human, "human marker");
+            assert_style(buf, "(at-hand tin-pail)", st.human, "human-only atom");
+            // Bounds: labels and values, and their marks on the bar.
+            assert_style(buf, "MnGD", st.lower, "MnGD label");
+            assert_style(buf, "MxGD", st.upper, "MxGD label");
+            let bar = format!(" 0 {}", sy.track);
+            let (bx, by) = find(buf, &bar).expect("the bar");
+            let marks: Vec<(u16, &str)> = (bx..buf.area.width)
+                .map(|x| (x, buf[(x, by)].symbol()))
+                .filter(|(_, s)| *s == sy.lower || *s == sy.upper)
+                .collect();
+            assert_eq!(marks.len(), 2, "both bounds marked on the bar");
+            assert_eq!(buf[(marks[0].0, by)].fg, st.lower.fg.unwrap_or_default());
+            assert_eq!(buf[(marks[1].0, by)].fg, st.upper.fg.unwrap_or_default());
+        }
+        // Meaning never rests on colour alone: sides and bounds differ in symbol, and in the
+        // high-contrast theme also in text attributes.
+        assert_ne!(sy.robot, sy.human);
+        assert_ne!(sy.lower, sy.upper);
+        if theme == "high-contrast" {
+            assert_ne!(st.robot.add_modifier, st.human.add_modifier);
+            assert_ne!(st.lower.add_modifier, st.upper.add_modifier);
+        }
+    }
+}
+
+#[test]
+fn new_candidate_on_an_atom_is_written_as_a_manifest_the_loader_accepts() {
+    let reference = greenhouse();
+    let mut app = open(PairSource::Embedded, "dark", false);
+    app.key(KeyCode::Tab); // the initial-states pane; its first row is the robot-only atom
+    app.key(KeyCode::Char('a'));
+    assert!(matches!(app.overlay(), Some(Overlay::NewCandidate { .. })));
+    app.key(KeyCode::Char('3')); // add it, for the human only
+    let name = "add (stored tin-pail) for human";
+    let id = app.pair().modification_id(name).expect("new candidate") as usize;
+    assert_eq!(
+        id,
+        reference.modifications.len(),
+        "joins the end of the checklist"
+    );
+    app.key(KeyCode::Char(char::from(b'1' + id as u8)));
+    assert!(app.settle(WAIT));
+
+    let mut with = reference.clone();
+    let atom = with
+        .grounding
+        .table
+        .id_by_name("(stored tin-pail)")
+        .expect("atom of F");
+    with.modifications.push(Modification {
+        name: name.into(),
+        description: None,
+        cost: 1,
+        add: vec![atom],
+        remove: vec![],
+        target: Target::Human,
+    });
+    let expected = bounds_of(&with, &[name]);
+    assert_eq!(app.bounds(), Some(&expected));
+
+    // `w`: replace the proposed path, write, and read the manifest back.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("pair.toml");
+    app.key(KeyCode::Char('w'));
+    for _ in 0..200 {
+        app.key(KeyCode::Backspace);
+    }
+    for c in out.display().to_string().chars() {
+        app.key(KeyCode::Char(c));
+    }
+    app.key(KeyCode::Enter);
+    assert!(app.overlay().is_none(), "written: {:?}", app.notice());
+    let written = pair::load_manifest(&out, &Disk).expect("the written manifest loads");
+    let m = &written.modifications[written.modification_id(name).expect("kept") as usize];
+    assert_eq!((m.add.clone(), m.target), (vec![atom], Target::Human));
+    assert_eq!(bounds_of(&written, &[name]), expected);
+    let text = std::fs::read_to_string(&out).expect("read");
+    assert!(text.contains(&format!("# Design when written: {name}")));
+
+    // Writing again asks before replacing; `n` leaves the file alone.
+    app.key(KeyCode::Char('w'));
+    app.key(KeyCode::Enter);
+    match app.overlay() {
+        Some(Overlay::Write { confirm, .. }) => assert!(confirm.contains(&out)),
+        other => panic!("expected a confirmation, got {other:?}"),
+    }
+    app.key(KeyCode::Char('n'));
+    app.key(KeyCode::Esc);
+    assert!(app.overlay().is_none());
+    assert_eq!(std::fs::read_to_string(&out).expect("read"), text);
+}
+
+#[test]
+fn mouse_toggles_resize_works_and_a_tiny_terminal_says_so() {
+    let mut app = open(PairSource::Embedded, "dark", false);
+    let screen = draw(&app, 80, 24);
+    let (x, y) = find(&screen, "cover-lamps").expect("cover-lamps listed");
+    app.handle(gsd::tui::event::Event::Mouse(MouseEvent {
+        kind: MouseEventKind::Down(MouseButton::Left),
+        column: x,
+        row: y,
+        modifiers: KeyModifiers::NONE,
+    }));
+    assert!(app.settle(WAIT));
+    assert_eq!(app.design_names(), ["cover-lamps"]);
+    let expected = bounds_of(&greenhouse(), &["cover-lamps"]);
+    assert_eq!(app.bounds(), Some(&expected));
+
+    app.handle(gsd::tui::event::Event::Resize(120, 40));
+    let big = draw(&app, 120, 40);
+    assert_bounds_shown(&big, &expected);
+    let small = draw(&app, 40, 10);
+    assert!(find(&small, "terminal too small").is_some());
+    assert_eq!(app.design(), &Design::new(vec![1]));
+}
+
+#[test]
+fn theme_errors_name_the_line() {
+    let base = Theme::default_theme();
+    let bad_colour = "name = \"x\"\n\n[styles]\nrobot = { fg = \"reddish\" }\n";
+    let e = Theme::parse("x.toml", bad_colour, Some(&base)).expect_err("bad colour");
+    assert!(e.to_string().contains("x.toml, line 4"), "{e}");
+    let bad_key = "name = \"x\"\n[styles]\nrobot = { fg = \"red\" }\nrobott = { fg = \"red\" }\n";
+    let e = Theme::parse("x.toml", bad_key, Some(&base)).expect_err("unknown key");
+    assert!(
+        e.to_string().contains("line 4") && e.to_string().contains("robott"),
+        "{e}"
+    );
+    for t in Theme::all_bundled() {
+        assert!(!t.name.is_empty());
+    }
+    assert_eq!(Theme::all_bundled().len(), 3, "every bundled theme parses");
+}
