@@ -274,7 +274,7 @@ fn bounds(args: &PairArgs, apply: &[String], as_json: bool) -> Result<(), Failur
             .unwrap_or(0)
     };
     println!(
-        "fluents {}  final states: human {}, robot {}  (reachable states: human {}, robot {})",
+        "fluents {}  final states: human {}, robot {}  (states explored: human {}, robot {})",
         b.fluents,
         b.human_final_states,
         b.robot_final_states,

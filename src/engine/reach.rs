@@ -90,6 +90,13 @@ impl Reach {
         let mut goals = Vec::new();
         store.insert(&task.init);
         parent.push((0u32, u32::MAX));
+        if !task.goal_relaxed_reachable() {
+            return Ok(Reach {
+                store,
+                parent,
+                goals,
+            });
+        }
         let mut next = vec![0u64; task.words];
         let mut cur = vec![0u64; task.words];
         let mut i = 0usize;

@@ -160,6 +160,42 @@ impl StateTask {
         }
     }
 
+    /// Whether some goal disjunct's positive atoms are reachable in the delete relaxation
+    /// (negative preconditions and goals ignored). When not, no plan exists: a cheap proof
+    /// that spares the search, common when a human model lacks an atom it needs.
+    pub fn goal_relaxed_reachable(&self) -> bool {
+        let covers = |have: &[u64], need: &[u64]| have.iter().zip(need).all(|(h, n)| h & n == *n);
+        let mut have = self.init.clone();
+        let mut used = vec![false; self.actions.len()];
+        loop {
+            let mut grew = false;
+            for (i, a) in self.actions.iter().enumerate() {
+                if !covers(&have, &a.pre_pos) {
+                    continue;
+                }
+                let before = have.clone();
+                if !used[i] {
+                    used[i] = true;
+                    for (h, x) in have.iter_mut().zip(&a.add) {
+                        *h |= x;
+                    }
+                }
+                for c in &a.cond {
+                    if covers(&have, &c.pos) {
+                        for (h, x) in have.iter_mut().zip(&c.add) {
+                            *h |= x;
+                        }
+                    }
+                }
+                grew |= have != before;
+            }
+            if !grew {
+                break;
+            }
+        }
+        self.goal.iter().any(|(p, _)| covers(&have, p))
+    }
+
     pub fn is_goal(&self, s: &[u64]) -> bool {
         self.goal.iter().any(|(p, n)| {
             s.iter()
