@@ -3,15 +3,16 @@
 
 use super::commands::Failure;
 use clap::Args;
-use gsd::design::{self, Method, Outcome, SearchConfig};
+use gsd::design::{self, Method, Outcome, SearchConfig, SearchError};
 use gsd::diag::Diagnostic;
-use gsd::engine::{Engine, ExplicitEngine, Limits, divergence};
+use gsd::engine::{Engine, EngineError, ExplicitEngine, Limits, divergence};
 use gsd::ground::Side;
 use gsd::pair::{
     Design, Disk, Pair, PairFiles, load_files, load_manifest, restore_human_candidates,
 };
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 #[derive(Args, Debug)]
@@ -31,15 +32,26 @@ pub struct BenchArgs {
     /// Print one row per instance, not only the per-domain summary.
     #[arg(long)]
     pub instances: bool,
+    /// Stop a design method after this many seconds on one instance (reported as `>N s`).
+    #[arg(long, default_value_t = 20.0)]
+    pub limit_s: f64,
 }
 
 const COLUMNS: [&str; 3] = ["MnGD", "MnGD+design", "MxGD"];
 
+/// One measurement: a time, a time limit hit, or a failure (e.g. a state cap).
+#[derive(Clone, Copy)]
+enum Cell {
+    Took(Duration),
+    OverLimit,
+    Failed,
+}
+
 struct Row {
     group: String,
     name: String,
-    /// Per method, then the three bound columns; `None` when it failed.
-    times: Vec<Option<Duration>>,
+    /// Per method, then the three bound columns.
+    times: Vec<Cell>,
     note: String,
 }
 
@@ -76,20 +88,36 @@ fn upper_only(pair: &Arc<Pair>, d: &Design) -> Option<Duration> {
     r.map(|_| t)
 }
 
-fn measure(group: &str, name: &str, pair: Pair, methods: &[Method]) -> Row {
+fn measure(group: &str, name: &str, pair: Pair, methods: &[Method], limit: Duration) -> Row {
     let pair = Arc::new(pair);
     let mut times = Vec::new();
     let mut cheapest = Design::empty();
     let mut note = String::new();
     for &m in methods {
-        let e = fresh(&pair);
+        let cancel = Arc::new(AtomicBool::new(false));
+        let e = ExplicitEngine::new(pair.clone(), Limits { cancel: Some(cancel.clone()), ..Limits::default() });
         let cfg = SearchConfig {
             method: m,
             max_lower: pair.max_lower.unwrap_or(gsd::pair::Limit::AtMost(0)),
             max_upper: pair.max_upper.unwrap_or(gsd::pair::Limit::AtMost(0)),
+            cancel: Some(cancel.clone()),
             ..Default::default()
         };
+        // A watchdog sets the cancel flag once the limit passes.
+        let done = Arc::new(AtomicBool::new(false));
+        let timer = {
+            let (cancel, done) = (cancel.clone(), done.clone());
+            std::thread::spawn(move || {
+                let start = Instant::now();
+                while !done.load(Ordering::Relaxed) && start.elapsed() < limit {
+                    std::thread::sleep(Duration::from_millis(2));
+                }
+                cancel.store(true, Ordering::Relaxed);
+            })
+        };
         let (r, t) = time(|| design::search(&e, &cfg, &mut |_| {}));
+        done.store(true, Ordering::Relaxed);
+        let _ = timer.join();
         match r {
             Ok(res) => {
                 if let Outcome::Found { cost, designs } = &res.outcome {
@@ -100,17 +128,18 @@ fn measure(group: &str, name: &str, pair: Pair, methods: &[Method]) -> Row {
                 } else if note.is_empty() {
                     note = "no design".into();
                 }
-                times.push(Some(t));
+                times.push(Cell::Took(t));
             }
+            Err(SearchError::Engine(EngineError::Cancelled)) => times.push(Cell::OverLimit),
             Err(err) => {
                 note = format!("{}: {err}", m.name());
-                times.push(None);
+                times.push(Cell::Failed);
             }
         }
     }
-    times.push(lower_only(&pair, &Design::empty()));
-    times.push(lower_only(&pair, &cheapest));
-    times.push(upper_only(&pair, &Design::empty()));
+    for t in [lower_only(&pair, &Design::empty()), lower_only(&pair, &cheapest), upper_only(&pair, &Design::empty())] {
+        times.push(t.map_or(Cell::Failed, Cell::Took));
+    }
     Row {
         group: group.into(),
         name: name.into(),
@@ -119,8 +148,16 @@ fn measure(group: &str, name: &str, pair: Pair, methods: &[Method]) -> Row {
     }
 }
 
-fn ms(d: Option<Duration>) -> String {
-    d.map_or("–".into(), |d| format!("{:.1}", d.as_secs_f64() * 1e3))
+fn ms(d: Duration) -> String {
+    format!("{:.1}", d.as_secs_f64() * 1e3)
+}
+
+fn cell(c: Cell, limit: Duration) -> String {
+    match c {
+        Cell::Took(d) => ms(d),
+        Cell::OverLimit => format!(">{:.0} s", limit.as_secs_f64()),
+        Cell::Failed => "failed".into(),
+    }
 }
 
 pub fn run(args: &BenchArgs) -> Result<(), Failure> {
@@ -129,6 +166,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
         .iter()
         .map(|m| Method::parse(m).ok_or_else(|| Diagnostic::plain(format!("unknown method `{m}`"))))
         .collect::<Result<_, _>>()?;
+    let limit = Duration::from_secs_f64(args.limit_s.max(0.001));
     let mut rows = Vec::new();
     let mut samples: Vec<PathBuf> = std::fs::read_dir(&args.samples)
         .map(|rd| {
@@ -142,7 +180,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
     for s in samples {
         let pair = load_manifest(&s, &Disk)?;
         let name = pair.name.clone();
-        rows.push(measure("samples", &name, pair, &methods));
+        rows.push(measure("samples", &name, pair, &methods, limit));
     }
     if args.paper.is_dir() {
         for domain in [
@@ -161,7 +199,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
                     }
                     n += 1;
                     let pair = paper_pair(&d, i, k)?;
-                    rows.push(measure(domain, &format!("prob{i}_copy{k}"), pair, &methods));
+                    rows.push(measure(domain, &format!("prob{i}_copy{k}"), pair, &methods, limit));
                 }
             }
         }
@@ -183,7 +221,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
                 r.name,
                 r.times
                     .iter()
-                    .map(|t| ms(*t))
+                    .map(|t| cell(*t, limit))
                     .collect::<Vec<_>>()
                     .join(" | "),
                 r.note
@@ -203,16 +241,21 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
         let rs: Vec<&Row> = rows.iter().filter(|r| r.group == g).collect();
         let cells: Vec<String> = (0..header.len())
             .map(|c| {
-                let mut v: Vec<Duration> = rs.iter().filter_map(|r| r.times[c]).collect();
-                if v.len() < rs.len() {
-                    return format!("{} failed", rs.len() - v.len());
-                }
+                let mut v: Vec<Duration> = rs.iter().filter_map(|r| if let Cell::Took(d) = r.times[c] { Some(d) } else { None }).collect();
+                let over = rs.iter().filter(|r| matches!(r.times[c], Cell::OverLimit)).count();
+                let failed = rs.iter().filter(|r| matches!(r.times[c], Cell::Failed)).count();
                 v.sort();
-                format!(
-                    "{} / {}",
-                    ms(v.get(v.len() / 2).copied()),
-                    ms(v.last().copied())
-                )
+                let mut text = match v.last() {
+                    Some(max) => format!("{} / {}", ms(v[v.len() / 2]), ms(*max)),
+                    None => "–".into(),
+                };
+                if over > 0 {
+                    text += &format!(" ({over} >{:.0} s)", limit.as_secs_f64());
+                }
+                if failed > 0 {
+                    text += &format!(" ({failed} failed)");
+                }
+                text
             })
             .collect();
         println!("| {g} | {} | {} |", rs.len(), cells.join(" | "));

@@ -176,36 +176,26 @@ fn diff(args: &PairArgs, as_json: bool) -> Result<(), Failure> {
         .filter(|a| !r.contains(a))
         .map(|&a| t.name(a))
         .collect();
-    let mut changeable = vec![false; t.len()];
-    for side in Side::BOTH {
-        for a in &g.model(side).actions {
-            for &x in a
-                .add
-                .iter()
-                .chain(&a.del)
-                .chain(a.cond.iter().flat_map(|c| c.add.iter().chain(&c.del)))
-            {
-                changeable[x as usize] = true;
-            }
-        }
-    }
-    let may_differ: Vec<&str> = (0..t.len())
-        .filter(|&i| {
-            changeable[i]
-                || robot_only.contains(&t.name(i as u32))
-                || human_only.contains(&t.name(i as u32))
-        })
-        .map(|i| t.name(i as u32))
-        .collect();
+    // Exact: an atom can differ between a human final state and a robot final state iff it
+    // is true in some final state of one model and false in some final state of the other.
+    let eng = engine(args, pair.clone());
+    let design = gsd::pair::Design::empty();
+    let finals = [Side::Human, Side::Robot].map(|side| eng.final_states(side, &design));
+    let finals = match finals {
+        [Ok(h), Ok(r)] if !h.is_empty() && !r.is_empty() => Some((h, r)),
+        [Err(e), _] | [_, Err(e)] => return Err(e.into()),
+        _ => None,
+    };
+    let may_differ: Option<Vec<&str>> = finals.as_ref().map(|(hf, rf)| {
+        let seen = |f: &gsd::engine::FinalStates, a: usize, v: bool| (0..f.len()).any(|i| gsd::engine::bits::get(f.set.get(i), a) == v);
+        (0..t.len()).filter(|&a| (seen(hf, a, true) && seen(rf, a, false)) || (seen(hf, a, false) && seen(rf, a, true))).map(|a| t.name(a as u32)).collect()
+    });
     if as_json {
         let v = json!({"robot_only": robot_only, "human_only": human_only, "shared": r.iter().filter(|a| h.contains(a)).count(), "may_differ": may_differ});
         println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
         return Ok(());
     }
-    println!(
-        "initial state: {} atoms shared",
-        r.iter().filter(|a| h.contains(a)).count()
-    );
+    println!("initial state: {} atoms shared", r.iter().filter(|a| h.contains(a)).count());
     println!("only the robot's model has ({}):", robot_only.len());
     for a in &robot_only {
         println!("  R {a}");
@@ -214,13 +204,14 @@ fn diff(args: &PairArgs, as_json: bool) -> Result<(), Failure> {
     for a in &human_only {
         println!("  H {a}");
     }
-    println!(
-        "atoms the models can ever disagree on ({} of {}):",
-        may_differ.len(),
-        t.len()
-    );
-    for a in &may_differ {
-        println!("  {a}");
+    match may_differ {
+        Some(atoms) => {
+            println!("atoms on which a human final state and a robot final state can disagree ({} of {}):", atoms.len(), t.len());
+            for a in &atoms {
+                println!("  {a}");
+            }
+        }
+        None => println!("final states: a model has no plan without a design, so no final states to compare"),
     }
     Ok(())
 }
