@@ -77,8 +77,10 @@ fn bench(paper: Option<PathBuf>) {
                     eprintln!("{domain} prob{n}_copy{k}: does not load");
                     continue;
                 };
-                let m = pair::restore_human_candidates(&p.grounding);
-                p.set_modifications(m);
+                if std::env::var_os("GSD_BENCH_DEFAULT_CANDIDATES").is_none() {
+                    let m = pair::restore_human_candidates(&p.grounding);
+                    p.set_modifications(m);
+                }
                 match time(&p) {
                     Ok(t) => times.push(ms(t)),
                     Err(e) => eprintln!("{domain} prob{n}_copy{k}: {e}"),

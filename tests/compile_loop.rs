@@ -299,9 +299,35 @@ fn random_cost_task(seed: u64) -> (String, String) {
     (domain, problem)
 }
 
+/// Every reachable state and the goal states among them, by plain breadth-first search.
+struct Explored {
+    store: gsd::engine::reach::StateStore,
+    goals: Vec<u32>,
+}
+
+fn explore_all(task: &gsd::engine::task::StateTask) -> Explored {
+    use gsd::engine::task::StateTask;
+    let mut store = gsd::engine::reach::StateStore::new(task.words);
+    store.insert(&task.init);
+    let (mut goals, mut next, mut i) = (Vec::new(), vec![0u64; task.words], 0);
+    while i < store.len() {
+        let cur = store.get(i as u32).to_vec();
+        if task.is_goal(&cur) {
+            goals.push(i as u32);
+        }
+        for a in &task.actions {
+            if StateTask::applicable(a, &cur) {
+                StateTask::apply(a, &cur, &mut next);
+                store.insert(&next);
+            }
+        }
+        i += 1;
+    }
+    Explored { store, goals }
+}
+
 #[test]
 fn planner_is_optimal_with_costs() {
-    use gsd::engine::reach::Reach;
     use gsd::engine::task::StateTask;
     let (mut solved, mut nonzero) = (0, 0);
     for seed in 0..300 {
@@ -314,8 +340,9 @@ fn planner_is_optimal_with_costs() {
         let model = &g.models[0];
         let task = StateTask::new(&g.table, model, &model.init);
         let found = gsd::plan::search(&task, model, MAX_STATES, None).expect("search");
-        // Independently: Bellman-Ford over the whole reachable graph.
-        let reach = Reach::explore(&task, MAX_STATES, None).expect("explore");
+        // Independently: Bellman-Ford over the whole reachable graph, explored here without
+        // the engine's shortcuts.
+        let reach = explore_all(&task);
         let n = reach.store.len();
         let mut dist = vec![u64::MAX; n];
         dist[0] = 0;

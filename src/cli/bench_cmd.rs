@@ -37,7 +37,7 @@ pub struct BenchArgs {
     pub limit_s: f64,
 }
 
-const COLUMNS: [&str; 3] = ["MnGD", "MnGD+design", "MxGD"];
+const COLUMNS: [&str; 4] = ["MnGD", "MnGD+design", "MxGD", "toggle→redraw"];
 
 /// One measurement: a time, a time limit hit, or a failure (e.g. a state cap).
 #[derive(Clone, Copy)]
@@ -95,7 +95,13 @@ fn measure(group: &str, name: &str, pair: Pair, methods: &[Method], limit: Durat
     let mut note = String::new();
     for &m in methods {
         let cancel = Arc::new(AtomicBool::new(false));
-        let e = ExplicitEngine::new(pair.clone(), Limits { cancel: Some(cancel.clone()), ..Limits::default() });
+        let e = ExplicitEngine::new(
+            pair.clone(),
+            Limits {
+                cancel: Some(cancel.clone()),
+                ..Limits::default()
+            },
+        );
         let cfg = SearchConfig {
             method: m,
             max_lower: pair.max_lower.unwrap_or(gsd::pair::Limit::AtMost(0)),
@@ -137,9 +143,16 @@ fn measure(group: &str, name: &str, pair: Pair, methods: &[Method], limit: Durat
             }
         }
     }
-    for t in [lower_only(&pair, &Design::empty()), lower_only(&pair, &cheapest), upper_only(&pair, &Design::empty())] {
+    for t in [
+        lower_only(&pair, &Design::empty()),
+        lower_only(&pair, &cheapest),
+        upper_only(&pair, &Design::empty()),
+    ] {
         times.push(t.map_or(Cell::Failed, Cell::Took));
     }
+    // The explorer: a toggle of the first modification to the redrawn bounds (120×40).
+    times.push(gsd::tui::bench_toggle(&pair).map_or(Cell::Failed, Cell::Took));
+
     Row {
         group: group.into(),
         name: name.into(),
@@ -199,7 +212,13 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
                     }
                     n += 1;
                     let pair = paper_pair(&d, i, k)?;
-                    rows.push(measure(domain, &format!("prob{i}_copy{k}"), pair, &methods, limit));
+                    rows.push(measure(
+                        domain,
+                        &format!("prob{i}_copy{k}"),
+                        pair,
+                        &methods,
+                        limit,
+                    ));
                 }
             }
         }
@@ -241,9 +260,24 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
         let rs: Vec<&Row> = rows.iter().filter(|r| r.group == g).collect();
         let cells: Vec<String> = (0..header.len())
             .map(|c| {
-                let mut v: Vec<Duration> = rs.iter().filter_map(|r| if let Cell::Took(d) = r.times[c] { Some(d) } else { None }).collect();
-                let over = rs.iter().filter(|r| matches!(r.times[c], Cell::OverLimit)).count();
-                let failed = rs.iter().filter(|r| matches!(r.times[c], Cell::Failed)).count();
+                let mut v: Vec<Duration> = rs
+                    .iter()
+                    .filter_map(|r| {
+                        if let Cell::Took(d) = r.times[c] {
+                            Some(d)
+                        } else {
+                            None
+                        }
+                    })
+                    .collect();
+                let over = rs
+                    .iter()
+                    .filter(|r| matches!(r.times[c], Cell::OverLimit))
+                    .count();
+                let failed = rs
+                    .iter()
+                    .filter(|r| matches!(r.times[c], Cell::Failed))
+                    .count();
                 v.sort();
                 let mut text = match v.last() {
                     Some(max) => format!("{} / {}", ms(v[v.len() / 2]), ms(*max)),

@@ -53,7 +53,7 @@ pub fn run(cli: Cli) -> i32 {
         Some(Command::Compile(a)) => super::compile_cmd::run(&a),
         Some(Command::Plan(a)) => super::plan_cmd::run(&a),
         Some(Command::Bench(a)) => super::bench_cmd::run(&a),
-        Some(Command::Tui { pair }) => explore(pair.pair, cli.theme),
+        Some(Command::Tui { pair }) => explore_args(&pair, cli.theme),
         None => explore(cli.pair, cli.theme),
     };
     match result {
@@ -71,7 +71,24 @@ pub fn run(cli: Cli) -> i32 {
 
 /// The explorer, on a pair or (with none) on the greenhouse sample built into the binary.
 fn explore(pair: Option<std::path::PathBuf>, theme: Option<String>) -> Result<(), Failure> {
-    gsd::tui::run(pair, theme).map_err(|e| Failure::Input(Diagnostic::plain(e.to_string()).into()))
+    gsd::tui::run(pair, theme).map_err(tui_failure)
+}
+
+/// `gsd tui` with the files given directly or another candidate set: load here, explore there.
+fn explore_args(args: &PairArgs, theme: Option<String>) -> Result<(), Failure> {
+    let direct =
+        args.robot_domain.is_some() || args.robot_problem.is_some() || args.human_problem.is_some();
+    if !direct && args.candidates == "default" {
+        return explore(args.pair.clone(), theme);
+    }
+    gsd::tui::run_pair(load(args)?, theme).map_err(tui_failure)
+}
+
+fn tui_failure(e: gsd::tui::TuiError) -> Failure {
+    match e {
+        gsd::tui::TuiError::Load(d) => Failure::Input(d),
+        other => Failure::Input(Diagnostic::plain(other.to_string()).into()),
+    }
 }
 
 pub fn load(args: &PairArgs) -> Result<Pair, Failure> {
@@ -187,15 +204,26 @@ fn diff(args: &PairArgs, as_json: bool) -> Result<(), Failure> {
         _ => None,
     };
     let may_differ: Option<Vec<&str>> = finals.as_ref().map(|(hf, rf)| {
-        let seen = |f: &gsd::engine::FinalStates, a: usize, v: bool| (0..f.len()).any(|i| gsd::engine::bits::get(f.set.get(i), a) == v);
-        (0..t.len()).filter(|&a| (seen(hf, a, true) && seen(rf, a, false)) || (seen(hf, a, false) && seen(rf, a, true))).map(|a| t.name(a as u32)).collect()
+        let seen = |f: &gsd::engine::FinalStates, a: usize, v: bool| {
+            (0..f.len()).any(|i| gsd::engine::bits::get(f.set.get(i), a) == v)
+        };
+        (0..t.len())
+            .filter(|&a| {
+                (seen(hf, a, true) && seen(rf, a, false))
+                    || (seen(hf, a, false) && seen(rf, a, true))
+            })
+            .map(|a| t.name(a as u32))
+            .collect()
     });
     if as_json {
         let v = json!({"robot_only": robot_only, "human_only": human_only, "shared": r.iter().filter(|a| h.contains(a)).count(), "may_differ": may_differ});
         println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
         return Ok(());
     }
-    println!("initial state: {} atoms shared", r.iter().filter(|a| h.contains(a)).count());
+    println!(
+        "initial state: {} atoms shared",
+        r.iter().filter(|a| h.contains(a)).count()
+    );
     println!("only the robot's model has ({}):", robot_only.len());
     for a in &robot_only {
         println!("  R {a}");
@@ -206,12 +234,18 @@ fn diff(args: &PairArgs, as_json: bool) -> Result<(), Failure> {
     }
     match may_differ {
         Some(atoms) => {
-            println!("atoms on which a human final state and a robot final state can disagree ({} of {}):", atoms.len(), t.len());
+            println!(
+                "atoms on which a human final state and a robot final state can disagree ({} of {}):",
+                atoms.len(),
+                t.len()
+            );
             for a in &atoms {
                 println!("  {a}");
             }
         }
-        None => println!("final states: a model has no plan without a design, so no final states to compare"),
+        None => println!(
+            "final states: a model has no plan without a design, so no final states to compare"
+        ),
     }
     Ok(())
 }

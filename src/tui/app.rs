@@ -2,17 +2,24 @@
 //! changes the state and hands long work (bounds, searches, reloads) to background threads
 //! whose results come back as events. Drawing only reads the state (see `ui`).
 
-use super::event::{Done, Event, JobOutcome, Reload};
+pub(crate) use super::model::Running;
+use super::model::push_extra;
+pub use super::model::{
+    AtomRow, Bound, CANDIDATE_KINDS, Computed, Extra, Notice, Options, Overlay, PairInfo, Pane,
+    SearchState, candidate_name,
+};
+
+use super::event::Event;
 use super::history::History;
 use super::source::{PairSource, Snapshot};
 use super::theme::Theme;
 use super::watch::Watcher;
-use super::worker::{Clock, Job, Worker};
-use crate::design::{Outcome, Progress, SearchConfig, SearchResult};
-use crate::diag::{Diagnostic, Diagnostics};
-use crate::engine::{Bounds, EngineError, ExplicitEngine, Limits};
+use super::worker::{Clock, Worker};
+use crate::design::{Outcome, SearchResult};
+use crate::diag::Diagnostics;
+use crate::engine::{Bounds, ExplicitEngine, Limits};
 use crate::ground::{AtomId, Side};
-use crate::pair::{Design, Limit, Modification, Pair, Target};
+use crate::pair::{Design, Limit, Pair, Target};
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use std::collections::BTreeSet;
 use std::path::PathBuf;
@@ -21,192 +28,12 @@ use std::sync::atomic::AtomicBool;
 use std::sync::mpsc::{Receiver, Sender, channel};
 use std::time::{Duration, Instant};
 
-/// How the explorer runs: tests turn the watcher off (or on) and freeze the clock.
-#[derive(Clone, Copy, Debug)]
-pub struct Options {
-    pub watch: bool,
-    pub clock: Clock,
-    /// The terminal size before the first resize event (for mouse hit-testing).
-    pub size: (u16, u16),
-    pub max_states: usize,
-}
-
-impl Default for Options {
-    fn default() -> Self {
-        Options {
-            watch: true,
-            clock: Clock::System,
-            size: (80, 24),
-            max_states: crate::engine::DEFAULT_MAX_STATES,
-        }
-    }
-}
-
-/// The panes the keyboard can be in.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Pane {
-    Mods,
-    Suggestions,
-    Atoms,
-    /// The witness: focused, it shows every atom and plan step and scrolls.
-    Witness,
-}
-
-/// Which bound's witness is shown.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Bound {
-    Lower,
-    Upper,
-}
-
-/// The bounds of one design, as the worker computed them.
-#[derive(Clone, Debug)]
-pub struct Computed {
-    pub design: Design,
-    pub names: Vec<String>,
-    pub result: Result<Bounds, EngineError>,
-    pub took: Duration,
-    /// Which load of the pair it belongs to.
-    pub epoch: u64,
-}
-
-/// The design search, as far as the explorer knows.
-#[derive(Clone, Debug)]
-pub enum SearchState {
-    Idle,
-    Running {
-        started: Instant,
-        progress: Option<Progress>,
-        limits: (Limit, Limit),
-    },
-    Done {
-        result: SearchResult,
-        took: Duration,
-        limits: (Limit, Limit),
-    },
-    Failed(String),
-}
-
-/// A popup over the main screen; it gets the keys while open.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub enum Overlay {
-    Help {
-        scroll: u16,
-    },
-    Explain {
-        scroll: u16,
-    },
-    /// `/`: search every atom of F.
-    Find {
-        query: String,
-        sel: usize,
-    },
-    /// Choose how a new candidate modification treats an atom.
-    NewCandidate {
-        atom: AtomId,
-        sel: usize,
-    },
-    /// `w`: where to write the manifest; `confirm` once the file exists.
-    Write {
-        path: String,
-        confirm: Vec<PathBuf>,
-        error: Option<String>,
-    },
-}
-
-/// The six kinds of new candidate, in the order the popup lists them.
-pub const CANDIDATE_KINDS: [(bool, Target); 6] = [
-    (true, Target::Both),
-    (true, Target::Robot),
-    (true, Target::Human),
-    (false, Target::Both),
-    (false, Target::Robot),
-    (false, Target::Human),
-];
-
-/// A candidate modification added in the explorer: kept by atom *name* so it can be re-added
-/// after a reload.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Extra {
-    pub name: String,
-    pub atom: String,
-    pub add: bool,
-    pub target: Target,
-}
-
-/// One line of the initial-states pane.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum AtomRow {
-    RobotOnly(AtomId),
-    HumanOnly(AtomId),
-    Shared(AtomId),
-    /// "N shared atoms folded".
-    Folded(usize),
-}
-
-impl AtomRow {
-    pub fn atom(self) -> Option<AtomId> {
-        match self {
-            AtomRow::RobotOnly(a) | AtomRow::HumanOnly(a) | AtomRow::Shared(a) => Some(a),
-            AtomRow::Folded(_) => None,
-        }
-    }
-}
-
-/// Facts about the loaded pair that drawing needs and that do not change with the design.
-#[derive(Clone, Debug)]
-pub struct PairInfo {
-    /// For each atom: the modifications that add (`true`) or remove (`false`) it.
-    pub touches: Vec<Vec<(u32, bool)>>,
-    pub actions: [usize; 2],
-}
-
-impl PairInfo {
-    fn of(pair: &Pair) -> PairInfo {
-        let mut touches = vec![Vec::new(); pair.grounding.table.len()];
-        for (i, m) in pair.modifications.iter().enumerate() {
-            for &a in &m.add {
-                if let Some(t) = touches.get_mut(a as usize) {
-                    t.push((i as u32, true));
-                }
-            }
-            for &a in &m.remove {
-                if let Some(t) = touches.get_mut(a as usize) {
-                    t.push((i as u32, false));
-                }
-            }
-        }
-        PairInfo {
-            touches,
-            actions: [
-                pair.grounding.model(Side::Robot).actions.len(),
-                pair.grounding.model(Side::Human).actions.len(),
-            ],
-        }
-    }
-}
-
-/// What the worker is busy with.
-#[derive(Clone, Debug)]
-pub(crate) struct Running {
-    pub generation: u64,
-    pub search: bool,
-    pub started: Instant,
-}
-
-/// A message in the status line.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Notice {
-    pub text: String,
-    pub error: bool,
-}
-
 /// The explorer.
 pub struct App {
     pub(crate) source: PairSource,
     pub(crate) pair: Arc<Pair>,
     pub(crate) info: PairInfo,
-    engine: Arc<ExplicitEngine>,
+    pub(crate) engine: Arc<ExplicitEngine>,
     pub(crate) epoch: u64,
     pub(crate) extras: Vec<Extra>,
     pub(crate) design: Design,
@@ -235,19 +62,19 @@ pub struct App {
     pub(crate) last_write: Option<PathBuf>,
     pub(crate) quit: bool,
     pub(crate) clock: Clock,
-    max_states: usize,
-    cancel: Arc<AtomicBool>,
+    pub(crate) max_states: usize,
+    pub(crate) cancel: Arc<AtomicBool>,
     /// The text of every file at the last load attempt.
-    seen: Snapshot,
-    reloading: bool,
-    reload_again: bool,
-    reloads: usize,
-    failed_reloads: usize,
-    skipped_reloads: usize,
-    tx: Sender<Event>,
-    rx: Receiver<Event>,
-    worker: Worker,
-    watcher: Option<Watcher>,
+    pub(crate) seen: Snapshot,
+    pub(crate) reloading: bool,
+    pub(crate) reload_again: bool,
+    pub(crate) reloads: usize,
+    pub(crate) failed_reloads: usize,
+    pub(crate) skipped_reloads: usize,
+    pub(crate) tx: Sender<Event>,
+    pub(crate) rx: Receiver<Event>,
+    pub(crate) worker: Worker,
+    pub(crate) watcher: Option<Watcher>,
 }
 
 impl App {
@@ -655,7 +482,7 @@ impl App {
     }
 
     /// Replace the pair; `changed` says whether its models may differ (a reload).
-    fn install(&mut self, pair: Pair, changed: bool) {
+    pub(crate) fn install(&mut self, pair: Pair, changed: bool) {
         let pair = Arc::new(pair);
         self.info = PairInfo::of(&pair);
         self.engine = Arc::new(ExplicitEngine::new(
@@ -672,273 +499,15 @@ impl App {
             .min(self.pair.modifications.len().saturating_sub(1));
         if changed {
             self.epoch += 1;
-        }
-    }
-
-    // ----- the worker -----
-
-    fn request_bounds(&mut self) {
-        let generation = self.worker.submit(Job::Bounds {
-            engine: self.engine.clone(),
-            design: self.design.clone(),
-        });
-        if matches!(self.search, SearchState::Running { .. }) {
-            self.search = SearchState::Failed("cancelled: the design changed".into());
-        }
-        self.running = Some(Running {
-            generation,
-            search: false,
-            started: self.clock.now(),
-        });
-    }
-
-    /// Compute the current design's bounds unless they are known or being computed.
-    fn ensure_bounds(&mut self) {
-        let known = self
-            .current
-            .as_ref()
-            .is_some_and(|c| c.design == self.design && c.epoch == self.epoch);
-        if self.running.is_none() && !known {
-            self.request_bounds();
-        }
-    }
-
-    pub(crate) fn start_search(&mut self) {
-        let limits = self.search_limits();
-        let config = SearchConfig {
-            max_lower: limits.0,
-            max_upper: limits.1,
-            all: true,
-            cancel: Some(self.cancel.clone()),
-            ..SearchConfig::default()
-        };
-        let generation = self.worker.submit(Job::Search {
-            engine: self.engine.clone(),
-            config,
-        });
-        let started = self.clock.now();
-        self.running = Some(Running {
-            generation,
-            search: true,
-            started,
-        });
-        self.search = SearchState::Running {
-            started,
-            progress: None,
-            limits,
-        };
-        self.sel_found = 0;
-        self.focus = Pane::Suggestions;
-    }
-
-    pub(crate) fn cancel_search(&mut self) -> bool {
-        if matches!(self.search, SearchState::Running { .. }) {
-            self.worker.cancel();
-            true
-        } else {
-            false
-        }
-    }
-
-    fn on_done(&mut self, done: Done) {
-        if self
-            .running
-            .as_ref()
-            .is_none_or(|r| r.generation != done.generation)
-        {
-            return; // superseded
-        }
-        let search = self.running.take().is_some_and(|r| r.search);
-        self.last_job = Some((search, done.took));
-        match done.outcome {
-            JobOutcome::Bounds { design, result } => {
-                let result = *result;
-                if result == Err(EngineError::Cancelled) {
-                    // Cancelled without a newer job: e.g. Esc pressed as it started.
-                } else {
-                    let names = self.pair.design_names(&design);
-                    let computed = Computed {
-                        design,
-                        names,
-                        result,
-                        took: done.took,
-                        epoch: self.epoch,
-                    };
-                    // The same design computed again (e.g. after undo-redo) keeps the
-                    // previous design's values; a different one pushes them back.
-                    if let Some(old) = self.current.take()
-                        && (old.names != computed.names || old.epoch != computed.epoch)
-                    {
-                        self.previous = Some(old);
-                    }
-                    self.current = Some(computed);
-                }
+            // Atom ids of the old pair mean nothing in the new one.
+            if matches!(
+                self.overlay,
+                Some(Overlay::Find { .. } | Overlay::NewCandidate { .. })
+            ) {
+                self.overlay = None;
             }
-            JobOutcome::Search(r) => {
-                let limits = self.search_limits();
-                self.search = match r {
-                    Ok(result) => {
-                        self.focus = Pane::Suggestions;
-                        SearchState::Done {
-                            result,
-                            took: done.took,
-                            limits,
-                        }
-                    }
-                    Err(crate::design::SearchError::Engine(EngineError::Cancelled)) => {
-                        self.notice = None;
-                        SearchState::Failed("cancelled".into())
-                    }
-                    Err(e) => SearchState::Failed(e.to_string()),
-                };
-            }
-            JobOutcome::Panicked(msg) => {
-                self.say_error(format!("internal error in the worker: {msg}"));
-                // A fresh engine, in case the panic left its cache poisoned.
-                let pair = (*self.pair).clone();
-                self.install(pair, false);
-                if matches!(self.search, SearchState::Running { .. }) {
-                    self.search = SearchState::Failed(format!("internal error: {msg}"));
-                }
-                // Do not retry the design that panicked: that would loop.
-                self.current = Some(Computed {
-                    design: self.design.clone(),
-                    names: self.design_names(),
-                    result: Err(EngineError::Cancelled),
-                    took: done.took,
-                    epoch: self.epoch,
-                });
-            }
-        }
-        self.ensure_bounds();
-    }
-
-    // ----- reloading -----
-
-    /// Reload in the background; unless `force`, only if some file's text changed.
-    pub(crate) fn start_reload(&mut self, force: bool) {
-        if self.source.is_embedded() {
-            self.say("the embedded sample has no files to reload");
-            return;
-        }
-        if self.reloading {
-            self.reload_again = true;
-            return;
-        }
-        self.reloading = true;
-        let source = self.source.clone();
-        let files: Vec<PathBuf> = match &self.watcher {
-            Some(w) => w.files().cloned().collect(),
-            None => self.pair.files.all(),
-        };
-        let seen = self.seen.clone();
-        let tx = self.tx.clone();
-        let spawned = std::thread::Builder::new()
-            .name("gsd-reload".into())
-            .spawn(move || {
-                let load = || {
-                    let now = super::source::read_all(&files);
-                    let same = now.iter().all(|(p, t)| seen.get(p) == Some(t));
-                    if same && !force {
-                        return Reload::Unchanged;
-                    }
-                    match source.load() {
-                        (Ok(pair), seen) => Reload::Loaded {
-                            pair: Box::new(pair),
-                            seen,
-                        },
-                        (Err(errors), seen) => Reload::Failed { errors, seen },
-                    }
-                };
-                // A loader bug must not leave the explorer waiting for a reload forever.
-                let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(load))
-                    .unwrap_or_else(|_| Reload::Failed {
-                        errors: Diagnostic::plain("internal error while reloading").into(),
-                        seen: Snapshot::new(),
-                    });
-                let _ = tx.send(Event::Reloaded(Box::new(r)));
-            });
-        if spawned.is_err() {
-            self.reloading = false;
-            self.say_error("cannot start a reload thread");
-        }
-    }
-
-    fn on_reloaded(&mut self, r: Reload) {
-        self.reloading = false;
-        match r {
-            Reload::Unchanged => self.skipped_reloads += 1,
-            Reload::Loaded { pair, seen } => {
-                let mut pair = *pair;
-                self.seen.extend(seen);
-                let names = self.design_names();
-                let mut lost_extras = Vec::new();
-                for e in &self.extras {
-                    if pair.modification_id(&e.name).is_some() {
-                        continue;
-                    }
-                    if !push_extra(&mut pair, e) {
-                        lost_extras.push(e.name.clone());
-                    }
-                }
-                self.extras.retain(|e| !lost_extras.contains(&e.name));
-                let files = pair.files.all();
-                self.install(pair, true);
-                let kept = self.design_from_names(&names);
-                let dropped: Vec<&String> = names
-                    .iter()
-                    .filter(|n| self.pair.modification_id(n).is_none())
-                    .collect();
-                let mut msg = format!("reloaded {}", self.pair.name);
-                if !dropped.is_empty() {
-                    let d: Vec<&str> = dropped.iter().map(|s| s.as_str()).collect();
-                    msg.push_str(&format!(
-                        "; dropped toggles no longer listed: {}",
-                        d.join(", ")
-                    ));
-                }
-                if !lost_extras.is_empty() {
-                    msg.push_str(&format!(
-                        "; dropped new candidates on atoms no longer in F: {}",
-                        lost_extras.join(", ")
-                    ));
-                }
-                self.design = kept;
-                self.diagnostics = None;
-                if !matches!(self.search, SearchState::Idle) {
-                    self.search = SearchState::Idle;
-                    if self.focus == Pane::Suggestions {
-                        self.focus = Pane::Mods;
-                    }
-                }
-                if let Some(w) = &mut self.watcher
-                    && let Err(e) = w.set_files(&files)
-                {
-                    msg.push_str(&format!("; {e}"));
-                }
-                self.reloads += 1;
-                self.say(msg);
-                self.request_bounds();
-            }
-            Reload::Failed { errors, seen } => {
-                let mut files: Vec<PathBuf> = match &self.watcher {
-                    Some(w) => w.files().cloned().collect(),
-                    None => Vec::new(),
-                };
-                files.extend(seen.keys().cloned());
-                files.sort();
-                files.dedup();
-                self.seen.extend(seen);
-                if let Some(w) = &mut self.watcher {
-                    let _ = w.set_files(&files);
-                }
-                self.diagnostics = Some(errors);
-                self.failed_reloads += 1;
-                self.say_error("reload failed: the last good pair stays loaded");
-            }
-        }
-        if std::mem::take(&mut self.reload_again) {
-            self.start_reload(false);
+            self.sel_atom = 0;
+            self.witness_scroll = 0;
         }
     }
 
@@ -963,35 +532,4 @@ impl App {
         let n = self.theme().name.clone();
         self.say(format!("theme {n}"));
     }
-}
-
-/// The name of a new candidate: the SPEC §3 default names for target `both`.
-pub fn candidate_name(atom: &str, add: bool, target: Target) -> String {
-    let verb = if add { "add" } else { "remove" };
-    match target {
-        Target::Both => format!("{verb} {atom}"),
-        Target::Robot => format!("{verb} {atom} for robot"),
-        Target::Human => format!("{verb} {atom} for human"),
-    }
-}
-
-/// Append an explorer-made candidate to a pair; false if its atom is not in F.
-fn push_extra(pair: &mut Pair, e: &Extra) -> bool {
-    let Some(id) = pair.grounding.table.id_by_name(&e.atom) else {
-        return false;
-    };
-    let (add, remove) = if e.add {
-        (vec![id], vec![])
-    } else {
-        (vec![], vec![id])
-    };
-    pair.modifications.push(Modification {
-        name: e.name.clone(),
-        description: Some("added in the explorer".into()),
-        cost: 1,
-        add,
-        remove,
-        target: e.target,
-    });
-    true
 }

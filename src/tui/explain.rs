@@ -32,14 +32,18 @@ pub fn paragraphs(app: &App) -> Vec<(String, String)> {
     ));
     let b = app.bounds();
     let finals = match b {
-        Some(b) => format!(
-            "Under {dlabel} the human's model has {} final state{} and the robot's {}, so there \
-             are {} pairs (s, t) to compare.",
-            b.human_final_states,
-            if b.human_final_states == 1 { "" } else { "s" },
-            b.robot_final_states,
-            b.human_final_states * b.robot_final_states
-        ),
+        Some(b) => {
+            let pairs = b.human_final_states * b.robot_final_states;
+            format!(
+                "Under {dlabel} the human's model has {} final state{} and the robot's {}, so \
+                 there {} {pairs} pair{} (s, t) to compare.",
+                b.human_final_states,
+                if b.human_final_states == 1 { "" } else { "s" },
+                b.robot_final_states,
+                if pairs == 1 { "is" } else { "are" },
+                if pairs == 1 { "" } else { "s" },
+            )
+        }
         None => "(the bounds of the current design are still being computed)".into(),
     };
     out.push((

@@ -222,10 +222,6 @@ impl App {
                     *scroll = scroll.saturating_add(PAGE as u16);
                     true
                 }
-                KeyCode::Char('q') => {
-                    self.quit = true;
-                    false
-                }
                 _ => false,
             },
             Overlay::Find { query, sel } => match key.code {

@@ -59,7 +59,7 @@ pub const BINDINGS: &[Binding] = &[
         keys: &[(KeyCode::Up, NONE), (KeyCode::Char('k'), NONE)],
         label: "↑ k",
         action: Action::Up,
-        help: "move up in the focused pane",
+        help: "move up in the focused pane (the witness pane scrolls)",
     },
     Binding {
         keys: &[(KeyCode::Down, NONE), (KeyCode::Char('j'), NONE)],
@@ -83,7 +83,7 @@ pub const BINDINGS: &[Binding] = &[
         keys: &[(KeyCode::Tab, NONE)],
         label: "Tab",
         action: Action::NextPane,
-        help: "next pane (modifications, suggestions, initial states)",
+        help: "next pane (modifications, suggestions, initial states, witness)",
     },
     Binding {
         keys: &[(KeyCode::BackTab, SHIFT), (KeyCode::BackTab, NONE)],

@@ -195,12 +195,13 @@ impl Theme {
                 .span()
                 .map_or((1, 1), |r| src.line_col(r.start as u32));
             let mut msg = e.message().trim().to_string();
-            if msg.contains("parse Color") || msg.contains("Failed to parse") {
-                msg.push_str(
-                    " (a colour is a name like \"red\" or \"light-blue\", an index \"0\"-\"255\", or \"#rrggbb\")",
+            if msg.contains("parse Color") {
+                let value = e.span().and_then(|r| text.get(r)).unwrap_or("").trim();
+                msg = format!(
+                    "{value} is not a colour (a name like \"red\" or \"light-blue\", an index \"0\"-\"255\", or \"#rrggbb\")"
                 );
             }
-            if msg.contains("invalid flag") || msg.contains("Modifier") {
+            if msg.contains("named flag") || msg.contains("empty flag") {
                 msg.push_str(
                     " (modifiers: BOLD, DIM, ITALIC, UNDERLINED, SLOW_BLINK, RAPID_BLINK, REVERSED, HIDDEN, CROSSED_OUT, joined by \" | \")",
                 );

@@ -251,7 +251,7 @@ pub fn witness(frame: &mut Frame, app: &App, area: Rect, bound: Bound, both: boo
         0
     };
     let col = text.col;
-    let left = Rect::new(inner.x, inner.y, col.saturating_sub(1), inner.height);
+    let left = Rect::new(inner.x, inner.y, col, inner.height);
     let right = Rect::new(
         inner.x + col,
         inner.y,
@@ -334,7 +334,7 @@ impl WitnessText {
         };
         WitnessText {
             col,
-            width: col as usize - 2,
+            width: col as usize - 1,
             h_atoms: names(&w.human_only),
             r_atoms: names(&w.robot_only),
             h_steps: steps(&w.human_plan),

@@ -100,7 +100,7 @@ impl Areas {
         let rest_y = body_y + bounds.height;
         let rest_h = body_h - bounds.height;
         let (witness, witness_upper, diagnostics) = if app.diagnostics().is_some() {
-            let diag_h = (rest_h * 2 / 3).max(6).min(rest_h);
+            let diag_h = (rest_h / 2).max(6).min(rest_h);
             (
                 Rect::new(rx, rest_y, right_w, rest_h - diag_h),
                 None,

@@ -118,10 +118,14 @@ fn header(frame: &mut Frame, app: &App, area: Rect) {
             short(&files.human_problem)
         )),
     ];
-    if app.source.is_embedded() {
+    let used: usize = l1.iter().map(Span::width).sum();
+    if app.source.is_embedded() && used + 11 <= area.width as usize {
         l1.push(Span::styled("  (bundled)", st.muted));
     }
-    if let Some(d) = &pair.description {
+    let used: usize = l1.iter().map(Span::width).sum();
+    if let Some(d) = &pair.description
+        && (area.width as usize).saturating_sub(used) >= 24
+    {
         l1.push(Span::styled(format!("  — {d}"), st.muted));
     }
     let g = &pair.grounding;

@@ -157,7 +157,13 @@ pub fn overlay(frame: &mut Frame, app: &App, area: Rect) {
                 "1-6 or ↑↓ Enter · Esc",
             );
             let pair = app.pair();
-            let name = pair.grounding.table.name(*atom).to_string();
+            let name = pair
+                .grounding
+                .table
+                .names
+                .get(*atom as usize)
+                .cloned()
+                .unwrap_or_default();
             let has = |side| pair.initial_state(side, app.design()).contains(atom);
             let now = format!(
                 "now: the robot's initial state {} it, the human's {}",

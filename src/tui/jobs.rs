@@ -1,0 +1,146 @@
+//! The explorer's side of the worker: what to compute, and what to do with a result.
+
+use super::app::App;
+use super::event::{Done, JobOutcome};
+use super::model::{Computed, Pane, Running, SearchState};
+use super::worker::Job;
+use crate::design::SearchConfig;
+use crate::engine::EngineError;
+
+impl App {
+    pub(crate) fn request_bounds(&mut self) {
+        let generation = self.worker.submit(Job::Bounds {
+            engine: self.engine.clone(),
+            design: self.design.clone(),
+        });
+        if matches!(self.search, SearchState::Running { .. }) {
+            self.search = SearchState::Failed("cancelled: the design changed".into());
+        }
+        self.running = Some(Running {
+            generation,
+            search: false,
+            started: self.clock.now(),
+        });
+    }
+
+    /// Compute the current design's bounds unless they are known or being computed.
+    pub(crate) fn ensure_bounds(&mut self) {
+        let known = self
+            .current
+            .as_ref()
+            .is_some_and(|c| c.design == self.design && c.epoch == self.epoch);
+        if self.running.is_none() && !known {
+            self.request_bounds();
+        }
+    }
+
+    pub(crate) fn start_search(&mut self) {
+        let limits = self.search_limits();
+        let config = SearchConfig {
+            max_lower: limits.0,
+            max_upper: limits.1,
+            all: true,
+            cancel: Some(self.cancel.clone()),
+            ..SearchConfig::default()
+        };
+        let generation = self.worker.submit(Job::Search {
+            engine: self.engine.clone(),
+            config,
+        });
+        let started = self.clock.now();
+        self.running = Some(Running {
+            generation,
+            search: true,
+            started,
+        });
+        self.search = SearchState::Running {
+            started,
+            progress: None,
+            limits,
+        };
+        self.sel_found = 0;
+        self.focus = Pane::Suggestions;
+    }
+
+    pub(crate) fn cancel_search(&mut self) -> bool {
+        if matches!(self.search, SearchState::Running { .. }) {
+            self.worker.cancel();
+            true
+        } else {
+            false
+        }
+    }
+
+    pub(crate) fn on_done(&mut self, done: Done) {
+        if self
+            .running
+            .as_ref()
+            .is_none_or(|r| r.generation != done.generation)
+        {
+            return; // superseded
+        }
+        let search = self.running.take().is_some_and(|r| r.search);
+        self.last_job = Some((search, done.took));
+        match done.outcome {
+            JobOutcome::Bounds { design, result } => {
+                let result = *result;
+                if result == Err(EngineError::Cancelled) {
+                    // Cancelled without a newer job: e.g. Esc pressed as it started.
+                } else {
+                    let names = self.pair.design_names(&design);
+                    let computed = Computed {
+                        design,
+                        names,
+                        result,
+                        took: done.took,
+                        epoch: self.epoch,
+                    };
+                    // The same design computed again (e.g. after undo-redo) keeps the
+                    // previous design's values; a different one pushes them back.
+                    if let Some(old) = self.current.take()
+                        && (old.names != computed.names || old.epoch != computed.epoch)
+                    {
+                        self.previous = Some(old);
+                    }
+                    self.current = Some(computed);
+                }
+            }
+            JobOutcome::Search(r) => {
+                let limits = self.search_limits();
+                self.search = match r {
+                    Ok(result) => {
+                        self.focus = Pane::Suggestions;
+                        SearchState::Done {
+                            result,
+                            took: done.took,
+                            limits,
+                        }
+                    }
+                    Err(crate::design::SearchError::Engine(EngineError::Cancelled)) => {
+                        self.notice = None;
+                        SearchState::Failed("cancelled".into())
+                    }
+                    Err(e) => SearchState::Failed(e.to_string()),
+                };
+            }
+            JobOutcome::Panicked(msg) => {
+                self.say_error(format!("internal error in the worker: {msg}"));
+                // A fresh engine, in case the panic left its cache poisoned.
+                let pair = (*self.pair).clone();
+                self.install(pair, false);
+                if matches!(self.search, SearchState::Running { .. }) {
+                    self.search = SearchState::Failed(format!("internal error: {msg}"));
+                }
+                // Do not retry the design that panicked: that would loop.
+                self.current = Some(Computed {
+                    design: self.design.clone(),
+                    names: self.design_names(),
+                    result: Err(EngineError::Cancelled),
+                    took: done.took,
+                    epoch: self.epoch,
+                });
+            }
+        }
+        self.ensure_bounds();
+    }
+}
