@@ -663,6 +663,27 @@ pub fn default_candidates(g: &Grounding) -> Vec<Modification> {
     out
 }
 
+/// The five domains of the paper's benchmark set, as its folders are named.
+pub const PAPER_DOMAINS: [&str; 5] = [
+    "Blocksworld",
+    "Depot",
+    "Elevator",
+    "Logistics",
+    "Zenotravel",
+];
+
+/// The files of one pair of the paper's benchmark set: `dom.pddl` for both models, robot
+/// `probN.pddl`, human `probN_copyK.pddl`.
+pub fn paper_pair_files(domain_dir: &Path, problem: usize, copy: usize) -> PairFiles {
+    PairFiles {
+        manifest: None,
+        robot_domain: domain_dir.join("dom.pddl"),
+        robot_problem: domain_dir.join(format!("prob{problem}.pddl")),
+        human_domain: None,
+        human_problem: domain_dir.join(format!("prob{problem}_copy{copy}.pddl")),
+    }
+}
+
 /// The paper's candidates (its benchmark README): add to the human's initial state each atom
 /// of the robot's that the human lacks.
 pub fn restore_human_candidates(g: &Grounding) -> Vec<Modification> {

@@ -3,7 +3,9 @@
 
 use gsd::design::{self, Method, Outcome, SearchConfig};
 use gsd::engine::{Engine, ExplicitEngine, Limits, Status};
-use gsd::pair::{Disk, PairFiles, load_files, restore_human_candidates};
+use gsd::pair::{
+    Disk, PAPER_DOMAINS, PairFiles, load_files, paper_pair_files, restore_human_candidates,
+};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -22,25 +24,13 @@ fn shared() -> Option<PathBuf> {
 
 pub fn paper_pairs(shared: &Path) -> Vec<(String, PairFiles)> {
     let mut out = Vec::new();
-    for domain in [
-        "Blocksworld",
-        "Depot",
-        "Elevator",
-        "Logistics",
-        "Zenotravel",
-    ] {
+    for domain in PAPER_DOMAINS {
         let d = shared.join("paper-benchmarks").join(domain);
         for i in 1..=5 {
             for k in 1..=5 {
                 out.push((
                     format!("{domain}/prob{i}_copy{k}"),
-                    PairFiles {
-                        manifest: None,
-                        robot_domain: d.join("dom.pddl"),
-                        robot_problem: d.join(format!("prob{i}.pddl")),
-                        human_domain: None,
-                        human_problem: d.join(format!("prob{i}_copy{k}.pddl")),
-                    },
+                    paper_pair_files(&d, i, k),
                 ));
             }
         }

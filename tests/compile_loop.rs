@@ -426,6 +426,21 @@ fn gsd() -> assert_cmd::Command {
     c
 }
 
+/// `gsd plan D P --json`, which must succeed.
+fn plan_json(domain: &Path, problem: &Path) -> serde_json::Value {
+    let out = gsd()
+        .arg("plan")
+        .arg(domain)
+        .arg(problem)
+        .arg("--json")
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    json_of(&out)
+}
+
 fn json_of(out: &[u8]) -> serde_json::Value {
     serde_json::from_slice(out).unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(out)))
 }
@@ -461,17 +476,10 @@ fn cli_compile_then_plan() {
         );
         assert_eq!(v["fluents"], b.fluents);
         assert_eq!(v["bound"], bound);
-        let out = gsd()
-            .arg("plan")
-            .arg(v["domain"].as_str().expect("path"))
-            .arg(v["problem"].as_str().expect("path"))
-            .arg("--json")
-            .assert()
-            .success()
-            .get_output()
-            .stdout
-            .clone();
-        let p = json_of(&out);
+        let p = plan_json(
+            Path::new(v["domain"].as_str().expect("path")),
+            Path::new(v["problem"].as_str().expect("path")),
+        );
         assert_eq!(p["status"], "solved");
         let cost = p["cost"].as_u64().expect("cost") as usize;
         match v["bound_from_cost"].as_str() {
@@ -512,17 +520,7 @@ fn cli_design_compilation_with_exclusions() {
             cmd.arg("--exclude").arg(d.join(","));
         }
         cmd.assert().success();
-        let out = gsd()
-            .arg("plan")
-            .arg(dir.join("domain.pddl"))
-            .arg(dir.join("problem.pddl"))
-            .arg("--json")
-            .assert()
-            .success()
-            .get_output()
-            .stdout
-            .clone();
-        let p = json_of(&out);
+        let p = plan_json(&dir.join("domain.pddl"), &dir.join("problem.pddl"));
         let expect = if keep_last { "solved" } else { "no-plan" };
         assert_eq!(p["status"], expect, "{p}");
         if keep_last {

@@ -28,8 +28,8 @@ fn write(dir: &Path, files: &[(&str, &str)]) {
 
 const MANIFEST: &str = "name = \"t\"\n[robot]\ndomain = \"domain.pddl\"\nproblem = \"robot.pddl\"\n[human]\nproblem = \"human.pddl\"\n";
 
-/// Run `gsd bounds` on a pair made of these files, expecting exit 2 and every fragment.
-fn expect_error(files: &[(&str, &str)], fragments: &[&str]) {
+/// A folder holding the good pair.
+fn good_pair() -> tempfile::TempDir {
     let dir = tempfile::tempdir().expect("temp dir");
     write(
         dir.path(),
@@ -40,6 +40,12 @@ fn expect_error(files: &[(&str, &str)], fragments: &[&str]) {
             ("pair.toml", MANIFEST),
         ],
     );
+    dir
+}
+
+/// Run `gsd bounds` on a pair made of these files, expecting exit 2 and every fragment.
+fn expect_error(files: &[(&str, &str)], fragments: &[&str]) {
+    let dir = good_pair();
     write(dir.path(), files);
     let mut assert = Command::cargo_bin("gsd")
         .expect("binary")
@@ -54,16 +60,7 @@ fn expect_error(files: &[(&str, &str)], fragments: &[&str]) {
 
 #[test]
 fn the_good_pair_itself_is_fine() {
-    let dir = tempfile::tempdir().expect("temp dir");
-    write(
-        dir.path(),
-        &[
-            ("domain.pddl", DOMAIN),
-            ("robot.pddl", PROBLEM),
-            ("human.pddl", PROBLEM),
-            ("pair.toml", MANIFEST),
-        ],
-    );
+    let dir = good_pair();
     Command::cargo_bin("gsd")
         .expect("binary")
         .args(["bounds", "--json"])
@@ -171,16 +168,7 @@ fn manifest_errors_name_the_manifest_line() {
 
 #[test]
 fn unknown_modification_name() {
-    let dir = tempfile::tempdir().expect("temp dir");
-    write(
-        dir.path(),
-        &[
-            ("domain.pddl", DOMAIN),
-            ("robot.pddl", PROBLEM),
-            ("human.pddl", PROBLEM),
-            ("pair.toml", MANIFEST),
-        ],
-    );
+    let dir = good_pair();
     Command::cargo_bin("gsd")
         .expect("binary")
         .args(["bounds", "--apply", "nothing"])
@@ -192,16 +180,7 @@ fn unknown_modification_name() {
 
 #[test]
 fn the_state_cap_is_a_resource_limit() {
-    let dir = tempfile::tempdir().expect("temp dir");
-    write(
-        dir.path(),
-        &[
-            ("domain.pddl", DOMAIN),
-            ("robot.pddl", PROBLEM),
-            ("human.pddl", PROBLEM),
-            ("pair.toml", MANIFEST),
-        ],
-    );
+    let dir = good_pair();
     Command::cargo_bin("gsd")
         .expect("binary")
         .args(["bounds", "--max-states", "1"])

@@ -8,7 +8,8 @@ use gsd::diag::Diagnostic;
 use gsd::engine::{Engine, EngineError, ExplicitEngine, Limits, divergence};
 use gsd::ground::Side;
 use gsd::pair::{
-    Design, Disk, Pair, PairFiles, load_files, load_manifest, restore_human_candidates,
+    Design, Disk, PAPER_DOMAINS, Pair, load_files, load_manifest, paper_pair_files,
+    restore_human_candidates,
 };
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -196,13 +197,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
         rows.push(measure("samples", &name, pair, &methods, limit));
     }
     if args.paper.is_dir() {
-        for domain in [
-            "Blocksworld",
-            "Depot",
-            "Elevator",
-            "Logistics",
-            "Zenotravel",
-        ] {
+        for domain in PAPER_DOMAINS {
             let d = args.paper.join(domain);
             let mut n = 0;
             for i in 1..=5 {
@@ -299,14 +294,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
 
 /// A paper pair with the paper's candidates: restore to the human each atom it lacks.
 pub fn paper_pair(domain_dir: &Path, i: usize, k: usize) -> Result<Pair, Failure> {
-    let files = PairFiles {
-        manifest: None,
-        robot_domain: domain_dir.join("dom.pddl"),
-        robot_problem: domain_dir.join(format!("prob{i}.pddl")),
-        human_domain: None,
-        human_problem: domain_dir.join(format!("prob{i}_copy{k}.pddl")),
-    };
-    let mut pair = load_files(files, &Disk)?;
+    let mut pair = load_files(paper_pair_files(domain_dir, i, k), &Disk)?;
     let restore = restore_human_candidates(&pair.grounding);
     pair.set_modifications(restore);
     pair.name = format!(
