@@ -18,13 +18,16 @@ pub struct Cli {
 pub struct PairArgs {
     /// A `pair.toml`, or a folder holding one.
     pub pair: Option<PathBuf>,
+    /// The robot's domain (instead of a manifest).
     #[arg(long, value_name = "D")]
     pub robot_domain: Option<PathBuf>,
+    /// The robot's problem.
     #[arg(long, value_name = "P")]
     pub robot_problem: Option<PathBuf>,
     /// Defaults to the robot's domain.
     #[arg(long, value_name = "D2")]
     pub human_domain: Option<PathBuf>,
+    /// The human's problem (the same goal as the robot's).
     #[arg(long, value_name = "P2")]
     pub human_problem: Option<PathBuf>,
     /// Candidate modifications when the pair names none: `default` (SPEC §3: add or remove
@@ -48,10 +51,11 @@ pub enum Command {
         #[command(flatten)]
         pair: PairArgs,
     },
-    /// The initial-state differences and the atoms the two models can ever disagree on.
+    /// The initial-state differences, and the atoms on which final states can disagree.
     Diff {
         #[command(flatten)]
         pair: PairArgs,
+        /// Print JSON (the shapes are in docs/formats.md).
         #[arg(long)]
         json: bool,
     },
@@ -62,6 +66,7 @@ pub enum Command {
         /// Apply a modification by name (repeatable).
         #[arg(long = "apply", value_name = "NAME")]
         apply: Vec<String>,
+        /// Print JSON (the shapes are in docs/formats.md).
         #[arg(long)]
         json: bool,
     },
@@ -75,11 +80,14 @@ pub enum Command {
         /// Limit on MxGD (a number or `any`); default from the manifest's [search], else 0.
         #[arg(long, value_name = "K")]
         max_upper: Option<String>,
+        /// `auto` (fastest exact), `main` / `main-fl` (the paper's Algorithm 1 over the
+        /// compiled tasks), `naive` (every subset by cost); all give the same answer.
         #[arg(long, default_value = "auto", value_parser = ["auto", "main", "main-fl", "naive"])]
         method: String,
         /// Every cheapest design, not just one.
         #[arg(long)]
         all: bool,
+        /// Print JSON (see docs/design-search.md).
         #[arg(long)]
         json: bool,
     },
