@@ -1,6 +1,8 @@
 //! The paper's 125 pairs and the IPC problems in `../shared` (skipped, with a printed
 //! reason, where that folder is absent).
 
+mod common;
+
 use gsd::design::{self, Method, Outcome, SearchConfig};
 use gsd::engine::{Engine, ExplicitEngine, Limits, Status};
 use gsd::pair::{
@@ -14,10 +16,10 @@ fn shared() -> Option<PathBuf> {
     if p.join("paper-benchmarks").is_dir() {
         Some(p)
     } else {
-        eprintln!(
-            "skipped: {} not found (the shared benchmark folder is not beside this checkout)",
+        common::say_skipped(&format!(
+            "{} not found (the shared benchmark folder is not beside this checkout)",
             p.display()
-        );
+        ));
         None
     }
 }

@@ -596,7 +596,7 @@ fn fd_check(tool: &Path, dir: &Path, c: &Compiled) -> Result<Option<u64>, String
 fn fast_downward_agrees_on_the_samples() {
     let tool = root().join("../shared/tools/fd-check");
     if !tool.exists() {
-        eprintln!("skipped: {} is absent", tool.display());
+        common::say_skipped(&format!("{} is absent", tool.display()));
         return;
     }
     let tmp = tempfile::tempdir().expect("tempdir");
@@ -615,7 +615,9 @@ fn fast_downward_agrees_on_the_samples() {
                 let got = match fd_check(&tool, &dir, &c) {
                     Ok(v) => v,
                     Err(out) if runs == 0 && out.contains("could not install") => {
-                        eprintln!("skipped: Fast Downward cannot be installed here:\n{out}");
+                        common::say_skipped(&format!(
+                            "Fast Downward cannot be installed here:\n{out}"
+                        ));
                         return;
                     }
                     Err(out) => panic!("{name}: fd-check failed:\n{out}"),

@@ -208,3 +208,10 @@ pub fn load_random(mem: &Mem) -> Pair {
     }
     pair
 }
+
+/// Say why a test is skipped where a person sees it: the harness captures `eprintln!` of
+/// passing tests, but not writes to the stderr handle itself.
+pub fn say_skipped(why: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "skipped: {why}");
+}
