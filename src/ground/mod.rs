@@ -458,6 +458,9 @@ fn ground_effect(
     Ok(())
 }
 
+/// The most ground actions (both models together) a grounding may produce.
+pub const MAX_GROUND_ACTIONS: usize = 2_000_000;
+
 /// Ground both models. `extra` are atoms that a modification may add: they seed the
 /// reachability like initial atoms.
 pub fn ground(
@@ -571,7 +574,26 @@ pub fn ground(
             };
             for v in &s.variants {
                 let mut bindings = Vec::new();
-                enumerate(v, &facts, nobj, &mut |b| bindings.push(b.to_vec()));
+                let room = MAX_GROUND_ACTIONS.saturating_sub(raw[0].len() + raw[1].len());
+                enumerate(v, &facts, nobj, &mut |b| {
+                    if bindings.len() <= room {
+                        bindings.push(b.to_vec())
+                    }
+                });
+                if bindings.len() > room {
+                    errs.push(
+                        Diagnostic::at(
+                            &s.source,
+                            s.action.name.span,
+                            format!(
+                                "grounding gives more than {MAX_GROUND_ACTIONS} ground actions"
+                            ),
+                        )
+                        .label("this action's instances pass the cap")
+                        .help("the problem is too large to ground here; give fewer objects"),
+                    );
+                    return Err(errs);
+                }
                 for b in bindings {
                     let mut scope = Scope::new(&[], u, false);
                     for (i, p) in s.action.params.iter().enumerate() {
