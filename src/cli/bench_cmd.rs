@@ -93,7 +93,8 @@ fn measure(group: &str, name: &str, pair: Pair, methods: &[Method], limit: Durat
     let pair = Arc::new(pair);
     let mut times = Vec::new();
     let mut cheapest = Design::empty();
-    let mut note = String::new();
+    let mut outcome = String::new();
+    let mut failures: Vec<String> = Vec::new();
     for &m in methods {
         let cancel = Arc::new(AtomicBool::new(false));
         let e = ExplicitEngine::new(
@@ -127,19 +128,21 @@ fn measure(group: &str, name: &str, pair: Pair, methods: &[Method], limit: Durat
         let _ = timer.join();
         match r {
             Ok(res) => {
-                if let Outcome::Found { cost, designs } = &res.outcome {
-                    if m == Method::Auto || note.is_empty() {
-                        cheapest = designs[0].design.clone();
-                        note = format!("cost {cost}, {} checked", res.designs_checked);
-                    }
-                } else if note.is_empty() {
-                    note = "no design".into();
+                // The note tells the outcome of the first method that finished.
+                if outcome.is_empty() {
+                    outcome = match &res.outcome {
+                        Outcome::Found { cost, designs } => {
+                            cheapest = designs[0].design.clone();
+                            format!("cost {cost}, {} checked by {}", res.designs_checked, m.name())
+                        }
+                        Outcome::None(reason) => format!("no design ({})", reason.name()),
+                    };
                 }
                 times.push(Cell::Took(t));
             }
             Err(SearchError::Engine(EngineError::Cancelled)) => times.push(Cell::OverLimit),
             Err(err) => {
-                note = format!("{}: {err}", m.name());
+                failures.push(format!("{}: {err}", m.name()));
                 times.push(Cell::Failed);
             }
         }
@@ -158,7 +161,7 @@ fn measure(group: &str, name: &str, pair: Pair, methods: &[Method], limit: Durat
         group: group.into(),
         name: name.into(),
         times,
-        note,
+        note: std::iter::once(outcome).chain(failures).filter(|s| !s.is_empty()).collect::<Vec<_>>().join("; "),
     }
 }
 
