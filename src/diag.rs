@@ -149,6 +149,20 @@ impl Diagnostic {
         } else {
             Renderer::plain()
         };
+        if self.location.is_none() && self.notes.is_empty() {
+            // Nothing to point at: the renderer would draw an empty gutter before the help.
+            let mut out = renderer.render(&[Group::with_title(
+                Level::ERROR.primary_title(self.message.as_str()),
+            )]);
+            if let Some(help) = &self.help {
+                out.push('\n');
+                out.push_str(
+                    &renderer
+                        .render(&[Group::with_title(Level::HELP.primary_title(help.as_str()))]),
+                );
+            }
+            return out;
+        }
         let paths: Vec<String> = std::iter::once(self.location.as_ref().map(|(s, _)| s))
             .flatten()
             .chain(self.notes.iter().map(|n| &n.source))

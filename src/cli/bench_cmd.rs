@@ -133,7 +133,11 @@ fn measure(group: &str, name: &str, pair: Pair, methods: &[Method], limit: Durat
                     outcome = match &res.outcome {
                         Outcome::Found { cost, designs } => {
                             cheapest = designs[0].design.clone();
-                            format!("cost {cost}, {} checked by {}", res.designs_checked, m.name())
+                            format!(
+                                "cost {cost}, {} checked by {}",
+                                res.designs_checked,
+                                m.name()
+                            )
                         }
                         Outcome::None(reason) => format!("no design ({})", reason.name()),
                     };
@@ -161,7 +165,11 @@ fn measure(group: &str, name: &str, pair: Pair, methods: &[Method], limit: Durat
         group: group.into(),
         name: name.into(),
         times,
-        note: std::iter::once(outcome).chain(failures).filter(|s| !s.is_empty()).collect::<Vec<_>>().join("; "),
+        note: std::iter::once(outcome)
+            .chain(failures)
+            .filter(|s| !s.is_empty())
+            .collect::<Vec<_>>()
+            .join("; "),
     }
 }
 

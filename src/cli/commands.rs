@@ -71,7 +71,17 @@ pub fn run(cli: Cli) -> i32 {
 
 /// The explorer, on a pair or (with none) on the greenhouse sample built into the binary.
 fn explore(pair: Option<std::path::PathBuf>, theme: Option<String>) -> Result<(), Failure> {
+    need_terminal()?;
     gsd::tui::run(pair, theme).map_err(tui_failure)
+}
+
+fn need_terminal() -> Result<(), Failure> {
+    if std::io::stdout().is_terminal() && std::io::stdin().is_terminal() {
+        return Ok(());
+    }
+    Err(Diagnostic::plain("the explorer needs a terminal")
+        .help("run it in a terminal, or use `gsd bounds` / `gsd design` in scripts")
+        .into())
 }
 
 /// `gsd tui` with the files given directly or another candidate set: load here, explore there.
@@ -81,6 +91,7 @@ fn explore_args(args: &PairArgs, theme: Option<String>) -> Result<(), Failure> {
     if !direct && args.candidates == "default" {
         return explore(args.pair.clone(), theme);
     }
+    need_terminal()?;
     gsd::tui::run_pair(load(args)?, theme).map_err(tui_failure)
 }
 
