@@ -124,3 +124,56 @@ fn all_methods_agree_with_brute_force_on_random_design_problems() {
         "found {found}, ties {ties}, none: bounds {none_bounds}, unsolvable {none_unsolvable}"
     );
 }
+
+/// The search stops when its cancellation flag is set, also inside a model's search: a
+/// Logistics pair of the paper's set where no design qualifies (every subset is searched,
+/// several seconds of work) is cancelled shortly after it starts.
+#[test]
+fn a_running_search_stops_when_cancelled() {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/paper-benchmarks/Logistics");
+    if !dir.is_dir() {
+        common::say_skipped(&format!("{} not found", dir.display()));
+        return;
+    }
+    let mut pair = gsd::pair::load_files(gsd::pair::paper_pair_files(&dir, 1, 2), &gsd::pair::Disk)
+        .expect("loads");
+    let restore = gsd::pair::restore_human_candidates(&pair.grounding);
+    pair.set_modifications(restore);
+    for method in [Method::Auto, Method::Main] {
+        let cancel = Arc::new(AtomicBool::new(false));
+        let engine = ExplicitEngine::new(
+            Arc::new(pair.clone()),
+            Limits {
+                cancel: Some(cancel.clone()),
+                ..Limits::default()
+            },
+        );
+        let cfg = SearchConfig {
+            method,
+            cancel: Some(cancel.clone()),
+            ..Default::default()
+        };
+        let setter = {
+            let cancel = cancel.clone();
+            std::thread::spawn(move || {
+                std::thread::sleep(std::time::Duration::from_millis(50));
+                cancel.store(true, Ordering::Relaxed);
+            })
+        };
+        let r = design::search(&engine, &cfg, &mut |_| {});
+        setter.join().expect("setter");
+        assert!(
+            matches!(
+                r,
+                Err(design::SearchError::Engine(
+                    gsd::engine::EngineError::Cancelled
+                ))
+            ),
+            "{}: {:?}",
+            method.name(),
+            r.map(|r| r.outcome)
+        );
+    }
+}
