@@ -88,13 +88,6 @@ impl Design {
         }
         Design(v)
     }
-    pub fn with(&self, id: u32) -> Design {
-        if self.contains(id) {
-            self.clone()
-        } else {
-            self.toggled(id)
-        }
-    }
 }
 
 /// Limit on a bound in the design search: a number, or `any`.
@@ -311,7 +304,7 @@ fn atom_in_manifest(
         return None;
     }
     match items.as_slice() {
-        [one @ pddl::sexp::Sexp::List(l, span)] if !l.is_empty() => {
+        [pddl::sexp::Sexp::List(l, span)] if !l.is_empty() => {
             let pred = l[0].as_atom().filter(|p| !p.starts_with('?'))?;
             let mut args = Vec::new();
             for a in &l[1..] {
@@ -329,7 +322,6 @@ fn atom_in_manifest(
                     }
                 }
             }
-            let _ = one;
             Some(AtomExpr {
                 predicate: pddl::Name {
                     name: pred.to_string(),

@@ -190,7 +190,8 @@ fn check(args: &PairArgs) -> Result<(), Failure> {
 /// Atoms whose value can differ between some state of one model and some state of the other:
 /// the initial differences plus every atom either model's actions can change.
 fn diff(args: &PairArgs, as_json: bool) -> Result<(), Failure> {
-    let pair = load(args)?;
+    let eng = engine(args, load(args)?);
+    let pair = eng.pair();
     let g = &pair.grounding;
     let t = &g.table;
     let (r, h) = (pair.model_init(Side::Robot), pair.model_init(Side::Human));
@@ -206,7 +207,6 @@ fn diff(args: &PairArgs, as_json: bool) -> Result<(), Failure> {
         .collect();
     // Exact: an atom can differ between a human final state and a robot final state iff it
     // is true in some final state of one model and false in some final state of the other.
-    let eng = engine(args, pair.clone());
     let design = gsd::pair::Design::empty();
     let finals = [Side::Human, Side::Robot].map(|side| eng.final_states(side, &design));
     let finals = match finals {

@@ -6,7 +6,7 @@
 //! (an upper bound) prune whole runs of pairs.
 
 use super::bits;
-use std::collections::HashSet;
+use std::collections::HashMap;
 
 /// Flat storage of `n` states of `words` words each.
 #[derive(Clone, Debug, Default)]
@@ -52,12 +52,9 @@ pub fn min_divergence(human: &StateSet, robot: &StateSet) -> Option<Extreme> {
     if human.is_empty() || robot.is_empty() {
         return None;
     }
-    let robot_index: HashSet<&[u64]> = (0..robot.len()).map(|i| robot.get(i)).collect();
+    let robot_index: HashMap<&[u64], usize> = (0..robot.len()).map(|i| (robot.get(i), i)).collect();
     for h in 0..human.len() {
-        if robot_index.contains(human.get(h)) {
-            let r = (0..robot.len())
-                .find(|&r| robot.get(r) == human.get(h))
-                .expect("present");
+        if let Some(&r) = robot_index.get(human.get(h)) {
             return Some((h, r, 0));
         }
     }

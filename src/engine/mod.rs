@@ -277,10 +277,6 @@ impl ExplicitEngine {
         }
     }
 
-    pub fn pair_arc(&self) -> &Arc<Pair> {
-        &self.pair
-    }
-
     fn compute(&self, side: Side, init: &[AtomId]) -> Result<FinalStates, EngineError> {
         let g = &self.pair.grounding;
         let model = g.model(side);

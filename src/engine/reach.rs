@@ -64,10 +64,6 @@ impl StateStore {
         let h = self.hasher.hash_one(state);
         self.table.find(h, |&id| self.get(id) == state).copied()
     }
-    /// Bytes used, roughly.
-    pub fn bytes(&self) -> usize {
-        self.arena.capacity() * 8 + self.table.capacity() * 5
-    }
 }
 
 /// Every state reachable from a task's initial state.

@@ -166,30 +166,22 @@ impl StateTask {
     pub fn goal_relaxed_reachable(&self) -> bool {
         let covers = |have: &[u64], need: &[u64]| have.iter().zip(need).all(|(h, n)| h & n == *n);
         let mut have = self.init.clone();
-        let mut used = vec![false; self.actions.len()];
         loop {
-            let mut grew = false;
-            for (i, a) in self.actions.iter().enumerate() {
-                if !covers(&have, &a.pre_pos) {
-                    continue;
-                }
-                let before = have.clone();
-                if !used[i] {
-                    used[i] = true;
-                    for (h, x) in have.iter_mut().zip(&a.add) {
+            let before = have.clone();
+            for a in self.actions.iter().filter(|a| covers(&before, &a.pre_pos)) {
+                let effects = std::iter::once(&a.add).chain(
+                    a.cond
+                        .iter()
+                        .filter(|c| covers(&before, &c.pos))
+                        .map(|c| &c.add),
+                );
+                for add in effects {
+                    for (h, x) in have.iter_mut().zip(add) {
                         *h |= x;
                     }
                 }
-                for c in &a.cond {
-                    if covers(&have, &c.pos) {
-                        for (h, x) in have.iter_mut().zip(&c.add) {
-                            *h |= x;
-                        }
-                    }
-                }
-                grew |= have != before;
             }
-            if !grew {
+            if have == before {
                 break;
             }
         }

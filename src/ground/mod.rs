@@ -65,8 +65,6 @@ struct Variant {
 
 struct Schema<'a> {
     side: Side,
-    name: String,
-    params: usize,
     variants: Vec<Variant>,
     action: &'a crate::pddl::Action,
     source: Arc<Source>,
@@ -149,8 +147,6 @@ fn lift_schemas<'a>(
         }
         out.push(Schema {
             side,
-            name: a.name.name.clone(),
-            params: a.params.len(),
             variants,
             action: a,
             source: d.source.clone(),
@@ -609,8 +605,8 @@ pub fn ground(
                         errs.push(d);
                         return Err(errs);
                     }
-                    let mut name = format!("({}", s.name);
-                    for o in b.iter().take(s.params) {
+                    let mut name = format!("({}", s.action.name.name);
+                    for o in b.iter().take(s.action.params.len()) {
                         name.push(' ');
                         name.push_str(&u.symbols.objects[o.unwrap_or(0) as usize]);
                     }

@@ -28,18 +28,6 @@ impl Symbols {
         s.push(')');
         s
     }
-    pub fn predicate(&self, name: &str) -> Option<u32> {
-        self.predicates
-            .iter()
-            .position(|p| p == name)
-            .map(|i| i as u32)
-    }
-    pub fn object(&self, name: &str) -> Option<u32> {
-        self.objects
-            .iter()
-            .position(|p| p == name)
-            .map(|i| i as u32)
-    }
 }
 
 /// Every ground atom of both models (SPEC §1: F), static atoms included.
@@ -158,17 +146,6 @@ pub struct GroundAction {
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Goal {
     pub disjuncts: Vec<(Vec<AtomId>, Vec<AtomId>)>,
-}
-
-impl Goal {
-    pub fn is_conjunctive(&self) -> bool {
-        self.disjuncts.len() == 1
-    }
-    pub fn holds(&self, has: impl Fn(AtomId) -> bool) -> bool {
-        self.disjuncts
-            .iter()
-            .any(|(p, n)| p.iter().all(|&a| has(a)) && n.iter().all(|&a| !has(a)))
-    }
 }
 
 /// One grounded model (robot's or human's) over the shared table.
