@@ -7,6 +7,7 @@
 pub mod bits;
 pub mod divergence;
 pub mod reach;
+pub mod successors;
 pub mod symbolic;
 pub mod task;
 

@@ -95,6 +95,7 @@ impl Reach {
         }
         let mut next = vec![0u64; task.words];
         let mut cur = vec![0u64; task.words];
+        let mut applicable = Vec::new();
         let mut i = 0usize;
         while i < store.len() {
             if i.is_multiple_of(4096) && cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
@@ -104,10 +105,9 @@ impl Reach {
             if task.is_goal(&cur) {
                 goals.push(i as u32);
             }
-            for a in &task.actions {
-                if !StateTask::applicable(a, &cur) {
-                    continue;
-                }
+            task.applicable_actions(&cur, &mut applicable);
+            for &ai in &applicable {
+                let a = &task.actions[ai as usize];
                 StateTask::apply(a, &cur, &mut next);
                 let (_, new) = store.insert(&next);
                 if new {

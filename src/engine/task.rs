@@ -2,6 +2,7 @@
 //! bit masks over the state variables. This is the successor generator's input.
 
 use super::bits::{self, words_for};
+use super::successors::SuccessorGenerator;
 use crate::ground::{AtomId, FluentTable, GroundModel};
 
 #[derive(Clone, Debug)]
@@ -34,6 +35,7 @@ pub struct StateTask {
     pub goal: Vec<(Vec<u64>, Vec<u64>)>,
     /// The static atoms true in this initial state (the same in every reachable state).
     pub static_true: Vec<AtomId>,
+    pub successors: SuccessorGenerator,
 }
 
 impl StateTask {
@@ -117,10 +119,16 @@ impl StateTask {
         StateTask {
             words,
             init: init_mask,
+            successors: SuccessorGenerator::new(table.num_vars(), &actions),
             actions,
             goal,
             static_true,
         }
+    }
+
+    /// Indices into `self.actions` of the actions applicable in `s`, ascending.
+    pub fn applicable_actions(&self, s: &[u64], out: &mut Vec<u32>) {
+        self.successors.applicable(s, out)
     }
 
     #[inline]

@@ -98,6 +98,7 @@ pub fn search(
     open.push((Reverse(0), 0));
     let mut cur = vec![0u64; task.words];
     let mut next = vec![0u64; task.words];
+    let mut applicable = Vec::new();
     let mut expanded = 0usize;
     while let Some((Reverse(cost), id)) = open.pop() {
         let i = id as usize;
@@ -121,10 +122,9 @@ pub fn search(
                 states: store.len(),
             });
         }
-        for a in &task.actions {
-            if !StateTask::applicable(a, &cur) {
-                continue;
-            }
+        task.applicable_actions(&cur, &mut applicable);
+        for &ai in &applicable {
+            let a = &task.actions[ai as usize];
             StateTask::apply(a, &cur, &mut next);
             let ng = cost.saturating_add(a.cost);
             let (nid, new) = store.insert(&next);
