@@ -72,9 +72,9 @@ fn all_methods_agree_with_brute_force_on_random_design_problems() {
         if pair.modifications.is_empty() {
             continue;
         }
-        let engine = ExplicitEngine::new(Arc::new(pair), Limits::default());
+        let pair = Arc::new(pair);
         let (l, k) = limits[seed as usize % limits.len()];
-        let want = brute_force(&engine, l, k);
+        let want = brute_force(&ExplicitEngine::new(pair.clone(), Limits::default()), l, k);
         problems += 1;
         match &want {
             Ok((_, set)) => {
@@ -85,6 +85,9 @@ fn all_methods_agree_with_brute_force_on_random_design_problems() {
             Err(NoneReason::Unsolvable) => none_unsolvable += 1,
         }
         for method in Method::ALL {
+            // A fresh engine per method: a cache filled by another method would hide how
+            // this one searches (auto's searches that stop early are never cached).
+            let engine = ExplicitEngine::new(pair.clone(), Limits::default());
             let cfg = SearchConfig {
                 max_lower: l,
                 max_upper: k,

@@ -7,7 +7,8 @@
 //!   plans in the design compilation `M^λ_U` (see [`paper`]);
 //! - [`Method::Auto`] is the same cost-ordered walk as naive, but the inner test is
 //!   decomposed (MnGD = 0 iff the two final-state sets intersect, and no MxGD is computed
-//!   for a design whose MnGD already fails) and reachable sets are shared across designs
+//!   for a design whose MnGD already fails), the human's search stops at its first final
+//!   state that breaks a finite MxGD limit, and reachable sets are shared across designs
 //!   through the engine's cache keyed by initial state.
 
 mod order;
@@ -229,10 +230,28 @@ fn qualifies(
 ) -> Result<Option<(usize, usize)>, SearchError> {
     if decomposed {
         // The inner step decomposed: final-state sets first, MnGD = 0 iff they intersect;
-        // MxGD only for a design whose MnGD passes.
-        let h = engine.final_states(Side::Human, d)?;
+        // MxGD only for a design whose MnGD passes. With a finite `k`, the human's search
+        // stops at its first final state farther than `k` from one of the robot's: the
+        // design fails whatever the rest of the set holds.
         let r = engine.final_states(Side::Robot, d)?;
-        if h.is_empty() || r.is_empty() {
+        if r.is_empty() {
+            return Ok(None);
+        }
+        let h = match cfg.max_upper {
+            Limit::Any => engine.final_states(Side::Human, d)?,
+            Limit::AtMost(k) => {
+                let k = u32::try_from(k).unwrap_or(u32::MAX - 1);
+                match engine.final_states_within(Side::Human, d, &r.set, k)? {
+                    Some(h) => h,
+                    None => {
+                        // The human reached a final state, so both models have a plan.
+                        *solvable = true;
+                        return Ok(None);
+                    }
+                }
+            }
+        };
+        if h.is_empty() {
             return Ok(None);
         }
         *solvable = true;

@@ -168,6 +168,19 @@ pub trait Engine: Send + Sync {
         design: &Design,
         index: usize,
     ) -> Result<Vec<String>, EngineError>;
+    /// `final_states(side, design)` if each of its states is within `max_upper` of each state
+    /// of `other`, else `None`. An engine may stop searching at the first final state that is
+    /// not: the design search asks this when only designs with MxGD ≤ `max_upper` count.
+    fn final_states_within(
+        &self,
+        side: Side,
+        design: &Design,
+        other: &StateSet,
+        max_upper: u32,
+    ) -> Result<Option<Arc<FinalStates>>, EngineError> {
+        let f = self.final_states(side, design)?;
+        Ok(divergence::all_within(&f.set, other, max_upper).then_some(f))
+    }
     /// Both bounds with witnesses.
     fn bounds(&self, design: &Design) -> Result<Bounds, EngineError> {
         let h = self.final_states(Side::Human, design)?;
@@ -278,7 +291,15 @@ impl ExplicitEngine {
         }
     }
 
-    fn compute(&self, side: Side, init: &[AtomId]) -> Result<FinalStates, EngineError> {
+    /// `RG` of one side from `init`. With `within = Some((other, k))`, the explicit search
+    /// stops at the first final state farther than `k` from a state of `other` and returns
+    /// `None`.
+    fn compute(
+        &self,
+        side: Side,
+        init: &[AtomId],
+        within: Option<(&StateSet, u32)>,
+    ) -> Result<Option<FinalStates>, EngineError> {
         let g = &self.pair.grounding;
         let model = g.model(side);
         let task = StateTask::new(&g.table, model, init);
@@ -288,39 +309,68 @@ impl ExplicitEngine {
         };
         let cancel = self.limits.cancel.as_deref();
         let max = self.limits.max_states;
-        let explicit = if self.limits.reachability == Reachability::Symbolic
-            && symbolic::supports(&g.table, model)
-        {
-            None
-        } else {
-            Some(Reach::explore(&task, max, cancel).map_err(interrupt)?)
-        };
-        let (search, goal_words): (Search, Vec<Vec<u64>>) = match explicit {
-            Some(r) => {
-                let goals = r.goals.iter().map(|&id| r.store.get(id).to_vec()).collect();
-                (Search::Explicit(r), goals)
-            }
-            None => {
-                let s = SymReach::explore(&g.table, &task, max, cancel).map_err(interrupt)?;
-                if s.count_goal_states() > max as f64 {
-                    return Err(EngineError::StateLimit { side, limit: max });
-                }
-                let goals = s.goal_states(task.words);
-                (Search::Symbolic(s, goals.clone()), goals)
-            }
-        };
         let fw = bits::words_for(g.table.len());
-        let mut set = StateSet::new(fw);
         let base = bits::from_indices(fw, task.static_true.iter().map(|&a| a as usize));
-        let mut full = base.clone();
-        for w in &goal_words {
+        // A state over the variables, as a state over F (static atoms of this init added).
+        let to_full = |w: &[u64], full: &mut Vec<u64>| {
             full.copy_from_slice(&base);
             for v in bits::ones(w) {
-                bits::set(&mut full, g.table.atom_of_var[v] as usize);
+                bits::set(full, g.table.atom_of_var[v] as usize);
             }
+        };
+        let symbolic = self.limits.reachability == Reachability::Symbolic
+            && symbolic::supports(&g.table, model);
+        let (search, goal_words): (Search, Vec<Vec<u64>>) = if symbolic {
+            let s = SymReach::explore(&g.table, &task, max, cancel).map_err(interrupt)?;
+            if s.count_goal_states() > max as f64 {
+                return Err(EngineError::StateLimit { side, limit: max });
+            }
+            let goals = s.goal_states(task.words);
+            (Search::Symbolic(s, goals.clone()), goals)
+        } else {
+            let mut full = base.clone();
+            let mut keep_going = |w: &[u64]| {
+                within.is_none_or(|(other, k)| {
+                    to_full(w, &mut full);
+                    (0..other.len()).all(|j| bits::distance_capped(&full, other.get(j), k + 1) <= k)
+                })
+            };
+            let Some(r) =
+                Reach::explore_until(&task, max, cancel, &mut keep_going).map_err(interrupt)?
+            else {
+                return Ok(None);
+            };
+            let goals = r.goals.iter().map(|&id| r.store.get(id).to_vec()).collect();
+            (Search::Explicit(r), goals)
+        };
+        let mut set = StateSet::new(fw);
+        let mut full = base.clone();
+        for w in &goal_words {
+            to_full(w, &mut full);
             set.push(&full);
         }
-        Ok(FinalStates { set, search })
+        Ok(Some(FinalStates { set, search }))
+    }
+
+    fn key(&self, side: Side, design: &Design) -> CacheKey {
+        let init = self.pair.initial_state(side, design);
+        (if self.same_model { 0 } else { 1 + side as u8 }, init)
+    }
+
+    fn cached(&self, key: &CacheKey) -> Result<Option<Arc<FinalStates>>, EngineError> {
+        let cache = self.cache.lock().map_err(|_| EngineError::Cancelled)?;
+        Ok(cache.get(key).cloned())
+    }
+
+    fn remember(&self, key: CacheKey, f: FinalStates) -> Result<Arc<FinalStates>, EngineError> {
+        let f = Arc::new(f);
+        let mut cache = self.cache.lock().map_err(|_| EngineError::Cancelled)?;
+        let held: usize = cache.values().map(|f| f.explored()).sum();
+        if held + f.explored() > CACHE_STATE_BUDGET {
+            cache.clear();
+        }
+        cache.insert(key, f.clone());
+        Ok(f)
     }
 }
 
@@ -332,24 +382,34 @@ impl Engine for ExplicitEngine {
         &self.pair
     }
     fn final_states(&self, side: Side, design: &Design) -> Result<Arc<FinalStates>, EngineError> {
-        let init = self.pair.initial_state(side, design);
-        let key = (if self.same_model { 0 } else { 1 + side as u8 }, init);
-        if let Some(f) = self
-            .cache
-            .lock()
-            .map_err(|_| EngineError::Cancelled)?
-            .get(&key)
-        {
-            return Ok(f.clone());
+        let key = self.key(side, design);
+        if let Some(f) = self.cached(&key)? {
+            return Ok(f);
         }
-        let f = Arc::new(self.compute(side, &key.1)?);
-        let mut cache = self.cache.lock().map_err(|_| EngineError::Cancelled)?;
-        let held: usize = cache.values().map(|f| f.explored()).sum();
-        if held + f.explored() > CACHE_STATE_BUDGET {
-            cache.clear();
+        match self.compute(side, &key.1, None)? {
+            Some(f) => self.remember(key, f),
+            None => unreachable!("a search without a limit runs to the end"),
         }
-        cache.insert(key, f.clone());
-        Ok(f)
+    }
+    fn final_states_within(
+        &self,
+        side: Side,
+        design: &Design,
+        other: &StateSet,
+        max_upper: u32,
+    ) -> Result<Option<Arc<FinalStates>>, EngineError> {
+        let key = self.key(side, design);
+        if let Some(f) = self.cached(&key)? {
+            return Ok(divergence::all_within(&f.set, other, max_upper).then_some(f));
+        }
+        // A search stopped early is not cached: its set is incomplete.
+        match self.compute(side, &key.1, Some((other, max_upper)))? {
+            Some(f) => {
+                let f = self.remember(key, f)?;
+                Ok(divergence::all_within(&f.set, other, max_upper).then_some(f))
+            }
+            None => Ok(None),
+        }
     }
     fn plan_to(
         &self,

@@ -81,17 +81,29 @@ impl Reach {
         max_states: usize,
         cancel: Option<&AtomicBool>,
     ) -> Result<Reach, Interrupt> {
+        let finished = Self::explore_until(task, max_states, cancel, &mut |_| true)?;
+        Ok(finished.expect("the search only stops early when told to"))
+    }
+
+    /// As [`Reach::explore`], but each goal state is shown to `keep_going` as soon as it is
+    /// found; when that returns false the search stops and returns `None`.
+    pub fn explore_until(
+        task: &StateTask,
+        max_states: usize,
+        cancel: Option<&AtomicBool>,
+        keep_going: &mut dyn FnMut(&[u64]) -> bool,
+    ) -> Result<Option<Reach>, Interrupt> {
         let mut store = StateStore::new(task.words);
         let mut parent = Vec::new();
         let mut goals = Vec::new();
         store.insert(&task.init);
         parent.push((0u32, u32::MAX));
         if !task.goal_relaxed_reachable() {
-            return Ok(Reach {
+            return Ok(Some(Reach {
                 store,
                 parent,
                 goals,
-            });
+            }));
         }
         let mut next = vec![0u64; task.words];
         let mut cur = vec![0u64; task.words];
@@ -104,6 +116,9 @@ impl Reach {
             cur.copy_from_slice(store.get(i as u32));
             if task.is_goal(&cur) {
                 goals.push(i as u32);
+                if !keep_going(&cur) {
+                    return Ok(None);
+                }
             }
             task.applicable_actions(&cur, &mut applicable);
             for &ai in &applicable {
@@ -119,11 +134,11 @@ impl Reach {
             }
             i += 1;
         }
-        Ok(Reach {
+        Ok(Some(Reach {
             store,
             parent,
             goals,
-        })
+        }))
     }
 
     /// Actions (indices into the ground model) of a shortest path from the root to `id`.
