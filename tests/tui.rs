@@ -382,6 +382,19 @@ fn new_candidate_on_an_atom_is_written_as_a_manifest_the_loader_accepts() {
     let expected = bounds_of(&with, &[name]);
     assert_eq!(app.bounds(), Some(&expected));
 
+    // Unwritten work: the first `q` says what would be lost, another key cancels the quit,
+    // and only `q` twice in a row quits.
+    app.key(KeyCode::Char('q'));
+    assert!(!app.should_quit(), "asks before dropping a new candidate");
+    let said = app.notice().map(|n| n.text.clone()).unwrap_or_default();
+    assert!(
+        said.contains("1 new candidate") && said.contains(name),
+        "{said}"
+    );
+    app.key(KeyCode::Char('j'));
+    app.key(KeyCode::Char('q'));
+    assert!(!app.should_quit(), "a key between the two presses cancels");
+
     // `w`: replace the proposed path, write, and read the manifest back.
     let dir = tempfile::tempdir().expect("temp dir");
     let out = dir.path().join("pair.toml");
@@ -412,6 +425,10 @@ fn new_candidate_on_an_atom_is_written_as_a_manifest_the_loader_accepts() {
     app.key(KeyCode::Esc);
     assert!(app.overlay().is_none());
     assert_eq!(std::fs::read_to_string(&out).expect("read"), text);
+
+    // Everything is written now: one `q` quits.
+    app.key(KeyCode::Char('q'));
+    assert!(app.should_quit(), "{:?}", app.notice());
 }
 
 #[test]

@@ -60,6 +60,11 @@ pub struct App {
     pub(crate) notice: Option<Notice>,
     /// Where `w` last wrote; proposed again next time.
     pub(crate) last_write: Option<PathBuf>,
+    /// The new candidates and the design as last written (or as loaded): `q` asks before
+    /// quitting when the work differs from it.
+    pub(crate) saved: (Vec<Extra>, Design),
+    /// `q` was pressed once with unsaved work; a second `q` quits.
+    pub(crate) quit_asked: bool,
     pub(crate) quit: bool,
     pub(crate) clock: Clock,
     pub(crate) max_states: usize,
@@ -136,6 +141,8 @@ impl App {
             size: opts.size,
             notice: None,
             last_write: None,
+            saved: (Vec::new(), Design::empty()),
+            quit_asked: false,
             quit: false,
             clock: opts.clock,
             max_states: opts.max_states,
@@ -512,6 +519,26 @@ impl App {
     }
 
     // ----- misc -----
+
+    /// What would be lost by quitting now, in words; `None` when everything is written.
+    pub(crate) fn unsaved(&self) -> Option<String> {
+        let mut parts = Vec::new();
+        let new = self
+            .extras
+            .iter()
+            .filter(|e| !self.saved.0.contains(e))
+            .count();
+        if new > 0 {
+            parts.push(format!(
+                "{new} new candidate{}",
+                if new == 1 { "" } else { "s" }
+            ));
+        }
+        if self.design != self.saved.1 && !self.design.is_empty() {
+            parts.push(format!("the design {{{}}}", self.design_names().join(", ")));
+        }
+        (!parts.is_empty()).then(|| parts.join(" and "))
+    }
 
     pub(crate) fn say(&mut self, text: impl Into<String>) {
         self.notice = Some(Notice {

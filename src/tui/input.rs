@@ -28,6 +28,9 @@ impl App {
             return;
         };
         self.notice = None;
+        if action != Action::Quit {
+            self.quit_asked = false;
+        }
         self.act(action);
     }
 
@@ -91,7 +94,15 @@ impl App {
             Action::Theme => self.next_theme(),
             Action::Explain => self.overlay = Some(Overlay::Explain { scroll: 0 }),
             Action::Help => self.overlay = Some(Overlay::Help { scroll: 0 }),
-            Action::Quit => self.quit = true,
+            Action::Quit => match self.unsaved() {
+                Some(work) if !self.quit_asked => {
+                    self.quit_asked = true;
+                    self.say(format!(
+                        "q again quits without writing · w writes · not written: {work}"
+                    ));
+                }
+                _ => self.quit = true,
+            },
             Action::SwitchBound => {
                 self.witness_scroll = 0;
                 self.bound = match self.bound {
@@ -365,6 +376,7 @@ impl App {
             }
         }
         self.last_write = Some(out.clone());
+        self.saved = (self.extras.clone(), self.design.clone());
         let mut msg = format!("wrote {}", out.display());
         if !self.design.is_empty() {
             let args: Vec<String> = self

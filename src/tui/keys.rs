@@ -211,7 +211,7 @@ pub const BINDINGS: &[Binding] = &[
         keys: &[(KeyCode::Char('q'), NONE), (KeyCode::Char('c'), CTRL)],
         label: "q C-c",
         action: Action::Quit,
-        help: "quit",
+        help: "quit (asks once more while work is not written)",
     },
 ];
 
