@@ -66,6 +66,10 @@ pub enum Command {
         /// Apply a modification by name (repeatable).
         #[arg(long = "apply", value_name = "NAME")]
         apply: Vec<String>,
+        /// Which plans' final states count (SPEC §6): `all` (the paper's), `optimal` (GD*),
+        /// `cost:C` (plans of cost at most C) or `slack:S` (at most the optimum plus S).
+        #[arg(long, value_name = "SET", default_value = "all")]
+        plans: String,
         /// Print JSON (the shapes are in docs/formats.md).
         #[arg(long)]
         json: bool,
@@ -87,6 +91,10 @@ pub enum Command {
         /// Every cheapest design, not just one.
         #[arg(long)]
         all: bool,
+        /// Which plans' final states count (SPEC §6): `all` (the paper's), `optimal` (GD*),
+        /// `cost:C` (plans of cost at most C) or `slack:S` (at most the optimum plus S).
+        #[arg(long, value_name = "SET", default_value = "all")]
+        plans: String,
         /// Print JSON (see docs/design-search.md).
         #[arg(long)]
         json: bool,

@@ -1,7 +1,9 @@
 use super::args::{Cli, Command, PairArgs};
 use super::{EXIT_BAD_INPUT, EXIT_LIMIT};
 use gsd::diag::{Diagnostic, Diagnostics};
-use gsd::engine::{Bounds, Engine, EngineError, ExplicitEngine, Limits, Reachability, Witness};
+use gsd::engine::{
+    Bounds, Engine, EngineError, ExplicitEngine, Limits, PlanSet, Reachability, Witness,
+};
 use gsd::ground::Side;
 use gsd::pair::{self, Disk, Pair, PairFiles};
 use serde_json::{Value, json};
@@ -34,13 +36,19 @@ pub fn run(cli: Cli) -> i32 {
     let result = match cli.command {
         Some(Command::Check { pair }) => check(&pair),
         Some(Command::Diff { pair, json }) => diff(&pair, json),
-        Some(Command::Bounds { pair, apply, json }) => bounds(&pair, &apply, json),
+        Some(Command::Bounds {
+            pair,
+            apply,
+            plans,
+            json,
+        }) => bounds(&pair, &apply, &plans, json),
         Some(Command::Design {
             pair,
             max_lower,
             max_upper,
             method,
             all,
+            plans,
             json,
         }) => super::design_cmd::run(
             &pair,
@@ -48,6 +56,7 @@ pub fn run(cli: Cli) -> i32 {
             max_upper.as_deref(),
             &method,
             all,
+            &plans,
             json,
         ),
         Some(Command::Compile(a)) => super::compile_cmd::run(&a),
@@ -155,7 +164,18 @@ pub fn limits(args: &PairArgs) -> Limits {
         max_states: args.max_states,
         cancel: None,
         reachability,
+        plans: PlanSet::All,
     }
+}
+
+/// `--plans`: which plans' final states count.
+pub fn plan_set(flag: &str) -> Result<PlanSet, Failure> {
+    PlanSet::parse(flag).ok_or_else(|| {
+        Diagnostic::plain(format!(
+            "--plans expects `all`, `optimal`, `cost:N` or `slack:N` (N a non-negative integer), found `{flag}`"
+        ))
+        .into()
+    })
 }
 
 fn check(args: &PairArgs) -> Result<(), Failure> {
@@ -281,19 +301,31 @@ pub fn bounds_json(pair: &Pair, b: &Bounds, applied: &[String]) -> Value {
     })
 }
 
-fn bounds(args: &PairArgs, apply: &[String], as_json: bool) -> Result<(), Failure> {
+fn bounds(args: &PairArgs, apply: &[String], plans: &str, as_json: bool) -> Result<(), Failure> {
+    let plans = plan_set(plans)?;
     let pair = load(args)?;
     let design = pair.design_from_names(apply)?;
     let applied = pair.design_names(&design);
-    let eng = engine(args, pair);
+    let eng = ExplicitEngine::new(
+        Arc::new(pair),
+        Limits {
+            plans,
+            ..limits(args)
+        },
+    );
     let b = eng.bounds(&design)?;
     let pair = eng.pair();
     if as_json {
-        println!(
-            "{}",
-            serde_json::to_string(&bounds_json(pair, &b, &applied)).unwrap_or_default()
-        );
+        let mut v = bounds_json(pair, &b, &applied);
+        // Only when asked for: the default output keeps the exact shape.
+        if plans != PlanSet::All {
+            v["plans"] = json!(plans.name());
+        }
+        println!("{}", serde_json::to_string(&v).unwrap_or_default());
         return Ok(());
+    }
+    if plans != PlanSet::All {
+        println!("plans counted: {}", plans.name());
     }
     println!(
         "pair {}  design {}",

@@ -4,7 +4,7 @@ use super::args::PairArgs;
 use super::commands::{Failure, load};
 use gsd::design::{self, Method, Outcome, SearchConfig, SearchError, SearchResult};
 use gsd::diag::Diagnostic;
-use gsd::engine::ExplicitEngine;
+use gsd::engine::{ExplicitEngine, Limits};
 use gsd::pair::{Limit, Pair};
 use serde_json::json;
 use std::sync::Arc;
@@ -27,8 +27,10 @@ pub fn run(
     k: Option<&str>,
     method: &str,
     all: bool,
+    plans: &str,
     json: bool,
 ) -> Result<(), Failure> {
+    let plans = super::commands::plan_set(plans)?;
     let pair = load(args)?;
     let cfg = SearchConfig {
         max_lower: limit(l, pair.max_lower, "--max-lower")?,
@@ -38,7 +40,13 @@ pub fn run(
         all,
         ..Default::default()
     };
-    let engine = ExplicitEngine::new(Arc::new(pair), super::commands::limits(args));
+    let engine = ExplicitEngine::new(
+        Arc::new(pair),
+        Limits {
+            plans,
+            ..super::commands::limits(args)
+        },
+    );
     let result = design::search(&engine, &cfg, &mut |_| {}).map_err(|e| match e {
         SearchError::Compile(m) => Failure::Input(Diagnostic::plain(m).into()),
         other => Failure::Limit(other.to_string()),

@@ -14,7 +14,7 @@
 mod order;
 pub mod paper;
 
-use crate::engine::{Engine, EngineError, Status};
+use crate::engine::{Engine, EngineError, PlanSet, Status};
 use crate::ground::Side;
 use crate::pair::{Design, Limit};
 use order::CostOrder;
@@ -208,6 +208,12 @@ pub fn search(
         Method::Naive => walk(engine, cfg, &mut t, false)?,
         Method::Auto => walk(engine, cfg, &mut t, true)?,
         Method::Main | Method::MainFl => {
+            if engine.plans() != PlanSet::All {
+                return Err(SearchError::Compile(format!(
+                    "the paper's compilations range over every plan, not `{}`: use --method auto or naive",
+                    engine.plans().name()
+                )));
+            }
             paper::main(engine, cfg, cfg.method == Method::MainFl, &mut t)?
         }
     };

@@ -159,6 +159,10 @@ impl FinalStates {
 pub trait Engine: Send + Sync {
     fn name(&self) -> &'static str;
     fn pair(&self) -> &Pair;
+    /// Which plans' final states count.
+    fn plans(&self) -> PlanSet {
+        PlanSet::All
+    }
     /// `RG(Λ(M, ξ))` for one side.
     fn final_states(&self, side: Side, design: &Design) -> Result<Arc<FinalStates>, EngineError>;
     /// A shortest plan reaching final state `index` of `final_states(side, design)`.
@@ -243,6 +247,42 @@ pub enum Reachability {
     Symbolic,
 }
 
+/// Which plans' final states the bounds range over (SPEC §6). The paper's, and the
+/// default, is every plan; the others keep a final state by the cost of its cheapest plan
+/// from the model's initial state (action costs from `:action-costs`, else 1 per action).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum PlanSet {
+    #[default]
+    All,
+    /// Optimal plans only: `GD*`.
+    Optimal,
+    /// Plans costing at most this much.
+    CostAtMost(u64),
+    /// Plans costing at most the optimum plus this much (a noisy-rational human).
+    Slack(u64),
+}
+
+impl PlanSet {
+    /// `all`, `optimal`, `cost:N` or `slack:N`.
+    pub fn parse(s: &str) -> Option<PlanSet> {
+        match s.split_once(':') {
+            None if s == "all" => Some(PlanSet::All),
+            None if s == "optimal" => Some(PlanSet::Optimal),
+            Some(("cost", n)) => n.parse().ok().map(PlanSet::CostAtMost),
+            Some(("slack", n)) => n.parse().ok().map(PlanSet::Slack),
+            _ => None,
+        }
+    }
+    pub fn name(self) -> String {
+        match self {
+            PlanSet::All => "all".into(),
+            PlanSet::Optimal => "optimal".into(),
+            PlanSet::CostAtMost(c) => format!("cost:{c}"),
+            PlanSet::Slack(s) => format!("slack:{s}"),
+        }
+    }
+}
+
 /// Limits an engine respects.
 #[derive(Clone, Debug)]
 pub struct Limits {
@@ -251,6 +291,8 @@ pub struct Limits {
     pub max_states: usize,
     pub cancel: Option<Arc<AtomicBool>>,
     pub reachability: Reachability,
+    /// Not strictly a limit: which plans count. Not `All` means explicit search.
+    pub plans: PlanSet,
 }
 
 impl Default for Limits {
@@ -259,6 +301,7 @@ impl Default for Limits {
             max_states: DEFAULT_MAX_STATES,
             cancel: None,
             reachability: Reachability::Explicit,
+            plans: PlanSet::All,
         }
     }
 }
@@ -319,8 +362,14 @@ impl ExplicitEngine {
             }
         };
         let symbolic = self.limits.reachability == Reachability::Symbolic
+            && self.limits.plans == PlanSet::All
             && symbolic::supports(&g.table, model);
-        let (search, goal_words): (Search, Vec<Vec<u64>>) = if symbolic {
+        let (search, goal_words): (Search, Vec<Vec<u64>>) = if self.limits.plans != PlanSet::All {
+            let r = Reach::explore_cheapest(&task, self.limits.plans, max, cancel)
+                .map_err(interrupt)?;
+            let goals = r.goals.iter().map(|&id| r.store.get(id).to_vec()).collect();
+            (Search::Explicit(r), goals)
+        } else if symbolic {
             let s = SymReach::explore(&g.table, &task, max, cancel).map_err(interrupt)?;
             if s.count_goal_states() > max as f64 {
                 return Err(EngineError::StateLimit { side, limit: max });
@@ -380,6 +429,9 @@ impl Engine for ExplicitEngine {
     }
     fn pair(&self) -> &Pair {
         &self.pair
+    }
+    fn plans(&self) -> PlanSet {
+        self.limits.plans
     }
     fn final_states(&self, side: Side, design: &Design) -> Result<Arc<FinalStates>, EngineError> {
         let key = self.key(side, design);
