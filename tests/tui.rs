@@ -164,6 +164,52 @@ fn startup_shows_both_bounds_and_toggling_recomputes_them() {
     assert!(gsd::tui::bench_toggle(&reference).is_ok());
 }
 
+/// `p` switches to optimal plans only: on the greenhouse the robot's cheapest plan is the
+/// hose and the human's the pail, 5 atoms apart (hand-derived in docs/concepts.md §9).
+#[test]
+fn p_switches_to_optimal_plans_and_back() {
+    let reference = greenhouse();
+    let mut app = open(PairSource::Embedded, "dark", false);
+    app.key(KeyCode::Char('p'));
+    assert!(app.settle(WAIT));
+    assert_eq!(app.plans(), gsd::engine::PlanSet::Optimal);
+    let b = app.bounds().expect("bounds").clone();
+    assert_eq!((b.lower_value(), b.upper_value()), (Some(5), Some(5)));
+    let screen = draw(&app, 80, 24);
+    assert_bounds_shown(&screen, &b);
+    assert!(find(&screen, "optimal plans only").is_some());
+    // The search runs over the same plan set.
+    app.key(KeyCode::Char('s'));
+    assert!(app.settle(WAIT));
+    let engine = ExplicitEngine::new(
+        Arc::new(reference.clone()),
+        Limits {
+            plans: gsd::engine::PlanSet::Optimal,
+            ..Limits::default()
+        },
+    );
+    let cfg = SearchConfig {
+        all: true,
+        ..Default::default()
+    };
+    let want: Vec<Vec<String>> = match design::search(&engine, &cfg, &mut |_| {})
+        .expect("search")
+        .outcome
+    {
+        Outcome::Found { designs, .. } => designs
+            .iter()
+            .map(|f| reference.design_names(&f.design))
+            .collect(),
+        Outcome::None(r) => panic!("the library finds no design: {r:?}"),
+    };
+    assert_eq!(app.found_designs(), Some(want));
+    // Round the cycle (optimum + 1, then all plans) to the start-up numbers.
+    app.key(KeyCode::Char('p'));
+    app.key(KeyCode::Char('p'));
+    assert!(app.settle(WAIT));
+    assert_eq!(app.bounds(), Some(&bounds_of(&reference, &[])));
+}
+
 #[test]
 fn search_finds_the_designs_the_library_finds_and_applies_one() {
     let reference = greenhouse();

@@ -17,7 +17,7 @@ use super::watch::Watcher;
 use super::worker::{Clock, Worker};
 use crate::design::{Outcome, SearchResult};
 use crate::diag::Diagnostics;
-use crate::engine::{Bounds, ExplicitEngine, Limits};
+use crate::engine::{Bounds, ExplicitEngine, Limits, PlanSet};
 use crate::ground::{AtomId, Side};
 use crate::pair::{Design, Limit, Pair, Target};
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
@@ -68,6 +68,8 @@ pub struct App {
     pub(crate) quit: bool,
     pub(crate) clock: Clock,
     pub(crate) max_states: usize,
+    /// Which plans' final states the bounds range over.
+    pub(crate) plans: PlanSet,
     pub(crate) cancel: Arc<AtomicBool>,
     /// The text of every file at the last load attempt.
     pub(crate) seen: Snapshot,
@@ -114,9 +116,11 @@ impl App {
                 Limits {
                     max_states: opts.max_states,
                     cancel: Some(cancel.clone()),
+                    plans: opts.plans,
                     ..Default::default()
                 },
             )),
+            plans: opts.plans,
             pair,
             epoch: 0,
             extras: Vec::new(),
@@ -497,6 +501,7 @@ impl App {
             Limits {
                 max_states: self.max_states,
                 cancel: Some(self.cancel.clone()),
+                plans: self.plans,
                 ..Default::default()
             },
         ));
@@ -554,9 +559,40 @@ impl App {
         });
     }
 
+    pub fn plans(&self) -> PlanSet {
+        self.plans
+    }
+
+    /// `p`: all plans, optimal plans only, plans within 1 of the optimum, and round again. A
+    /// new engine (its cache holds the old plan set's states); the search starts afresh.
+    pub(crate) fn next_plans(&mut self) {
+        const CYCLE: [PlanSet; 3] = [PlanSet::All, PlanSet::Optimal, PlanSet::Slack(1)];
+        self.plans = match CYCLE.iter().position(|&p| p == self.plans) {
+            Some(i) => CYCLE[(i + 1) % CYCLE.len()],
+            None => PlanSet::All,
+        };
+        self.install((*self.pair).clone(), true);
+        self.search = SearchState::Idle;
+        if self.focus == Pane::Suggestions {
+            self.focus = Pane::Mods;
+        }
+        self.request_bounds();
+        self.say(format!("plans counted: {}", plans_label(self.plans)));
+    }
+
     pub(crate) fn next_theme(&mut self) {
         self.theme = (self.theme + 1) % self.themes.len().max(1);
         let n = self.theme().name.clone();
         self.say(format!("theme {n}"));
+    }
+}
+
+/// How the explorer names a plan set.
+pub fn plans_label(p: PlanSet) -> String {
+    match p {
+        PlanSet::All => "all plans".into(),
+        PlanSet::Optimal => "optimal plans only".into(),
+        PlanSet::CostAtMost(c) => format!("plans of cost ≤ {c}"),
+        PlanSet::Slack(s) => format!("plans within {s} of the optimum"),
     }
 }

@@ -54,6 +54,20 @@ pub fn paragraphs(app: &App) -> Vec<(String, String)> {
              these. {finals}"
         ),
     ));
+    if app.plans() != crate::engine::PlanSet::All {
+        out.push((
+            format!(
+                "Only {} count (p changes this)",
+                crate::tui::app::plans_label(app.plans())
+            ),
+            "Beyond the paper (SPEC §6): people do not expect absurd detours, so here a final \
+             state counts only if its cheapest plan from the model's initial state is cheap \
+             enough: of optimal cost, or within the slack of the optimum. Action costs come \
+             from :action-costs (1 per action without them); each model has its own optimum. \
+             The numbers above are for these final states."
+                .into(),
+        ));
+    }
     out.push((
         "GSD: goal state divergence".into(),
         "For a plan π^H the human expects and the plan π^R the robot runs, GSD is the set of \

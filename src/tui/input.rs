@@ -92,6 +92,7 @@ impl App {
                 })
             }
             Action::Theme => self.next_theme(),
+            Action::NextPlans => self.next_plans(),
             Action::Explain => self.overlay = Some(Overlay::Explain { scroll: 0 }),
             Action::Help => self.overlay = Some(Overlay::Help { scroll: 0 }),
             Action::Quit => match self.unsaved() {

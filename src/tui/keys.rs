@@ -32,6 +32,7 @@ pub enum Action {
     FindAtom,
     FoldShared,
     Reload,
+    NextPlans,
 }
 
 /// One line of the key map.
@@ -184,6 +185,12 @@ pub const BINDINGS: &[Binding] = &[
         label: "R",
         action: Action::Reload,
         help: "reload the pair's files now",
+    },
+    Binding {
+        keys: &[(KeyCode::Char('p'), NONE)],
+        label: "p",
+        action: Action::NextPlans,
+        help: "which plans count: all, optimal only, optimum + 1 (SPEC §6)",
     },
     Binding {
         keys: &[(KeyCode::Char('t'), NONE)],

@@ -3,7 +3,7 @@
 
 use super::worker::Clock;
 use crate::design::{Progress, SearchResult};
-use crate::engine::{Bounds, EngineError};
+use crate::engine::{Bounds, EngineError, PlanSet};
 use crate::ground::{AtomId, Side};
 use crate::pair::{Design, Limit, Modification, Pair, Target};
 use std::path::PathBuf;
@@ -17,6 +17,8 @@ pub struct Options {
     /// The terminal size before the first resize event (for mouse hit-testing).
     pub size: (u16, u16),
     pub max_states: usize,
+    /// Which plans' final states count at start-up (`p` cycles).
+    pub plans: PlanSet,
 }
 
 impl Default for Options {
@@ -26,6 +28,7 @@ impl Default for Options {
             clock: Clock::System,
             size: (80, 24),
             max_states: crate::engine::DEFAULT_MAX_STATES,
+            plans: PlanSet::All,
         }
     }
 }

@@ -26,6 +26,12 @@ pub fn bounds(frame: &mut Frame, app: &App, area: Rect) {
         Span::styled(" Bounds ", st.title),
         Span::styled(format!("|F| = {fluents} "), st.muted),
     ];
+    if app.plans() != crate::engine::PlanSet::All {
+        title.push(Span::styled(
+            format!("· {} ", crate::tui::app::plans_label(app.plans())),
+            st.busy,
+        ));
+    }
     if stale {
         title.push(Span::styled("computing… ", st.busy));
     }
