@@ -44,17 +44,7 @@ fn random_costed_pair(seed: u64) -> Mem {
         })
         .collect();
     let atoms = shape.ground_atoms();
-    let r_init: Vec<String> = atoms.iter().filter(|_| rng.chance(40)).cloned().collect();
-    let mut h_init = r_init.clone();
-    for _ in 0..rng.below(3) {
-        let a = &atoms[rng.below(atoms.len())];
-        match h_init.iter().position(|x| x == a) {
-            Some(i) => {
-                h_init.remove(i);
-            }
-            None => h_init.push(a.clone()),
-        }
-    }
+    let (r_init, h_init) = common::random_inits(&mut rng, &atoms);
     let goal: Vec<String> = (0..1 + rng.below(2))
         .map(|_| atoms[rng.below(atoms.len())].clone())
         .collect();

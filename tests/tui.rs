@@ -164,6 +164,20 @@ fn startup_shows_both_bounds_and_toggling_recomputes_them() {
     assert!(gsd::tui::bench_toggle(&reference).is_ok());
 }
 
+/// The library's cheapest designs, by name, for the explorer to match.
+fn cheapest_designs(pair: &Pair, engine: &ExplicitEngine, cfg: &SearchConfig) -> Vec<Vec<String>> {
+    match design::search(engine, cfg, &mut |_| {})
+        .expect("search")
+        .outcome
+    {
+        Outcome::Found { designs, .. } => designs
+            .iter()
+            .map(|f| pair.design_names(&f.design))
+            .collect(),
+        Outcome::None(r) => panic!("the library finds no design: {r:?}"),
+    }
+}
+
 /// `p` switches to optimal plans only: on the greenhouse the robot's cheapest plan is the
 /// hose and the human's the pail, 5 atoms apart (hand-derived in docs/concepts.md §9).
 #[test]
@@ -192,17 +206,10 @@ fn p_switches_to_optimal_plans_and_back() {
         all: true,
         ..Default::default()
     };
-    let want: Vec<Vec<String>> = match design::search(&engine, &cfg, &mut |_| {})
-        .expect("search")
-        .outcome
-    {
-        Outcome::Found { designs, .. } => designs
-            .iter()
-            .map(|f| reference.design_names(&f.design))
-            .collect(),
-        Outcome::None(r) => panic!("the library finds no design: {r:?}"),
-    };
-    assert_eq!(app.found_designs(), Some(want));
+    assert_eq!(
+        app.found_designs(),
+        Some(cheapest_designs(&reference, &engine, &cfg))
+    );
     // Round the cycle (optimum + 1, then all plans) to the start-up numbers.
     app.key(KeyCode::Char('p'));
     app.key(KeyCode::Char('p'));
@@ -225,16 +232,7 @@ fn search_finds_the_designs_the_library_finds_and_applies_one() {
         ..SearchConfig::default()
     };
     let engine = ExplicitEngine::new(Arc::new(reference.clone()), Limits::default());
-    let expected: Vec<Vec<String>> = match design::search(&engine, &cfg, &mut |_| {})
-        .expect("search")
-        .outcome
-    {
-        Outcome::Found { designs, .. } => designs
-            .iter()
-            .map(|f| reference.design_names(&f.design))
-            .collect(),
-        Outcome::None(r) => panic!("the library finds no design: {r:?}"),
-    };
+    let expected = cheapest_designs(&reference, &engine, &cfg);
     assert_eq!(app.found_designs(), Some(expected.clone()));
     let screen = draw(&app, 120, 40);
     for d in &expected {

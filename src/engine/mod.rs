@@ -5,6 +5,7 @@
 //! designs that lead to the same initial state share one search.
 
 pub mod bits;
+pub mod cheapest;
 pub mod divergence;
 pub mod reach;
 pub mod successors;

@@ -2,6 +2,7 @@
 //! state ids into it, and a parent link per state for shortest plans.
 
 use super::PlanSet;
+use super::cheapest::uniform_cost;
 use super::task::StateTask;
 use hashbrown::HashTable;
 use std::hash::BuildHasher;
@@ -142,93 +143,43 @@ impl Reach {
         }))
     }
 
-    /// The goal states that `plans` keeps (by the cost of their cheapest plan), cheapest
-    /// first (ties in the order the states were found). Uniform-cost search
-    /// with action costs: a state is expanded once, at its cheapest cost, and nothing above
-    /// the cost bound is expanded, so the bound prunes the search. Parent links give
-    /// cheapest plans. `PlanSet::All` is not a cost bound: use [`Reach::explore`] for it.
+    /// The goal states that `plans` keeps, by the cost of their cheapest plan, cheapest
+    /// first; parent links give cheapest plans. The cost bound prunes the search: nothing
+    /// costing more is expanded. `PlanSet::All` is no cost bound: use [`Reach::explore`].
     pub fn explore_cheapest(
         task: &StateTask,
         plans: PlanSet,
         max_states: usize,
         cancel: Option<&AtomicBool>,
     ) -> Result<Reach, Interrupt> {
-        use std::cmp::Reverse;
-        use std::collections::BinaryHeap;
-        let mut store = StateStore::new(task.words);
-        store.insert(&task.init);
-        let mut parent = vec![(0u32, u32::MAX)];
-        let mut g: Vec<u64> = vec![0];
-        let mut closed = vec![false];
         let mut goals = Vec::new();
-        // Known from the start for a fixed cost limit; else set by the optimum once found.
-        let mut bound: Option<u64> = match plans {
-            PlanSet::CostAtMost(c) => Some(c),
-            _ => None,
+        let fixed = match plans {
+            PlanSet::CostAtMost(c) => c,
+            _ => u64::MAX,
         };
-        if task.goal_relaxed_reachable() {
-            let mut open = BinaryHeap::new();
-            open.push(Reverse((0u64, 0u32)));
-            let (mut cur, mut next) = (vec![0u64; task.words], vec![0u64; task.words]);
-            let mut applicable = Vec::new();
-            let mut expanded = 0usize;
-            while let Some(Reverse((cost, id))) = open.pop() {
-                let i = id as usize;
-                if closed[i] || cost > g[i] {
-                    continue;
-                }
-                if bound.is_some_and(|b| cost > b) {
-                    break;
-                }
-                closed[i] = true;
-                expanded += 1;
-                if expanded.is_multiple_of(4096)
-                    && cancel.is_some_and(|c| c.load(Ordering::Relaxed))
-                {
-                    return Err(Interrupt::Cancelled);
-                }
-                cur.copy_from_slice(store.get(id));
-                if task.is_goal(&cur) {
-                    // The first goal closed is an optimal one: its cost fixes the bound.
-                    let b = *bound.get_or_insert(match plans {
-                        PlanSet::Slack(s) => cost.saturating_add(s),
-                        _ => cost,
-                    });
-                    if cost > b {
-                        break;
-                    }
-                    goals.push(id);
-                }
-                task.applicable_actions(&cur, &mut applicable);
-                for &ai in &applicable {
-                    let a = &task.actions[ai as usize];
-                    StateTask::apply(a, &cur, &mut next);
-                    let ng = cost.saturating_add(a.cost);
-                    if bound.is_some_and(|b| ng > b) {
-                        continue;
-                    }
-                    let (nid, new) = store.insert(&next);
-                    let n = nid as usize;
-                    if new {
-                        if store.len() > max_states {
-                            return Err(Interrupt::StateLimit(max_states));
-                        }
-                        g.push(ng);
-                        parent.push((id, a.index));
-                        closed.push(false);
-                    } else if closed[n] || ng >= g[n] {
-                        continue;
-                    } else {
-                        g[n] = ng;
-                        parent[n] = (id, a.index);
-                    }
-                    open.push(Reverse((ng, nid)));
-                }
-            }
+        if !task.goal_relaxed_reachable() {
+            let mut store = StateStore::new(task.words);
+            store.insert(&task.init);
+            return Ok(Reach {
+                store,
+                parent: vec![(0, u32::MAX)],
+                goals,
+            });
         }
+        // The first goal expanded is an optimal one: its cost fixes a relative bound.
+        let mut optimum = None;
+        let found = uniform_cost(task, max_states, cancel, fixed, &mut |id, cost| {
+            let o = *optimum.get_or_insert(cost);
+            goals.push(id);
+            Some(match plans {
+                PlanSet::Optimal => o,
+                PlanSet::Slack(s) => o.saturating_add(s),
+                _ => fixed,
+            })
+        })?;
         Ok(Reach {
-            store,
-            parent,
+            store: found.store,
+            parent: found.parent,
             goals,
         })
     }

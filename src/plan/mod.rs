@@ -8,21 +8,20 @@
 //! heuristic is 0 (the counted checks are reachable at no cost once negative preconditions are
 //! relaxed), so A* would only add overhead.
 //!
-//! The successor generator and the packed-state table are the engine's ([`StateTask`],
-//! [`StateStore`]). Ties between equally cheap states go to the newest one, which makes the
-//! search depth-first on zero-cost plateaus: a task whose every plan costs 0 (the design
+//! The search is the engine's ([`uniform_cost`], over [`StateTask`]'s successor generator and
+//! packed-state table). Ties between equally cheap states go to the newest one, which makes
+//! the search depth-first on zero-cost plateaus: a task whose every plan costs 0 (the design
 //! compilation) is answered as soon as one goal state is reached.
 
 use crate::diag::{Diagnostic, Diagnostics, Source};
-use crate::engine::reach::{Interrupt, StateStore};
+use crate::engine::cheapest::uniform_cost;
+use crate::engine::reach::Interrupt;
 use crate::engine::task::StateTask;
 use crate::ground::{self, GroundModel, Grounding, Side, Universe};
 use crate::pddl::{self, Domain, Problem};
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
 use std::path::Path;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 
 /// An optimal plan.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -76,79 +75,32 @@ impl std::fmt::Display for PlanError {
     }
 }
 
-/// One open-list entry: cheapest first, then newest first (`Reverse` on the cost only).
-type Entry = (Reverse<u64>, u32);
-
-/// Uniform-cost search from `task.init`. `model` is the ground model `task` was built from (it
-/// names the actions of the plan). Stops with [`Interrupt::StateLimit`] once more than
-/// `max_states` states are stored, and with [`Interrupt::Cancelled`] soon after `cancel` is set.
+/// Uniform-cost search from `task.init` to its first goal state. `model` is the ground model
+/// `task` was built from (it names the actions of the plan). Stops with
+/// [`Interrupt::StateLimit`] once more than `max_states` states are stored, and with
+/// [`Interrupt::Cancelled`] soon after `cancel` is set.
 pub fn search(
     task: &StateTask,
     model: &GroundModel,
     max_states: usize,
     cancel: Option<&AtomicBool>,
 ) -> Result<Search, Interrupt> {
-    let mut store = StateStore::new(task.words);
-    // Per state: best known cost, parent `(state, action index)`, expanded yet.
-    let mut g: Vec<u64> = vec![0];
-    let mut parent: Vec<(u32, u32)> = vec![(0, u32::MAX)];
-    let mut closed: Vec<bool> = vec![false];
-    store.insert(&task.init);
-    let mut open: BinaryHeap<Entry> = BinaryHeap::new();
-    open.push((Reverse(0), 0));
-    let mut cur = vec![0u64; task.words];
-    let mut next = vec![0u64; task.words];
-    let mut applicable = Vec::new();
-    let mut expanded = 0usize;
-    while let Some((Reverse(cost), id)) = open.pop() {
-        let i = id as usize;
-        if closed[i] || cost > g[i] {
-            continue; // a stale entry: the state was reached more cheaply since
-        }
-        closed[i] = true;
-        if expanded.is_multiple_of(4096) && cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
-            return Err(Interrupt::Cancelled);
-        }
-        expanded += 1;
-        cur.copy_from_slice(store.get(id));
-        if task.is_goal(&cur) {
-            let plan = path_to(&parent, id)
-                .into_iter()
-                .map(|a| model.actions[a as usize].name.clone())
-                .collect();
-            return Ok(Search {
-                solution: Some(Solution { cost, plan }),
-                expanded,
-                states: store.len(),
-            });
-        }
-        task.applicable_actions(&cur, &mut applicable);
-        for &ai in &applicable {
-            let a = &task.actions[ai as usize];
-            StateTask::apply(a, &cur, &mut next);
-            let ng = cost.saturating_add(a.cost);
-            let (nid, new) = store.insert(&next);
-            let n = nid as usize;
-            if new {
-                if store.len() > max_states {
-                    return Err(Interrupt::StateLimit(max_states));
-                }
-                g.push(ng);
-                parent.push((id, a.index));
-                closed.push(false);
-            } else if closed[n] || ng >= g[n] {
-                continue;
-            } else {
-                g[n] = ng;
-                parent[n] = (id, a.index);
-            }
-            open.push((Reverse(ng), nid));
-        }
-    }
+    let mut goal = None;
+    let found = uniform_cost(task, max_states, cancel, u64::MAX, &mut |id, cost| {
+        goal = Some((id, cost));
+        None
+    })?;
+    let solution = goal.map(|(id, cost)| Solution {
+        cost,
+        plan: path_to(&found.parent, id)
+            .into_iter()
+            .map(|a| model.actions[a as usize].name.clone())
+            .collect(),
+    });
     Ok(Search {
-        solution: None,
-        expanded,
-        states: store.len(),
+        solution,
+        expanded: found.expanded,
+        states: found.store.len(),
     })
 }
 

@@ -114,6 +114,23 @@ impl FileSource for Mem {
     }
 }
 
+/// A robot's initial state over `atoms`, and the human's: the robot's with up to two atoms
+/// flipped.
+pub fn random_inits(rng: &mut Rng, atoms: &[String]) -> (Vec<String>, Vec<String>) {
+    let r_init: Vec<String> = atoms.iter().filter(|_| rng.chance(40)).cloned().collect();
+    let mut h_init = r_init.clone();
+    for _ in 0..rng.below(3) {
+        let a = &atoms[rng.below(atoms.len())];
+        match h_init.iter().position(|x| x == a) {
+            Some(i) => {
+                h_init.remove(i);
+            }
+            None => h_init.push(a.clone()),
+        }
+    }
+    (r_init, h_init)
+}
+
 /// A random pair with small state spaces, as files; `goal` overrides the random goal.
 pub fn random_pair(seed: u64, goal: Option<&str>) -> Mem {
     let mut rng = Rng(seed);
@@ -139,17 +156,7 @@ pub fn random_pair(seed: u64, goal: Option<&str>) -> Mem {
         shape.domain(&acts, false)
     });
     let atoms = shape.ground_atoms();
-    let r_init: Vec<String> = atoms.iter().filter(|_| rng.chance(40)).cloned().collect();
-    let mut h_init = r_init.clone();
-    for _ in 0..rng.below(3) {
-        let a = &atoms[rng.below(atoms.len())];
-        match h_init.iter().position(|x| x == a) {
-            Some(i) => {
-                h_init.remove(i);
-            }
-            None => h_init.push(a.clone()),
-        }
-    }
+    let (r_init, h_init) = random_inits(&mut rng, &atoms);
     let goal = goal.map(str::to_string).unwrap_or_else(|| {
         let lits: Vec<String> = (0..1 + rng.below(2))
             .map(|_| {

@@ -1,0 +1,96 @@
+//! Uniform-cost search (Dijkstra) over packed states with non-negative action costs: the
+//! built-in planner's search and the engine's search for final states of cheap plans.
+
+use super::reach::{Interrupt, StateStore};
+use super::task::StateTask;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Every state a uniform-cost search stored, with the parent of its cheapest known path.
+pub struct Cheapest {
+    pub store: StateStore,
+    /// `(parent state, action index in the ground model)`; the root's parent is itself.
+    pub parent: Vec<(u32, u32)>,
+    /// States expanded (goal-tested and their successors generated).
+    pub expanded: usize,
+}
+
+/// One open-list entry: cheapest first, then newest first (`Reverse` on the cost only),
+/// which makes the search depth-first on zero-cost plateaus.
+type Entry = (Reverse<u64>, u32);
+
+/// Uniform-cost search from `task.init`. A state is expanded once, at its cheapest cost, and
+/// goal-tested when expanded, never when generated (so zero-cost actions are exact). Nothing
+/// costing more than `bound` is stored or expanded. `at_goal(state, cost)` is called for each
+/// goal state expanded and returns the bound from then on, or `None` to stop. Stops with
+/// [`Interrupt::StateLimit`] once more than `max_states` states are stored, and with
+/// [`Interrupt::Cancelled`] soon after `cancel` is set.
+pub fn uniform_cost(
+    task: &StateTask,
+    max_states: usize,
+    cancel: Option<&AtomicBool>,
+    mut bound: u64,
+    at_goal: &mut dyn FnMut(u32, u64) -> Option<u64>,
+) -> Result<Cheapest, Interrupt> {
+    let mut store = StateStore::new(task.words);
+    store.insert(&task.init);
+    let mut parent = vec![(0u32, u32::MAX)];
+    let mut cost = vec![0u64];
+    let mut closed = vec![false];
+    let mut open: BinaryHeap<Entry> = BinaryHeap::from([(Reverse(0), 0)]);
+    let (mut cur, mut next) = (vec![0u64; task.words], vec![0u64; task.words]);
+    let mut applicable = Vec::new();
+    let mut expanded = 0usize;
+    while let Some((Reverse(g), id)) = open.pop() {
+        let i = id as usize;
+        if closed[i] || g > cost[i] {
+            continue; // a stale entry: the state was reached more cheaply since
+        }
+        if g > bound {
+            break;
+        }
+        closed[i] = true;
+        if expanded.is_multiple_of(4096) && cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+            return Err(Interrupt::Cancelled);
+        }
+        expanded += 1;
+        cur.copy_from_slice(store.get(id));
+        if task.is_goal(&cur) {
+            match at_goal(id, g) {
+                Some(b) => bound = b,
+                None => break,
+            }
+        }
+        task.applicable_actions(&cur, &mut applicable);
+        for &ai in &applicable {
+            let a = &task.actions[ai as usize];
+            StateTask::apply(a, &cur, &mut next);
+            let ng = g.saturating_add(a.cost);
+            if ng > bound {
+                continue;
+            }
+            let (nid, new) = store.insert(&next);
+            let n = nid as usize;
+            if new {
+                if store.len() > max_states {
+                    return Err(Interrupt::StateLimit(max_states));
+                }
+                cost.push(ng);
+                parent.push((id, a.index));
+                closed.push(false);
+            } else if closed[n] || ng >= cost[n] {
+                continue;
+            } else {
+                cost[n] = ng;
+                parent[n] = (id, a.index);
+            }
+            open.push((Reverse(ng), nid));
+        }
+    }
+    Ok(Cheapest {
+        store,
+        parent,
+        expanded,
+    })
+}
