@@ -516,3 +516,76 @@ fn theme_errors_name_the_line() {
     }
     assert_eq!(Theme::all_bundled().len(), 3, "every bundled theme parses");
 }
+
+/// Random keys, clicks and resizes, drawn at random sizes: nothing panics, and once the
+/// worker settles the bounds shown are the library's for the design and plan set the
+/// explorer ends in. (`w` is kept out: its dialog writes files.)
+#[test]
+fn random_input_never_panics_and_the_bounds_stay_right() {
+    let keys: Vec<KeyCode> = "jkasxz/0123456789bBpuUtesR? q"
+        .chars()
+        .map(KeyCode::Char)
+        .chain([
+            KeyCode::Tab,
+            KeyCode::BackTab,
+            KeyCode::Enter,
+            KeyCode::Esc,
+            KeyCode::Backspace,
+            KeyCode::Up,
+            KeyCode::Down,
+            KeyCode::Left,
+            KeyCode::Right,
+            KeyCode::PageUp,
+            KeyCode::PageDown,
+            KeyCode::F(1),
+        ])
+        .collect();
+    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = move |n: u64| {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        seed % n
+    };
+    for round in 0..60 {
+        let source = if round % 2 == 0 {
+            PairSource::Embedded
+        } else {
+            PairSource::Manifest(sample("many-finals").join("pair.toml"))
+        };
+        let mut app = open(source, "high-contrast", false);
+        let (mut w, mut h) = (80u16, 24u16);
+        for _ in 0..60 {
+            match next(10) {
+                0 => {
+                    (w, h) = (20 + next(180) as u16, 5 + next(55) as u16);
+                    app.handle(gsd::tui::event::Event::Resize(w, h));
+                }
+                1 => app.handle(gsd::tui::event::Event::Mouse(MouseEvent {
+                    kind: MouseEventKind::Down(MouseButton::Left),
+                    column: next(w as u64) as u16,
+                    row: next(h as u64) as u16,
+                    modifiers: KeyModifiers::NONE,
+                })),
+                2 => app.key_with(KeyCode::Char('r'), KeyModifiers::CONTROL),
+                _ => app.key(keys[next(keys.len() as u64) as usize]),
+            }
+            if matches!(app.overlay(), Some(Overlay::Write { .. })) {
+                app.key(KeyCode::Esc);
+            }
+            app.pump(Duration::from_millis(1));
+            draw(&app, w, h);
+        }
+        app.key(KeyCode::Esc);
+        assert!(app.settle(WAIT), "round {round}: the worker settles");
+        let engine = ExplicitEngine::new(
+            Arc::new(app.pair().clone()),
+            Limits {
+                plans: app.plans(),
+                ..Limits::default()
+            },
+        );
+        let want = engine.bounds(app.design()).expect("bounds");
+        assert_eq!(app.bounds(), Some(&want), "round {round}");
+    }
+}
