@@ -43,7 +43,7 @@ impl Target {
 }
 
 /// One candidate modification of the initial states.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Modification {
     pub name: String,
     pub description: Option<String>,
@@ -51,6 +51,13 @@ pub struct Modification {
     pub add: Vec<AtomId>,
     pub remove: Vec<AtomId>,
     pub target: Target,
+    /// Actions taken away (SPEC §6, a design beyond the initial state), as the manifest
+    /// names them: a schema (`spray`, every ground instance) or a ground action
+    /// (`(spray garden-hose seedlings)`).
+    pub disable: Vec<String>,
+    /// The ground actions `disable` names, per side (indices into that model's actions);
+    /// empty for a side the target leaves alone.
+    pub disabled: [Vec<u32>; 2],
 }
 
 /// A design: a set of modifications, as sorted indices into [`Pair::modifications`].
@@ -203,6 +210,8 @@ struct ModToml {
     #[serde(default)]
     remove: Vec<toml::Spanned<String>>,
     target: Option<toml::Spanned<String>>,
+    #[serde(default)]
+    disable: Vec<toml::Spanned<String>>,
 }
 
 #[derive(Deserialize)]
@@ -239,6 +248,8 @@ struct ModSpec {
     add: Vec<(Arc<Source>, AtomExpr)>,
     remove: Vec<(Arc<Source>, AtomExpr)>,
     target: Target,
+    /// Action names, with where the manifest writes them.
+    disable: Vec<(Arc<Source>, Span, String)>,
 }
 
 /// What a manifest says, before the PDDL is read.
@@ -414,6 +425,11 @@ fn read_manifest(src: &Arc<Source>) -> Result<Manifest, Diagnostics> {
             .filter_map(|a| atom_in_manifest(src, a, &mut errs))
             .map(|a| (src.clone(), a))
             .collect();
+        let disable = md
+            .disable
+            .iter()
+            .map(|d| (src.clone(), span_of(d), d.get_ref().trim().to_string()))
+            .collect();
         mods.push(ModSpec {
             name: md.name.get_ref().clone(),
             description: md.description.clone(),
@@ -421,6 +437,7 @@ fn read_manifest(src: &Arc<Source>) -> Result<Manifest, Diagnostics> {
             add,
             remove,
             target,
+            disable,
         });
     }
     let (mut max_lower, mut max_upper) = (None, None);
@@ -592,18 +609,50 @@ fn build(
         out.dedup();
         out
     };
-    let mut modifications: Vec<Modification> = mods
-        .iter()
-        .zip(&resolved)
-        .map(|(m, (a, r))| Modification {
+    let mut errs = Diagnostics::default();
+    let mut modifications: Vec<Modification> = Vec::new();
+    for (m, (a, r)) in mods.iter().zip(&resolved) {
+        let mut disabled: [Vec<u32>; 2] = Default::default();
+        for (src, span, name) in &m.disable {
+            let mut matched = false;
+            for side in [Side::Robot, Side::Human] {
+                if !m.target.applies_to(side) {
+                    continue;
+                }
+                let hits = actions_named(grounding.model(side), name);
+                matched |= !hits.is_empty();
+                disabled[side.index()].extend(hits);
+            }
+            if !matched {
+                errs.push(
+                    Diagnostic::at(
+                        src,
+                        *span,
+                        format!("`{name}` names no ground action of the model it targets"),
+                    )
+                    .label("no such action")
+                    .help("write an action schema (`spray`) or a ground action (`(spray garden-hose seedlings)`)"),
+                );
+            }
+        }
+        for d in &mut disabled {
+            d.sort_unstable();
+            d.dedup();
+        }
+        modifications.push(Modification {
             name: m.name.clone(),
             description: m.description.clone(),
             cost: m.cost,
             add: ids(a),
             remove: ids(r),
             target: m.target,
-        })
-        .collect();
+            disable: m.disable.iter().map(|d| d.2.clone()).collect(),
+            disabled,
+        });
+    }
+    if !errs.is_empty() {
+        return Err(errs);
+    }
     let default_modifications = modifications.is_empty();
     if default_modifications {
         modifications = default_candidates(&grounding);
@@ -642,6 +691,7 @@ pub fn default_candidates(g: &Grounding) -> Vec<Modification> {
             add: vec![a],
             remove: vec![],
             target: Target::Both,
+            ..Default::default()
         });
         out.push(Modification {
             name: format!("remove {n}"),
@@ -650,6 +700,7 @@ pub fn default_candidates(g: &Grounding) -> Vec<Modification> {
             add: vec![],
             remove: vec![a],
             target: Target::Both,
+            ..Default::default()
         });
     }
     out
@@ -689,6 +740,7 @@ pub fn restore_human_candidates(g: &Grounding) -> Vec<Modification> {
             add: vec![a],
             remove: vec![],
             target: Target::Human,
+            ..Default::default()
         })
         .collect()
 }
@@ -716,6 +768,24 @@ impl Pair {
             s.extend(m.add.iter().copied());
         }
         s.into_iter().collect()
+    }
+
+    /// The ground actions a design takes away from one side's model, sorted.
+    pub fn disabled_actions(&self, side: Side, design: &Design) -> Vec<u32> {
+        let mut out: Vec<u32> = design
+            .ids()
+            .iter()
+            .filter_map(|&i| self.modifications.get(i as usize))
+            .flat_map(|m| m.disabled[side.index()].iter().copied())
+            .collect();
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
+    /// Whether some candidate changes actions (which the paper's compilations cannot say).
+    pub fn has_action_modifications(&self) -> bool {
+        self.modifications.iter().any(|m| !m.disable.is_empty())
     }
 
     pub fn modification_id(&self, name: &str) -> Option<u32> {
@@ -775,4 +845,31 @@ impl Pair {
     pub fn set_modifications(&mut self, mods: Vec<Modification>) {
         self.modifications = mods;
     }
+}
+
+/// The ground actions of `model` that `name` names: every instance of a schema (`spray`), or
+/// one ground action (`(spray garden-hose seedlings)`); letter case does not matter.
+fn actions_named(model: &ground::GroundModel, name: &str) -> Vec<u32> {
+    let want = name
+        .to_lowercase()
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    let ground = want.starts_with('(');
+    model
+        .actions
+        .iter()
+        .enumerate()
+        .filter(|(_, a)| {
+            let n = a.name.to_lowercase();
+            if ground {
+                n == want
+            } else {
+                let schema = n.trim_start_matches('(');
+                let schema = schema.split([' ', ')']).next().unwrap_or("");
+                schema == want
+            }
+        })
+        .map(|(i, _)| i as u32)
+        .collect()
 }

@@ -4,11 +4,11 @@
 
 mod common;
 
-use common::{Mem, Rng, Shape, load_random};
+use common::{Mem, Rng, Shape, load_random, naive_costed_finals};
 use gsd::engine::{Engine, ExplicitEngine, Limits, PlanSet};
-use gsd::ground::{AtomId, GroundModel, Side};
+use gsd::ground::{AtomId, Side};
 use gsd::pair::Design;
-use std::collections::{BTreeSet, BinaryHeap, HashMap};
+use std::collections::{BTreeSet, HashMap};
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -66,45 +66,6 @@ fn random_costed_pair(seed: u64) -> Mem {
     files.insert(dir.join("r.pddl"), problem(&r_init));
     files.insert(dir.join("h.pddl"), problem(&h_init));
     Mem(files)
-}
-
-/// Every goal state with the cost of its cheapest plan: plain Dijkstra over atom sets.
-fn naive_costed_finals(model: &GroundModel, init: &[AtomId]) -> Vec<(State, u64)> {
-    let holds = |s: &State, pos: &[AtomId], neg: &[AtomId]| {
-        pos.iter().all(|a| s.contains(a)) && neg.iter().all(|a| !s.contains(a))
-    };
-    let start: State = init.iter().copied().collect();
-    let mut best: HashMap<State, u64> = HashMap::from([(start.clone(), 0)]);
-    let mut open = BinaryHeap::from([std::cmp::Reverse((0u64, start))]);
-    let mut done: BTreeSet<State> = BTreeSet::new();
-    while let Some(std::cmp::Reverse((g, s))) = open.pop() {
-        if !done.insert(s.clone()) {
-            continue;
-        }
-        for a in &model.actions {
-            if !holds(&s, &a.pre_pos, &a.pre_neg) {
-                continue;
-            }
-            let (mut add, mut del) = (a.add.clone(), a.del.clone());
-            for c in a.cond.iter().filter(|c| holds(&s, &c.pos, &c.neg)) {
-                add.extend(&c.add);
-                del.extend(&c.del);
-            }
-            let mut t = s.clone();
-            for d in &del {
-                t.remove(d);
-            }
-            t.extend(add);
-            let ng = g + a.cost;
-            if best.get(&t).is_none_or(|&old| ng < old) {
-                best.insert(t.clone(), ng);
-                open.push(std::cmp::Reverse((ng, t)));
-            }
-        }
-    }
-    best.into_iter()
-        .filter(|(s, _)| model.goal.disjuncts.iter().any(|(p, n)| holds(s, p, n)))
-        .collect()
 }
 
 fn keep(finals: &[(State, u64)], plans: PlanSet) -> Vec<State> {

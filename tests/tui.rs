@@ -422,6 +422,7 @@ fn new_candidate_on_an_atom_is_written_as_a_manifest_the_loader_accepts() {
         add: vec![atom],
         remove: vec![],
         target: Target::Human,
+        ..Default::default()
     });
     let expected = bounds_of(&with, &[name]);
     assert_eq!(app.bounds(), Some(&expected));

@@ -142,6 +142,15 @@ impl Compiled {
     }
 }
 
+/// The paper's compilations design initial states; a modification that takes actions away
+/// is beyond them.
+fn initial_states_only(name: &str) -> Diagnostic {
+    Diagnostic::plain(format!(
+        "the paper's compilations change initial states only, and `{name}` takes actions away"
+    ))
+    .help("`gsd bounds` and `gsd design --method auto` (or naive) handle it")
+}
+
 /// The largest plan cost allowed in paper mode: planners keep costs in 32-bit signed ints.
 pub const MAX_PLAN_COST: u64 = i32::MAX as u64;
 
@@ -159,6 +168,14 @@ pub fn bound_task(
 ) -> Result<Compiled, Diagnostic> {
     check_goal(pair)?;
     check_ids(pair, std::slice::from_ref(design))?;
+    if let Some(m) = design
+        .ids()
+        .iter()
+        .filter_map(|&i| pair.modifications.get(i as usize))
+        .find(|m| !m.disable.is_empty())
+    {
+        return Err(initial_states_only(&m.name));
+    }
     let check_cost = match costs {
         Costs::Exact => 1,
         Costs::Paper => paper_check_cost(pair.grounding.table.len())?,
@@ -208,6 +225,9 @@ fn design_task_with(
 ) -> Result<Compiled, Diagnostic> {
     check_goal(pair)?;
     check_ids(pair, excluded)?;
+    if let Some(m) = pair.modifications.iter().find(|m| !m.disable.is_empty()) {
+        return Err(initial_states_only(&m.name));
+    }
     if budget > MAX_DESIGN_ACTIONS {
         return Err(Diagnostic::plain(format!(
             "a design budget of {budget} needs {budget} pairs of budget fluents, more than {MAX_DESIGN_ACTIONS}"

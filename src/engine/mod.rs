@@ -307,8 +307,9 @@ impl Default for Limits {
     }
 }
 
-/// A model (0 when both sides share one, else 1 + side) and an initial state.
-type CacheKey = (u8, Vec<AtomId>);
+/// A model (0 when both sides share one, else 1 + side), an initial state, and the ground
+/// actions a design takes away.
+type CacheKey = (u8, Vec<AtomId>, Vec<u32>);
 
 /// The exact engine: explicit-state search, or symbolic search for large models.
 pub struct ExplicitEngine {
@@ -341,12 +342,13 @@ impl ExplicitEngine {
     fn compute(
         &self,
         side: Side,
-        init: &[AtomId],
+        key: &CacheKey,
         within: Option<(&StateSet, u32)>,
     ) -> Result<Option<FinalStates>, EngineError> {
         let g = &self.pair.grounding;
         let model = g.model(side);
-        let task = StateTask::new(&g.table, model, init);
+        let task =
+            StateTask::new(&g.table, model, &key.1).without_actions(g.table.num_vars(), &key.2);
         let interrupt = |e| match e {
             Interrupt::StateLimit(limit) => EngineError::StateLimit { side, limit },
             Interrupt::Cancelled => EngineError::Cancelled,
@@ -404,7 +406,12 @@ impl ExplicitEngine {
 
     fn key(&self, side: Side, design: &Design) -> CacheKey {
         let init = self.pair.initial_state(side, design);
-        (if self.same_model { 0 } else { 1 + side as u8 }, init)
+        let disabled = self.pair.disabled_actions(side, design);
+        (
+            if self.same_model { 0 } else { 1 + side as u8 },
+            init,
+            disabled,
+        )
     }
 
     fn cached(&self, key: &CacheKey) -> Result<Option<Arc<FinalStates>>, EngineError> {
@@ -439,7 +446,7 @@ impl Engine for ExplicitEngine {
         if let Some(f) = self.cached(&key)? {
             return Ok(f);
         }
-        match self.compute(side, &key.1, None)? {
+        match self.compute(side, &key, None)? {
             Some(f) => self.remember(key, f),
             None => unreachable!("a search without a limit runs to the end"),
         }
@@ -456,7 +463,7 @@ impl Engine for ExplicitEngine {
             return Ok(divergence::all_within(&f.set, other, max_upper).then_some(f));
         }
         // A search stopped early is not cached: its set is incomplete.
-        match self.compute(side, &key.1, Some((other, max_upper)))? {
+        match self.compute(side, &key, Some((other, max_upper)))? {
             Some(f) => {
                 let f = self.remember(key, f)?;
                 Ok(divergence::all_within(&f.set, other, max_upper).then_some(f))

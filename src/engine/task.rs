@@ -126,6 +126,17 @@ impl StateTask {
         }
     }
 
+    /// The same task without the ground actions in `disabled` (sorted indices into the
+    /// ground model's actions): a design that takes actions away.
+    pub fn without_actions(mut self, num_vars: usize, disabled: &[u32]) -> StateTask {
+        if !disabled.is_empty() {
+            self.actions
+                .retain(|a| disabled.binary_search(&a.index).is_err());
+            self.successors = SuccessorGenerator::new(num_vars, &self.actions);
+        }
+        self
+    }
+
     /// Indices into `self.actions` of the actions applicable in `s`, ascending.
     pub fn applicable_actions(&self, s: &[u64], out: &mut Vec<u32>) {
         self.successors.applicable(s, out)

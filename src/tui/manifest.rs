@@ -50,6 +50,8 @@ struct ModOut {
     add: Vec<String>,
     remove: Vec<String>,
     target: &'static str,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    disable: Vec<String>,
 }
 
 #[derive(Serialize)]
@@ -134,6 +136,7 @@ pub fn render(app: &App, out: &Path) -> Result<String, String> {
                 add: atoms(&m.add),
                 remove: atoms(&m.remove),
                 target: m.target.name(),
+                disable: m.disable.clone(),
             })
             .collect()
     };

@@ -219,6 +219,7 @@ pub(crate) fn push_extra(pair: &mut Pair, e: &Extra) -> bool {
         add,
         remove,
         target: e.target,
+        ..Default::default()
     });
     true
 }

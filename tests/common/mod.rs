@@ -4,8 +4,9 @@
 #![allow(dead_code)]
 
 use gsd::diag::{Diagnostic, Source};
+use gsd::ground::{AtomId, GroundModel};
 use gsd::pair::{self, FileSource, Pair};
-use std::collections::HashMap;
+use std::collections::{BTreeSet, BinaryHeap, HashMap};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -221,4 +222,43 @@ pub fn load_random(mem: &Mem) -> Pair {
 pub fn say_skipped(why: &str) {
     use std::io::Write;
     let _ = writeln!(std::io::stderr(), "skipped: {why}");
+}
+
+/// Every goal state with the cost of its cheapest plan: plain Dijkstra over atom sets.
+pub fn naive_costed_finals(model: &GroundModel, init: &[AtomId]) -> Vec<(BTreeSet<AtomId>, u64)> {
+    let holds = |s: &BTreeSet<AtomId>, pos: &[AtomId], neg: &[AtomId]| {
+        pos.iter().all(|a| s.contains(a)) && neg.iter().all(|a| !s.contains(a))
+    };
+    let start: BTreeSet<AtomId> = init.iter().copied().collect();
+    let mut best: HashMap<BTreeSet<AtomId>, u64> = HashMap::from([(start.clone(), 0)]);
+    let mut open = BinaryHeap::from([std::cmp::Reverse((0u64, start))]);
+    let mut done: BTreeSet<BTreeSet<AtomId>> = BTreeSet::new();
+    while let Some(std::cmp::Reverse((g, s))) = open.pop() {
+        if !done.insert(s.clone()) {
+            continue;
+        }
+        for a in &model.actions {
+            if !holds(&s, &a.pre_pos, &a.pre_neg) {
+                continue;
+            }
+            let (mut add, mut del) = (a.add.clone(), a.del.clone());
+            for c in a.cond.iter().filter(|c| holds(&s, &c.pos, &c.neg)) {
+                add.extend(&c.add);
+                del.extend(&c.del);
+            }
+            let mut t = s.clone();
+            for d in &del {
+                t.remove(d);
+            }
+            t.extend(add);
+            let ng = g + a.cost;
+            if best.get(&t).is_none_or(|&old| ng < old) {
+                best.insert(t.clone(), ng);
+                open.push(std::cmp::Reverse((ng, t)));
+            }
+        }
+    }
+    best.into_iter()
+        .filter(|(s, _)| model.goal.disjuncts.iter().any(|(p, n)| holds(s, p, n)))
+        .collect()
 }
