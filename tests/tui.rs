@@ -590,3 +590,46 @@ fn random_input_never_panics_and_the_bounds_stay_right() {
         assert_eq!(app.bounds(), Some(&want), "round {round}");
     }
 }
+
+/// A candidate that disables an action survives the explorer's `w`: the written manifest
+/// names the same action and target, and gives the same bounds.
+#[test]
+fn a_disabling_candidate_is_written_back() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    for f in std::fs::read_dir(sample("greenhouse")).expect("sample") {
+        let f = f.expect("entry").path();
+        std::fs::copy(&f, dir.path().join(f.file_name().expect("name"))).expect("copy");
+    }
+    let manifest = dir.path().join("pair.toml");
+    let mut text = std::fs::read_to_string(&manifest).expect("manifest");
+    text.push_str(
+        "\n[[modification]]\nname = \"lock-hose-reel\"\ndisable = [\"spray\"]\ntarget = \"robot\"\n",
+    );
+    std::fs::write(&manifest, text).expect("write");
+    let mut app = open(PairSource::Manifest(manifest.clone()), "dark", false);
+    app.key(KeyCode::Char('4'));
+    assert!(app.settle(WAIT));
+    assert_eq!(app.design_names(), ["lock-hose-reel"]);
+    let loaded = pair::load_manifest(&manifest, &Disk).expect("loads");
+    let expected = bounds_of(&loaded, &["lock-hose-reel"]);
+    assert_eq!(app.bounds(), Some(&expected));
+
+    let out = dir.path().join("written.toml");
+    app.key(KeyCode::Char('w'));
+    for _ in 0..200 {
+        app.key(KeyCode::Backspace);
+    }
+    for c in out.display().to_string().chars() {
+        app.key(KeyCode::Char(c));
+    }
+    app.key(KeyCode::Enter);
+    assert!(app.overlay().is_none(), "written: {:?}", app.notice());
+    let written = pair::load_manifest(&out, &Disk).expect("the written manifest loads");
+    let m =
+        &written.modifications[written.modification_id("lock-hose-reel").expect("kept") as usize];
+    assert_eq!(
+        (m.disable.clone(), m.target),
+        (vec!["spray".to_string()], Target::Robot)
+    );
+    assert_eq!(bounds_of(&written, &["lock-hose-reel"]), expected);
+}
