@@ -126,6 +126,7 @@ fn bounds_with_disabled_actions_equal_a_naive_search() {
             changed += usize::from(want != empty);
         }
     }
+    eprintln!("{pairs} pairs loaded, {rejected} refused, {changed} designs change the bounds");
     assert!(
         pairs >= 150,
         "only {pairs} pairs loaded ({rejected} refused)"
