@@ -5,10 +5,10 @@
 mod common;
 
 use common::{Mem, Rng, load_random, naive_costed_finals, random_pair};
-use gsd::design::{self, Method, Outcome, SearchConfig, SearchError};
+use gsd::design::{Method, Outcome, SearchError};
 use gsd::engine::{Engine, ExplicitEngine, Limits};
 use gsd::ground::{GroundModel, Side};
-use gsd::pair::{Design, Limit, Pair};
+use gsd::pair::{Design, Pair};
 use std::collections::BTreeSet;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -145,17 +145,7 @@ fn auto_and_naive_agree_and_the_compilations_refuse() {
             continue;
         };
         let pair = Arc::new(pair);
-        let run = |method| {
-            let engine = ExplicitEngine::new(pair.clone(), Limits::default());
-            let cfg = SearchConfig {
-                method,
-                all: true,
-                max_lower: Limit::AtMost(0),
-                max_upper: Limit::AtMost(1),
-                ..Default::default()
-            };
-            design::search(&engine, &cfg, &mut |_| {}).map(|r| r.outcome)
-        };
+        let run = |method| common::cheapest_within_one(&pair, &Limits::default(), method);
         let auto = run(Method::Auto).expect("auto");
         assert_eq!(Ok(&auto), run(Method::Naive).as_ref(), "seed {seed}");
         found += usize::from(matches!(auto, Outcome::Found { .. }));
@@ -172,18 +162,9 @@ fn auto_and_naive_agree_and_the_compilations_refuse() {
 /// `(shed-open)` only: MnGD = MxGD = 1.
 #[test]
 fn greenhouse_with_the_hose_reel_locked() {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let sample = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("samples/greenhouse");
-    for f in std::fs::read_dir(&sample).expect("sample") {
-        let f = f.expect("entry").path();
-        std::fs::copy(&f, dir.path().join(f.file_name().expect("name"))).expect("copy");
-    }
-    let manifest = dir.path().join("pair.toml");
-    let mut text = std::fs::read_to_string(&manifest).expect("manifest");
-    text.push_str(
-        "\n[[modification]]\nname = \"lock-hose-reel\"\ndisable = [\"spray\"]\ntarget = \"robot\"\n",
-    );
-    std::fs::write(&manifest, &text).expect("write");
+    let lock = "\n[[modification]]\nname = \"lock-hose-reel\"\ndisable = [\"spray\"]\ntarget = \"robot\"\n";
+    let (_dir, manifest) = common::sample_copy("greenhouse", lock);
+    let text = std::fs::read_to_string(&manifest).expect("manifest");
     let out = assert_cmd::Command::cargo_bin("gsd")
         .expect("binary")
         .args(["bounds", "--json", "--apply", "lock-hose-reel"])

@@ -151,8 +151,7 @@ fn bounds_over_plan_subsets_equal_a_naive_dijkstra() {
 /// of every subset by cost) give the same cheapest designs; the paper's compilations refuse.
 #[test]
 fn design_methods_agree_over_plan_subsets() {
-    use gsd::design::{self, Method, SearchConfig, SearchError};
-    use gsd::pair::Limit;
+    use gsd::design::{self, Method, SearchError};
     let mut found = 0;
     for seed in 0..120u64 {
         let pair = Arc::new(load_random(&random_costed_pair(9000 + seed)));
@@ -161,17 +160,7 @@ fn design_methods_agree_over_plan_subsets() {
                 plans,
                 ..Limits::default()
             };
-            let run = |method| {
-                let engine = ExplicitEngine::new(pair.clone(), limits.clone());
-                let cfg = SearchConfig {
-                    method,
-                    all: true,
-                    max_lower: Limit::AtMost(0),
-                    max_upper: Limit::AtMost(1),
-                    ..Default::default()
-                };
-                design::search(&engine, &cfg, &mut |_| {}).map(|r| r.outcome)
-            };
+            let run = |method| common::cheapest_within_one(&pair, &limits, method);
             let auto = run(Method::Auto).expect("auto");
             assert_eq!(Ok(&auto), run(Method::Naive).as_ref(), "seed {seed}");
             found += usize::from(matches!(auto, design::Outcome::Found { .. }));

@@ -3,6 +3,8 @@
 //! design search), never pasted. Nothing here depends on wall time: the explorer's clock is
 //! frozen and every wait is a bounded loop over the app's event processing.
 
+mod common;
+
 use crossterm::event::{KeyCode, KeyModifiers, MouseButton, MouseEvent, MouseEventKind};
 use gsd::design::{self, Method, Outcome, SearchConfig};
 use gsd::engine::{Bounds, Engine, ExplicitEngine, Limits};
@@ -164,6 +166,19 @@ fn startup_shows_both_bounds_and_toggling_recomputes_them() {
     assert!(gsd::tui::bench_toggle(&reference).is_ok());
 }
 
+/// `w`, the proposed path replaced by `out`, `Enter`: the dialog closes on success.
+fn write_with_w(app: &mut App, out: &Path) {
+    app.key(KeyCode::Char('w'));
+    for _ in 0..200 {
+        app.key(KeyCode::Backspace);
+    }
+    for c in out.display().to_string().chars() {
+        app.key(KeyCode::Char(c));
+    }
+    app.key(KeyCode::Enter);
+    assert!(app.overlay().is_none(), "written: {:?}", app.notice());
+}
+
 /// The library's cheapest designs, by name, for the explorer to match.
 fn cheapest_designs(pair: &Pair, engine: &ExplicitEngine, cfg: &SearchConfig) -> Vec<Vec<String>> {
     match design::search(engine, cfg, &mut |_| {})
@@ -277,12 +292,7 @@ fn save_by_rename(path: &Path, text: &str) {
 
 #[test]
 fn reload_after_a_save_keeps_toggles_and_a_broken_file_shows_its_position() {
-    let dir = tempfile::tempdir().expect("temp dir");
-    for f in std::fs::read_dir(sample("greenhouse")).expect("sample") {
-        let f = f.expect("entry").path();
-        std::fs::copy(&f, dir.path().join(f.file_name().expect("name"))).expect("copy");
-    }
-    let manifest = dir.path().join("pair.toml");
+    let (dir, manifest) = common::sample_copy("greenhouse", "");
     let robot = dir.path().join("robot.pddl");
     let mut app = open(PairSource::Manifest(manifest.clone()), "dark", true);
     app.key(KeyCode::Char('2')); // cover-lamps
@@ -443,15 +453,7 @@ fn new_candidate_on_an_atom_is_written_as_a_manifest_the_loader_accepts() {
     // `w`: replace the proposed path, write, and read the manifest back.
     let dir = tempfile::tempdir().expect("temp dir");
     let out = dir.path().join("pair.toml");
-    app.key(KeyCode::Char('w'));
-    for _ in 0..200 {
-        app.key(KeyCode::Backspace);
-    }
-    for c in out.display().to_string().chars() {
-        app.key(KeyCode::Char(c));
-    }
-    app.key(KeyCode::Enter);
-    assert!(app.overlay().is_none(), "written: {:?}", app.notice());
+    write_with_w(&mut app, &out);
     let written = pair::load_manifest(&out, &Disk).expect("the written manifest loads");
     let m = &written.modifications[written.modification_id(name).expect("kept") as usize];
     assert_eq!((m.add.clone(), m.target), (vec![atom], Target::Human));
@@ -595,17 +597,8 @@ fn random_input_never_panics_and_the_bounds_stay_right() {
 /// names the same action and target, and gives the same bounds.
 #[test]
 fn a_disabling_candidate_is_written_back() {
-    let dir = tempfile::tempdir().expect("temp dir");
-    for f in std::fs::read_dir(sample("greenhouse")).expect("sample") {
-        let f = f.expect("entry").path();
-        std::fs::copy(&f, dir.path().join(f.file_name().expect("name"))).expect("copy");
-    }
-    let manifest = dir.path().join("pair.toml");
-    let mut text = std::fs::read_to_string(&manifest).expect("manifest");
-    text.push_str(
-        "\n[[modification]]\nname = \"lock-hose-reel\"\ndisable = [\"spray\"]\ntarget = \"robot\"\n",
-    );
-    std::fs::write(&manifest, text).expect("write");
+    let lock = "\n[[modification]]\nname = \"lock-hose-reel\"\ndisable = [\"spray\"]\ntarget = \"robot\"\n";
+    let (dir, manifest) = common::sample_copy("greenhouse", lock);
     let mut app = open(PairSource::Manifest(manifest.clone()), "dark", false);
     app.key(KeyCode::Char('4'));
     assert!(app.settle(WAIT));
@@ -615,15 +608,7 @@ fn a_disabling_candidate_is_written_back() {
     assert_eq!(app.bounds(), Some(&expected));
 
     let out = dir.path().join("written.toml");
-    app.key(KeyCode::Char('w'));
-    for _ in 0..200 {
-        app.key(KeyCode::Backspace);
-    }
-    for c in out.display().to_string().chars() {
-        app.key(KeyCode::Char(c));
-    }
-    app.key(KeyCode::Enter);
-    assert!(app.overlay().is_none(), "written: {:?}", app.notice());
+    write_with_w(&mut app, &out);
     let written = pair::load_manifest(&out, &Disk).expect("the written manifest loads");
     let m =
         &written.modifications[written.modification_id("lock-hose-reel").expect("kept") as usize];

@@ -262,3 +262,38 @@ pub fn naive_costed_finals(model: &GroundModel, init: &[AtomId]) -> Vec<(BTreeSe
         .filter(|(s, _)| model.goal.disjuncts.iter().any(|(p, n)| holds(s, p, n)))
         .collect()
 }
+
+/// A copy of a bundled sample in a fresh temporary folder (kept while the guard lives), with
+/// `extra` appended to its manifest; the path of that manifest.
+pub fn sample_copy(name: &str, extra: &str) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let sample = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("samples")
+        .join(name);
+    for f in std::fs::read_dir(&sample).expect("sample") {
+        let f = f.expect("entry").path();
+        std::fs::copy(&f, dir.path().join(f.file_name().expect("name"))).expect("copy");
+    }
+    let manifest = dir.path().join("pair.toml");
+    let mut text = std::fs::read_to_string(&manifest).expect("manifest");
+    text.push_str(extra);
+    std::fs::write(&manifest, text).expect("write");
+    (dir, manifest)
+}
+
+/// Every cheapest design with MnGD ≤ 0 and MxGD ≤ 1 by one method, on a fresh engine.
+pub fn cheapest_within_one(
+    pair: &Arc<Pair>,
+    limits: &gsd::engine::Limits,
+    method: gsd::design::Method,
+) -> Result<gsd::design::Outcome, gsd::design::SearchError> {
+    let engine = gsd::engine::ExplicitEngine::new(pair.clone(), limits.clone());
+    let cfg = gsd::design::SearchConfig {
+        method,
+        all: true,
+        max_lower: gsd::pair::Limit::AtMost(0),
+        max_upper: gsd::pair::Limit::AtMost(1),
+        ..Default::default()
+    };
+    gsd::design::search(&engine, &cfg, &mut |_| {}).map(|r| r.outcome)
+}
