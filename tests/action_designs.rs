@@ -165,18 +165,8 @@ fn greenhouse_with_the_hose_reel_locked() {
     let lock = "\n[[modification]]\nname = \"lock-hose-reel\"\ndisable = [\"spray\"]\ntarget = \"robot\"\n";
     let (_dir, manifest) = common::sample_copy("greenhouse", lock);
     let text = std::fs::read_to_string(&manifest).expect("manifest");
-    let out = assert_cmd::Command::cargo_bin("gsd")
-        .expect("binary")
-        .args(["bounds", "--json", "--apply", "lock-hose-reel"])
-        .arg(&manifest)
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    let m = manifest.to_string_lossy().to_string();
+    let v = common::gsd_json(["bounds", "--json", "--apply", "lock-hose-reel", m.as_str()]);
     assert_eq!((&v["lower"], &v["upper"]), (&1.into(), &1.into()));
     assert_eq!(v["lower_witness"]["robot_only"][0], "(shed-open)");
     assert_eq!(

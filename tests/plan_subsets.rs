@@ -177,20 +177,8 @@ fn design_methods_agree_over_plan_subsets() {
 #[test]
 fn cli_plan_subsets_on_the_greenhouse() {
     let greenhouse = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("samples/greenhouse");
-    let bounds = |plans: &str| -> serde_json::Value {
-        let out = assert_cmd::Command::cargo_bin("gsd")
-            .expect("binary")
-            .args(["bounds", "--json", "--plans", plans])
-            .arg(&greenhouse)
-            .output()
-            .expect("runs");
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        serde_json::from_slice(&out.stdout).expect("json")
-    };
+    let g = greenhouse.to_string_lossy().to_string();
+    let bounds = |plans: &str| common::gsd_json(["bounds", "--json", "--plans", plans, g.as_str()]);
     let optimal = bounds("optimal");
     assert_eq!(
         (&optimal["lower"], &optimal["upper"]),

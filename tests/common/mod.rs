@@ -297,3 +297,22 @@ pub fn cheapest_within_one(
     };
     gsd::design::search(&engine, &cfg, &mut |_| {}).map(|r| r.outcome)
 }
+
+/// Run the `gsd` binary with `args` (paths are `OsStr`-like), expect success, parse its JSON.
+pub fn gsd_json<I, S>(args: I) -> serde_json::Value
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<std::ffi::OsStr>,
+{
+    let out = assert_cmd::Command::cargo_bin("gsd")
+        .expect("binary")
+        .args(args)
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("json")
+}
