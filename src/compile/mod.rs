@@ -27,7 +27,7 @@ mod build;
 mod ir;
 
 use crate::diag::Diagnostic;
-use crate::pair::{Design, Pair};
+use crate::pair::{Design, Modification, Pair};
 
 /// Which bound the optimal cost gives.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -142,13 +142,19 @@ impl Compiled {
     }
 }
 
-/// The paper's compilations design initial states; a modification that takes actions away
-/// is beyond them.
-fn initial_states_only(name: &str) -> Diagnostic {
-    Diagnostic::plain(format!(
-        "the paper's compilations change initial states only, and `{name}` takes actions away"
-    ))
-    .help("`gsd bounds` and `gsd design --method auto` (or naive) handle it")
+/// The paper's compilations design initial states: a modification among `mods` that takes
+/// actions away is beyond them.
+pub fn check_initial_states_only<'a>(
+    mut mods: impl Iterator<Item = &'a Modification>,
+) -> Result<(), Diagnostic> {
+    match mods.find(|m| !m.disable.is_empty()) {
+        None => Ok(()),
+        Some(m) => Err(Diagnostic::plain(format!(
+            "the paper's compilations change initial states only, and `{}` takes actions away",
+            m.name
+        ))
+        .help("`gsd bounds` and `gsd design --method auto` (or naive) handle it")),
+    }
 }
 
 /// The largest plan cost allowed in paper mode: planners keep costs in 32-bit signed ints.
@@ -168,14 +174,12 @@ pub fn bound_task(
 ) -> Result<Compiled, Diagnostic> {
     check_goal(pair)?;
     check_ids(pair, std::slice::from_ref(design))?;
-    if let Some(m) = design
-        .ids()
-        .iter()
-        .filter_map(|&i| pair.modifications.get(i as usize))
-        .find(|m| !m.disable.is_empty())
-    {
-        return Err(initial_states_only(&m.name));
-    }
+    check_initial_states_only(
+        design
+            .ids()
+            .iter()
+            .filter_map(|&i| pair.modifications.get(i as usize)),
+    )?;
     let check_cost = match costs {
         Costs::Exact => 1,
         Costs::Paper => paper_check_cost(pair.grounding.table.len())?,
@@ -225,9 +229,7 @@ fn design_task_with(
 ) -> Result<Compiled, Diagnostic> {
     check_goal(pair)?;
     check_ids(pair, excluded)?;
-    if let Some(m) = pair.modifications.iter().find(|m| !m.disable.is_empty()) {
-        return Err(initial_states_only(&m.name));
-    }
+    check_initial_states_only(pair.modifications.iter())?;
     if budget > MAX_DESIGN_ACTIONS {
         return Err(Diagnostic::plain(format!(
             "a design budget of {budget} needs {budget} pairs of budget fluents, more than {MAX_DESIGN_ACTIONS}"

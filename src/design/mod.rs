@@ -208,17 +208,8 @@ pub fn search(
         Method::Naive => walk(engine, cfg, &mut t, false)?,
         Method::Auto => walk(engine, cfg, &mut t, true)?,
         Method::Main | Method::MainFl => {
-            if let Some(m) = engine
-                .pair()
-                .modifications
-                .iter()
-                .find(|m| !m.disable.is_empty())
-            {
-                return Err(SearchError::Compile(format!(
-                    "the paper's compilations change initial states only, and `{}` takes actions away: use --method auto or naive",
-                    m.name
-                )));
-            }
+            crate::compile::check_initial_states_only(engine.pair().modifications.iter())
+                .map_err(|d| SearchError::Compile(d.to_string()))?;
             if engine.plans() != PlanSet::All {
                 return Err(SearchError::Compile(format!(
                     "the paper's compilations range over every plan, not `{}`: use --method auto or naive",

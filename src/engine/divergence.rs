@@ -131,9 +131,13 @@ pub fn max_divergence(human: &StateSet, robot: &StateSet, universe_bits: u32) ->
     best
 }
 
+/// Whether state `s` is within `k` of every state of `b`.
+pub fn within(s: &[u64], b: &StateSet, k: u32) -> bool {
+    (0..b.len()).all(|j| bits::distance_capped(s, b.get(j), k + 1) <= k)
+}
+
 /// Whether every state of `a` is within `k` of every state of `b` (the larger bound, taken
 /// between the two sets, is at most `k`).
 pub fn all_within(a: &StateSet, b: &StateSet, k: u32) -> bool {
-    (0..a.len())
-        .all(|i| (0..b.len()).all(|j| bits::distance_capped(a.get(i), b.get(j), k + 1) <= k))
+    (0..a.len()).all(|i| within(a.get(i), b, k))
 }

@@ -364,8 +364,8 @@ impl ExplicitEngine {
                 bits::set(full, g.table.atom_of_var[v] as usize);
             }
         };
+        // A plan subset is searched explicitly (the first branch below), whatever the engine.
         let symbolic = self.limits.reachability == Reachability::Symbolic
-            && self.limits.plans == PlanSet::All
             && symbolic::supports(&g.table, model);
         let (search, goal_words): (Search, Vec<Vec<u64>>) = if self.limits.plans != PlanSet::All {
             let r = Reach::explore_cheapest(&task, self.limits.plans, max, cancel)
@@ -384,7 +384,7 @@ impl ExplicitEngine {
             let mut keep_going = |w: &[u64]| {
                 within.is_none_or(|(other, k)| {
                     to_full(w, &mut full);
-                    (0..other.len()).all(|j| bits::distance_capped(&full, other.get(j), k + 1) <= k)
+                    divergence::within(&full, other, k)
                 })
             };
             let Some(r) =

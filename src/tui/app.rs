@@ -111,15 +111,7 @@ impl App {
         let mut app = App {
             source,
             info: PairInfo::of(&pair),
-            engine: Arc::new(ExplicitEngine::new(
-                pair.clone(),
-                Limits {
-                    max_states: opts.max_states,
-                    cancel: Some(cancel.clone()),
-                    plans: opts.plans,
-                    ..Default::default()
-                },
-            )),
+            engine: engine_for(&pair, opts.max_states, &cancel, opts.plans),
             plans: opts.plans,
             pair,
             epoch: 0,
@@ -496,15 +488,7 @@ impl App {
     pub(crate) fn install(&mut self, pair: Pair, changed: bool) {
         let pair = Arc::new(pair);
         self.info = PairInfo::of(&pair);
-        self.engine = Arc::new(ExplicitEngine::new(
-            pair.clone(),
-            Limits {
-                max_states: self.max_states,
-                cancel: Some(self.cancel.clone()),
-                plans: self.plans,
-                ..Default::default()
-            },
-        ));
+        self.engine = engine_for(&pair, self.max_states, &self.cancel, self.plans);
         self.pair = pair;
         self.sel_mod = self
             .sel_mod
@@ -564,14 +548,16 @@ impl App {
     }
 
     /// `p`: all plans, optimal plans only, plans within 1 of the optimum, and round again. A
-    /// new engine (its cache holds the old plan set's states); the search starts afresh.
+    /// new engine over the same pair (the old one's cache holds the old plan set's states),
+    /// and a new epoch so the bounds computed before count as stale; the search starts afresh.
     pub(crate) fn next_plans(&mut self) {
         const CYCLE: [PlanSet; 3] = [PlanSet::All, PlanSet::Optimal, PlanSet::Slack(1)];
         self.plans = match CYCLE.iter().position(|&p| p == self.plans) {
             Some(i) => CYCLE[(i + 1) % CYCLE.len()],
             None => PlanSet::All,
         };
-        self.install((*self.pair).clone(), true);
+        self.engine = engine_for(&self.pair, self.max_states, &self.cancel, self.plans);
+        self.epoch += 1;
         self.search = SearchState::Idle;
         if self.focus == Pane::Suggestions {
             self.focus = Pane::Mods;
@@ -585,6 +571,24 @@ impl App {
         let n = self.theme().name.clone();
         self.say(format!("theme {n}"));
     }
+}
+
+/// The explorer's engine over `pair`: its state cap, the worker's cancel flag, a plan set.
+fn engine_for(
+    pair: &Arc<Pair>,
+    max_states: usize,
+    cancel: &Arc<AtomicBool>,
+    plans: PlanSet,
+) -> Arc<ExplicitEngine> {
+    Arc::new(ExplicitEngine::new(
+        pair.clone(),
+        Limits {
+            max_states,
+            cancel: Some(cancel.clone()),
+            plans,
+            ..Default::default()
+        },
+    ))
 }
 
 /// How the explorer names a plan set.

@@ -57,7 +57,7 @@ pub struct Computed {
     pub names: Vec<String>,
     pub result: Result<Bounds, EngineError>,
     pub took: Duration,
-    /// Which load of the pair it belongs to.
+    /// Which load of the pair (or choice of plan set) it belongs to.
     pub epoch: u64,
 }
 
