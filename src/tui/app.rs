@@ -17,7 +17,7 @@ use super::watch::Watcher;
 use super::worker::{Clock, Worker};
 use crate::design::{Outcome, SearchResult};
 use crate::diag::Diagnostics;
-use crate::engine::{Bounds, ExplicitEngine, Limits, PlanSet};
+use crate::engine::{Bounds, Engine, ExplicitEngine, Limits, PlanSet};
 use crate::ground::{AtomId, Side};
 use crate::pair::{Design, Limit, Pair, Target};
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
@@ -68,8 +68,6 @@ pub struct App {
     pub(crate) quit: bool,
     pub(crate) clock: Clock,
     pub(crate) max_states: usize,
-    /// Which plans' final states the bounds range over.
-    pub(crate) plans: PlanSet,
     pub(crate) cancel: Arc<AtomicBool>,
     /// The text of every file at the last load attempt.
     pub(crate) seen: Snapshot,
@@ -112,7 +110,6 @@ impl App {
             source,
             info: PairInfo::of(&pair),
             engine: engine_for(&pair, opts.max_states, &cancel, opts.plans),
-            plans: opts.plans,
             pair,
             epoch: 0,
             extras: Vec::new(),
@@ -488,7 +485,7 @@ impl App {
     pub(crate) fn install(&mut self, pair: Pair, changed: bool) {
         let pair = Arc::new(pair);
         self.info = PairInfo::of(&pair);
-        self.engine = engine_for(&pair, self.max_states, &self.cancel, self.plans);
+        self.engine = engine_for(&pair, self.max_states, &self.cancel, self.plans());
         self.pair = pair;
         self.sel_mod = self
             .sel_mod
@@ -544,7 +541,7 @@ impl App {
     }
 
     pub fn plans(&self) -> PlanSet {
-        self.plans
+        self.engine.plans()
     }
 
     /// `p`: all plans, optimal plans only, plans within 1 of the optimum, and round again. A
@@ -552,18 +549,18 @@ impl App {
     /// and a new epoch so the bounds computed before count as stale; the search starts afresh.
     pub(crate) fn next_plans(&mut self) {
         const CYCLE: [PlanSet; 3] = [PlanSet::All, PlanSet::Optimal, PlanSet::Slack(1)];
-        self.plans = match CYCLE.iter().position(|&p| p == self.plans) {
+        let plans = match CYCLE.iter().position(|&p| p == self.plans()) {
             Some(i) => CYCLE[(i + 1) % CYCLE.len()],
             None => PlanSet::All,
         };
-        self.engine = engine_for(&self.pair, self.max_states, &self.cancel, self.plans);
+        self.engine = engine_for(&self.pair, self.max_states, &self.cancel, plans);
         self.epoch += 1;
         self.search = SearchState::Idle;
         if self.focus == Pane::Suggestions {
             self.focus = Pane::Mods;
         }
         self.request_bounds();
-        self.say(format!("plans counted: {}", plans_label(self.plans)));
+        self.say(format!("plans counted: {}", plans_label(plans)));
     }
 
     pub(crate) fn next_theme(&mut self) {
