@@ -9,6 +9,7 @@ pub mod design;
 pub mod diag;
 pub mod engine;
 pub mod ground;
+pub mod limits;
 pub mod pair;
 pub mod pddl;
 pub mod plan;

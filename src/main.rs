@@ -4,6 +4,10 @@ mod cli;
 
 use clap::Parser;
 
+// Counts live heap bytes so that `--max-memory` can stop a search before the machine runs out.
+#[global_allocator]
+static ALLOC: gsd::limits::CountingAlloc = gsd::limits::CountingAlloc;
+
 fn main() {
     // `gsd bounds | head` closes stdout early: end quietly instead of panicking in print.
     let default_hook = std::panic::take_hook();
