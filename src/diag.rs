@@ -91,9 +91,24 @@ pub struct Diagnostic {
     pub label: String,
     pub help: Option<String>,
     pub notes: Vec<Note>,
+    /// Set when this is a resource limit reached rather than bad input (exit 3, not 2).
+    pub limit: Option<crate::limits::LimitHit>,
 }
 
 impl Diagnostic {
+    /// A resource limit reached while reading or grounding: reported like an error, but the
+    /// CLI exits 3 for it (SPEC §9).
+    pub fn limit(hit: crate::limits::LimitHit) -> Self {
+        Diagnostic {
+            message: hit.to_string(),
+            location: None,
+            label: String::new(),
+            help: None,
+            notes: Vec::new(),
+            limit: Some(hit),
+        }
+    }
+
     pub fn plain(message: impl Into<String>) -> Self {
         Diagnostic {
             message: message.into(),
@@ -101,6 +116,7 @@ impl Diagnostic {
             label: String::new(),
             help: None,
             notes: Vec::new(),
+            limit: None,
         }
     }
 
@@ -111,6 +127,7 @@ impl Diagnostic {
             label: String::new(),
             help: None,
             notes: Vec::new(),
+            limit: None,
         }
     }
 
@@ -241,6 +258,10 @@ impl Diagnostics {
     }
     pub fn push(&mut self, d: Diagnostic) {
         self.0.push(d);
+    }
+    /// The first resource limit among these, if any: the CLI then exits 3.
+    pub fn limit(&self) -> Option<&crate::limits::LimitHit> {
+        self.0.iter().find_map(|d| d.limit.as_ref())
     }
 }
 

@@ -69,7 +69,11 @@ pub fn run(cli: Cli) -> i32 {
         Ok(()) => 0,
         Err(Failure::Input(d)) => {
             eprintln!("{}", d.render(std::io::stderr().is_terminal()));
-            EXIT_BAD_INPUT
+            if d.limit().is_some() {
+                EXIT_LIMIT
+            } else {
+                EXIT_BAD_INPUT
+            }
         }
         Err(Failure::Limit(msg)) => {
             eprintln!("error: {msg}");
