@@ -5,7 +5,7 @@
 //! exclusions it enumerates exactly those designs. Fast Downward (`../shared/tools/fd-check`)
 //! agrees on the samples where it can be installed.
 
-mod common;
+use crate::common;
 
 use common::{Rng, Shape, load_random, random_pair};
 use gsd::compile::{self, Bound, Compiled, Costs};
@@ -593,6 +593,7 @@ fn fd_check(tool: &Path, dir: &Path, c: &Compiled) -> Result<Option<u64>, String
 }
 
 #[test]
+#[ignore = "needs ../shared"]
 fn fast_downward_agrees_on_the_samples() {
     let tool = root().join("../shared/tools/fd-check");
     if !tool.exists() {

@@ -2,7 +2,7 @@
 //! against a naive search written here over the ground model with the named actions removed
 //! (matched by name in this file, not by the loader's indices), and `auto` against `naive`.
 
-mod common;
+use crate::common;
 
 use common::{Mem, Rng, load_random, naive_costed_finals, random_pair};
 use gsd::design::{Method, Outcome, SearchError};

@@ -2,7 +2,7 @@
 //! optimum plus a slack) against a naive computation written here: Dijkstra over sets of
 //! atom ids with the ground actions' own semantics, then the min and max over all pairs.
 
-mod common;
+use crate::common;
 
 use common::{Mem, Rng, Shape, load_random, naive_costed_finals};
 use gsd::engine::{Engine, ExplicitEngine, Limits, PlanSet};

@@ -1,7 +1,7 @@
 //! The paper's 125 pairs and the IPC problems in `../shared` (skipped, with a printed
 //! reason, where that folder is absent).
 
-mod common;
+use crate::common;
 
 use gsd::design::{self, Method, Outcome, SearchConfig};
 use gsd::engine::{Engine, ExplicitEngine, Limits, Status};
@@ -41,6 +41,7 @@ pub fn paper_pairs(shared: &Path) -> Vec<(String, PairFiles)> {
 }
 
 #[test]
+#[ignore = "needs ../shared"]
 fn all_125_paper_pairs_get_a_status_and_restoring_everything_closes_the_gap() {
     let Some(shared) = shared() else { return };
     let pairs = paper_pairs(&shared);
@@ -101,6 +102,7 @@ fn all_125_paper_pairs_get_a_status_and_restoring_everything_closes_the_gap() {
 }
 
 #[test]
+#[ignore = "needs ../shared"]
 fn auto_and_naive_agree_on_the_paper_pairs() {
     let Some(shared) = shared() else { return };
     for (name, files) in paper_pairs(&shared).into_iter().step_by(3) {
@@ -128,6 +130,7 @@ fn auto_and_naive_agree_on_the_paper_pairs() {
 }
 
 #[test]
+#[ignore = "needs ../shared"]
 fn ipc_quirks_load_unchanged() {
     let Some(shared) = shared() else { return };
     let ipc = shared.join("ipc");

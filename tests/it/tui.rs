@@ -3,7 +3,7 @@
 //! design search), never pasted. Nothing here depends on wall time: the explorer's clock is
 //! frozen and every wait is a bounded loop over the app's event processing.
 
-mod common;
+use crate::common;
 
 use crossterm::event::{KeyCode, KeyModifiers, MouseButton, MouseEvent, MouseEventKind};
 use gsd::design::{self, Method, Outcome, SearchConfig};

@@ -1,0 +1,22 @@
+//! The integration tests, one binary (one link, one run): each module covers one capability.
+//!
+//! Tests that need the shared benchmark folder (`../shared` beside the checkout: the paper's
+//! pairs, the IPC problems, Fast Downward) are `#[ignore = "needs ../shared"]`, so a plain
+//! `cargo test` lists them as ignored instead of reporting a skipped test as passed;
+//! `.ci/run` runs them with `cargo test -- --ignored`.
+
+// The binary's allocator, so that tests of the memory limit see the bytes they allocate.
+#[global_allocator]
+static ALLOC: gsd::limits::CountingAlloc = gsd::limits::CountingAlloc;
+
+mod action_designs;
+mod benchmarks;
+mod common;
+mod compile_loop;
+mod design_methods;
+mod differential;
+mod errors;
+mod parser_fuzz;
+mod plan_subsets;
+mod samples;
+mod tui;
