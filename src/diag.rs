@@ -92,7 +92,7 @@ pub struct Diagnostic {
     pub help: Option<String>,
     pub notes: Vec<Note>,
     /// Set when this is a resource limit reached rather than bad input (exit 3, not 2).
-    pub limit: Option<crate::limits::LimitHit>,
+    pub limit: Option<Box<crate::limits::LimitHit>>,
 }
 
 impl Diagnostic {
@@ -105,7 +105,7 @@ impl Diagnostic {
             label: String::new(),
             help: None,
             notes: Vec::new(),
-            limit: Some(hit),
+            limit: Some(Box::new(hit)),
         }
     }
 
@@ -261,7 +261,7 @@ impl Diagnostics {
     }
     /// The first resource limit among these, if any: the CLI then exits 3.
     pub fn limit(&self) -> Option<&crate::limits::LimitHit> {
-        self.0.iter().find_map(|d| d.limit.as_ref())
+        self.0.iter().find_map(|d| d.limit.as_deref())
     }
 }
 

@@ -15,10 +15,9 @@ use std::sync::Arc;
 
 /// `common::random_pair` plus one to three modifications that each disable an action of the
 /// targeted model: a whole schema, or one ground action.
-fn with_disabling(seed: u64) -> Mem {
-    let mut mem = random_pair(seed, None);
+fn with_disabling(rng: &mut Rng) -> Mem {
+    let mut mem = random_pair(rng, None);
     let base = load_random(&mem);
-    let mut rng = Rng(seed ^ 0x5555);
     let manifest = PathBuf::from("/mem/random/pair.toml");
     let text = mem.0.get_mut(&manifest).expect("manifest");
     for k in 0..1 + rng.below(3) {
@@ -92,10 +91,12 @@ fn naive_bounds(pair: &Pair, design: &Design) -> Option<(usize, usize)> {
 #[test]
 fn bounds_with_disabled_actions_equal_a_naive_search() {
     let (mut pairs, mut changed, mut rejected) = (0, 0, 0);
-    for seed in 0..300u64 {
+    let mut seed = 0;
+    common::for_random_cases(300, |rng| {
+        seed += 1;
         let pair = match gsd::pair::load_manifest(
             &PathBuf::from("/mem/random/pair.toml"),
-            &with_disabling(7000 + seed),
+            &with_disabling(rng),
         ) {
             Ok(p) => Arc::new(p),
             Err(e) => {
@@ -106,7 +107,7 @@ fn bounds_with_disabled_actions_equal_a_naive_search() {
                     "seed {seed}: {e}"
                 );
                 rejected += 1;
-                continue;
+                return;
             }
         };
         pairs += 1;
@@ -125,7 +126,7 @@ fn bounds_with_disabled_actions_equal_a_naive_search() {
             );
             changed += usize::from(want != empty);
         }
-    }
+    });
     eprintln!("{pairs} pairs loaded, {rejected} refused, {changed} designs change the bounds");
     assert!(
         pairs >= 150,
@@ -137,12 +138,14 @@ fn bounds_with_disabled_actions_equal_a_naive_search() {
 #[test]
 fn auto_and_naive_agree_and_the_compilations_refuse() {
     let mut found = 0;
-    for seed in 0..200u64 {
+    let mut seed = 0;
+    common::for_random_cases(200, |rng| {
+        seed += 1;
         let Ok(pair) = gsd::pair::load_manifest(
             &PathBuf::from("/mem/random/pair.toml"),
-            &with_disabling(8000 + seed),
+            &with_disabling(rng),
         ) else {
-            continue;
+            return;
         };
         let pair = Arc::new(pair);
         let run = |method| common::cheapest_within_one(&pair, &Limits::default(), method);
@@ -152,7 +155,7 @@ fn auto_and_naive_agree_and_the_compilations_refuse() {
         if pair.has_action_modifications() {
             assert!(matches!(run(Method::Main), Err(SearchError::Compile(_))));
         }
-    }
+    });
     assert!(found >= 50, "only {found} searches found a design");
 }
 

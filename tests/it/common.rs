@@ -13,22 +13,67 @@ use std::sync::Arc;
 // ---------------------------------------------------------------------------------------
 // Random small pairs.
 
-/// splitmix64: a fixed, seedable sequence.
-pub struct Rng(pub u64);
+/// The random choices a generator makes. In a property test they are drawn by proptest
+/// ([`for_random_cases`]), so a failing case shrinks: proptest drops choices and moves each
+/// toward 0, and every generator here reads a 0 as its simplest option (no action, the first
+/// predicate, no negation). Past the end of the sequence every choice is 0.
+pub struct Rng {
+    choices: Vec<u64>,
+    at: usize,
+}
 
 impl Rng {
+    pub fn new(choices: Vec<u64>) -> Self {
+        Rng { choices, at: 0 }
+    }
+    /// A fixed sequence (splitmix64 from `seed`), for tests that want one particular case.
+    pub fn seeded(seed: u64) -> Self {
+        let mut x = seed;
+        let choices = (0..4096)
+            .map(|_| {
+                x = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+                let mut z = x;
+                z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+                z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+                z ^ (z >> 31)
+            })
+            .collect();
+        Rng::new(choices)
+    }
     pub fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        let v = self.choices.get(self.at).copied().unwrap_or(0);
+        self.at += 1;
+        v
     }
     pub fn below(&mut self, n: usize) -> usize {
         (self.next() % n as u64) as usize
     }
+    /// True with `percent` % probability; a 0 choice is `false`.
     pub fn chance(&mut self, percent: u64) -> bool {
-        self.next() % 100 < percent
+        self.next() % 100 >= 100 - percent
+    }
+}
+
+/// Run `test` on `cases` random choice sequences, the same ones every run (proptest's
+/// deterministic generator). A failing case (a panic) is shrunk to a minimal choice sequence,
+/// which the failure reports; `Rng::new(choices)` rebuilds that case. `test` may count what it
+/// saw (the counts are only meaningful when every case passed: shrinking re-runs cases).
+pub fn for_random_cases(cases: u32, test: impl FnMut(&mut Rng)) {
+    let test = std::cell::RefCell::new(test);
+    use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+    let config = Config {
+        cases,
+        failure_persistence: None,
+        ..Config::default()
+    };
+    let mut runner =
+        TestRunner::new_with_rng(config, TestRng::deterministic_rng(RngAlgorithm::ChaCha));
+    let choices = proptest::collection::vec(proptest::num::u64::ANY, 0..512);
+    if let Err(e) = runner.run(&choices, |c| {
+        (test.borrow_mut())(&mut Rng::new(c));
+        Ok(())
+    }) {
+        panic!("{e}");
     }
 }
 
@@ -133,31 +178,30 @@ pub fn random_inits(rng: &mut Rng, atoms: &[String]) -> (Vec<String>, Vec<String
 }
 
 /// A random pair with small state spaces, as files; `goal` overrides the random goal.
-pub fn random_pair(seed: u64, goal: Option<&str>) -> Mem {
-    let mut rng = Rng(seed);
+pub fn random_pair(rng: &mut Rng, goal: Option<&str>) -> Mem {
     let shape = Shape {
         nullary: 2 + rng.below(3),
         unary: rng.below(2),
     };
     let robot: Vec<String> = (0..2 + rng.below(4))
-        .map(|i| shape.action(&mut rng, &format!("a{i}")))
+        .map(|i| shape.action(rng, &format!("a{i}")))
         .collect();
     let human_domain = rng.chance(50).then(|| {
         let mut acts: Vec<String> = Vec::new();
         for (i, a) in robot.iter().enumerate() {
             match rng.below(10) {
                 0 => {}
-                1..=3 => acts.push(shape.action(&mut rng, &format!("a{i}"))),
+                1..=3 => acts.push(shape.action(rng, &format!("a{i}"))),
                 _ => acts.push(a.clone()),
             }
         }
         if rng.chance(30) {
-            acts.push(shape.action(&mut rng, "extra"));
+            acts.push(shape.action(rng, "extra"));
         }
         shape.domain(&acts, false)
     });
     let atoms = shape.ground_atoms();
-    let (r_init, h_init) = random_inits(&mut rng, &atoms);
+    let (r_init, h_init) = random_inits(rng, &atoms);
     let goal = goal.map(str::to_string).unwrap_or_else(|| {
         let lits: Vec<String> = (0..1 + rng.below(2))
             .map(|_| {
@@ -184,8 +228,8 @@ pub fn random_pair(seed: u64, goal: Option<&str>) -> Mem {
                     .map(|_| format!("\"{}\"", atoms[rng.below(atoms.len())]))
                     .collect()
             };
-            let add = pick(&mut rng);
-            let remove = pick(&mut rng);
+            let add = pick(rng);
+            let remove = pick(rng);
             let target = ["both", "robot", "human"][rng.below(3)];
             let cost = [0, 1, 1, 1, 2][rng.below(5)];
             manifest.push_str(&format!(

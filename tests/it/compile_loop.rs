@@ -217,8 +217,10 @@ const RANDOM_PAIRS: u64 = 240;
 #[test]
 fn random_pairs_closed_loop() {
     let (mut ok, mut designs_found, mut with_mods) = (0, 0, 0);
-    for seed in 0..RANDOM_PAIRS {
-        let pair = load_random(&random_pair(seed, None));
+    let mut seed = 0;
+    common::for_random_cases(RANDOM_PAIRS as u32, |rng| {
+        seed += 1;
+        let pair = load_random(&random_pair(rng, None));
         let what = format!("random pair {seed}");
         let n_mods = pair.modifications.len() as u32;
         let max_budget = pair
@@ -233,7 +235,6 @@ fn random_pairs_closed_loop() {
         }
         if n_mods > 0 {
             with_mods += 1;
-            let mut rng = Rng(seed ^ 0xD1CE);
             let d = Design::new((0..n_mods).filter(|_| rng.chance(50)).collect());
             check_bounds(&eng, &d, Costs::Exact, &what);
         }
@@ -246,7 +247,7 @@ fn random_pairs_closed_loop() {
             &[false]
         };
         designs_found += check_design(&eng, max_budget, flats, &what);
-    }
+    });
     eprintln!(
         "{RANDOM_PAIRS} random pairs: {ok} with both models solvable, {with_mods} with modifications, {designs_found} designs enumerated"
     );
@@ -257,7 +258,7 @@ fn random_pairs_closed_loop() {
 
 #[test]
 fn disjunctive_goal_is_refused() {
-    let pair = load_random(&random_pair(7, Some("(or (p0) (p1))")));
+    let pair = load_random(&random_pair(&mut Rng::seeded(7), Some("(or (p0) (p1))")));
     assert_eq!(
         pair.grounding.models[0].goal.disjuncts.len(),
         2,
@@ -273,15 +274,14 @@ fn disjunctive_goal_is_refused() {
 // The planner alone, with action costs.
 
 /// A random single task with costs 0..3 per action.
-fn random_cost_task(seed: u64) -> (String, String) {
-    let mut rng = Rng(seed);
+fn random_cost_task(rng: &mut Rng) -> (String, String) {
     let shape = Shape {
         nullary: 2 + rng.below(3),
         unary: rng.below(2),
     };
     let actions: Vec<String> = (0..2 + rng.below(5))
         .map(|i| {
-            let a = shape.action(&mut rng, &format!("a{i}"));
+            let a = shape.action(rng, &format!("a{i}"));
             let cost = rng.below(4);
             // `... :effect (and X))\n` becomes `... :effect (and X (increase (total-cost) c)))\n`.
             let body = a.trim_end().strip_suffix("))").expect("action text");
@@ -330,8 +330,10 @@ fn explore_all(task: &gsd::engine::task::StateTask) -> Explored {
 fn planner_is_optimal_with_costs() {
     use gsd::engine::task::StateTask;
     let (mut solved, mut nonzero) = (0, 0);
-    for seed in 0..300 {
-        let (dt, pt) = random_cost_task(seed);
+    let mut seed = 0;
+    common::for_random_cases(300, |rng| {
+        seed += 1;
+        let (dt, pt) = random_cost_task(rng);
         let d = gsd::pddl::parse_domain(&Source::new("d.pddl", dt.clone()))
             .unwrap_or_else(|e| panic!("{e}\n{dt}"));
         let p = gsd::pddl::parse_problem(&Source::new("p.pddl", pt.clone()))
@@ -397,7 +399,7 @@ fn planner_is_optimal_with_costs() {
             );
             assert_eq!(cost, sol.cost, "seed {seed}");
         }
-    }
+    });
     assert!(
         solved >= 100 && nonzero >= 50,
         "{solved} solved, {nonzero} with a positive cost"
@@ -406,7 +408,7 @@ fn planner_is_optimal_with_costs() {
 
 #[test]
 fn planner_stops_when_cancelled() {
-    let (dt, pt) = random_cost_task(1);
+    let (dt, pt) = random_cost_task(&mut Rng::seeded(1));
     let d = gsd::pddl::parse_domain(&Source::new("d.pddl", dt)).expect("parses");
     let p = gsd::pddl::parse_problem(&Source::new("p.pddl", pt)).expect("parses");
     let g = gsd::plan::ground_task(&d, &p).expect("grounds");

@@ -67,10 +67,12 @@ fn all_methods_agree_with_brute_force_on_random_design_problems() {
         (Limit::Any, Limit::AtMost(1)),
     ];
     let (mut problems, mut found, mut none_bounds, mut none_unsolvable, mut ties) = (0, 0, 0, 0, 0);
-    for seed in 0..300u64 {
-        let pair = load_random(&random_pair(1000 + seed, None));
+    let mut seed = 0;
+    common::for_random_cases(300, |rng| {
+        seed += 1;
+        let pair = load_random(&random_pair(rng, None));
         if pair.modifications.is_empty() {
-            continue;
+            return;
         }
         let pair = Arc::new(pair);
         let (l, k) = limits[seed as usize % limits.len()];
@@ -120,7 +122,7 @@ fn all_methods_agree_with_brute_force_on_random_design_problems() {
                 );
             }
         }
-    }
+    });
     assert!(problems >= 200, "{problems} design problems");
     assert!(
         found >= 40 && ties >= 10 && none_bounds >= 5 && none_unsolvable >= 5,

@@ -9,22 +9,7 @@ use gsd::pair::{Disk, load_manifest};
 use std::collections::{BTreeSet, HashSet, VecDeque};
 use std::sync::Arc;
 
-/// xorshift64*: deterministic, no dependency.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-    fn below(&mut self, n: u64) -> u64 {
-        self.next() % n
-    }
-    fn chance(&mut self, pct: u64) -> bool {
-        self.below(100) < pct
-    }
-}
+use crate::common::{self, Rng};
 
 /// A literal over a predicate: `(pred ?x)` / `(pred)`, positive or not.
 #[derive(Clone, Debug)]
@@ -47,20 +32,21 @@ const FLUENT_PREDS: [(&str, bool); 4] = [("a", true), ("b", true), ("c", false),
 const STATIC_PRED: &str = "st";
 
 fn random_lit(rng: &mut Rng, allow_static: bool, has_param: bool) -> Lit {
-    loop {
-        let (pred, unary) = if allow_static && rng.chance(20) {
-            (STATIC_PRED, true)
-        } else {
-            FLUENT_PREDS[rng.below(4) as usize]
-        };
-        if unary && !has_param {
-            continue;
-        }
-        return Lit {
-            pred,
-            unary,
-            positive: rng.chance(65),
-        };
+    // Choose among the predicates that fit, so that no choice sequence (all zeros included)
+    // makes this loop.
+    let fitting: Vec<(&'static str, bool)> = FLUENT_PREDS
+        .into_iter()
+        .filter(|&(_, unary)| has_param || !unary)
+        .collect();
+    let (pred, unary) = if allow_static && has_param && rng.chance(20) {
+        (STATIC_PRED, true)
+    } else {
+        fitting[rng.below(fitting.len())]
+    };
+    Lit {
+        pred,
+        unary,
+        positive: rng.chance(65),
     }
 }
 
@@ -291,16 +277,16 @@ struct Case {
 }
 
 fn random_case(rng: &mut Rng) -> Case {
-    let robot_actions: Vec<Action> = (0..2 + rng.below(3) as usize)
+    let robot_actions: Vec<Action> = (0..2 + rng.below(3))
         .map(|i| random_action(rng, i))
         .collect();
     let mut human_actions = robot_actions.clone();
     match rng.below(4) {
         0 if human_actions.len() > 1 => {
-            human_actions.remove(rng.below(human_actions.len() as u64) as usize);
+            human_actions.remove(rng.below(human_actions.len()));
         }
         1 => {
-            let i = rng.below(human_actions.len() as u64) as usize;
+            let i = rng.below(human_actions.len());
             let has = human_actions[i].has_param;
             human_actions[i].pre = (0..rng.below(3))
                 .map(|_| random_lit(rng, true, has))
@@ -339,12 +325,12 @@ fn random_case(rng: &mut Rng) -> Case {
     });
     let pool = ["(c)", "(d)", "(a o1)", "(b o1)"];
     let goal: Vec<(String, bool)> = (0..1 + rng.below(2))
-        .map(|_| (pool[rng.below(4) as usize].to_string(), rng.chance(75)))
+        .map(|_| (pool[rng.below(4)].to_string(), rng.chance(75)))
         .collect::<BTreeSet<_>>()
         .into_iter()
         .collect();
     let atom = |rng: &mut Rng| {
-        let o = &union[rng.below(union.len() as u64) as usize];
+        let o = &union[rng.below(union.len())];
         match rng.below(4) {
             0 => format!("(a {o})"),
             1 => format!("(b {o})"),
@@ -354,7 +340,7 @@ fn random_case(rng: &mut Rng) -> Case {
     };
     let add = (0..rng.below(2)).map(|_| atom(rng)).collect();
     let remove = (0..rng.below(2)).map(|_| atom(rng)).collect();
-    let target = ["both", "robot", "human"][rng.below(3) as usize];
+    let target = ["both", "robot", "human"][rng.below(3)];
     Case {
         robot_actions,
         human_actions,
@@ -393,11 +379,12 @@ fn quoted(v: &[String]) -> String {
 #[test]
 fn engine_bounds_equal_naive_all_pairs_on_random_pairs() {
     let dir = tempfile::tempdir().expect("temp dir");
-    let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     let mut solvable = 0;
     let mut nonzero_gap = 0;
-    for case_no in 0..600 {
-        let c = random_case(&mut rng);
+    let mut case_no = 0;
+    common::for_random_cases(600, |rng| {
+        case_no += 1;
+        let c = random_case(rng);
         let d = dir.path();
         std::fs::write(d.join("robot-domain.pddl"), domain_text(&c.robot_actions)).expect("write");
         std::fs::write(d.join("human-domain.pddl"), domain_text(&c.human_actions)).expect("write");
@@ -545,7 +532,7 @@ fn engine_bounds_equal_naive_all_pairs_on_random_pairs() {
                 "case {case_no}"
             );
         }
-    }
+    });
     // The generator must exercise the interesting cases, or the test proves little.
     assert!(solvable >= 150, "only {solvable} solvable cases");
     assert!(nonzero_gap >= 30, "only {nonzero_gap} cases with a gap");

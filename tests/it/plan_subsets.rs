@@ -15,8 +15,7 @@ use std::sync::Arc;
 type State = BTreeSet<AtomId>;
 
 /// A random pair whose actions cost 0–3 (the shape of `common::random_pair`, with costs).
-fn random_costed_pair(seed: u64) -> Mem {
-    let mut rng = Rng(seed);
+fn random_costed_pair(rng: &mut Rng) -> Mem {
     let shape = Shape {
         nullary: 2 + rng.below(3),
         unary: rng.below(2),
@@ -30,21 +29,21 @@ fn random_costed_pair(seed: u64) -> Mem {
         )
     };
     let robot: Vec<String> = (0..2 + rng.below(4))
-        .map(|i| action(&mut rng, &format!("a{i}")))
+        .map(|i| action(rng, &format!("a{i}")))
         .collect();
     let human: Vec<String> = robot
         .iter()
         .enumerate()
         .map(|(i, a)| {
             if rng.chance(25) {
-                action(&mut rng, &format!("a{i}"))
+                action(rng, &format!("a{i}"))
             } else {
                 a.clone()
             }
         })
         .collect();
     let atoms = shape.ground_atoms();
-    let (r_init, h_init) = common::random_inits(&mut rng, &atoms);
+    let (r_init, h_init) = common::random_inits(rng, &atoms);
     let goal: Vec<String> = (0..1 + rng.below(2))
         .map(|_| atoms[rng.below(atoms.len())].clone())
         .collect();
@@ -101,8 +100,10 @@ fn bounds_over_plan_subsets_equal_a_naive_dijkstra() {
         PlanSet::Slack(3),
     ];
     let (mut compared, mut narrower, mut costed) = (0, 0, 0);
-    for seed in 0..300u64 {
-        let pair = Arc::new(load_random(&random_costed_pair(5000 + seed)));
+    let mut seed = 0;
+    common::for_random_cases(300, |rng| {
+        seed += 1;
+        let pair = Arc::new(load_random(&random_costed_pair(rng)));
         let finals = [Side::Human, Side::Robot].map(|side| {
             let model = pair.grounding.model(side);
             naive_costed_finals(model, &pair.initial_state(side, &Design::empty()))
@@ -133,7 +134,7 @@ fn bounds_over_plan_subsets_equal_a_naive_dijkstra() {
             compared += 1;
             narrower += usize::from(want.is_some() && want != all);
         }
-    }
+    });
     eprintln!("{compared} comparisons, {narrower} narrower than all plans, {costed} costed pairs");
     // The generator must produce plan subsets that change the answer, or this proves little.
     assert!(compared >= 2000, "{compared} comparisons");
@@ -153,8 +154,10 @@ fn bounds_over_plan_subsets_equal_a_naive_dijkstra() {
 fn design_methods_agree_over_plan_subsets() {
     use gsd::design::{self, Method, SearchError};
     let mut found = 0;
-    for seed in 0..120u64 {
-        let pair = Arc::new(load_random(&random_costed_pair(9000 + seed)));
+    let mut seed = 0;
+    common::for_random_cases(120, |rng| {
+        seed += 1;
+        let pair = Arc::new(load_random(&random_costed_pair(rng)));
         for plans in [PlanSet::Optimal, PlanSet::Slack(1), PlanSet::CostAtMost(3)] {
             let limits = Limits {
                 plans,
@@ -166,7 +169,7 @@ fn design_methods_agree_over_plan_subsets() {
             found += usize::from(matches!(auto, design::Outcome::Found { .. }));
             assert!(matches!(run(Method::Main), Err(SearchError::Compile(_))));
         }
-    }
+    });
     assert!(found >= 50, "only {found} searches found a design");
 }
 
