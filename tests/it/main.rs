@@ -16,6 +16,7 @@ mod compile_loop;
 mod design_methods;
 mod differential;
 mod errors;
+mod generators;
 mod parser_fuzz;
 mod plan_subsets;
 mod samples;
