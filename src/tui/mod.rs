@@ -27,6 +27,7 @@ mod reload;
 pub mod source;
 pub mod terminal;
 pub mod theme;
+pub mod threads;
 pub mod ui;
 pub mod watch;
 pub mod worker;

@@ -27,9 +27,8 @@ impl App {
         };
         let seen = self.seen.clone();
         let tx = self.tx.clone();
-        let spawned = std::thread::Builder::new()
-            .name("gsd-reload".into())
-            .spawn(move || {
+        let spawned =
+            super::threads::spawn("gsd-reload", move || {
                 let load = || {
                     let now = super::source::read_all(&files);
                     let same = now.iter().all(|(p, t)| seen.get(p) == Some(t));
@@ -46,8 +45,12 @@ impl App {
                 };
                 // A loader bug must not leave the explorer waiting for a reload forever.
                 let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(load))
-                    .unwrap_or_else(|_| Reload::Failed {
-                        errors: Diagnostic::plain("internal error while reloading").into(),
+                    .unwrap_or_else(|p| Reload::Failed {
+                        errors: Diagnostic::plain(format!(
+                            "internal error while reloading (a panic: {})",
+                            super::threads::panic_report(p.as_ref())
+                        ))
+                        .into(),
                         seen: Snapshot::new(),
                     });
                 let _ = tx.send(Event::Reloaded(Box::new(r)));

@@ -47,6 +47,7 @@ impl Session {
             // Worker and reload threads catch their panics and report them on screen; only a
             // panic of the UI thread ends the explorer, so only then is the terminal restored
             // and the message printed.
+            super::threads::note_panic(info);
             if std::thread::current().id() == ui_thread {
                 restore();
                 prev(info);

@@ -10,6 +10,8 @@ use crate::diag::Source;
 use ratatui::style::{Color, Modifier, Style};
 use serde::Deserialize;
 use std::path::Path;
+use toml::Spanned;
+use unicode_width::UnicodeWidthStr;
 
 /// The bundled themes, by name; the first is the default.
 pub const BUNDLED: [(&str, &str); 3] = [
@@ -59,7 +61,7 @@ macro_rules! theme_struct {
 
         #[derive(Deserialize, Default)]
         #[serde(deny_unknown_fields)]
-        struct SymbolsFile { $($y: Option<String>,)* }
+        struct SymbolsFile { $($y: Option<Spanned<String>>,)* }
 
         /// The styles of every element the explorer draws.
         #[derive(Clone, Debug, PartialEq, Eq)]
@@ -77,9 +79,16 @@ macro_rules! theme_struct {
             },)* })
         }
 
+        /// Every symbol the file gives, by name, with its span in the file.
+        fn given_symbols(file: &SymbolsFile) -> Vec<(&'static str, &Spanned<String>)> {
+            let mut v = Vec::new();
+            $(if let Some(s) = &file.$y { v.push((stringify!($y), s)); })*
+            v
+        }
+
         fn merge_symbols(file: SymbolsFile, base: Option<&Symbols>) -> Result<Symbols, String> {
             Ok(Symbols { $($y: match (file.$y, base) {
-                (Some(s), _) => s,
+                (Some(s), _) => s.into_inner(),
                 (None, Some(b)) => b.$y.clone(),
                 (None, None) => return Err(format!("missing symbol `{}`", stringify!($y))),
             },)* })
@@ -165,6 +174,74 @@ struct ThemeFile {
     symbols: SymbolsFile,
 }
 
+/// The columns a symbol must fill: the layout reserves one column for every mark but the
+/// checklist's `on`/`off` boxes, which share a width of one to three columns (`[x]`/`[ ]`).
+/// An empty or wider symbol would shift or cut every line it is on.
+fn symbol_columns(name: &str) -> std::ops::RangeInclusive<usize> {
+    match name {
+        "on" | "off" => 1..=3,
+        _ => 1..=1,
+    }
+}
+
+/// Each given symbol is as wide as the layout expects (see [`symbol_columns`]), and `on` and
+/// `off` are equally wide; an error names the symbol's line and column otherwise.
+fn check_symbol_widths(
+    origin: &str,
+    text: &str,
+    file: &SymbolsFile,
+    base: Option<&Symbols>,
+) -> Result<(), ThemeError> {
+    let src = Source::new(origin, text);
+    let at = |s: &Spanned<String>, msg: String| {
+        let (line, col) = src.line_col(s.span().start as u32);
+        let snippet = text.lines().nth(line.saturating_sub(1)).unwrap_or("");
+        ThemeError(format!(
+            "theme {origin}, line {line}, column {col}: {msg}\n  {line} | {snippet}"
+        ))
+    };
+    let given = given_symbols(file);
+    for (name, s) in &given {
+        let w = s.get_ref().width();
+        let want = symbol_columns(name);
+        if !want.contains(&w) {
+            let expected = if want.start() == want.end() {
+                format!("exactly {} terminal column", want.start())
+            } else {
+                format!("{} to {} terminal columns", want.start(), want.end())
+            };
+            return Err(at(
+                s,
+                format!(
+                    "symbol `{name}` = {:?} is {w} columns wide; expected {expected}",
+                    s.get_ref()
+                ),
+            ));
+        }
+    }
+    // `on` and `off` as the theme will have them: given here, or from the base theme.
+    let given_width = |n: &str| {
+        given
+            .iter()
+            .find(|(g, _)| *g == n)
+            .map(|(_, s)| (s.get_ref().width(), Some(*s)))
+    };
+    let on = given_width("on").or_else(|| base.map(|b| (b.on.width(), None)));
+    let off = given_width("off").or_else(|| base.map(|b| (b.off.width(), None)));
+    if let (Some((on_w, on_s)), Some((off_w, off_s))) = (on, off)
+        && on_w != off_w
+        && let Some(s) = off_s.or(on_s)
+    {
+        return Err(at(
+            s,
+            format!(
+                "symbols `on` and `off` are {on_w} and {off_w} columns wide; the two must be equally wide"
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// A loaded theme.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Theme {
@@ -211,6 +288,7 @@ impl Theme {
                 "theme {origin}, line {line}, column {col}: {msg}\n  {line} | {snippet}"
             ))
         })?;
+        check_symbol_widths(origin, text, &file.symbols, base.map(|b| &b.symbols))?;
         let styles = merge_styles(file.styles, base.map(|b| &b.styles))
             .map_err(|m| ThemeError(format!("theme {origin}: {m}")))?;
         let symbols = merge_symbols(file.symbols, base.map(|b| &b.symbols))

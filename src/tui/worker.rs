@@ -10,6 +10,7 @@
 //! arrives before that moment (Esc right after `s`) from being lost.
 
 use super::event::{Done, Event, JobOutcome};
+use super::threads::panic_report;
 use crate::design::{self, SearchConfig};
 use crate::engine::{Engine, ExplicitEngine};
 use crate::pair::Design;
@@ -73,10 +74,8 @@ impl Worker {
         let flag = cancel.clone();
         let cancelled_upto = Arc::new(AtomicU64::new(0));
         let upto = cancelled_upto.clone();
-        let thread = std::thread::Builder::new()
-            .name("gsd-worker".into())
-            .spawn(move || work(rx, events, flag, upto, clock))
-            .ok();
+        let thread =
+            super::threads::spawn("gsd-worker", move || work(rx, events, flag, upto, clock)).ok();
         Worker {
             jobs: Some(tx),
             cancel,
@@ -137,7 +136,7 @@ fn work(
         }
         let start = clock.now();
         let outcome = catch_unwind(AssertUnwindSafe(|| run(job, generation, &events)))
-            .unwrap_or_else(|p| JobOutcome::Panicked(panic_message(p.as_ref())));
+            .unwrap_or_else(|p| JobOutcome::Panicked(panic_report(p.as_ref())));
         let done = Done {
             generation,
             took: clock.since(start),
@@ -169,11 +168,4 @@ fn run(job: Job, generation: u64, events: &Sender<Event>) -> JobOutcome {
             JobOutcome::Search(design::search(engine.as_ref(), &config, &mut report))
         }
     }
-}
-
-fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
-    p.downcast_ref::<&str>()
-        .map(|s| s.to_string())
-        .or_else(|| p.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "unknown panic".into())
 }
