@@ -6,9 +6,12 @@
 
 mod common;
 
-use crossterm::event::KeyCode;
-use gsd::tui::app::{App, Options};
-use gsd::tui::{Clock, PairSource, Theme};
+use crossterm::event::{KeyCode, KeyModifiers};
+use gsd::tui::app::{App, Options, Overlay};
+use gsd::tui::event::Event;
+use gsd::tui::{Clock, PairSource, Stop, Theme};
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
@@ -40,10 +43,9 @@ fn open(manifest: &Path) -> App {
 
 fn theme_error(symbols: &str) -> String {
     let text = format!("name = \"t\"\n\n[symbols]\n{symbols}\n");
-    match Theme::parse("t.toml", &text, Some(&Theme::default_theme())) {
-        Ok(_) => panic!("theme with symbols {symbols:?} was accepted"),
-        Err(e) => e.to_string(),
-    }
+    let e = Theme::parse("t.toml", &text, Some(&Theme::default_theme())).err();
+    assert!(e.is_some(), "theme with symbols {symbols:?} was accepted");
+    e.map(|e| e.to_string()).unwrap_or_default()
 }
 
 #[test]
@@ -108,4 +110,355 @@ fn a_reload_of_a_goal_3000_deep_does_not_abort_the_explorer() {
     let (done, failed, _) = app.reloads();
     assert_eq!(done + failed, 1, "one reload, done or failed");
     assert_eq!(app.pair().name, "greenhouse");
+}
+
+// ----- the recovery file: saved on a signal, offered back, deleted when done -----
+
+fn screen_text(app: &App, w: u16, h: u16) -> String {
+    let mut t = Terminal::new(TestBackend::new(w, h)).expect("test terminal");
+    t.draw(|f| gsd::tui::ui::draw(f, app)).expect("draw");
+    let buf = t.backend().buffer().clone();
+    let mut s = String::new();
+    for y in 0..h {
+        for x in 0..w {
+            s.push_str(buf[(x, y)].symbol());
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Toggle the first modification and add a new candidate found with `/` (its first kind:
+/// "add … for both"), so both a design and a candidate are unwritten.
+fn make_unwritten_work(app: &mut App) {
+    app.key(KeyCode::Char('1'));
+    app.key(KeyCode::Char('/'));
+    for c in "stored".chars() {
+        app.key(KeyCode::Char(c));
+    }
+    app.key(KeyCode::Enter);
+    app.key(KeyCode::Enter);
+    assert!(app.settle(WAIT));
+    assert_eq!(app.extras().len(), 1, "one new candidate");
+}
+
+#[test]
+fn a_signal_saves_the_unwritten_work_and_the_next_start_offers_it_back() {
+    let (dir, manifest) = common::sample_copy("greenhouse", "");
+    let rec = dir.path().join("state").join("recovery.toml");
+    let mut app = open(&manifest);
+    app.set_recovery_file(Some(rec.clone()));
+    make_unwritten_work(&mut app);
+    let design = app.design_names();
+    let extra = app.extras()[0].clone();
+    assert_eq!(design, ["remove-hose"]);
+    // A SIGTERM, as the signal thread delivers it.
+    app.sender().send(Event::Signal(15)).expect("queue");
+    assert!(
+        app.wait_until(WAIT, |a| a.should_quit()),
+        "the signal stops the explorer"
+    );
+    assert_eq!(app.stop_reason(), Some(&Stop::Signal(15)));
+    assert_eq!(app.save_recovery().expect("saved"), Some(rec.clone()));
+    drop(app);
+    assert!(rec.exists(), "the recovery file is written");
+
+    // The next start offers it; `y` restores the toggle and the candidate.
+    let mut next = open(&manifest);
+    next.set_recovery_file(Some(rec.clone()));
+    next.offer_recovery();
+    assert!(
+        matches!(next.overlay(), Some(Overlay::Restore(_))),
+        "the offer is open"
+    );
+    let screen = screen_text(&next, 100, 30);
+    assert!(
+        screen.contains("Restore the unwritten design from 20"),
+        "{screen}"
+    );
+    assert!(
+        screen.contains("y restore") && screen.contains("n discard"),
+        "{screen}"
+    );
+    next.key(KeyCode::Char('y'));
+    assert!(next.settle(WAIT));
+    assert_eq!(next.extras(), std::slice::from_ref(&extra));
+    assert_eq!(next.design_names(), design, "the design is restored");
+    assert!(
+        next.pair().modification_id(&extra.name).is_some(),
+        "the candidate is back"
+    );
+    // The file stays until the work is written: `w` to a new manifest deletes it.
+    assert!(rec.exists());
+    next.key(KeyCode::Char('w'));
+    for _ in 0..200 {
+        next.key(KeyCode::Backspace);
+    }
+    let out = dir.path().join("out.toml");
+    for c in out.display().to_string().chars() {
+        next.key(KeyCode::Char(c));
+    }
+    next.key(KeyCode::Enter);
+    assert!(out.exists(), "the manifest is written");
+    assert!(!rec.exists(), "a successful w deletes the recovery file");
+}
+
+#[test]
+fn discarding_the_offer_deletes_the_recovery_file() {
+    let (dir, manifest) = common::sample_copy("greenhouse", "");
+    let rec = dir.path().join("recovery.toml");
+    let mut app = open(&manifest);
+    app.set_recovery_file(Some(rec.clone()));
+    app.key(KeyCode::Char('2'));
+    assert!(app.settle(WAIT));
+    assert!(app.save_recovery().expect("saved").is_some());
+    drop(app);
+    let mut next = open(&manifest);
+    next.set_recovery_file(Some(rec.clone()));
+    next.offer_recovery();
+    assert!(matches!(next.overlay(), Some(Overlay::Restore(_))));
+    next.key(KeyCode::Char('n'));
+    assert!(next.overlay().is_none());
+    assert!(next.design().is_empty(), "nothing restored");
+    assert!(!rec.exists(), "n deletes the recovery file");
+}
+
+#[test]
+fn a_recovery_file_of_another_pair_is_not_offered() {
+    let (dir, manifest) = common::sample_copy("greenhouse", "");
+    let (_other_dir, other) = common::sample_copy("greenhouse", "");
+    let rec = dir.path().join("recovery.toml");
+    let mut app = open(&manifest);
+    app.set_recovery_file(Some(rec.clone()));
+    app.key(KeyCode::Char('2'));
+    assert!(app.settle(WAIT));
+    assert!(app.save_recovery().expect("saved").is_some());
+    let mut next = open(&other);
+    next.set_recovery_file(Some(rec.clone()));
+    next.offer_recovery();
+    assert!(
+        next.overlay().is_none(),
+        "another pair's work is not offered"
+    );
+}
+
+#[test]
+fn nothing_unwritten_writes_no_recovery_file() {
+    let (dir, manifest) = common::sample_copy("greenhouse", "");
+    let rec = dir.path().join("recovery.toml");
+    let mut app = open(&manifest);
+    app.set_recovery_file(Some(rec.clone()));
+    assert_eq!(app.save_recovery().expect("no error"), None);
+    assert!(!rec.exists());
+}
+
+#[test]
+fn ctrl_c_in_a_popup_keeps_the_unwritten_work_guard() {
+    let (_dir, manifest) = common::sample_copy("greenhouse", "");
+    let mut app = open(&manifest);
+    app.key(KeyCode::Char('1'));
+    assert!(app.settle(WAIT));
+    app.key(KeyCode::Char('?'));
+    assert!(matches!(app.overlay(), Some(Overlay::Help { .. })));
+    app.key_with(KeyCode::Char('c'), KeyModifiers::CONTROL);
+    assert!(!app.should_quit(), "the first Ctrl-C asks, like q");
+    let notice = app.notice().map(|n| n.text.clone()).unwrap_or_default();
+    assert!(notice.contains("not written"), "{notice}");
+    app.key_with(KeyCode::Char('c'), KeyModifiers::CONTROL);
+    assert!(app.should_quit(), "the second one quits");
+}
+
+#[test]
+fn a_panicking_file_watcher_is_reported_and_the_state_kept() {
+    let (_dir, manifest) = common::sample_copy("greenhouse", "");
+    let mut app = open(&manifest);
+    app.key(KeyCode::Char('1'));
+    assert!(app.settle(WAIT));
+    let before = app.design_names();
+    app.sender()
+        .send(Event::ThreadPanicked {
+            thread: "file watcher",
+            report: "boom at src/x.rs:1:1".into(),
+        })
+        .expect("queue");
+    app.pump(WAIT);
+    assert!(!app.should_quit());
+    let n = app.notice().cloned().expect("a notice");
+    assert!(n.error && n.text.contains("boom at src/x.rs:1:1"), "{n:?}");
+    assert_eq!(app.design_names(), before);
+}
+
+// ----- the real binary in a real terminal (tmux), stopped by signals -----
+
+/// A tmux server of this test's own, with one 100×30 window running `gsd` on a pair.
+struct Tmux {
+    socket: String,
+    pid_file: std::path::PathBuf,
+}
+
+impl Tmux {
+    fn available() -> bool {
+        std::process::Command::new("tmux")
+            .arg("-V")
+            .output()
+            .is_ok_and(|o| o.status.success())
+    }
+
+    fn run(&self, args: &[&str]) -> String {
+        let out = std::process::Command::new("tmux")
+            .args(["-L", &self.socket])
+            .args(args)
+            .output()
+            .expect("tmux runs");
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    }
+
+    /// Start `gsd PAIR` with its state folder in `state`; the shell stays after it exits.
+    fn start(tag: &str, dir: &Path, pair: &Path, state: &Path) -> Tmux {
+        let t = Tmux {
+            socket: format!("gsd-test-{}-{tag}", std::process::id()),
+            pid_file: dir.join(format!("{tag}.pid")),
+        };
+        let script = dir.join(format!("{tag}.sh"));
+        let text = format!(
+            "#!/bin/sh\nsh -c 'echo $$ > {pid}; exec env XDG_STATE_HOME={state} {gsd} {pair}'\necho EXIT=$?\nexec sh\n",
+            pid = t.pid_file.display(),
+            state = state.display(),
+            gsd = env!("CARGO_BIN_EXE_gsd"),
+            pair = pair.display(),
+        );
+        std::fs::write(&script, text).expect("script");
+        let s = script.display().to_string();
+        t.run(&[
+            "new-session",
+            "-d",
+            "-s",
+            "t",
+            "-x",
+            "100",
+            "-y",
+            "30",
+            "sh",
+            &s,
+        ]);
+        t
+    }
+
+    fn screen(&self) -> String {
+        self.run(&["capture-pane", "-p", "-t", "t"])
+    }
+
+    /// Wait (bounded) until the screen shows `text`.
+    fn wait_for(&self, text: &str) -> String {
+        let end = Instant::now() + WAIT;
+        loop {
+            let s = self.screen();
+            if s.contains(text) || Instant::now() > end {
+                return s;
+            }
+            std::thread::sleep(Duration::from_millis(100));
+        }
+    }
+
+    fn keys(&self, keys: &str) {
+        self.run(&["send-keys", "-t", "t", keys]);
+    }
+
+    fn flag(&self, name: &str) -> String {
+        self.run(&["display", "-p", "-t", "t", &format!("#{{{name}}}")])
+            .trim()
+            .to_string()
+    }
+
+    fn kill(&self, signal: &str) {
+        let pid = std::fs::read_to_string(&self.pid_file).expect("pid file");
+        let ok = std::process::Command::new("kill")
+            .args([&format!("-{signal}"), pid.trim()])
+            .status()
+            .expect("kill runs");
+        assert!(ok.success());
+    }
+}
+
+impl Drop for Tmux {
+    fn drop(&mut self) {
+        self.run(&["kill-server"]);
+    }
+}
+
+#[test]
+fn sigterm_restores_the_terminal_and_the_next_start_offers_the_design_back() {
+    if !Tmux::available() {
+        common::say_skipped("tmux is not installed: the signal test needs a real terminal");
+        return;
+    }
+    let (dir, manifest) = common::sample_copy("greenhouse", "");
+    let state = dir.path().join("state");
+    let t = Tmux::start("term", dir.path(), &manifest, &state);
+    let s = t.wait_for("move-pail");
+    assert!(s.contains("Modifications"), "{s}");
+    assert_eq!(
+        t.flag("alternate_on"),
+        "1",
+        "the explorer is on the alternate screen"
+    );
+    t.keys("3");
+    t.wait_for("[x] move-pail");
+    t.kill("TERM");
+    let s = t.wait_for("EXIT=");
+    // 128 + SIGTERM's 15, as a shell reports a process stopped by SIGTERM.
+    assert!(s.contains("EXIT=143"), "{s}");
+    assert!(s.contains("gsd: stopped by SIGTERM"), "{s}");
+    assert_eq!(t.flag("alternate_on"), "0", "back on the main screen");
+    assert_eq!(t.flag("cursor_flag"), "1", "the cursor is shown");
+    assert_eq!(t.flag("mouse_any_flag"), "0", "mouse capture is off");
+    assert_eq!(t.flag("mouse_standard_flag"), "0", "mouse capture is off");
+    // The shell's terminal is in cooked mode again.
+    let stty = dir.path().join("stty.txt");
+    t.keys(&format!("stty -a > {}", stty.display()));
+    t.keys("Enter");
+    let end = Instant::now() + WAIT;
+    while !std::fs::read_to_string(&stty).is_ok_and(|s| s.contains("icanon")) {
+        assert!(Instant::now() < end, "stty ran");
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    let modes = std::fs::read_to_string(&stty).expect("stty output");
+    let words: Vec<&str> = modes.split_whitespace().collect();
+    assert!(
+        words.contains(&"icanon") && words.contains(&"echo"),
+        "{modes}"
+    );
+    drop(t);
+
+    // The design comes back at the next start.
+    let t = Tmux::start("again", dir.path(), &manifest, &state);
+    let s = t.wait_for("Restore the unwritten design from");
+    assert!(s.contains("design: {move-pail}"), "{s}");
+    t.keys("y");
+    let s = t.wait_for("[x] move-pail");
+    assert!(s.contains("[x] move-pail"), "{s}");
+}
+
+#[test]
+fn sighup_saves_the_unwritten_design() {
+    if !Tmux::available() {
+        common::say_skipped("tmux is not installed: the signal test needs a real terminal");
+        return;
+    }
+    let (dir, manifest) = common::sample_copy("greenhouse", "");
+    let state = dir.path().join("state");
+    let t = Tmux::start("hup", dir.path(), &manifest, &state);
+    t.wait_for("move-pail");
+    t.keys("2");
+    t.wait_for("[x] cover-lamps");
+    t.kill("HUP");
+    let s = t.wait_for("EXIT=");
+    assert!(s.contains("EXIT=129"), "128 + SIGHUP's 1: {s}");
+    let files: Vec<_> = std::fs::read_dir(state.join("gsd").join("recovery"))
+        .expect("recovery folder")
+        .map(|e| e.expect("entry").path())
+        .collect();
+    assert_eq!(files.len(), 1, "{files:?}");
+    let text = std::fs::read_to_string(&files[0]).expect("recovery file");
+    assert!(text.contains("design = [\"cover-lamps\"]"), "{text}");
 }

@@ -80,6 +80,10 @@ pub struct App {
     pub(crate) rx: Receiver<Event>,
     pub(crate) worker: Worker,
     pub(crate) watcher: Option<Watcher>,
+    /// Where unwritten work goes on a signal or a panic (see `recovery`).
+    pub(crate) recovery: Option<PathBuf>,
+    /// Why the explorer stops, when not by `q`.
+    pub(crate) stop: Option<super::stopping::Stop>,
 }
 
 impl App {
@@ -150,6 +154,8 @@ impl App {
             rx,
             worker,
             watcher: None,
+            recovery: None,
+            stop: None,
         };
         if opts.watch && !app.source.is_embedded() {
             app.start_watching();
@@ -369,6 +375,8 @@ impl App {
             }
             Event::WatchError(e) => self.say_error(format!("file watcher: {e}")),
             Event::Reloaded(r) => self.on_reloaded(*r),
+            Event::Signal(s) => self.on_signal(s),
+            Event::ThreadPanicked { thread, report } => self.on_thread_panicked(thread, report),
         }
     }
 

@@ -30,6 +30,13 @@ pub enum Event {
     WatchError(String),
     /// A background reload finished.
     Reloaded(Box<Reload>),
+    /// SIGTERM, SIGINT or SIGHUP arrived (by number).
+    Signal(i32),
+    /// A background thread panicked outside any job: which one, and the report.
+    ThreadPanicked {
+        thread: &'static str,
+        report: String,
+    },
 }
 
 /// A finished job of the worker, tagged with the generation it was submitted as.

@@ -102,7 +102,11 @@ impl App {
                         "q again quits without writing · w writes · not written: {work}"
                     ));
                 }
-                _ => self.quit = true,
+                _ => {
+                    // The user chose to quit: nothing of this pair is left to recover.
+                    self.discard_recovery();
+                    self.quit = true;
+                }
             },
             Action::SwitchBound => {
                 self.witness_scroll = 0;
@@ -213,10 +217,26 @@ impl App {
         };
         let ctrl = key.modifiers.contains(KeyModifiers::CONTROL);
         if ctrl && key.code == KeyCode::Char('c') {
-            self.quit = true;
+            // Like `q` on the main screen, with its guard for unwritten work.
+            self.act(Action::Quit);
             return;
         }
         let keep = match &mut ov {
+            Overlay::Restore(r) => match key.code {
+                KeyCode::Char('y') | KeyCode::Char('Y') => {
+                    let r = r.clone();
+                    self.restore(&r);
+                    false
+                }
+                KeyCode::Char('n') | KeyCode::Char('N') | KeyCode::Esc => {
+                    self.discard_recovery();
+                    if self.notice.is_none() {
+                        self.say("discarded the unwritten work of the last session");
+                    }
+                    false
+                }
+                _ => true,
+            },
             Overlay::Help { scroll } | Overlay::Explain { scroll } => match key.code {
                 KeyCode::Up | KeyCode::Char('k') => {
                     *scroll = scroll.saturating_sub(1);
@@ -378,6 +398,7 @@ impl App {
         }
         self.last_write = Some(out.clone());
         self.saved = (self.extras.clone(), self.design.clone());
+        self.discard_recovery();
         let mut msg = format!("wrote {}", out.display());
         if !self.design.is_empty() {
             let args: Vec<String> = self

@@ -23,8 +23,11 @@ mod jobs;
 pub mod keys;
 pub mod manifest;
 pub mod model;
+pub mod recovery;
 mod reload;
+pub mod signals;
 pub mod source;
+mod stopping;
 pub mod terminal;
 pub mod theme;
 pub mod threads;
@@ -34,6 +37,7 @@ pub mod worker;
 
 pub use app::{App, Options};
 pub use source::PairSource;
+pub use stopping::Stop;
 pub use theme::Theme;
 pub use worker::Clock;
 
@@ -52,6 +56,8 @@ pub enum TuiError {
     /// The pair did not load (there is no last good pair to show yet).
     Load(Diagnostics),
     Terminal(std::io::Error),
+    /// A panic stopped the explorer (message and location; where the work was saved).
+    Panicked(String),
 }
 
 impl std::fmt::Display for TuiError {
@@ -60,6 +66,7 @@ impl std::fmt::Display for TuiError {
             TuiError::Theme(e) => write!(f, "{e}"),
             TuiError::Load(d) => write!(f, "{}", d.render(false)),
             TuiError::Terminal(e) => write!(f, "terminal error: {e}"),
+            TuiError::Panicked(m) => write!(f, "internal error (a panic): {m}"),
         }
     }
 }
@@ -121,9 +128,47 @@ fn run_app(
             ..Options::default()
         },
     );
+    app.set_recovery_file(recovery::path_for(&app.source));
+    app.offer_recovery();
+    let _signals = signals::SignalWatch::start(app.sender());
     let _input = terminal::Input::spawn(app.sender());
+    // A panic of the event loop or the drawing: the panic hook has restored the terminal
+    // and printed the panic; the unwritten work is saved below, like on a signal.
+    let ran = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        event_loop(&mut session, &mut app)
+    }));
+    let saved = app.save_recovery();
+    drop(session);
+    let saved_note = match &saved {
+        Ok(Some(p)) => format!(
+            "; the unwritten work was saved to {} and `gsd` on this pair offers it back",
+            p.display()
+        ),
+        Ok(None) => String::new(),
+        Err(e) => format!("; {e}"),
+    };
+    match ran {
+        Err(payload) => Err(TuiError::Panicked(format!(
+            "{}{saved_note}",
+            threads::panic_report(payload.as_ref())
+        ))),
+        Ok(Err(e)) => Err(e),
+        Ok(Ok(())) => match app.stop_reason() {
+            Some(Stop::Signal(sig)) => {
+                let sig = *sig;
+                eprintln!("gsd: stopped by {}{saved_note}", signals::name(sig));
+                drop(app);
+                std::process::exit(signals::exit_code(sig));
+            }
+            Some(Stop::Fatal(msg)) => Err(TuiError::Panicked(format!("{msg}{saved_note}"))),
+            None => Ok(()),
+        },
+    }
+}
+
+fn event_loop(session: &mut terminal::Session, app: &mut App) -> Result<(), TuiError> {
     loop {
-        session.terminal.draw(|f| ui::draw(f, &app))?;
+        session.terminal.draw(|f| ui::draw(f, app))?;
         if app.should_quit() {
             return Ok(());
         }

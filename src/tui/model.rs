@@ -103,6 +103,8 @@ pub enum Overlay {
         confirm: Vec<PathBuf>,
         error: Option<String>,
     },
+    /// At start-up: restore the unwritten work a stopped explorer saved?
+    Restore(Box<super::recovery::Recovered>),
 }
 
 /// The six kinds of new candidate, in the order the popup lists them.

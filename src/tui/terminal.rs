@@ -21,7 +21,7 @@ use std::time::Duration;
 type Hook = Box<dyn Fn(&PanicHookInfo<'_>) + Sync + Send + 'static>;
 
 /// Undo everything [`Session::enter`] did; safe to call more than once.
-fn restore() {
+pub(crate) fn restore() {
     let _ = disable_raw_mode();
     let _ = execute!(
         stdout(),
@@ -86,26 +86,37 @@ impl Input {
         let thread = std::thread::Builder::new()
             .name("gsd-input".into())
             .spawn(move || {
-                while !flag.load(Ordering::Relaxed) {
-                    match ct::poll(Duration::from_millis(100)) {
-                        Ok(true) => {}
-                        Ok(false) => continue,
-                        Err(_) => break,
-                    }
-                    let ev = match ct::read() {
-                        Ok(ct::Event::Key(k)) if k.kind != KeyEventKind::Release => Event::Key(k),
-                        Ok(ct::Event::Mouse(m)) => Event::Mouse(m),
-                        Ok(ct::Event::Resize(w, h)) => Event::Resize(w, h),
-                        Ok(_) => continue,
-                        Err(_) => break,
-                    };
-                    if events.send(ev).is_err() {
-                        break;
-                    }
+                let read = || forward_input(&flag, &events);
+                if let Err(p) = std::panic::catch_unwind(std::panic::AssertUnwindSafe(read)) {
+                    let _ = events.send(Event::ThreadPanicked {
+                        thread: "input",
+                        report: super::threads::panic_report(p.as_ref()),
+                    });
                 }
             })
             .ok();
         Input { stop, thread }
+    }
+}
+
+/// Forward terminal events until `stop` is raised or the queue is gone.
+fn forward_input(stop: &AtomicBool, events: &Sender<Event>) {
+    while !stop.load(Ordering::Relaxed) {
+        match ct::poll(Duration::from_millis(100)) {
+            Ok(true) => {}
+            Ok(false) => continue,
+            Err(_) => break,
+        }
+        let ev = match ct::read() {
+            Ok(ct::Event::Key(k)) if k.kind != KeyEventKind::Release => Event::Key(k),
+            Ok(ct::Event::Mouse(m)) => Event::Mouse(m),
+            Ok(ct::Event::Resize(w, h)) => Event::Resize(w, h),
+            Ok(_) => continue,
+            Err(_) => break,
+        };
+        if events.send(ev).is_err() {
+            break;
+        }
     }
 }
 

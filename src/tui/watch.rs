@@ -33,6 +33,26 @@ pub fn absolute(path: &Path) -> PathBuf {
     }
 }
 
+/// The event for a batch of debounced file-system events; `None` when nothing matters.
+fn event_of(r: DebounceEventResult) -> Option<Event> {
+    match r {
+        Ok(evs) => {
+            let paths: Vec<PathBuf> = evs
+                .iter()
+                .filter(|e| !e.kind.is_access())
+                .flat_map(|e| e.paths.iter().cloned())
+                .collect();
+            (!paths.is_empty()).then_some(Event::Files(paths))
+        }
+        Err(errs) => Some(Event::WatchError(
+            errs.iter()
+                .map(|e| e.to_string())
+                .collect::<Vec<_>>()
+                .join("; "),
+        )),
+    }
+}
+
 /// The watcher and the set of files it reports on.
 pub struct Watcher {
     debouncer: Debouncer<RecommendedWatcher, RecommendedCache>,
@@ -44,24 +64,15 @@ pub struct Watcher {
 impl Watcher {
     pub fn start(events: Sender<Event>) -> Result<Watcher, String> {
         let debouncer = new_debouncer(DEBOUNCE, None, move |r: DebounceEventResult| {
-            let ev = match r {
-                Ok(evs) => {
-                    let paths: Vec<PathBuf> = evs
-                        .iter()
-                        .filter(|e| !e.kind.is_access())
-                        .flat_map(|e| e.paths.iter().cloned())
-                        .collect();
-                    if paths.is_empty() {
-                        return;
-                    }
-                    Event::Files(paths)
-                }
-                Err(errs) => Event::WatchError(
-                    errs.iter()
-                        .map(|e| e.to_string())
-                        .collect::<Vec<_>>()
-                        .join("; "),
-                ),
+            // A panic here would end notify's thread silently and the watching with it.
+            let to_event = std::panic::AssertUnwindSafe(|| event_of(r));
+            let ev = match std::panic::catch_unwind(to_event) {
+                Ok(Some(ev)) => ev,
+                Ok(None) => return,
+                Err(p) => Event::ThreadPanicked {
+                    thread: "file watcher",
+                    report: super::threads::panic_report(p.as_ref()),
+                },
             };
             let _ = events.send(ev);
         })

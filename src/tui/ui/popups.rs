@@ -236,6 +236,30 @@ pub fn overlay(frame: &mut Frame, app: &App, area: Rect) {
             }
             frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }), inner);
         }
+        Overlay::Restore(r) => {
+            let rect = centered(area, 74, 10);
+            let inner = popup(frame, app, rect, "Unwritten work", "y restore · n discard");
+            let when = crate::tui::recovery::utc_label(r.saved_at);
+            let mut lines = vec![
+                Line::styled(
+                    format!("Restore the unwritten design from {when}?"),
+                    st.title,
+                ),
+                Line::raw(format!("  design: {}", super::design_label(&r.design))),
+            ];
+            if !r.candidates.is_empty() {
+                let names: Vec<&str> = r.candidates.iter().map(|c| c.name.as_str()).collect();
+                lines.push(Line::raw(format!("  new candidates: {}", names.join(", "))));
+            }
+            lines.push(Line::raw(""));
+            lines.push(Line::from(vec![
+                Span::styled("y", st.key),
+                Span::raw(" restore · "),
+                Span::styled("n", st.key),
+                Span::raw(" discard (deletes the recovery file)"),
+            ]));
+            frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }), inner);
+        }
     }
 }
 
