@@ -462,3 +462,34 @@ fn sighup_saves_the_unwritten_design() {
     let text = std::fs::read_to_string(&files[0]).expect("recovery file");
     assert!(text.contains("design = [\"cover-lamps\"]"), "{text}");
 }
+
+// ----- the pair's folder moved away -----
+
+#[test]
+fn a_pair_folder_renamed_away_is_shown_and_the_pair_stays_loaded() {
+    let (dir, manifest) = common::sample_copy("greenhouse", "");
+    let mut app = open(&manifest);
+    app.key(KeyCode::Char('1'));
+    assert!(app.settle(WAIT));
+    let bounds = app.bounds().cloned().expect("bounds");
+    let moved = dir.path().with_extension("moved");
+    std::fs::rename(dir.path(), &moved).expect("rename the pair folder");
+    let noticed = app.wait_until(WAIT, |a| a.missing_files().is_some());
+    // Put it back before asserting, so the temporary folder is cleaned up either way.
+    let back = std::fs::rename(&moved, dir.path());
+    assert!(noticed, "the explorer noticed the folder is gone");
+    back.expect("rename back");
+    let screen = screen_text(&app, 200, 30);
+    assert!(
+        screen.contains(
+            "pair.toml was moved or deleted: w writes it back; the last loaded pair stays loaded"
+        ),
+        "{screen}"
+    );
+    assert_eq!(app.design_names(), ["remove-hose"], "the design is kept");
+    assert_eq!(app.bounds(), Some(&bounds), "the bounds are kept");
+    // Back in place: the message goes.
+    assert!(app.wait_until(WAIT, |a| a.missing_files().is_none()));
+    assert!(app.settle(WAIT));
+    assert_eq!(app.design_names(), ["remove-hose"]);
+}

@@ -84,6 +84,10 @@ pub struct App {
     pub(crate) recovery: Option<PathBuf>,
     /// Why the explorer stops, when not by `q`.
     pub(crate) stop: Option<super::stopping::Stop>,
+    /// The pair's files are gone (moved or deleted): the status line says so.
+    pub(crate) missing: Option<String>,
+    /// When the explorer last looked for them (see `presence`).
+    pub(crate) presence_checked: Option<Instant>,
 }
 
 impl App {
@@ -156,6 +160,8 @@ impl App {
             watcher: None,
             recovery: None,
             stop: None,
+            missing: None,
+            presence_checked: None,
         };
         if opts.watch && !app.source.is_embedded() {
             app.start_watching();
@@ -309,6 +315,7 @@ impl App {
 
     /// Wait up to `timeout` for events and handle every one queued; whether any came.
     pub fn pump(&mut self, timeout: Duration) -> bool {
+        self.check_presence_now_and_then();
         let Ok(first) = self.rx.recv_timeout(timeout) else {
             return false;
         };
@@ -372,6 +379,7 @@ impl App {
                 if self.watcher.as_ref().is_some_and(|w| w.concerns(&paths)) {
                     self.start_reload(false);
                 }
+                self.check_presence();
             }
             Event::WatchError(e) => self.say_error(format!("file watcher: {e}")),
             Event::Reloaded(r) => self.on_reloaded(*r),

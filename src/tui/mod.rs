@@ -23,6 +23,7 @@ mod jobs;
 pub mod keys;
 pub mod manifest;
 pub mod model;
+mod presence;
 pub mod recovery;
 mod reload;
 pub mod signals;

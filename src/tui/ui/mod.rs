@@ -205,6 +205,9 @@ fn status(frame: &mut Frame, app: &App, area: Rect) {
             }
         },
     }
+    if let Some(m) = app.missing_files() {
+        left.push(Span::styled(format!(" · {m}"), st.error));
+    }
     if let Some(n) = app.notice() {
         left.push(Span::styled(
             format!(" · {}", n.text),
