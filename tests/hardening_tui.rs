@@ -493,3 +493,72 @@ fn a_pair_folder_renamed_away_is_shown_and_the_pair_stays_loaded() {
     assert!(app.settle(WAIT));
     assert_eq!(app.design_names(), ["remove-hose"]);
 }
+
+// ----- the start-up load draws progress -----
+
+#[test]
+fn the_loading_screen_names_the_pair_and_the_time_so_far() {
+    let mut t = Terminal::new(TestBackend::new(80, 24)).expect("test terminal");
+    let theme = Theme::default_theme();
+    t.draw(|f| gsd::tui::loading::draw(f, &theme, "big/pair.toml", Duration::from_millis(2500)))
+        .expect("draw");
+    let buf = t.backend().buffer().clone();
+    let text: String = (0..24)
+        .map(|y| (0..80).map(|x| buf[(x, y)].symbol()).collect::<String>() + "\n")
+        .collect();
+    // 2500 ms is the 25th spinner step: 25 mod 10 = 5, the sixth frame "⠴".
+    assert!(text.contains("⠴ loading big/pair.toml… 2.50 s"), "{text}");
+    assert!(text.contains("q quits"), "{text}");
+}
+
+#[test]
+fn the_start_up_load_runs_on_its_own_thread_and_reports_back() {
+    let (_dir, manifest) = common::sample_copy("greenhouse", "");
+    let (tx, rx) = std::sync::mpsc::channel();
+    gsd::tui::loading::start(PairSource::Manifest(manifest.clone()), tx).expect("thread");
+    match rx.recv_timeout(WAIT) {
+        Ok(Event::Loaded(loaded)) => {
+            let (pair, seen) = *loaded;
+            assert_eq!(pair.expect("loads").name, "greenhouse");
+            assert!(seen.contains_key(&manifest), "the manifest's text is kept");
+        }
+        other => unreachable!("expected the loaded pair, got {other:?}"),
+    }
+    // A manifest that does not load comes back as its diagnostics, not as a dead thread.
+    let (tx, rx) = std::sync::mpsc::channel();
+    let missing = manifest.with_file_name("nothing.toml");
+    gsd::tui::loading::start(PairSource::Manifest(missing), tx).expect("thread");
+    match rx.recv_timeout(WAIT) {
+        Ok(Event::Loaded(loaded)) => assert!(loaded.0.is_err()),
+        other => unreachable!("expected the failed load, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_large_manifest_shows_the_loading_screen_in_a_real_terminal() {
+    if !Tmux::available() {
+        common::say_skipped("tmux is not installed: the loading test needs a real terminal");
+        return;
+    }
+    let many: String = (0..10_000)
+        .map(|i| {
+            format!(
+                "\n[[modification]]\nname = \"m{i}\"\ncost = 1\nadd = [\"(covered lamp-1)\"]\nremove = []\ntarget = \"both\"\n"
+            )
+        })
+        .collect();
+    let (dir, manifest) = common::sample_copy("greenhouse", "");
+    // The candidates go before `[search]`, which closes the sample's manifest.
+    let text = std::fs::read_to_string(&manifest).expect("manifest");
+    let text = text.replacen("[search]", &format!("{many}\n[search]"), 1);
+    std::fs::write(&manifest, text).expect("write");
+    let t = Tmux::start("load", dir.path(), &manifest, &dir.path().join("state"));
+    let s = t.wait_for("loading ");
+    assert!(
+        s.contains(&format!("loading {}…", manifest.display())),
+        "{s}"
+    );
+    t.keys("q");
+    let s = t.wait_for("EXIT=");
+    assert!(s.contains("EXIT=0"), "q on the loading screen quits: {s}");
+}

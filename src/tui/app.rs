@@ -105,7 +105,19 @@ impl App {
         themes: Vec<Theme>,
         opts: Options,
     ) -> App {
-        let (tx, rx) = channel();
+        App::on_queue(channel(), source, pair, seen, themes, opts)
+    }
+
+    /// [`App::new`] on an event queue that already has senders (the terminal's input and
+    /// signal threads, started before the pair had loaded).
+    pub(crate) fn on_queue(
+        (tx, rx): (Sender<Event>, Receiver<Event>),
+        source: PairSource,
+        pair: Pair,
+        seen: Snapshot,
+        themes: Vec<Theme>,
+        opts: Options,
+    ) -> App {
         let cancel = Arc::new(AtomicBool::new(false));
         let worker = Worker::spawn(tx.clone(), cancel.clone(), opts.clock);
         let pair = Arc::new(pair);
@@ -384,6 +396,8 @@ impl App {
             Event::WatchError(e) => self.say_error(format!("file watcher: {e}")),
             Event::Reloaded(r) => self.on_reloaded(*r),
             Event::Signal(s) => self.on_signal(s),
+            // Only the loading screen waits for it; the explorer runs on a loaded pair.
+            Event::Loaded(_) => {}
             Event::ThreadPanicked { thread, report } => self.on_thread_panicked(thread, report),
         }
     }

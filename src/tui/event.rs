@@ -30,6 +30,8 @@ pub enum Event {
     WatchError(String),
     /// A background reload finished.
     Reloaded(Box<Reload>),
+    /// The start-up load finished (see `loading`).
+    Loaded(Box<super::loading::Loaded>),
     /// SIGTERM, SIGINT or SIGHUP arrived (by number).
     Signal(i32),
     /// A background thread panicked outside any job: which one, and the report.

@@ -21,6 +21,7 @@ pub mod history;
 mod input;
 mod jobs;
 pub mod keys;
+pub mod loading;
 pub mod manifest;
 pub mod model;
 mod presence;
@@ -45,9 +46,11 @@ pub use worker::Clock;
 use crate::diag::Diagnostics;
 use crate::pair::Pair;
 use crossterm::event::KeyCode;
+use event::Event;
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use std::path::PathBuf;
+use std::sync::mpsc::{Receiver, Sender, channel};
 use std::time::{Duration, Instant};
 
 /// Why the explorer could not run.
@@ -90,16 +93,46 @@ fn themes(theme: Option<&str>) -> Result<Vec<Theme>, TuiError> {
 
 /// Open the explorer on a pair manifest (or a folder with `pair.toml`); `None` opens the
 /// bundled greenhouse sample. `theme` is a bundled name (dark, light, high-contrast) or a
-/// TOML file. Returns when the user quits.
+/// TOML file. Returns when the user quits; a signal ends the process with 128 + its number
+/// once the work is saved and the terminal restored.
 pub fn run(pair: Option<PathBuf>, theme: Option<String>) -> Result<(), TuiError> {
     let themes = themes(theme.as_deref())?;
     let source = match pair {
         None => PairSource::Embedded,
         Some(p) => PairSource::Manifest(p),
     };
-    let (loaded, seen) = source.load();
-    let pair = loaded.map_err(TuiError::Load)?;
-    run_app(source, pair, seen, themes)
+    let mut ui = Ui::enter()?;
+    loading::start(source.clone(), ui.events.0.clone())?;
+    let what = loading::label(&source);
+    let started = Instant::now();
+    let (pair, seen) = loop {
+        let theme = themes.first().cloned().unwrap_or_else(Theme::default_theme);
+        ui.session
+            .terminal
+            .draw(|f| loading::draw(f, &theme, &what, started.elapsed()))?;
+        match ui.events.1.recv_timeout(Duration::from_millis(100)) {
+            Ok(Event::Loaded(loaded)) => break *loaded,
+            Ok(Event::Key(k)) if quits_loading(k) => return Ok(()),
+            Ok(Event::Signal(sig)) => {
+                drop(ui);
+                eprintln!("gsd: stopped by {} while loading", signals::name(sig));
+                std::process::exit(signals::exit_code(sig));
+            }
+            Ok(Event::ThreadPanicked { thread, report }) => {
+                return Err(TuiError::Panicked(format!("the {thread} thread: {report}")));
+            }
+            _ => {}
+        }
+    };
+    let pair = pair.map_err(TuiError::Load)?;
+    run_app(ui, source, pair, seen, themes)
+}
+
+/// q, Esc and Ctrl-C on the loading screen: nothing is loaded, nothing to lose.
+fn quits_loading(k: crossterm::event::KeyEvent) -> bool {
+    use crossterm::event::KeyModifiers;
+    matches!(k.code, KeyCode::Char('q') | KeyCode::Esc)
+        || (k.code == KeyCode::Char('c') && k.modifiers.contains(KeyModifiers::CONTROL))
 }
 
 /// Open the explorer on a pair already loaded (e.g. from four files, with a candidate set
@@ -108,18 +141,49 @@ pub fn run_pair(pair: Pair, theme: Option<String>) -> Result<(), TuiError> {
     let themes = themes(theme.as_deref())?;
     let source = PairSource::of(&pair);
     let seen = source.load().1;
-    run_app(source, pair, seen, themes)
+    run_app(Ui::enter()?, source, pair, seen, themes)
+}
+
+/// The terminal in explorer mode, with the event queue its input and signal threads feed.
+struct Ui {
+    events: (Sender<Event>, Receiver<Event>),
+    // Fields drop in order: input and signal threads stop before the terminal is restored.
+    _input: terminal::Input,
+    _signals: Option<signals::SignalWatch>,
+    session: terminal::Session,
+}
+
+impl Ui {
+    fn enter() -> Result<Ui, TuiError> {
+        let session = terminal::Session::enter()?;
+        let events = channel();
+        let signals = signals::SignalWatch::start(events.0.clone()).ok();
+        let input = terminal::Input::spawn(events.0.clone());
+        Ok(Ui {
+            events,
+            _input: input,
+            _signals: signals,
+            session,
+        })
+    }
 }
 
 fn run_app(
+    ui: Ui,
     source: PairSource,
     pair: Pair,
     seen: source::Snapshot,
     themes: Vec<Theme>,
 ) -> Result<(), TuiError> {
-    let mut session = terminal::Session::enter()?;
+    let Ui {
+        events,
+        _input,
+        _signals,
+        mut session,
+    } = ui;
     let size = session.terminal.size()?;
-    let mut app = App::new(
+    let mut app = App::on_queue(
+        events,
         source,
         pair,
         seen,
@@ -131,14 +195,13 @@ fn run_app(
     );
     app.set_recovery_file(recovery::path_for(&app.source));
     app.offer_recovery();
-    let _signals = signals::SignalWatch::start(app.sender());
-    let _input = terminal::Input::spawn(app.sender());
     // A panic of the event loop or the drawing: the panic hook has restored the terminal
     // and printed the panic; the unwritten work is saved below, like on a signal.
     let ran = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         event_loop(&mut session, &mut app)
     }));
     let saved = app.save_recovery();
+    drop(_input);
     drop(session);
     let saved_note = match &saved {
         Ok(Some(p)) => format!(
