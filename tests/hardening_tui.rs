@@ -562,3 +562,44 @@ fn a_large_manifest_shows_the_loading_screen_in_a_real_terminal() {
     let s = t.wait_for("EXIT=");
     assert!(s.contains("EXIT=0"), "q on the loading screen quits: {s}");
 }
+
+#[test]
+fn a_panicking_input_thread_stops_the_explorer_so_the_work_is_saved() {
+    let (dir, manifest) = common::sample_copy("greenhouse", "");
+    let rec = dir.path().join("recovery.toml");
+    let mut app = open(&manifest);
+    app.set_recovery_file(Some(rec.clone()));
+    app.key(KeyCode::Char('3'));
+    assert!(app.settle(WAIT));
+    // Without terminal input the explorer cannot be used or quit: it stops as on a signal.
+    app.sender()
+        .send(Event::ThreadPanicked {
+            thread: "input",
+            report: "boom at src/x.rs:2:3".into(),
+        })
+        .expect("queue");
+    assert!(app.wait_until(WAIT, |a| a.should_quit()));
+    match app.stop_reason() {
+        Some(Stop::Fatal(m)) => assert!(m.contains("boom at src/x.rs:2:3"), "{m}"),
+        other => unreachable!("expected a fatal stop, got {other:?}"),
+    }
+    assert_eq!(app.save_recovery().expect("saved"), Some(rec.clone()));
+    let text = std::fs::read_to_string(&rec).expect("recovery file");
+    assert!(text.contains("design = [\"move-pail\"]"), "{text}");
+}
+
+#[test]
+fn sigint_restores_the_terminal_too() {
+    if !Tmux::available() {
+        common::say_skipped("tmux is not installed: the signal test needs a real terminal");
+        return;
+    }
+    let (dir, manifest) = common::sample_copy("greenhouse", "");
+    let t = Tmux::start("int", dir.path(), &manifest, &dir.path().join("state"));
+    t.wait_for("move-pail");
+    t.kill("INT");
+    let s = t.wait_for("EXIT=");
+    assert!(s.contains("EXIT=130"), "128 + SIGINT's 2: {s}");
+    assert_eq!(t.flag("alternate_on"), "0", "back on the main screen");
+    assert_eq!(t.flag("mouse_any_flag"), "0", "mouse capture is off");
+}
