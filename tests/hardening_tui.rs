@@ -603,3 +603,24 @@ fn sigint_restores_the_terminal_too() {
     assert_eq!(t.flag("alternate_on"), "0", "back on the main screen");
     assert_eq!(t.flag("mouse_any_flag"), "0", "mouse capture is off");
 }
+
+#[test]
+fn ctrl_c_on_the_restore_offer_quits_and_keeps_the_recovery_file() {
+    let (dir, manifest) = common::sample_copy("greenhouse", "");
+    let rec = dir.path().join("recovery.toml");
+    let mut app = open(&manifest);
+    app.set_recovery_file(Some(rec.clone()));
+    app.key(KeyCode::Char('2'));
+    assert!(app.settle(WAIT));
+    assert!(app.save_recovery().expect("saved").is_some());
+    drop(app);
+    let mut next = open(&manifest);
+    next.set_recovery_file(Some(rec.clone()));
+    next.offer_recovery();
+    next.key_with(KeyCode::Char('c'), KeyModifiers::CONTROL);
+    assert!(next.should_quit());
+    assert!(
+        rec.exists(),
+        "not answered: the work is still offered next time"
+    );
+}

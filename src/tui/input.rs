@@ -217,6 +217,11 @@ impl App {
         };
         let ctrl = key.modifiers.contains(KeyModifiers::CONTROL);
         if ctrl && key.code == KeyCode::Char('c') {
+            if matches!(ov, Overlay::Restore(_)) {
+                // Quitting before answering the offer keeps the recovery file for next time.
+                self.quit = true;
+                return;
+            }
             // Like `q` on the main screen, with its guard for unwritten work.
             self.act(Action::Quit);
             return;
