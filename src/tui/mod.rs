@@ -203,7 +203,37 @@ fn run_app(
     let saved = app.save_recovery();
     drop(_input);
     drop(session);
-    let saved_note = match &saved {
+    match ending(ran, app.stop_reason(), &saved) {
+        Ending::Quit => Ok(()),
+        Ending::Failed(e) => Err(e),
+        Ending::Signal { code, message } => {
+            eprintln!("{message}");
+            drop(app);
+            std::process::exit(code);
+        }
+    }
+}
+
+/// How a run of the explorer ends, once its terminal is restored.
+#[derive(Debug)]
+enum Ending {
+    /// By the user's `q`.
+    Quit,
+    Failed(TuiError),
+    /// By a signal: the message for stderr and the exit code.
+    Signal {
+        code: i32,
+        message: String,
+    },
+}
+
+/// What the event loop's result, the stop reason and the recovery save add up to.
+fn ending(
+    ran: std::thread::Result<Result<(), TuiError>>,
+    stop: Option<&Stop>,
+    saved: &Result<Option<PathBuf>, String>,
+) -> Ending {
+    let saved_note = match saved {
         Ok(Some(p)) => format!(
             "; the unwritten work was saved to {} and `gsd` on this pair offers it back",
             p.display()
@@ -212,20 +242,20 @@ fn run_app(
         Err(e) => format!("; {e}"),
     };
     match ran {
-        Err(payload) => Err(TuiError::Panicked(format!(
+        Err(payload) => Ending::Failed(TuiError::Panicked(format!(
             "{}{saved_note}",
             threads::panic_report(payload.as_ref())
         ))),
-        Ok(Err(e)) => Err(e),
-        Ok(Ok(())) => match app.stop_reason() {
-            Some(Stop::Signal(sig)) => {
-                let sig = *sig;
-                eprintln!("gsd: stopped by {}{saved_note}", signals::name(sig));
-                drop(app);
-                std::process::exit(signals::exit_code(sig));
+        Ok(Err(e)) => Ending::Failed(e),
+        Ok(Ok(())) => match stop {
+            Some(Stop::Signal(sig)) => Ending::Signal {
+                code: signals::exit_code(*sig),
+                message: format!("gsd: stopped by {}{saved_note}", signals::name(*sig)),
+            },
+            Some(Stop::Fatal(msg)) => {
+                Ending::Failed(TuiError::Panicked(format!("{msg}{saved_note}")))
             }
-            Some(Stop::Fatal(msg)) => Err(TuiError::Panicked(format!("{msg}{saved_note}"))),
-            None => Ok(()),
+            None => Ending::Quit,
         },
     }
 }
@@ -283,5 +313,38 @@ pub fn bench_toggle(pair: &Pair) -> Result<Duration, String> {
     match app.computed().map(|c| &c.result) {
         Some(Err(e)) => Err(e.to_string()),
         _ => Ok(took),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_panic_of_the_event_loop_ends_with_its_message_and_where_the_work_went() {
+        let ran = std::panic::catch_unwind(|| -> Result<(), TuiError> {
+            std::panic::panic_any("drawing broke".to_string())
+        });
+        let saved = Ok(Some(PathBuf::from("/state/gsd/recovery/p.toml")));
+        match ending(ran, None, &saved) {
+            Ending::Failed(TuiError::Panicked(m)) => {
+                assert!(m.starts_with("drawing broke"), "{m}");
+                assert!(m.contains("saved to /state/gsd/recovery/p.toml"), "{m}");
+            }
+            other => unreachable!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_signal_ends_with_128_plus_its_number() {
+        let saved = Ok(None);
+        match ending(Ok(Ok(())), Some(&Stop::Signal(15)), &saved) {
+            Ending::Signal { code, message } => {
+                assert_eq!(code, 143);
+                assert_eq!(message, "gsd: stopped by SIGTERM");
+            }
+            other => unreachable!("{other:?}"),
+        }
+        assert!(matches!(ending(Ok(Ok(())), None, &saved), Ending::Quit));
     }
 }
