@@ -321,6 +321,7 @@ mod tests {
     use super::*;
 
     #[test]
+    #[allow(clippy::panic)] // the panic is the input under test
     fn a_panic_of_the_event_loop_ends_with_its_message_and_where_the_work_went() {
         let ran = std::panic::catch_unwind(|| -> Result<(), TuiError> {
             std::panic::panic_any("drawing broke".to_string())
