@@ -624,3 +624,42 @@ fn ctrl_c_on_the_restore_offer_quits_and_keeps_the_recovery_file() {
         "not answered: the work is still offered next time"
     );
 }
+
+#[test]
+fn closing_the_terminal_saves_the_design_and_ends_the_process() {
+    if !Tmux::available() {
+        common::say_skipped("tmux is not installed: the signal test needs a real terminal");
+        return;
+    }
+    let (dir, manifest) = common::sample_copy("greenhouse", "");
+    let state = dir.path().join("state");
+    let t = Tmux::start("close", dir.path(), &manifest, &state);
+    t.wait_for("move-pail");
+    t.keys("1");
+    t.wait_for("[x] remove-hose");
+    let pid = std::fs::read_to_string(&t.pid_file).expect("pid file");
+    let proc_dir = Path::new("/proc").join(pid.trim());
+    // The window closes: the terminal hangs up on the explorer (SIGHUP).
+    t.run(&["kill-server"]);
+    let end = Instant::now() + WAIT;
+    while proc_dir.exists() && Instant::now() < end {
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let still_running = proc_dir.exists();
+    if still_running {
+        let _ = std::process::Command::new("kill")
+            .args(["-KILL", pid.trim()])
+            .status();
+    }
+    assert!(
+        !still_running,
+        "the explorer ended after its terminal closed"
+    );
+    let files: Vec<_> = std::fs::read_dir(state.join("gsd").join("recovery"))
+        .expect("recovery folder")
+        .map(|e| e.expect("entry").path())
+        .collect();
+    assert_eq!(files.len(), 1, "{files:?}");
+    let text = std::fs::read_to_string(&files[0]).expect("recovery file");
+    assert!(text.contains("design = [\"remove-hose\"]"), "{text}");
+}

@@ -115,7 +115,10 @@ pub fn run(pair: Option<PathBuf>, theme: Option<String>) -> Result<(), TuiError>
             Ok(Event::Key(k)) if quits_loading(k) => return Ok(()),
             Ok(Event::Signal(sig)) => {
                 drop(ui);
-                eprintln!("gsd: stopped by {} while loading", signals::name(sig));
+                say_on_stderr(&format!(
+                    "gsd: stopped by {} while loading",
+                    signals::name(sig)
+                ));
                 std::process::exit(signals::exit_code(sig));
             }
             Ok(Event::ThreadPanicked { thread, report }) => {
@@ -207,11 +210,18 @@ fn run_app(
         Ending::Quit => Ok(()),
         Ending::Failed(e) => Err(e),
         Ending::Signal { code, message } => {
-            eprintln!("{message}");
+            say_on_stderr(&message);
             drop(app);
             std::process::exit(code);
         }
     }
+}
+
+/// A line on stderr that may be a terminal already closed (SIGHUP): an error writing it is
+/// ignored, where `eprintln!` would panic.
+fn say_on_stderr(line: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "{line}");
 }
 
 /// How a run of the explorer ends, once its terminal is restored.
@@ -246,6 +256,15 @@ fn ending(
             "{}{saved_note}",
             threads::panic_report(payload.as_ref())
         ))),
+        // A signal ends the run with its code even if the terminal failed on the way (after
+        // SIGHUP drawing fails).
+        Ok(_) if matches!(stop, Some(Stop::Signal(_))) => match stop {
+            Some(Stop::Signal(sig)) => Ending::Signal {
+                code: signals::exit_code(*sig),
+                message: format!("gsd: stopped by {}{saved_note}", signals::name(*sig)),
+            },
+            _ => Ending::Quit,
+        },
         Ok(Err(e)) => Ending::Failed(e),
         Ok(Ok(())) => match stop {
             Some(Stop::Signal(sig)) => Ending::Signal {

@@ -7,6 +7,7 @@
 use super::event::Event;
 use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
 use signal_hook::iterator::{Handle, Signals};
+use std::io::Write;
 use std::sync::mpsc::Sender;
 use std::thread::JoinHandle;
 use std::time::Duration;
@@ -47,7 +48,9 @@ impl SignalWatch {
                 std::thread::sleep(GRACE);
                 // Still running: the event loop is stuck. Leave anyway, terminal restored.
                 super::terminal::restore();
-                eprintln!(
+                // Not `eprintln!`: after SIGHUP the terminal is gone and it would panic.
+                let _ = writeln!(
+                    std::io::stderr(),
                     "gsd: stopped by {} (the explorer did not stop within {} s)",
                     name(sig),
                     GRACE.as_secs()

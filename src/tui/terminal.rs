@@ -120,11 +120,22 @@ fn forward_input(stop: &AtomicBool, events: &Sender<Event>) {
     }
 }
 
+/// How long dropping [`Input`] waits for its thread: a poll round and some.
+const INPUT_JOIN: Duration = Duration::from_millis(300);
+
 impl Drop for Input {
     fn drop(&mut self) {
         self.stop.store(true, Ordering::Relaxed);
+        // After SIGHUP the terminal is gone and crossterm's read may never return: wait a
+        // little, then leave the thread behind rather than hang the way out.
         if let Some(t) = self.thread.take() {
-            let _ = t.join();
+            let end = std::time::Instant::now() + INPUT_JOIN;
+            while !t.is_finished() && std::time::Instant::now() < end {
+                std::thread::sleep(Duration::from_millis(10));
+            }
+            if t.is_finished() {
+                let _ = t.join();
+            }
         }
     }
 }
