@@ -80,6 +80,14 @@ pub struct App {
     pub(crate) rx: Receiver<Event>,
     pub(crate) worker: Worker,
     pub(crate) watcher: Option<Watcher>,
+    /// Where unwritten work goes on a signal or a panic (see `recovery`).
+    pub(crate) recovery: Option<PathBuf>,
+    /// Why the explorer stops, when not by `q`.
+    pub(crate) stop: Option<super::stopping::Stop>,
+    /// The pair's files are gone (moved or deleted): the status line says so.
+    pub(crate) missing: Option<String>,
+    /// When the explorer last looked for them (see `presence`).
+    pub(crate) presence_checked: Option<Instant>,
 }
 
 impl App {
@@ -97,7 +105,19 @@ impl App {
         themes: Vec<Theme>,
         opts: Options,
     ) -> App {
-        let (tx, rx) = channel();
+        App::on_queue(channel(), source, pair, seen, themes, opts)
+    }
+
+    /// [`App::new`] on an event queue that already has senders (the terminal's input and
+    /// signal threads, started before the pair had loaded).
+    pub(crate) fn on_queue(
+        (tx, rx): (Sender<Event>, Receiver<Event>),
+        source: PairSource,
+        pair: Pair,
+        seen: Snapshot,
+        themes: Vec<Theme>,
+        opts: Options,
+    ) -> App {
         let cancel = Arc::new(AtomicBool::new(false));
         let worker = Worker::spawn(tx.clone(), cancel.clone(), opts.clock);
         let pair = Arc::new(pair);
@@ -150,6 +170,10 @@ impl App {
             rx,
             worker,
             watcher: None,
+            recovery: None,
+            stop: None,
+            missing: None,
+            presence_checked: None,
         };
         if opts.watch && !app.source.is_embedded() {
             app.start_watching();
@@ -303,6 +327,7 @@ impl App {
 
     /// Wait up to `timeout` for events and handle every one queued; whether any came.
     pub fn pump(&mut self, timeout: Duration) -> bool {
+        self.check_presence_now_and_then();
         let Ok(first) = self.rx.recv_timeout(timeout) else {
             return false;
         };
@@ -366,9 +391,14 @@ impl App {
                 if self.watcher.as_ref().is_some_and(|w| w.concerns(&paths)) {
                     self.start_reload(false);
                 }
+                self.check_presence();
             }
             Event::WatchError(e) => self.say_error(format!("file watcher: {e}")),
             Event::Reloaded(r) => self.on_reloaded(*r),
+            Event::Signal(s) => self.on_signal(s),
+            // Only the loading screen waits for it; the explorer runs on a loaded pair.
+            Event::Loaded(_) => {}
+            Event::ThreadPanicked { thread, report } => self.on_thread_panicked(thread, report),
         }
     }
 

@@ -21,7 +21,7 @@ use std::time::Duration;
 type Hook = Box<dyn Fn(&PanicHookInfo<'_>) + Sync + Send + 'static>;
 
 /// Undo everything [`Session::enter`] did; safe to call more than once.
-fn restore() {
+pub(crate) fn restore() {
     let _ = disable_raw_mode();
     let _ = execute!(
         stdout(),
@@ -47,6 +47,7 @@ impl Session {
             // Worker and reload threads catch their panics and report them on screen; only a
             // panic of the UI thread ends the explorer, so only then is the terminal restored
             // and the message printed.
+            super::threads::note_panic(info);
             if std::thread::current().id() == ui_thread {
                 restore();
                 prev(info);
@@ -85,22 +86,12 @@ impl Input {
         let thread = std::thread::Builder::new()
             .name("gsd-input".into())
             .spawn(move || {
-                while !flag.load(Ordering::Relaxed) {
-                    match ct::poll(Duration::from_millis(100)) {
-                        Ok(true) => {}
-                        Ok(false) => continue,
-                        Err(_) => break,
-                    }
-                    let ev = match ct::read() {
-                        Ok(ct::Event::Key(k)) if k.kind != KeyEventKind::Release => Event::Key(k),
-                        Ok(ct::Event::Mouse(m)) => Event::Mouse(m),
-                        Ok(ct::Event::Resize(w, h)) => Event::Resize(w, h),
-                        Ok(_) => continue,
-                        Err(_) => break,
-                    };
-                    if events.send(ev).is_err() {
-                        break;
-                    }
+                let read = || forward_input(&flag, &events);
+                if let Err(p) = std::panic::catch_unwind(std::panic::AssertUnwindSafe(read)) {
+                    let _ = events.send(Event::ThreadPanicked {
+                        thread: "input",
+                        report: super::threads::panic_report(p.as_ref()),
+                    });
                 }
             })
             .ok();
@@ -108,11 +99,43 @@ impl Input {
     }
 }
 
+/// Forward terminal events until `stop` is raised or the queue is gone.
+fn forward_input(stop: &AtomicBool, events: &Sender<Event>) {
+    while !stop.load(Ordering::Relaxed) {
+        match ct::poll(Duration::from_millis(100)) {
+            Ok(true) => {}
+            Ok(false) => continue,
+            Err(_) => break,
+        }
+        let ev = match ct::read() {
+            Ok(ct::Event::Key(k)) if k.kind != KeyEventKind::Release => Event::Key(k),
+            Ok(ct::Event::Mouse(m)) => Event::Mouse(m),
+            Ok(ct::Event::Resize(w, h)) => Event::Resize(w, h),
+            Ok(_) => continue,
+            Err(_) => break,
+        };
+        if events.send(ev).is_err() {
+            break;
+        }
+    }
+}
+
+/// How long dropping [`Input`] waits for its thread: a poll round and some.
+const INPUT_JOIN: Duration = Duration::from_millis(300);
+
 impl Drop for Input {
     fn drop(&mut self) {
         self.stop.store(true, Ordering::Relaxed);
+        // After SIGHUP the terminal is gone and crossterm's read may never return: wait a
+        // little, then leave the thread behind rather than hang the way out.
         if let Some(t) = self.thread.take() {
-            let _ = t.join();
+            let end = std::time::Instant::now() + INPUT_JOIN;
+            while !t.is_finished() && std::time::Instant::now() < end {
+                std::thread::sleep(Duration::from_millis(10));
+            }
+            if t.is_finished() {
+                let _ = t.join();
+            }
         }
     }
 }
