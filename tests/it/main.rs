@@ -17,6 +17,7 @@ mod design_methods;
 mod differential;
 mod errors;
 mod generators;
+mod hardening_tui;
 mod parser_fuzz;
 mod plan_subsets;
 mod samples;

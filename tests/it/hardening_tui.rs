@@ -4,7 +4,7 @@
 //! start-up load draws progress. The explorer runs on ratatui's `TestBackend`; the signal
 //! path runs the real binary in tmux when tmux is installed.
 
-mod common;
+use crate::common;
 
 use crossterm::event::{KeyCode, KeyModifiers};
 use gsd::tui::app::{App, Options, Overlay};
