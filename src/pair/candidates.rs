@@ -1,0 +1,173 @@
+//! The candidate modifications of the design problem (SPEC §3) and designs over them: who a
+//! modification targets, the default and restore-human candidate sets, and how a manifest's
+//! `disable` names resolve to ground actions.
+
+use crate::ground::{self, AtomId, Grounding, Side};
+
+/// Who sees a modification: the environment changes for both, or only one model changes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Target {
+    #[default]
+    Both,
+    Robot,
+    Human,
+}
+
+impl Target {
+    pub fn parse(s: &str) -> Option<Target> {
+        match s {
+            "both" => Some(Target::Both),
+            "robot" => Some(Target::Robot),
+            "human" => Some(Target::Human),
+            _ => None,
+        }
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            Target::Both => "both",
+            Target::Robot => "robot",
+            Target::Human => "human",
+        }
+    }
+    pub fn applies_to(self, side: Side) -> bool {
+        matches!(
+            (self, side),
+            (Target::Both, _) | (Target::Robot, Side::Robot) | (Target::Human, Side::Human)
+        )
+    }
+}
+
+/// One candidate modification of the initial states.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Modification {
+    pub name: String,
+    pub description: Option<String>,
+    pub cost: u64,
+    pub add: Vec<AtomId>,
+    pub remove: Vec<AtomId>,
+    pub target: Target,
+    /// Actions taken away (SPEC §6, a design beyond the initial state), as the manifest
+    /// names them: a schema (`spray`, every ground instance) or a ground action
+    /// (`(spray garden-hose seedlings)`).
+    pub disable: Vec<String>,
+    /// The ground actions `disable` names, per side (indices into that model's actions);
+    /// empty for a side the target leaves alone.
+    pub disabled: [Vec<u32>; 2],
+}
+
+/// A design: a set of modifications, as sorted indices into [`Pair::modifications`].
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Design(Vec<u32>);
+
+impl Design {
+    pub fn new(mut ids: Vec<u32>) -> Self {
+        ids.sort_unstable();
+        ids.dedup();
+        Design(ids)
+    }
+    pub fn empty() -> Self {
+        Design(Vec::new())
+    }
+    pub fn ids(&self) -> &[u32] {
+        &self.0
+    }
+    pub fn contains(&self, id: u32) -> bool {
+        self.0.binary_search(&id).is_ok()
+    }
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+    pub fn toggled(&self, id: u32) -> Design {
+        let mut v = self.0.clone();
+        match v.binary_search(&id) {
+            Ok(i) => {
+                v.remove(i);
+            }
+            Err(i) => v.insert(i, id),
+        }
+        Design(v)
+    }
+}
+
+/// SPEC §3: for each atom in `I^R Δ I^H`, "add it to both" and "remove it from both".
+pub fn default_candidates(g: &Grounding) -> Vec<Modification> {
+    let (r, h) = (&g.models[0].init, &g.models[1].init);
+    let mut diff: Vec<AtomId> = r
+        .iter()
+        .filter(|a| !h.contains(a))
+        .chain(h.iter().filter(|a| !r.contains(a)))
+        .copied()
+        .collect();
+    diff.sort_unstable();
+    let mut out = Vec::new();
+    for a in diff {
+        let n = g.table.name(a);
+        out.push(Modification {
+            name: format!("add {n}"),
+            description: None,
+            cost: 1,
+            add: vec![a],
+            remove: vec![],
+            target: Target::Both,
+            ..Default::default()
+        });
+        out.push(Modification {
+            name: format!("remove {n}"),
+            description: None,
+            cost: 1,
+            add: vec![],
+            remove: vec![a],
+            target: Target::Both,
+            ..Default::default()
+        });
+    }
+    out
+}
+
+/// The paper's candidates (its benchmark README): add to the human's initial state each atom
+/// of the robot's that the human lacks.
+pub fn restore_human_candidates(g: &Grounding) -> Vec<Modification> {
+    let (r, h) = (&g.models[0].init, &g.models[1].init);
+    r.iter()
+        .filter(|a| !h.contains(a))
+        .map(|&a| Modification {
+            name: format!("restore {}", g.table.name(a)),
+            description: None,
+            cost: 1,
+            add: vec![a],
+            remove: vec![],
+            target: Target::Human,
+            ..Default::default()
+        })
+        .collect()
+}
+
+/// The ground actions of `model` that `name` names: every instance of a schema (`spray`), or
+/// one ground action (`(spray garden-hose seedlings)`); letter case does not matter.
+pub(super) fn actions_named(model: &ground::GroundModel, name: &str) -> Vec<u32> {
+    let want = name
+        .to_lowercase()
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    let ground = want.starts_with('(');
+    model
+        .actions
+        .iter()
+        .enumerate()
+        .filter(|(_, a)| {
+            let n = a.name.to_lowercase();
+            if ground {
+                n == want
+            } else {
+                let schema = n.trim_start_matches('(');
+                let schema = schema.split([' ', ')']).next().unwrap_or("");
+                schema == want
+            }
+        })
+        .map(|(i, _)| i as u32)
+        .collect()
+}

@@ -1,0 +1,282 @@
+//! The `pair.toml` schema in one place: reading it with spans for errors, and writing it.
+
+use super::candidates::Target;
+use super::{Limit, PairFiles};
+use crate::diag::{Diagnostic, Diagnostics, Source, Span};
+use crate::pddl::{self, AtomExpr};
+use serde::Deserialize;
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ManifestToml {
+    name: Option<String>,
+    description: Option<String>,
+    robot: RobotToml,
+    human: HumanToml,
+    #[serde(default)]
+    modification: Vec<ModToml>,
+    search: Option<SearchToml>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RobotToml {
+    domain: toml::Spanned<String>,
+    problem: toml::Spanned<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct HumanToml {
+    domain: Option<toml::Spanned<String>>,
+    problem: toml::Spanned<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ModToml {
+    name: toml::Spanned<String>,
+    description: Option<String>,
+    cost: Option<u64>,
+    #[serde(default)]
+    add: Vec<toml::Spanned<String>>,
+    #[serde(default)]
+    remove: Vec<toml::Spanned<String>>,
+    target: Option<toml::Spanned<String>>,
+    #[serde(default)]
+    disable: Vec<toml::Spanned<String>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SearchToml {
+    max_lower: Option<toml::Spanned<toml::Value>>,
+    max_upper: Option<toml::Spanned<toml::Value>>,
+}
+
+fn span_of<T>(s: &toml::Spanned<T>) -> Span {
+    let r = s.span();
+    Span::new(r.start, r.end)
+}
+
+/// A modification as written, before its atoms are resolved.
+pub(super) struct ModSpec {
+    pub(super) name: String,
+    pub(super) description: Option<String>,
+    pub(super) cost: u64,
+    pub(super) add: Vec<(Arc<Source>, AtomExpr)>,
+    pub(super) remove: Vec<(Arc<Source>, AtomExpr)>,
+    pub(super) target: Target,
+    /// Action names, with where the manifest writes them.
+    pub(super) disable: Vec<(Arc<Source>, Span, String)>,
+}
+
+/// What a manifest says, before the PDDL is read.
+pub(super) struct Manifest {
+    pub(super) name: Option<String>,
+    pub(super) description: Option<String>,
+    pub(super) files: PairFiles,
+    /// Where the manifest names each file, for errors about the file itself.
+    pub(super) file_spans: Vec<(PathBuf, Span)>,
+    pub(super) mods: Vec<ModSpec>,
+    pub(super) max_lower: Option<Limit>,
+    pub(super) max_upper: Option<Limit>,
+}
+
+fn limit_of(
+    src: &Arc<Source>,
+    v: &Option<toml::Spanned<toml::Value>>,
+    errs: &mut Diagnostics,
+) -> Option<Limit> {
+    let v = v.as_ref()?;
+    let parsed = match v.get_ref() {
+        toml::Value::Integer(n) if *n >= 0 => Some(Limit::AtMost(*n as usize)),
+        toml::Value::String(s) if s == "any" => Some(Limit::Any),
+        _ => None,
+    };
+    if parsed.is_none() {
+        errs.push(
+            Diagnostic::at(
+                src,
+                span_of(v),
+                "expected a non-negative integer or \"any\"",
+            )
+            .label("limit"),
+        );
+    }
+    parsed
+}
+
+/// Parse one ground atom written as a TOML string, with spans pointing into the manifest.
+fn atom_in_manifest(
+    src: &Arc<Source>,
+    s: &toml::Spanned<String>,
+    errs: &mut Diagnostics,
+) -> Option<AtomExpr> {
+    let outer = span_of(s);
+    // The string's text starts after its opening quote.
+    let base = outer.start as usize + 1;
+    let inner = Source::new(
+        src.path.clone(),
+        format!("{}{}", " ".repeat(base), s.get_ref()),
+    );
+    let (items, read_errs) = pddl::sexp::read(&inner);
+    let fix = |mut d: Diagnostic| {
+        if let Some((_, sp)) = d.location.take() {
+            d.location = Some((src.clone(), sp));
+        }
+        d
+    };
+    if !read_errs.is_empty() {
+        for e in read_errs {
+            errs.push(fix(e));
+        }
+        return None;
+    }
+    match items.as_slice() {
+        [pddl::sexp::Sexp::List(l, span)] if !l.is_empty() => {
+            let pred = l[0].as_atom().filter(|p| !p.starts_with('?'))?;
+            let mut args = Vec::new();
+            for a in &l[1..] {
+                match a.as_atom() {
+                    Some(n) if !n.starts_with('?') => args.push(pddl::Term::Const(pddl::Name {
+                        name: n.to_string(),
+                        span: a.span(),
+                    })),
+                    _ => {
+                        errs.push(
+                            Diagnostic::at(src, a.span(), "expected an object name")
+                                .label("ground atoms name objects"),
+                        );
+                        return None;
+                    }
+                }
+            }
+            Some(AtomExpr {
+                predicate: pddl::Name {
+                    name: pred.to_string(),
+                    span: l[0].span(),
+                },
+                args,
+                span: *span,
+            })
+        }
+        _ => {
+            errs.push(
+                Diagnostic::at(
+                    src,
+                    outer,
+                    format!(
+                        "expected one ground atom like \"(available hose)\", found \"{}\"",
+                        s.get_ref()
+                    ),
+                )
+                .label("atom"),
+            );
+            None
+        }
+    }
+}
+
+pub(super) fn read_manifest(src: &Arc<Source>) -> Result<Manifest, Diagnostics> {
+    let m: ManifestToml = toml::from_str(&src.text).map_err(|e| {
+        let span = e
+            .span()
+            .map_or(Span::default(), |r| Span::new(r.start, r.end));
+        Diagnostics::from(
+            Diagnostic::at(src, span, format!("invalid manifest: {}", e.message())).label("here"),
+        )
+    })?;
+    let dir = src.path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let rel = |s: &toml::Spanned<String>| dir.join(s.get_ref());
+    let mut errs = Diagnostics::default();
+    let files = PairFiles {
+        manifest: Some(src.path.clone()),
+        robot_domain: rel(&m.robot.domain),
+        robot_problem: rel(&m.robot.problem),
+        human_domain: m.human.domain.as_ref().map(rel),
+        human_problem: rel(&m.human.problem),
+    };
+    let mut file_spans = vec![
+        (rel(&m.robot.domain), span_of(&m.robot.domain)),
+        (rel(&m.robot.problem), span_of(&m.robot.problem)),
+        (rel(&m.human.problem), span_of(&m.human.problem)),
+    ];
+    if let Some(d) = &m.human.domain {
+        file_spans.push((rel(d), span_of(d)));
+    }
+    let mut mods = Vec::new();
+    let mut names = BTreeSet::new();
+    for md in &m.modification {
+        if !names.insert(md.name.get_ref().clone()) {
+            errs.push(
+                Diagnostic::at(
+                    src,
+                    span_of(&md.name),
+                    format!("a second modification named `{}`", md.name.get_ref()),
+                )
+                .label("names must be unique"),
+            );
+        }
+        let target = match &md.target {
+            None => Target::Both,
+            Some(t) => Target::parse(t.get_ref()).unwrap_or_else(|| {
+                errs.push(
+                    Diagnostic::at(
+                        src,
+                        span_of(t),
+                        format!("unknown target \"{}\"", t.get_ref()),
+                    )
+                    .label("expected \"both\", \"robot\" or \"human\""),
+                );
+                Target::Both
+            }),
+        };
+        let add = md
+            .add
+            .iter()
+            .filter_map(|a| atom_in_manifest(src, a, &mut errs))
+            .map(|a| (src.clone(), a))
+            .collect();
+        let remove = md
+            .remove
+            .iter()
+            .filter_map(|a| atom_in_manifest(src, a, &mut errs))
+            .map(|a| (src.clone(), a))
+            .collect();
+        let disable = md
+            .disable
+            .iter()
+            .map(|d| (src.clone(), span_of(d), d.get_ref().trim().to_string()))
+            .collect();
+        mods.push(ModSpec {
+            name: md.name.get_ref().clone(),
+            description: md.description.clone(),
+            cost: md.cost.unwrap_or(1),
+            add,
+            remove,
+            target,
+            disable,
+        });
+    }
+    let (mut max_lower, mut max_upper) = (None, None);
+    if let Some(s) = &m.search {
+        max_lower = limit_of(src, &s.max_lower, &mut errs);
+        max_upper = limit_of(src, &s.max_upper, &mut errs);
+    }
+    if !errs.is_empty() {
+        return Err(errs);
+    }
+    Ok(Manifest {
+        name: m.name,
+        description: m.description,
+        files,
+        file_spans,
+        mods,
+        max_lower,
+        max_upper,
+    })
+}
