@@ -40,7 +40,7 @@ struct HumanToml {
 struct ModToml {
     name: toml::Spanned<String>,
     description: Option<String>,
-    cost: Option<u64>,
+    cost: Option<toml::Spanned<u64>>,
     #[serde(default)]
     add: Vec<toml::Spanned<String>>,
     #[serde(default)]
@@ -53,8 +53,8 @@ struct ModToml {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SearchToml {
-    max_lower: Option<toml::Spanned<toml::Value>>,
-    max_upper: Option<toml::Spanned<toml::Value>>,
+    max_lower: Option<toml::Spanned<LimitValue>>,
+    max_upper: Option<toml::Spanned<LimitValue>>,
 }
 
 fn span_of<T>(s: &toml::Spanned<T>) -> Span {
@@ -88,26 +88,25 @@ pub(super) struct Manifest {
 
 fn limit_of(
     src: &Arc<Source>,
-    v: &Option<toml::Spanned<toml::Value>>,
+    key: &str,
+    v: &Option<toml::Spanned<LimitValue>>,
     errs: &mut Diagnostics,
 ) -> Option<Limit> {
     let v = v.as_ref()?;
-    let parsed = match v.get_ref() {
-        toml::Value::Integer(n) if *n >= 0 => Some(Limit::AtMost(*n as usize)),
-        toml::Value::String(s) if s == "any" => Some(Limit::Any),
-        _ => None,
-    };
-    if parsed.is_none() {
-        errs.push(
-            Diagnostic::at(
-                src,
-                span_of(v),
-                "expected a non-negative integer or \"any\"",
-            )
-            .label("limit"),
-        );
+    match v.get_ref() {
+        LimitValue::Valid(l) => Some(*l),
+        LimitValue::Invalid(found) => {
+            errs.push(
+                Diagnostic::at(
+                    src,
+                    span_of(v),
+                    format!("{key} must be {}, found {found}", Limit::ACCEPTED),
+                )
+                .label("limit"),
+            );
+            None
+        }
     }
-    parsed
 }
 
 /// Parse one ground atom written as a TOML string, with spans pointing into the manifest.
@@ -117,22 +116,22 @@ fn atom_in_manifest(
     errs: &mut Diagnostics,
 ) -> Option<AtomExpr> {
     let outer = span_of(s);
-    // The string's text starts after its opening quote.
-    let base = outer.start as usize + 1;
-    let inner = Source::new(
-        src.path.clone(),
-        format!("{}{}", " ".repeat(base), s.get_ref()),
-    );
-    let (items, read_errs) = pddl::sexp::read(&inner);
-    let fix = |mut d: Diagnostic| {
-        if let Some((_, sp)) = d.location.take() {
-            d.location = Some((src.clone(), sp));
-        }
-        d
+    // The string's text starts after its opening quote. Reading the string alone and moving
+    // its spans keeps this linear in the manifest's size (padding it to its place in the
+    // manifest made loading quadratic: 10,000 candidates took seconds).
+    let base = outer.start.saturating_add(1);
+    let at = |sp: Span| Span {
+        start: sp.start.saturating_add(base),
+        end: sp.end.saturating_add(base),
     };
+    let inner = Source::new(src.path.clone(), s.get_ref().clone());
+    let (items, read_errs) = pddl::sexp::read(&inner);
     if !read_errs.is_empty() {
-        for e in read_errs {
-            errs.push(fix(e));
+        for mut e in read_errs {
+            if let Some((_, sp)) = e.location.take() {
+                e.location = Some((src.clone(), at(sp)));
+            }
+            errs.push(e);
         }
         return None;
     }
@@ -144,11 +143,11 @@ fn atom_in_manifest(
                 match a.as_atom() {
                     Some(n) if !n.starts_with('?') => args.push(pddl::Term::Const(pddl::Name {
                         name: n.to_string(),
-                        span: a.span(),
+                        span: at(a.span()),
                     })),
                     _ => {
                         errs.push(
-                            Diagnostic::at(src, a.span(), "expected an object name")
+                            Diagnostic::at(src, at(a.span()), "expected an object name")
                                 .label("ground atoms name objects"),
                         );
                         return None;
@@ -158,10 +157,10 @@ fn atom_in_manifest(
             Some(AtomExpr {
                 predicate: pddl::Name {
                     name: pred.to_string(),
-                    span: l[0].span(),
+                    span: at(l[0].span()),
                 },
                 args,
-                span: *span,
+                span: at(*span),
             })
         }
         _ => {
@@ -210,7 +209,26 @@ pub(super) fn read_manifest(src: &Arc<Source>) -> Result<Manifest, Diagnostics> 
     }
     let mut mods = Vec::new();
     let mut names = BTreeSet::new();
+    // SPEC §9: the costs of all candidates must add up within a u64, so that no design's
+    // cost (a sum of some of them) can wrap around.
+    let mut total_cost: Option<u64> = Some(0);
     for md in &m.modification {
+        let cost = md.cost.as_ref().map_or(1, |c| *c.get_ref());
+        let before = total_cost;
+        total_cost = total_cost.and_then(|t| t.checked_add(cost));
+        if let (Some(sum), None) = (before, total_cost) {
+            let mut d = match &md.cost {
+                Some(c) => Diagnostic::at(src, span_of(c), "the candidates' costs add up past the largest total cost (2^64 - 1)")
+                    .label("this cost takes the total past the largest cost gsd can add up"),
+                None => Diagnostic::at(src, span_of(&md.name), "the candidates' costs add up past the largest total cost (2^64 - 1)")
+                    .label("this candidate's cost (1) takes the total past the largest cost gsd can add up"),
+            };
+            d = d.help(format!(
+                "the costs before this one add up to {sum}; all costs together must be at most {} (u64)",
+                u64::MAX
+            ));
+            errs.push(d);
+        }
         if !names.insert(md.name.get_ref().clone()) {
             errs.push(
                 Diagnostic::at(
@@ -255,7 +273,7 @@ pub(super) fn read_manifest(src: &Arc<Source>) -> Result<Manifest, Diagnostics> 
         mods.push(ModSpec {
             name: md.name.get_ref().clone(),
             description: md.description.clone(),
-            cost: md.cost.unwrap_or(1),
+            cost,
             add,
             remove,
             target,
@@ -264,8 +282,8 @@ pub(super) fn read_manifest(src: &Arc<Source>) -> Result<Manifest, Diagnostics> 
     }
     let (mut max_lower, mut max_upper) = (None, None);
     if let Some(s) = &m.search {
-        max_lower = limit_of(src, &s.max_lower, &mut errs);
-        max_upper = limit_of(src, &s.max_upper, &mut errs);
+        max_lower = limit_of(src, "max_lower", &s.max_lower, &mut errs);
+        max_upper = limit_of(src, "max_upper", &s.max_upper, &mut errs);
     }
     if !errs.is_empty() {
         return Err(errs);
@@ -279,4 +297,60 @@ pub(super) fn read_manifest(src: &Arc<Source>) -> Result<Manifest, Diagnostics> 
         max_lower,
         max_upper,
     })
+}
+
+/// A `[search]` limit as written: valid, or what was found instead (reported at its line
+/// by [`limit_of`], so a huge number says what is accepted rather than failing the parse).
+pub(super) enum LimitValue {
+    Valid(Limit),
+    Invalid(String),
+}
+
+impl<'de> Deserialize<'de> for LimitValue {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl serde::de::Visitor<'_> for V {
+            type Value = LimitValue;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(Limit::ACCEPTED)
+            }
+            fn visit_u64<E: serde::de::Error>(self, n: u64) -> Result<LimitValue, E> {
+                Ok(match usize::try_from(n) {
+                    Ok(k) => LimitValue::Valid(Limit::AtMost(k)),
+                    Err(_) => LimitValue::Invalid(n.to_string()),
+                })
+            }
+            fn visit_i64<E: serde::de::Error>(self, n: i64) -> Result<LimitValue, E> {
+                match u64::try_from(n) {
+                    Ok(n) => self.visit_u64(n),
+                    Err(_) => Ok(LimitValue::Invalid(n.to_string())),
+                }
+            }
+            fn visit_i128<E: serde::de::Error>(self, n: i128) -> Result<LimitValue, E> {
+                match u64::try_from(n) {
+                    Ok(n) => self.visit_u64(n),
+                    Err(_) => Ok(LimitValue::Invalid(n.to_string())),
+                }
+            }
+            fn visit_u128<E: serde::de::Error>(self, n: u128) -> Result<LimitValue, E> {
+                match u64::try_from(n) {
+                    Ok(n) => self.visit_u64(n),
+                    Err(_) => Ok(LimitValue::Invalid(n.to_string())),
+                }
+            }
+            fn visit_f64<E: serde::de::Error>(self, n: f64) -> Result<LimitValue, E> {
+                Ok(LimitValue::Invalid(n.to_string()))
+            }
+            fn visit_bool<E: serde::de::Error>(self, b: bool) -> Result<LimitValue, E> {
+                Ok(LimitValue::Invalid(b.to_string()))
+            }
+            fn visit_str<E: serde::de::Error>(self, s: &str) -> Result<LimitValue, E> {
+                Ok(match s {
+                    "any" => LimitValue::Valid(Limit::Any),
+                    _ => LimitValue::Invalid(format!("{s:?}")),
+                })
+            }
+        }
+        d.deserialize_any(V)
+    }
 }

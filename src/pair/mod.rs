@@ -29,11 +29,24 @@ impl Limit {
             Limit::AtMost(k) => v <= k,
         }
     }
+    /// What a limit may be, for messages.
+    pub const ACCEPTED: &str = "a whole number from 0 to 18446744073709551615, or \"any\"";
+
     pub fn parse(s: &str) -> Option<Limit> {
-        if s == "any" {
-            Some(Limit::Any)
-        } else {
-            s.parse().ok().map(Limit::AtMost)
+        s.parse().ok()
+    }
+}
+
+impl std::str::FromStr for Limit {
+    /// What was expected and what was found, e.g. for a command-line flag.
+    type Err = String;
+    fn from_str(s: &str) -> Result<Limit, String> {
+        match s {
+            "any" => Ok(Limit::Any),
+            _ => s
+                .parse()
+                .map(Limit::AtMost)
+                .map_err(|_| format!("expected {}, found `{s}`", Limit::ACCEPTED)),
         }
     }
 }
@@ -201,11 +214,14 @@ impl Pair {
         v
     }
 
+    /// The cost of a design. Loading checks that all candidates' costs add up within a
+    /// u64, so this cannot overflow for a loaded pair; candidates added since (or a hand-built
+    /// pair) saturate at `u64::MAX` rather than wrap.
     pub fn design_cost(&self, d: &Design) -> u64 {
         d.ids()
             .iter()
-            .map(|&i| self.modifications[i as usize].cost)
-            .sum()
+            .filter_map(|&i| self.modifications.get(i as usize))
+            .fold(0u64, |sum, m| sum.saturating_add(m.cost))
     }
 
     /// Replace the candidate modifications (e.g. with [`restore_human_candidates`]).
