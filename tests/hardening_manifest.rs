@@ -204,3 +204,282 @@ fn an_error_in_the_last_of_many_candidates_is_at_its_line_and_column() {
         .to_string();
     assert!(err.contains(&format!("pair.toml:{line}:{column}")), "{err}");
 }
+
+// ---------------------------------------------------------------------------------------
+// `w`: the explorer edits an existing manifest instead of regenerating it.
+
+mod write {
+    use super::common;
+    use crossterm::event::KeyCode;
+    use gsd::pair::edit::{self, Change, Header};
+    use gsd::pair::{self, Disk, ManifestOut, ModificationOut, Target};
+    use gsd::tui::app::{App, Options, Overlay};
+    use gsd::tui::{Clock, PairSource, Theme};
+    use ratatui::Terminal;
+    use ratatui::backend::TestBackend;
+    use std::path::Path;
+    use std::time::{Duration, Instant};
+
+    const WAIT: Duration = Duration::from_secs(60);
+
+    fn open(manifest: &Path) -> App {
+        let themes = Theme::cycle_from(Theme::bundled("dark").expect("bundled theme"));
+        let opts = Options {
+            watch: false,
+            clock: Clock::Frozen(Instant::now()),
+            size: (100, 30),
+            ..Options::default()
+        };
+        let mut app =
+            App::open(PairSource::Manifest(manifest.to_path_buf()), themes, opts).expect("opens");
+        assert!(app.settle(WAIT));
+        app
+    }
+
+    /// `w`, the proposed path replaced by `out`, `Enter`.
+    fn w_to(app: &mut App, out: &Path) {
+        app.key(KeyCode::Char('w'));
+        for _ in 0..300 {
+            app.key(KeyCode::Backspace);
+        }
+        for c in out.display().to_string().chars() {
+            app.key(KeyCode::Char(c));
+        }
+        app.key(KeyCode::Enter);
+    }
+
+    fn screen(app: &App) -> String {
+        let mut t = Terminal::new(TestBackend::new(100, 30)).expect("terminal");
+        t.draw(|f| gsd::tui::ui::draw(f, app)).expect("draw");
+        let buf = t.backend().buffer().clone();
+        let mut s = String::new();
+        for y in 0..buf.area.height {
+            for x in 0..buf.area.width {
+                s.push_str(buf[(x, y)].symbol());
+            }
+            s.push('\n');
+        }
+        s
+    }
+
+    const COMMENTED: &str = "# My greenhouse: keep this note.\n";
+    const INLINE: &str = "cost = 1 # the hose is cheap to move";
+
+    /// The greenhouse sample with a comment at the top and one after a cost.
+    fn commented_greenhouse() -> (tempfile::TempDir, std::path::PathBuf, String) {
+        let (dir, manifest) = common::sample_copy("greenhouse", "");
+        let text = std::fs::read_to_string(&manifest).expect("read");
+        let text = format!("{COMMENTED}{}", text.replacen("cost = 1", INLINE, 1));
+        std::fs::write(&manifest, &text).expect("write");
+        (dir, manifest, text)
+    }
+
+    #[test]
+    fn w_over_a_commented_manifest_keeps_its_comments_and_says_what_changes() {
+        let (_dir, manifest, before) = commented_greenhouse();
+        let mut app = open(&manifest);
+        app.key(KeyCode::Tab); // the initial-states pane; its first row is the robot-only atom
+        app.key(KeyCode::Char('a'));
+        app.key(KeyCode::Char('3')); // add it, for the human only
+        let name = "add (stored tin-pail) for human";
+        assert!(app.pair().modification_id(name).is_some());
+        app.key(KeyCode::Esc);
+        app.key(KeyCode::Char('2')); // cover-lamps
+        assert!(app.settle(WAIT));
+        assert_eq!(app.design_names(), ["cover-lamps"]);
+
+        w_to(&mut app, &manifest);
+        let changes = match app.overlay() {
+            Some(Overlay::Write {
+                confirm, changes, ..
+            }) => {
+                assert_eq!(confirm, &vec![manifest.clone()]);
+                changes.clone().expect("a summary of the changes")
+            }
+            other => panic!("expected the overwrite prompt, got {other:?}"),
+        };
+        assert_eq!(
+            changes,
+            format!(
+                "adds 1 modification ({name}) and records the design cover-lamps (cost 1) in its header comment"
+            )
+        );
+        let shown = screen(&app);
+        assert!(shown.contains("exists: w adds 1 modification"), "{shown}");
+        assert!(shown.contains("y to write, n to cancel"), "{shown}");
+        assert_eq!(
+            std::fs::read_to_string(&manifest).expect("read"),
+            before,
+            "asks first"
+        );
+
+        app.key(KeyCode::Char('y'));
+        assert!(app.overlay().is_none(), "written: {:?}", app.notice());
+        let after = std::fs::read_to_string(&manifest).expect("read");
+        assert!(after.contains(COMMENTED), "{after}");
+        assert!(after.contains(INLINE), "{after}");
+        // Everything the user wrote is there, in order, untouched: the new text is the
+        // header, the old text up to `[search]`, the new table, then `[search]` on.
+        let search = before.find("[search]").expect("search table");
+        let body_start = after.find(COMMENTED).expect("user text");
+        assert!(after[..body_start].starts_with(edit::HEADER_MARK));
+        assert!(
+            after[body_start..].starts_with(&before[..search]),
+            "{after}"
+        );
+        assert!(after.ends_with(&before[search..]), "{after}");
+        let added = &after[body_start + search..after.len() - (before.len() - search)];
+        assert_eq!(
+            added,
+            format!(
+                "[[modification]]\nname = \"{name}\"\ndescription = \"added in the explorer\"\ncost = 1\nadd = [\"(stored tin-pail)\"]\nremove = []\ntarget = \"human\"\n\n"
+            )
+        );
+        let loaded = pair::load_manifest(&manifest, &Disk).expect("loads");
+        assert_eq!(loaded.modifications.len(), 4);
+
+        // Written again with nothing new: only the header is ours to rewrite.
+        w_to(&mut app, &manifest);
+        match app.overlay() {
+            Some(Overlay::Write { changes, .. }) => {
+                assert_eq!(changes.as_deref(), Some("changes nothing"))
+            }
+            other => panic!("expected the prompt, got {other:?}"),
+        }
+        app.key(KeyCode::Char('y'));
+        assert_eq!(std::fs::read_to_string(&manifest).expect("read"), after);
+    }
+
+    #[test]
+    fn w_into_a_missing_folder_fails_and_creates_nothing() {
+        let (dir, manifest, _) = commented_greenhouse();
+        let mut app = open(&manifest);
+        let missing = dir.path().join("no-such-folder");
+        let out = missing.join("pair.toml");
+        w_to(&mut app, &out);
+        match app.overlay() {
+            Some(Overlay::Write { error: Some(e), .. }) => {
+                assert!(e.contains("does not exist"), "{e}");
+                assert!(e.contains("creates no folders"), "{e}");
+            }
+            other => panic!("expected an error, got {other:?}"),
+        }
+        assert!(!missing.exists(), "no folder is created");
+    }
+
+    fn greenhouse_out() -> ManifestOut {
+        ManifestOut {
+            name: "greenhouse".into(),
+            description: None,
+            robot_domain: "domain.pddl".into(),
+            robot_problem: "robot.pddl".into(),
+            human_domain: None,
+            human_problem: "human.pddl".into(),
+            modifications: vec![ModificationOut {
+                name: "keep".into(),
+                cost: 2,
+                add: vec!["(covered lamp-1)".into()],
+                target: Target::Both,
+                ..ModificationOut::default()
+            }],
+            max_lower: None,
+            max_upper: None,
+        }
+    }
+
+    #[test]
+    fn writing_over_another_manifest_edits_each_difference_in_place() {
+        let existing = "\
+name = \"greenhouse\" # same name
+[robot]
+domain = \"./domain.pddl\"
+problem = \"old-robot.pddl\"
+
+[human]
+problem = \"human.pddl\"
+
+# gone soon
+[[modification]]
+name = \"gone\"
+
+# the one to keep
+[[modification]]
+name = \"keep\"
+cost = 1 # was cheap
+add = [\"(covered   lamp-1)\"]
+";
+        let same = |a: &str, b: &str| a.trim_start_matches("./") == b.trim_start_matches("./");
+        let header = Header {
+            lines: vec!["# Design when written: none.".into()],
+            design: "none".into(),
+        };
+        let e = edit::write(Some(existing), &greenhouse_out(), &header, "x", &same).expect("edits");
+        assert_eq!(
+            e.changes,
+            vec![
+                Change::Set("robot.problem"),
+                Change::RemovedModification("gone".into()),
+                Change::UpdatedModification("keep".into()),
+                Change::RecordedDesign("none".into()),
+            ]
+        );
+        // By hand: the header, then the document with `problem` and `cost` replaced (their
+        // trailing comments kept), the `gone` table dropped, the rest as written.
+        let want = "\
+# Written by the gsd explorer.
+# Design when written: none.
+name = \"greenhouse\" # same name
+[robot]
+domain = \"./domain.pddl\"
+problem = \"robot.pddl\"
+
+[human]
+problem = \"human.pddl\"
+
+# the one to keep
+[[modification]]
+name = \"keep\"
+cost = 2 # was cheap
+add = [\"(covered   lamp-1)\"]
+";
+        assert_eq!(e.text, want);
+        assert_eq!(
+            edit::describe(&e.changes),
+            "updates 1 modification (keep), removes 1 modification (gone), sets robot.problem \
+             and records the design none in its header comment"
+        );
+    }
+
+    #[test]
+    fn a_fresh_manifest_has_every_key_and_a_cost_toml_cannot_hold_is_an_error() {
+        let header = Header {
+            lines: vec!["# Design when written: none.".into()],
+            design: "none".into(),
+        };
+        let same = |a: &str, b: &str| a == b;
+        let e = edit::write(None, &greenhouse_out(), &header, "x", &same).expect("writes");
+        assert_eq!(
+            e.changes,
+            vec![
+                Change::Created,
+                Change::Set("name"),
+                Change::Set("robot.domain"),
+                Change::Set("robot.problem"),
+                Change::Set("human.problem"),
+                Change::AddedModification("keep".into()),
+                Change::RecordedDesign("none".into())
+            ]
+        );
+        assert_eq!(
+            e.text,
+            "# Written by the gsd explorer.\n# Design when written: none.\n\nname = \"greenhouse\"\n\n\
+             [robot]\ndomain = \"domain.pddl\"\nproblem = \"robot.pddl\"\n\n\
+             [human]\nproblem = \"human.pddl\"\n\n\
+             [[modification]]\nname = \"keep\"\ncost = 2\nadd = [\"(covered lamp-1)\"]\nremove = []\ntarget = \"both\"\n"
+        );
+        let mut out = greenhouse_out();
+        out.modifications[0].cost = 1 << 63;
+        let err = edit::write(None, &out, &header, "x", &same).expect_err("too large");
+        assert!(err.contains("9223372036854775808"), "{err}");
+    }
+}

@@ -354,3 +354,32 @@ impl<'de> Deserialize<'de> for LimitValue {
         d.deserialize_any(V)
     }
 }
+
+/// A manifest to write, with the keys of [`ManifestToml`] and paths as the manifest names
+/// them (relative to its folder where possible). [`super::edit::write`] turns it into text,
+/// editing an existing document rather than regenerating it.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct ManifestOut {
+    pub name: String,
+    pub description: Option<String>,
+    pub robot_domain: String,
+    pub robot_problem: String,
+    /// `None`: the human's domain is the robot's.
+    pub human_domain: Option<String>,
+    pub human_problem: String,
+    pub modifications: Vec<ModificationOut>,
+    pub max_lower: Option<Limit>,
+    pub max_upper: Option<Limit>,
+}
+
+/// One `[[modification]]` to write, with its atoms as PDDL text.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct ModificationOut {
+    pub name: String,
+    pub description: Option<String>,
+    pub cost: u64,
+    pub add: Vec<String>,
+    pub remove: Vec<String>,
+    pub target: Target,
+    pub disable: Vec<String>,
+}

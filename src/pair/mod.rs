@@ -2,11 +2,13 @@
 //! design problem (SPEC §3), loaded from a `pair.toml` manifest or from four file paths.
 
 mod candidates;
+pub mod edit;
 mod load;
 mod manifest;
 
 pub use candidates::{Design, Modification, Target, default_candidates, restore_human_candidates};
 pub use load::{Disk, FileSource, load_files, load_manifest};
+pub use manifest::{ManifestOut, ModificationOut};
 
 use crate::diag::Diagnostic;
 use crate::ground::{AtomId, Grounding, Side};

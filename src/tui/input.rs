@@ -88,6 +88,7 @@ impl App {
                         .display()
                         .to_string(),
                     confirm: Vec::new(),
+                    changes: None,
                     error: None,
                 })
             }
@@ -298,6 +299,7 @@ impl App {
                 path,
                 confirm,
                 error,
+                ..
             } => {
                 if !confirm.is_empty() {
                     match key.code {
@@ -342,17 +344,19 @@ impl App {
     /// `force`, existing files are listed for confirmation first.
     fn write_manifest(&mut self, path: &str, force: bool) {
         let out = PathBuf::from(path.trim());
-        let files = match manifest::files_for(self, &out) {
-            Ok(f) => f,
+        let planned = match manifest::files_for(self, &out) {
+            Ok(p) => p,
             Err(e) => {
                 self.overlay = Some(Overlay::Write {
                     path: path.to_string(),
                     confirm: Vec::new(),
+                    changes: None,
                     error: Some(e),
                 });
                 return;
             }
         };
+        let files = planned.files;
         let existing: Vec<PathBuf> = files
             .iter()
             .filter(|(p, _)| p.exists())
@@ -362,6 +366,7 @@ impl App {
             self.overlay = Some(Overlay::Write {
                 path: path.to_string(),
                 confirm: existing,
+                changes: planned.changes,
                 error: None,
             });
             return;
@@ -371,6 +376,7 @@ impl App {
                 self.overlay = Some(Overlay::Write {
                     path: path.to_string(),
                     confirm: Vec::new(),
+                    changes: None,
                     error: Some(format!("cannot write {}: {e}", p.display())),
                 });
                 return;

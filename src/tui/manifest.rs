@@ -3,78 +3,19 @@
 //! manifest format has no key for a design; the comment also gives the `gsd bounds` command
 //! that applies it).
 //!
-//! Writes are atomic: the text goes to a temporary file in the same folder, is synced, and is
-//! renamed over the target, so a crash never leaves half a manifest. The caller asks before
-//! replacing an existing file.
+//! Over an existing manifest the document is edited, not regenerated
+//! ([`crate::pair::edit`]): comments, key order and formatting stay, and the prompt that asks
+//! before replacing it says what changes. Folders are never created: a missing one is an
+//! error. Writes are atomic: the text goes to a temporary file in the same folder, is synced,
+//! and is renamed over the target, so a crash never leaves half a manifest.
 
 use super::app::App;
 use super::source::{EMBEDDED_FILES, PairSource};
 use super::watch::absolute;
-use crate::pair::Limit;
-use serde::Serialize;
+use crate::pair::edit::{self, Header};
+use crate::pair::{ManifestOut, ModificationOut};
 use std::io::Write;
 use std::path::{Path, PathBuf};
-
-#[derive(Serialize)]
-struct ManifestOut {
-    name: String,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    description: Option<String>,
-    robot: RobotOut,
-    human: HumanOut,
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    modification: Vec<ModOut>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    search: Option<SearchOut>,
-}
-
-#[derive(Serialize)]
-struct RobotOut {
-    domain: String,
-    problem: String,
-}
-
-#[derive(Serialize)]
-struct HumanOut {
-    #[serde(skip_serializing_if = "Option::is_none")]
-    domain: Option<String>,
-    problem: String,
-}
-
-#[derive(Serialize)]
-struct ModOut {
-    name: String,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    description: Option<String>,
-    cost: u64,
-    add: Vec<String>,
-    remove: Vec<String>,
-    target: &'static str,
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    disable: Vec<String>,
-}
-
-#[derive(Serialize)]
-struct SearchOut {
-    #[serde(skip_serializing_if = "Option::is_none")]
-    max_lower: Option<LimitOut>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    max_upper: Option<LimitOut>,
-}
-
-#[derive(Serialize)]
-#[serde(untagged)]
-enum LimitOut {
-    AtMost(u64),
-    Any(&'static str),
-}
-
-fn limit(l: Option<Limit>) -> Option<LimitOut> {
-    l.map(|l| match l {
-        Limit::AtMost(k) => LimitOut::AtMost(k as u64),
-        Limit::Any => LimitOut::Any("any"),
-    })
-}
 
 /// Where `w` proposes to write.
 pub fn default_path(source: &PairSource) -> PathBuf {
@@ -107,14 +48,19 @@ fn reference(file: &Path, out_dir: &Path, embedded: bool) -> String {
     }
 }
 
-/// The manifest's text for the current state, as written to `out`.
-pub fn render(app: &App, out: &Path) -> Result<String, String> {
-    let pair = app.pair();
-    let embedded = app.source.is_embedded();
-    let out_dir = match out.parent() {
+/// The folder a manifest at `out` is in (`.` for a bare file name).
+fn folder_of(out: &Path) -> PathBuf {
+    match out.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
-    };
+    }
+}
+
+/// The manifest the current state amounts to, with paths as a manifest at `out` names them.
+fn manifest_out(app: &App, out: &Path) -> ManifestOut {
+    let pair = app.pair();
+    let embedded = app.source.is_embedded();
+    let out_dir = folder_of(out);
     let r = |p: &Path| reference(p, &out_dir, embedded);
     let files = &pair.files;
     let human_domain = match &files.human_domain {
@@ -124,70 +70,109 @@ pub fn render(app: &App, out: &Path) -> Result<String, String> {
     let table = &pair.grounding.table;
     let atoms =
         |v: &[u32]| -> Vec<String> { v.iter().map(|&a| table.name(a).to_string()).collect() };
-    let modification = if pair.default_modifications && app.extras().is_empty() {
+    let modifications = if pair.default_modifications && app.extras().is_empty() {
         Vec::new()
     } else {
         pair.modifications
             .iter()
-            .map(|m| ModOut {
+            .map(|m| ModificationOut {
                 name: m.name.clone(),
                 description: m.description.clone(),
                 cost: m.cost,
                 add: atoms(&m.add),
                 remove: atoms(&m.remove),
-                target: m.target.name(),
+                target: m.target,
                 disable: m.disable.clone(),
             })
             .collect()
     };
-    let search = (pair.max_lower.is_some() || pair.max_upper.is_some()).then(|| SearchOut {
-        max_lower: limit(pair.max_lower),
-        max_upper: limit(pair.max_upper),
-    });
-    let body = ManifestOut {
+    ManifestOut {
         name: pair.name.clone(),
         description: pair.description.clone(),
-        robot: RobotOut {
-            domain: r(&files.robot_domain),
-            problem: r(&files.robot_problem),
-        },
-        human: HumanOut {
-            domain: human_domain,
-            problem: r(&files.human_problem),
-        },
-        modification,
-        search,
-    };
-    let toml = toml::to_string(&body).map_err(|e| format!("cannot write the manifest: {e}"))?;
-    let names = app.design_names();
-    let mut head = String::from("# Written by the gsd explorer.\n");
-    if names.is_empty() {
-        head.push_str("# Design when written: none.\n");
-    } else {
-        let bounds = app
-            .bounds()
-            .and_then(|b| Some((b.lower_value()?, b.upper_value()?)))
-            .map_or(String::new(), |(l, u)| format!(": MnGD {l}, MxGD {u}"));
-        head.push_str(&format!(
-            "# Design when written: {} (cost {}){bounds}.\n",
-            names.join(", "),
-            pair.design_cost(app.design())
-        ));
-        let args: Vec<String> = names
-            .iter()
-            .map(|n| format!("--apply '{}'", n.replace('\'', "'\\''")))
-            .collect();
-        head.push_str(&format!(
-            "# Check it: gsd bounds {} {}\n",
-            out.display(),
-            args.join(" ")
-        ));
+        robot_domain: r(&files.robot_domain),
+        robot_problem: r(&files.robot_problem),
+        human_domain,
+        human_problem: r(&files.human_problem),
+        modifications,
+        max_lower: pair.max_lower,
+        max_upper: pair.max_upper,
     }
-    Ok(format!("{head}\n{toml}"))
 }
 
-/// Every file `w` writes: the manifest, and for the bundled sample its PDDL files too.
-pub fn files_for(app: &App, out: &Path) -> Result<Vec<(PathBuf, String)>, String> {
+/// The header comment: the design when written, and the command that checks it.
+fn header(app: &App, out: &Path) -> Header {
+    let names = app.design_names();
+    if names.is_empty() {
+        return Header {
+            lines: vec!["# Design when written: none.".into()],
+            design: "none".into(),
+        };
+    }
+    let bounds = app
+        .bounds()
+        .and_then(|b| Some((b.lower_value()?, b.upper_value()?)))
+        .map_or(String::new(), |(l, u)| format!(": MnGD {l}, MxGD {u}"));
+    let design = format!(
+        "{} (cost {})",
+        names.join(", "),
+        app.pair().design_cost(app.design())
+    );
+    let args: Vec<String> = names
+        .iter()
+        .map(|n| format!("--apply '{}'", n.replace('\'', "'\\''")))
+        .collect();
+    Header {
+        lines: vec![
+            format!("# Design when written: {design}{bounds}."),
+            format!(
+                "# Check it: gsd bounds {} {}",
+                out.display(),
+                args.join(" ")
+            ),
+        ],
+        design,
+    }
+}
+
+/// The manifest's text for the current state, as written to `out`: the existing file there
+/// edited, or a fresh document; and what the write changes in an existing file.
+pub fn render(app: &App, out: &Path) -> Result<edit::Edited, String> {
+    let existing = match std::fs::read_to_string(out) {
+        Ok(text) => Some(text),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
+        Err(e) => return Err(format!("cannot read {}: {e}", out.display())),
+    };
+    let out_dir = folder_of(out);
+    let default_name = absolute(&out_dir)
+        .file_name()
+        .map_or("pair".into(), |n| n.to_string_lossy().into_owned());
+    let same_path = |old: &str, new: &str| {
+        old == new || {
+            let (a, b) = (out_dir.join(old), out_dir.join(new));
+            matches!((a.canonicalize(), b.canonicalize()), (Ok(a), Ok(b)) if a == b)
+        }
+    };
+    edit::write(
+        existing.as_deref(),
+        &manifest_out(app, out),
+        &header(app, out),
+        &default_name,
+        &same_path,
+    )
+    .map_err(|e| format!("cannot write {}: {e}", out.display()))
+}
+
+/// What `w` writes: every file with its text (the manifest, and for the bundled sample its
+/// PDDL files too), and for a manifest that exists, what the write changes in it.
+pub struct Planned {
+    pub files: Vec<(PathBuf, String)>,
+    /// E.g. "adds 1 modification (fix-a) and records the design fix-a (cost 1) in its
+    /// header comment"; `None` when the manifest does not exist yet.
+    pub changes: Option<String>,
+}
+
+/// Every file `w` writes, checked: the folder must exist (`w` creates none).
+pub fn files_for(app: &App, out: &Path) -> Result<Planned, String> {
     if out.as_os_str().is_empty() {
         return Err("give a file name".into());
     }
@@ -198,23 +183,28 @@ pub fn files_for(app: &App, out: &Path) -> Result<Vec<(PathBuf, String)>, String
             out.display()
         ));
     }
-    let mut v = vec![(out.to_path_buf(), render(app, out)?)];
+    let dir = folder_of(out);
+    if !dir.is_dir() {
+        return Err(format!(
+            "the folder {} does not exist: w creates no folders (make it first, or name another path)",
+            dir.display()
+        ));
+    }
+    let edited = render(app, out)?;
+    let changes = out.exists().then(|| edit::describe(&edited.changes));
+    let mut files = vec![(out.to_path_buf(), edited.text)];
     if app.source.is_embedded() {
-        let dir = out.parent().unwrap_or(Path::new(""));
         for (name, text) in EMBEDDED_FILES.iter().filter(|(n, _)| *n != "pair.toml") {
-            v.push((dir.join(name), (*text).to_string()));
+            files.push((dir.join(name), (*text).to_string()));
         }
     }
-    Ok(v)
+    Ok(Planned { files, changes })
 }
 
 /// Write `text` to `path` atomically: a temporary file in the same folder, synced, renamed.
+/// The folder must exist.
 pub fn write_atomic(path: &Path, text: &str) -> std::io::Result<()> {
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    std::fs::create_dir_all(&dir)?;
+    let dir = folder_of(path);
     let name = path
         .file_name()
         .map_or_else(|| "manifest".into(), |n| n.to_string_lossy().into_owned());

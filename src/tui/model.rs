@@ -97,10 +97,12 @@ pub enum Overlay {
         atom: AtomId,
         sel: usize,
     },
-    /// `w`: where to write the manifest; `confirm` once the file exists.
+    /// `w`: where to write the manifest; `confirm` once the file exists, with what the write
+    /// changes in the existing manifest.
     Write {
         path: String,
         confirm: Vec<PathBuf>,
+        changes: Option<String>,
         error: Option<String>,
     },
 }

@@ -190,13 +190,14 @@ pub fn overlay(frame: &mut Frame, app: &App, area: Rect) {
         Overlay::Write {
             path,
             confirm,
+            changes,
             error,
         } => {
             let rect = centered(area, 74, 12);
             let hint = if confirm.is_empty() {
                 "Enter writes · Esc cancels"
             } else {
-                "y overwrites · n goes back"
+                "y writes · n goes back"
             };
             let inner = popup(frame, app, rect, "Write manifest", hint);
             let mut lines = vec![
@@ -222,14 +223,28 @@ pub fn overlay(frame: &mut Frame, app: &App, area: Rect) {
             }
             if !confirm.is_empty() {
                 lines.push(Line::raw(""));
-                lines.push(Line::styled(
-                    "These files exist and would be replaced:",
-                    st.error,
-                ));
-                for p in confirm {
-                    lines.push(Line::raw(format!("  {}", p.display())));
+                if let Some(c) = changes {
+                    lines.push(Line::styled(
+                        format!("{path} exists: w {c}; the rest, comments included, stays."),
+                        st.error,
+                    ));
                 }
-                lines.push(Line::styled("Overwrite? y / n", st.error));
+                let others: Vec<_> = confirm
+                    .iter()
+                    .filter(|p| {
+                        changes.is_none() || p.as_path() != std::path::Path::new(path.trim())
+                    })
+                    .collect();
+                if !others.is_empty() {
+                    lines.push(Line::styled(
+                        "These files exist and would be replaced:",
+                        st.error,
+                    ));
+                    for p in others {
+                        lines.push(Line::raw(format!("  {}", p.display())));
+                    }
+                }
+                lines.push(Line::styled("y to write, n to cancel", st.error));
             }
             if let Some(e) = error {
                 lines.push(Line::styled(e.clone(), st.error));
