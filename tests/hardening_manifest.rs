@@ -205,6 +205,20 @@ fn an_error_in_the_last_of_many_candidates_is_at_its_line_and_column() {
     assert!(err.contains(&format!("pair.toml:{line}:{column}")), "{err}");
 }
 
+#[test]
+fn loading_reports_progress_from_zero_to_twice_the_candidates() {
+    let (_dir, manifest) = many_candidates(10, false);
+    let mut calls = Vec::new();
+    let p = pair::load_manifest_with_progress(&manifest, &Disk, &mut |done, total| {
+        calls.push((done, total))
+    })
+    .expect("loads");
+    // The greenhouse's 3 candidates and 10 more: 13 resolved, then 13 built.
+    assert_eq!(p.modifications.len(), 13);
+    let want: Vec<(usize, usize)> = (0..=26).map(|d| (d, 26)).collect();
+    assert_eq!(calls, want);
+}
+
 // ---------------------------------------------------------------------------------------
 // `w`: the explorer edits an existing manifest instead of regenerating it.
 

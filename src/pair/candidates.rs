@@ -3,6 +3,7 @@
 //! `disable` names resolve to ground actions.
 
 use crate::ground::{self, AtomId, Grounding, Side};
+use std::collections::HashMap;
 
 /// Who sees a modification: the environment changes for both, or only one model changes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
@@ -145,29 +146,47 @@ pub fn restore_human_candidates(g: &Grounding) -> Vec<Modification> {
         .collect()
 }
 
-/// The ground actions of `model` that `name` names: every instance of a schema (`spray`), or
-/// one ground action (`(spray garden-hose seedlings)`); letter case does not matter.
-pub(super) fn actions_named(model: &ground::GroundModel, name: &str) -> Vec<u32> {
-    let want = name
-        .to_lowercase()
-        .split_whitespace()
-        .collect::<Vec<_>>()
-        .join(" ");
-    let ground = want.starts_with('(');
-    model
-        .actions
-        .iter()
-        .enumerate()
-        .filter(|(_, a)| {
+/// The ground actions of one model by the names a manifest's `disable` may use: a schema
+/// (`spray`, every ground instance) or one ground action (`(spray garden-hose seedlings)`);
+/// letter case and spacing do not matter. Built once per load, so that resolving many
+/// candidates does not rescan (and re-lowercase) every action for each name.
+pub(super) struct ActionNames {
+    ground: HashMap<String, Vec<u32>>,
+    schema: HashMap<String, Vec<u32>>,
+}
+
+impl ActionNames {
+    pub(super) fn new(model: &ground::GroundModel) -> Self {
+        let mut names = ActionNames {
+            ground: HashMap::new(),
+            schema: HashMap::new(),
+        };
+        for (i, a) in model.actions.iter().enumerate() {
             let n = a.name.to_lowercase();
-            if ground {
-                n == want
-            } else {
-                let schema = n.trim_start_matches('(');
-                let schema = schema.split([' ', ')']).next().unwrap_or("");
-                schema == want
-            }
-        })
-        .map(|(i, _)| i as u32)
-        .collect()
+            let schema = n
+                .trim_start_matches('(')
+                .split([' ', ')'])
+                .next()
+                .unwrap_or("")
+                .to_string();
+            names.schema.entry(schema).or_default().push(i as u32);
+            names.ground.entry(n).or_default().push(i as u32);
+        }
+        names
+    }
+
+    /// The ground actions `name` names, in index order.
+    pub(super) fn named(&self, name: &str) -> Vec<u32> {
+        let want = name
+            .to_lowercase()
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ");
+        let map = if want.starts_with('(') {
+            &self.ground
+        } else {
+            &self.schema
+        };
+        map.get(&want).cloned().unwrap_or_default()
+    }
 }

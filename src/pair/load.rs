@@ -1,6 +1,6 @@
 //! Reading a pair's files and grounding the two models together with the candidates.
 
-use super::candidates::{Modification, actions_named, default_candidates};
+use super::candidates::{ActionNames, Modification, default_candidates};
 use super::manifest::{ModSpec, read_manifest};
 use super::{Limit, Pair, PairFiles};
 use crate::diag::{Diagnostic, Diagnostics, Source, Span};
@@ -46,6 +46,19 @@ impl FileSource for NamedIn<'_> {
 
 /// Load a pair from a manifest path, or a folder that holds `pair.toml`.
 pub fn load_manifest(path: &Path, fs: &dyn FileSource) -> Result<Pair, Diagnostics> {
+    load_manifest_with_progress(path, fs, &mut |_, _| {})
+}
+
+/// [`load_manifest`], telling `progress(done, total)` how far it is, for a large manifest.
+/// `total` is twice the number of candidates (each is resolved against the models' objects,
+/// then against the grounding); the calls start at `(0, total)` once the manifest and the
+/// PDDL files are read, `done` only grows, and the last call is `(total, total)`. Grounding,
+/// between the two halves, is not counted.
+pub fn load_manifest_with_progress(
+    path: &Path,
+    fs: &dyn FileSource,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<Pair, Diagnostics> {
     let path = if path.is_dir() {
         path.join("pair.toml")
     } else {
@@ -63,15 +76,13 @@ pub fn load_manifest(path: &Path, fs: &dyn FileSource) -> Result<Pair, Diagnosti
         manifest: src.clone(),
         spans: &m.file_spans,
     };
-    build(
+    let about = About {
         name,
-        m.description,
-        m.files,
-        m.mods,
-        m.max_lower,
-        m.max_upper,
-        &named,
-    )
+        description: m.description,
+        max_lower: m.max_lower,
+        max_upper: m.max_upper,
+    };
+    build(about, m.files, m.mods, &named, progress)
 }
 
 /// Load a pair from its files directly; the modifications are the defaults of SPEC §3.
@@ -80,7 +91,13 @@ pub fn load_files(files: PairFiles, fs: &dyn FileSource) -> Result<Pair, Diagnos
         .robot_problem
         .file_stem()
         .map_or("pair".into(), |n| n.to_string_lossy().into_owned());
-    build(name, None, files, Vec::new(), None, None, fs)
+    let about = About {
+        name,
+        description: None,
+        max_lower: None,
+        max_upper: None,
+    };
+    build(about, files, Vec::new(), fs, &mut |_, _| {})
 }
 
 /// Both domains and both problems, robot first.
@@ -127,16 +144,25 @@ fn parse_pddl(fs: &dyn FileSource, files: &PairFiles) -> Result<Parsed, Diagnost
     }
 }
 
-fn build(
+/// What a pair says about itself besides its files and candidates.
+struct About {
     name: String,
     description: Option<String>,
-    files: PairFiles,
-    mods: Vec<ModSpec>,
     max_lower: Option<Limit>,
     max_upper: Option<Limit>,
+}
+
+fn build(
+    about: About,
+    files: PairFiles,
+    mods: Vec<ModSpec>,
     fs: &dyn FileSource,
+    progress: &mut dyn FnMut(usize, usize),
 ) -> Result<Pair, Diagnostics> {
     let (domains, problems) = parse_pddl(fs, &files)?;
+    let total = 2 * mods.len();
+    let mut done = 0;
+    progress(done, total);
     let models = [(&*domains[0], &*problems[0]), (&*domains[1], &*problems[1])];
     let universe = Universe::build(models)?;
     let mut errs = Diagnostics::default();
@@ -156,6 +182,8 @@ fn build(
         let add = res(&m.add);
         let remove = res(&m.remove);
         resolved.push((add, remove));
+        done += 1;
+        progress(done, total);
     }
     if !errs.is_empty() {
         return Err(errs);
@@ -175,6 +203,10 @@ fn build(
     };
     let mut errs = Diagnostics::default();
     let mut modifications: Vec<Modification> = Vec::new();
+    let action_names = mods
+        .iter()
+        .any(|m| !m.disable.is_empty())
+        .then(|| [Side::Robot, Side::Human].map(|s| ActionNames::new(grounding.model(s))));
     for (m, (a, r)) in mods.iter().zip(&resolved) {
         let mut disabled: [Vec<u32>; 2] = Default::default();
         for (src, span, name) in &m.disable {
@@ -183,7 +215,9 @@ fn build(
                 if !m.target.applies_to(side) {
                     continue;
                 }
-                let hits = actions_named(grounding.model(side), name);
+                let hits = action_names
+                    .as_ref()
+                    .map_or_else(Vec::new, |n| n[side.index()].named(name));
                 matched |= !hits.is_empty();
                 disabled[side.index()].extend(hits);
             }
@@ -213,6 +247,8 @@ fn build(
             disable: m.disable.iter().map(|d| d.2.clone()).collect(),
             disabled,
         });
+        done += 1;
+        progress(done, total);
     }
     if !errs.is_empty() {
         return Err(errs);
@@ -222,15 +258,15 @@ fn build(
         modifications = default_candidates(&grounding);
     }
     Ok(Pair {
-        name,
-        description,
+        name: about.name,
+        description: about.description,
         files,
         grounding,
         domains,
         problems,
         modifications,
         default_modifications,
-        max_lower,
-        max_upper,
+        max_lower: about.max_lower,
+        max_upper: about.max_upper,
     })
 }

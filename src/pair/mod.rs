@@ -7,7 +7,7 @@ mod load;
 mod manifest;
 
 pub use candidates::{Design, Modification, Target, default_candidates, restore_human_candidates};
-pub use load::{Disk, FileSource, load_files, load_manifest};
+pub use load::{Disk, FileSource, load_files, load_manifest, load_manifest_with_progress};
 pub use manifest::{ManifestOut, ModificationOut};
 
 use crate::diag::Diagnostic;
