@@ -219,6 +219,42 @@ fn loading_reports_progress_from_zero_to_twice_the_candidates() {
     assert_eq!(calls, want);
 }
 
+/// The per-model index of action names gives what a scan gives: a ground action in any
+/// letter case and spacing, a schema by its name, and every instance for each.
+#[test]
+fn disable_names_match_ground_actions_and_schemas_in_any_case_and_spacing() {
+    let plain =
+        pair::load_manifest(&common::sample_copy("greenhouse", "").1, &Disk).expect("loads");
+    let robot = plain.grounding.model(gsd::ground::Side::Robot);
+    let first = robot.actions[0].name.to_lowercase();
+    let schema = first
+        .trim_start_matches('(')
+        .split([' ', ')'])
+        .next()
+        .expect("schema")
+        .to_string();
+    let shouted = first.to_uppercase().replace(' ', "   ");
+    let of_schema: Vec<u32> = (0..robot.actions.len() as u32)
+        .filter(|&i| {
+            let n = robot.actions[i as usize].name.to_lowercase();
+            n.starts_with(&format!("({schema} ")) || n == format!("({schema})")
+        })
+        .collect();
+    let extra = format!(
+        "\n[[modification]]\nname = \"one\"\ndisable = [\"{shouted}\"]\ntarget = \"robot\"\n\
+         \n[[modification]]\nname = \"all\"\ndisable = [\"{}\"]\ntarget = \"robot\"\n",
+        schema.to_uppercase()
+    );
+    let p =
+        pair::load_manifest(&common::sample_copy("greenhouse", &extra).1, &Disk).expect("loads");
+    let one = &p.modifications[p.modification_id("one").expect("one") as usize];
+    let all = &p.modifications[p.modification_id("all").expect("all") as usize];
+    assert_eq!(one.disabled[0], vec![0]);
+    assert!(one.disabled[1].is_empty());
+    assert!(!of_schema.is_empty());
+    assert_eq!(all.disabled[0], of_schema);
+}
+
 // ---------------------------------------------------------------------------------------
 // `w`: the explorer edits an existing manifest instead of regenerating it.
 
