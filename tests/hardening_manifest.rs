@@ -374,6 +374,10 @@ mod write {
         let body_start = after.find(COMMENTED).expect("user text");
         assert!(after[..body_start].starts_with(edit::HEADER_MARK));
         assert!(
+            after[..body_start].ends_with("\n\n"),
+            "one blank line after the header"
+        );
+        assert!(
             after[body_start..].starts_with(&before[..search]),
             "{after}"
         );
@@ -478,6 +482,7 @@ add = [\"(covered   lamp-1)\"]
         let want = "\
 # Written by the gsd explorer.
 # Design when written: none.
+
 name = \"greenhouse\" # same name
 [robot]
 domain = \"./domain.pddl\"

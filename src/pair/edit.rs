@@ -124,12 +124,9 @@ pub fn write(
     if old_header != Some(new_header.as_str()) {
         changes.push(Change::RecordedDesign(header.design.clone()));
     }
-    let mut body = doc.to_string();
-    if fresh && !body.is_empty() {
-        body.insert(0, '\n');
-    }
+    // One blank line after the header, which `split_header` takes off again.
     Ok(Edited {
-        text: format!("{new_header}{body}"),
+        text: format!("{new_header}\n{doc}"),
         changes,
     })
 }
@@ -212,7 +209,8 @@ pub fn describe(changes: &[Change]) -> String {
     }
 }
 
-/// The explorer's own header comment at the top of `text`, if there is one, and the rest.
+/// The explorer's own header comment at the top of `text`, if there is one, and the rest
+/// (without the blank line that follows the header).
 fn split_header(text: &str) -> (Option<&str>, &str) {
     if !text.starts_with(HEADER_MARK) {
         return (None, text);

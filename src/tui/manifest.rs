@@ -143,8 +143,10 @@ pub fn render(app: &App, out: &Path) -> Result<edit::Edited, String> {
         Err(e) => return Err(format!("cannot read {}: {e}", out.display())),
     };
     let out_dir = folder_of(out);
-    let default_name = absolute(&out_dir)
-        .file_name()
+    // As the loader names a manifest without a `name` key.
+    let default_name = out
+        .parent()
+        .and_then(|p| p.file_name())
         .map_or("pair".into(), |n| n.to_string_lossy().into_owned());
     let same_path = |old: &str, new: &str| {
         old == new || {
