@@ -98,8 +98,8 @@ pub fn default_candidates(g: &Grounding) -> Vec<Modification> {
     let (r, h) = (&g.models[0].init, &g.models[1].init);
     let mut diff: Vec<AtomId> = r
         .iter()
-        .filter(|a| !h.contains(a))
-        .chain(h.iter().filter(|a| !r.contains(a)))
+        .filter(|a| h.binary_search(a).is_err())
+        .chain(h.iter().filter(|a| r.binary_search(a).is_err()))
         .copied()
         .collect();
     diff.sort_unstable();
@@ -133,7 +133,7 @@ pub fn default_candidates(g: &Grounding) -> Vec<Modification> {
 pub fn restore_human_candidates(g: &Grounding) -> Vec<Modification> {
     let (r, h) = (&g.models[0].init, &g.models[1].init);
     r.iter()
-        .filter(|a| !h.contains(a))
+        .filter(|a| h.binary_search(a).is_err())
         .map(|&a| Modification {
             name: format!("restore {}", g.table.name(a)),
             description: None,

@@ -210,7 +210,8 @@ impl Pair {
         let mut v: Vec<String> = d
             .ids()
             .iter()
-            .map(|&i| self.modifications[i as usize].name.clone())
+            .filter_map(|&i| self.modifications.get(i as usize))
+            .map(|m| m.name.clone())
             .collect();
         v.sort();
         v
