@@ -534,24 +534,25 @@ fn the_start_up_load_runs_on_its_own_thread_and_reports_back() {
     }
 }
 
+/// A pair that takes long to load shows the loading screen, and `q` quits it. "Long" must
+/// not depend on this machine's speed: the manifest is a named pipe that nobody writes, so
+/// the load waits until the test is over.
 #[test]
-fn a_large_manifest_shows_the_loading_screen_in_a_real_terminal() {
+fn a_slow_load_shows_the_loading_screen_in_a_real_terminal() {
     if !Tmux::available() {
         common::say_skipped("tmux is not installed: the loading test needs a real terminal");
         return;
     }
-    let many: String = (0..10_000)
-        .map(|i| {
-            format!(
-                "\n[[modification]]\nname = \"m{i}\"\ncost = 1\nadd = [\"(covered lamp-1)\"]\nremove = []\ntarget = \"both\"\n"
-            )
-        })
-        .collect();
-    let (dir, manifest) = common::sample_copy("greenhouse", "");
-    // The candidates go before `[search]`, which closes the sample's manifest.
-    let text = std::fs::read_to_string(&manifest).expect("manifest");
-    let text = text.replacen("[search]", &format!("{many}\n[search]"), 1);
-    std::fs::write(&manifest, text).expect("write");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let manifest = dir.path().join("pair.toml");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&manifest)
+        .status()
+        .is_ok_and(|s| s.success());
+    if !made {
+        common::say_skipped("mkfifo is not available: the loading test needs a named pipe");
+        return;
+    }
     let t = Tmux::start("load", dir.path(), &manifest, &dir.path().join("state"));
     let s = t.wait_for("loading ");
     assert!(
