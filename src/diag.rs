@@ -5,7 +5,7 @@
 
 use std::fmt;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 /// A byte range inside one source text.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -37,6 +37,9 @@ impl Span {
 pub struct Source {
     pub path: PathBuf,
     pub text: String,
+    /// Byte offset of each line's start, computed on first use: positions and snippets of
+    /// many diagnostics then cost a binary search each, not a scan of the file.
+    line_starts: OnceLock<Vec<usize>>,
 }
 
 impl Source {
@@ -44,27 +47,73 @@ impl Source {
         Arc::new(Source {
             path: path.into(),
             text: text.into(),
+            line_starts: OnceLock::new(),
         })
     }
 
+    /// Read a UTF-8 text file. Bytes that are not UTF-8 are an error at their line and
+    /// column, with the offending byte and its offset.
     pub fn read(path: &Path) -> Result<Arc<Source>, Diagnostic> {
-        match std::fs::read_to_string(path) {
+        let bytes = std::fs::read(path)
+            .map_err(|e| Diagnostic::plain(format!("cannot read `{}`: {e}", path.display())))?;
+        match String::from_utf8(bytes) {
             Ok(text) => Ok(Source::new(path, text)),
-            Err(e) => Err(Diagnostic::plain(format!(
-                "cannot read `{}`: {e}",
-                path.display()
-            ))),
+            Err(e) => {
+                let at = e.utf8_error().valid_up_to();
+                let bytes = e.into_bytes();
+                let bad = bytes.get(at).copied().unwrap_or(0);
+                // Everything before `at` is valid, so offsets up to it are the file's own.
+                let src = Source::new(path, String::from_utf8_lossy(&bytes).into_owned());
+                Err(Diagnostic::at(
+                    &src,
+                    Span::new(at, at + 1),
+                    format!("the file is not UTF-8 text: byte 0x{bad:02X} at offset {at}"),
+                )
+                .label("not UTF-8")
+                .help("save the file as UTF-8"))
+            }
         }
+    }
+
+    fn line_starts(&self) -> &[usize] {
+        self.line_starts.get_or_init(|| {
+            std::iter::once(0)
+                .chain(self.text.match_indices('\n').map(|(i, _)| i + 1))
+                .collect()
+        })
+    }
+
+    /// 0-based index of the line holding a byte offset.
+    fn line_index(&self, offset: usize) -> usize {
+        self.line_starts()
+            .partition_point(|&start| start <= offset)
+            .saturating_sub(1)
     }
 
     /// 1-based line and column (in characters) of a byte offset.
     pub fn line_col(&self, offset: u32) -> (usize, usize) {
-        let offset = (offset as usize).min(self.text.len());
-        let before = &self.text[..floor_char_boundary(&self.text, offset)];
-        let line = before.matches('\n').count() + 1;
-        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-        let col = before[line_start..].chars().count() + 1;
-        (line, col)
+        let offset = floor_char_boundary(&self.text, (offset as usize).min(self.text.len()));
+        let line = self.line_index(offset);
+        let line_start = self.line_starts()[line];
+        let col = self.text[line_start..offset].chars().count() + 1;
+        (line + 1, col)
+    }
+
+    /// The whole lines a span touches: their text, the 1-based number of the first, and the
+    /// span relative to that text. Snippets show only these, so rendering one diagnostic
+    /// does not read the whole file.
+    fn excerpt(&self, span: &Span) -> (&str, usize, std::ops::Range<usize>) {
+        let range = clamp(span, &self.text);
+        let first = self.line_index(range.start);
+        let last = self.line_index(range.end);
+        let starts = self.line_starts();
+        let from = starts[first];
+        let to = starts.get(last + 1).map_or(self.text.len(), |&s| s);
+        (
+            &self.text[from..to],
+            first + 1,
+            range.start - from..range.end - from,
+        )
     }
 }
 
@@ -92,7 +141,8 @@ pub struct Diagnostic {
     pub help: Option<String>,
     pub notes: Vec<Note>,
     /// Set when this is a resource limit reached rather than bad input (exit 3, not 2).
-    pub limit: Option<crate::limits::LimitHit>,
+    /// Boxed: it is rare, and keeps `Result<_, Diagnostic>` small.
+    pub limit: Option<Box<crate::limits::LimitHit>>,
 }
 
 impl Diagnostic {
@@ -105,7 +155,7 @@ impl Diagnostic {
             label: String::new(),
             help: None,
             notes: Vec::new(),
-            limit: Some(hit),
+            limit: Some(Box::new(hit)),
         }
     }
 
@@ -187,27 +237,30 @@ impl Diagnostic {
             .collect();
         let title = Level::ERROR.primary_title(self.message.as_str());
         let mut group = match &self.location {
-            Some((src, span)) => title.element(
-                Snippet::source(src.text.as_str())
-                    .line_start(1)
-                    .path(paths[0].as_str())
-                    .annotation(
-                        AnnotationKind::Primary
-                            .span(clamp(span, &src.text))
-                            .label(self.label.as_str()),
-                    ),
-            ),
+            Some((src, span)) => {
+                let (text, line, range) = src.excerpt(span);
+                title.element(
+                    Snippet::source(text)
+                        .line_start(line)
+                        .path(paths[0].as_str())
+                        .annotation(
+                            AnnotationKind::Primary
+                                .span(range)
+                                .label(self.label.as_str()),
+                        ),
+                )
+            }
             None => Group::with_title(title),
         };
         for (i, note) in self.notes.iter().enumerate() {
-            let span = clamp(&note.span, &note.source.text);
+            let (text, line, range) = note.source.excerpt(&note.span);
             group = group.element(
-                Snippet::source(note.source.text.as_str())
-                    .line_start(1)
+                Snippet::source(text)
+                    .line_start(line)
                     .path(paths[i + usize::from(self.location.is_some())].as_str())
                     .annotation(
                         AnnotationKind::Context
-                            .span(span)
+                            .span(range)
                             .label(note.label.as_str()),
                     ),
             );
@@ -245,14 +298,50 @@ impl fmt::Display for Diagnostic {
 #[derive(Clone, Debug, Default)]
 pub struct Diagnostics(pub Vec<Diagnostic>);
 
+/// The most diagnostics printed at once; the rest are counted ("… and 12 more errors"), so
+/// a file with 100,000 errors reports in moments and stays readable.
+pub const MAX_SHOWN: usize = 50;
+
 impl Diagnostics {
+    /// The first [`MAX_SHOWN`] rendered, then a count of the rest. A resource limit is
+    /// always among those shown.
     pub fn render(&self, styled: bool) -> String {
+        let mut parts: Vec<String> = self.shown().map(|d| d.render(styled)).collect();
+        if let Some(more) = self.more_line() {
+            parts.push(more);
+        }
+        parts.join("\n")
+    }
+
+    /// The diagnostics printed: the first [`MAX_SHOWN`], with a resource limit past them
+    /// taking the last place, since it decides the exit code.
+    fn shown(&self) -> impl Iterator<Item = &Diagnostic> {
+        let limit_late = self
+            .0
+            .iter()
+            .position(|d| d.limit.is_some())
+            .filter(|&i| i >= MAX_SHOWN);
+        let keep = if limit_late.is_some() {
+            MAX_SHOWN - 1
+        } else {
+            MAX_SHOWN
+        };
         self.0
             .iter()
-            .map(|d| d.render(styled))
-            .collect::<Vec<_>>()
-            .join("\n")
+            .take(keep)
+            .chain(limit_late.map(|i| &self.0[i]))
     }
+
+    fn more_line(&self) -> Option<String> {
+        let more = self.0.len().saturating_sub(MAX_SHOWN);
+        (more > 0).then(|| {
+            format!(
+                "… and {more} more error{}",
+                if more == 1 { "" } else { "s" }
+            )
+        })
+    }
+
     pub fn is_empty(&self) -> bool {
         self.0.is_empty()
     }
@@ -261,7 +350,7 @@ impl Diagnostics {
     }
     /// The first resource limit among these, if any: the CLI then exits 3.
     pub fn limit(&self) -> Option<&crate::limits::LimitHit> {
-        self.0.iter().find_map(|d| d.limit.as_ref())
+        self.0.iter().find_map(|d| d.limit.as_deref())
     }
 }
 
@@ -273,11 +362,14 @@ impl From<Diagnostic> for Diagnostics {
 
 impl fmt::Display for Diagnostics {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for (i, d) in self.0.iter().enumerate() {
+        for (i, d) in self.shown().enumerate() {
             if i > 0 {
                 writeln!(f)?;
             }
             write!(f, "{d}")?;
+        }
+        if let Some(more) = self.more_line() {
+            write!(f, "\n{more}")?;
         }
         Ok(())
     }

@@ -217,25 +217,3 @@ fn undeclared_types_and_ill_typed_atoms() {
         ],
     );
 }
-
-#[test]
-fn a_grounding_too_large_is_refused() {
-    let domain = "(define (domain big) (:requirements :strips) (:predicates (p ?x ?y ?z))
-  (:action touch :parameters (?x ?y ?z) :precondition (and) :effect (p ?x ?y ?z)))";
-    let objects: Vec<String> = (0..130).map(|i| format!("o{i}")).collect();
-    let problem = format!(
-        "(define (problem b) (:domain big) (:objects {}) (:init) (:goal (p o1 o2 o3)))",
-        objects.join(" ")
-    );
-    expect_error(
-        &[
-            ("domain.pddl", domain),
-            ("robot.pddl", &problem),
-            ("human.pddl", &problem),
-        ],
-        &[
-            "grounding gives more than 2000000 ground actions",
-            "domain.pddl:2:",
-        ],
-    );
-}

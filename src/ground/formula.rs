@@ -5,7 +5,7 @@
 //! does), elsewhere they expand into a disjunction.
 
 use super::universe::Universe;
-use crate::diag::{Diagnostic, Source};
+use crate::diag::{Diagnostic, Source, Span};
 use crate::pddl::{Condition, Term, Typed};
 use std::sync::Arc;
 
@@ -140,7 +140,7 @@ impl Converter<'_> {
                     Condition::Or(vec![Condition::Not(a.clone(), *span), (**b).clone()], *span);
                 self.convert(&rewritten, positive, scope)?
             }
-            Condition::Exists(vars, body, _) | Condition::Forall(vars, body, _) => {
+            Condition::Exists(vars, body, span) | Condition::Forall(vars, body, span) => {
                 let existential = matches!(c, Condition::Exists(..)) == positive;
                 if existential && scope.exists_as_params {
                     let n = scope.names.len();
@@ -155,7 +155,7 @@ impl Converter<'_> {
                     f
                 } else {
                     let mut parts = Vec::new();
-                    self.expand(vars, 0, body, positive, scope, &mut parts)?;
+                    self.expand(vars, body, positive, scope, *span, &mut parts)?;
                     if existential {
                         Formula::Or(parts)
                     } else {
@@ -166,31 +166,70 @@ impl Converter<'_> {
         })
     }
 
+    /// One copy of `body` per assignment of objects to `vars`.
     fn expand(
         &self,
         vars: &[Typed],
-        i: usize,
         body: &Condition,
         positive: bool,
         scope: &mut Scope,
+        span: Span,
         out: &mut Vec<Formula>,
     ) -> Result<(), Diagnostic> {
-        if i == vars.len() {
-            out.push(self.convert(body, positive, scope)?);
+        let domains: Vec<Vec<u32>> = vars
+            .iter()
+            .map(|v| self.universe.objects_of(&v.ty))
+            .collect();
+        for_each_assignment(&domains, &mut |objs| {
+            let n = scope.names.len();
+            for (v, &o) in vars.iter().zip(objs) {
+                scope.names.push((v.name.name.clone(), LTerm::Obj(o)));
+            }
+            let f = self.convert(body, positive, scope);
+            scope.names.truncate(n);
+            out.push(f?);
+            if out.len() > MAX_DISJUNCTS {
+                return Err(Diagnostic::at(
+                    &self.source,
+                    span,
+                    format!("this quantifier expands to more than {MAX_DISJUNCTS} cases"),
+                )
+                .label("too many cases"));
+            }
+            Ok(true)
+        })
+    }
+}
+
+/// Call `f` with every tuple taking one value from each list (an odometer, so a long variable
+/// list costs no stack), until it returns `Ok(false)` or an error. No lists: one empty tuple.
+pub fn for_each_assignment<E>(
+    lists: &[Vec<u32>],
+    f: &mut dyn FnMut(&[u32]) -> Result<bool, E>,
+) -> Result<(), E> {
+    if lists.iter().any(Vec::is_empty) {
+        return Ok(());
+    }
+    let mut digit = vec![0usize; lists.len()];
+    let mut tuple: Vec<u32> = lists.iter().map(|l| l[0]).collect();
+    loop {
+        if !f(&tuple)? {
             return Ok(());
         }
-        for o in self.universe.objects_of(&vars[i].ty) {
-            scope.names.push((vars[i].name.name.clone(), LTerm::Obj(o)));
-            let r = self.expand(vars, i + 1, body, positive, scope, out);
-            scope.names.pop();
-            r?;
-            if out.len() > MAX_DISJUNCTS {
-                return Err(Diagnostic::plain(format!(
-                    "a quantifier expands to more than {MAX_DISJUNCTS} cases"
-                )));
+        let mut j = lists.len();
+        loop {
+            if j == 0 {
+                return Ok(());
             }
+            j -= 1;
+            digit[j] += 1;
+            if digit[j] < lists[j].len() {
+                tuple[j] = lists[j][digit[j]];
+                break;
+            }
+            digit[j] = 0;
+            tuple[j] = lists[j][0];
         }
-        Ok(())
     }
 }
 
@@ -215,6 +254,14 @@ pub fn dnf(f: &Formula) -> Option<Vec<Vec<Lit>>> {
                 let d = dnf(p)?;
                 if acc.len() * d.len() > MAX_DISJUNCTS {
                     return None;
+                }
+                if let [only] = d.as_slice() {
+                    // One case (the usual conjunct): extend in place, not a copy per part,
+                    // so a wide `and` stays linear.
+                    for a in &mut acc {
+                        a.extend(only.iter().cloned());
+                    }
+                    continue;
                 }
                 let mut next = Vec::with_capacity(acc.len() * d.len());
                 for a in &acc {

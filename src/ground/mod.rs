@@ -6,6 +6,7 @@
 //! design: a modification only changes initial states.
 
 mod formula;
+mod join;
 pub mod task;
 pub mod universe;
 
@@ -13,8 +14,10 @@ pub use task::*;
 pub use universe::Universe;
 
 use crate::diag::{Diagnostic, Diagnostics, Source};
+use crate::limits::{LimitHit, MemoryLimit, human_bytes, live_bytes, thousands};
 use crate::pddl::{CostValue, Domain, Effect, Problem};
 use formula::{Converter, LAtom, LTerm, Lit, Scope, dnf};
+use join::{Facts, Variant, bind, enumerate};
 use std::collections::{HashMap, HashSet};
 use std::sync::Arc;
 
@@ -53,24 +56,12 @@ impl Grounding {
     }
 }
 
-/// One disjunct of a lifted precondition, ready to be joined against reachable facts.
-struct Variant {
-    var_objects: Vec<Vec<u32>>,
-    /// Variables that must be bound (the named parameters and existential variables used).
-    needed: Vec<usize>,
-    pos: Vec<LAtom>,
-    neg: Vec<LAtom>,
-    eqs: Vec<(LTerm, LTerm, bool)>,
-}
-
 struct Schema<'a> {
     side: Side,
     variants: Vec<Variant>,
     action: &'a crate::pddl::Action,
     source: Arc<Source>,
 }
-
-type Facts = HashMap<u32, Vec<Vec<u32>>>;
 
 fn lift_schemas<'a>(
     u: &Universe,
@@ -108,32 +99,20 @@ fn lift_schemas<'a>(
                 neg: Vec::new(),
                 eqs: Vec::new(),
             };
+            let mut is_needed = vec![false; v.var_objects.len()];
+            for &i in &v.needed {
+                is_needed[i] = true;
+            }
             for lit in conj {
-                let vars: Vec<usize> = match &lit {
-                    Lit::Atom(at, _) => at
-                        .args
-                        .iter()
-                        .filter_map(|t| {
-                            if let LTerm::Var(i) = t {
-                                Some(*i)
-                            } else {
-                                None
-                            }
-                        })
-                        .collect(),
-                    Lit::Eq(a, b, _) => [a, b]
-                        .iter()
-                        .filter_map(|t| {
-                            if let LTerm::Var(i) = t {
-                                Some(*i)
-                            } else {
-                                None
-                            }
-                        })
-                        .collect(),
+                let terms: &[LTerm] = match &lit {
+                    Lit::Atom(at, _) => &at.args,
+                    Lit::Eq(a, b, _) => &[*a, *b],
                 };
-                for i in vars {
-                    if !v.needed.contains(&i) {
+                for t in terms {
+                    if let LTerm::Var(i) = *t
+                        && !is_needed[i]
+                    {
+                        is_needed[i] = true;
                         v.needed.push(i);
                     }
                 }
@@ -153,141 +132,6 @@ fn lift_schemas<'a>(
         });
     }
     out
-}
-
-fn bind(t: LTerm, b: &[Option<u32>]) -> Option<u32> {
-    match t {
-        LTerm::Obj(o) => Some(o),
-        LTerm::Var(i) => b[i],
-    }
-}
-
-/// Every binding of the variant's variables that satisfies its positive atoms in `facts`,
-/// its equalities and the parameters' types.
-fn enumerate(v: &Variant, facts: &Facts, nobjects: usize, out: &mut dyn FnMut(&[Option<u32>])) {
-    let allowed: Vec<Vec<bool>> = v
-        .var_objects
-        .iter()
-        .map(|objs| {
-            let mut m = vec![false; nobjects];
-            for &o in objs {
-                m[o as usize] = true;
-            }
-            m
-        })
-        .collect();
-    // Join order: greedily the atom with most already-bound variables, then fewest facts.
-    let mut order: Vec<usize> = Vec::new();
-    let mut bound = vec![false; v.var_objects.len()];
-    let mut left: Vec<usize> = (0..v.pos.len()).collect();
-    while !left.is_empty() {
-        let score = |i: &usize| {
-            let a = &v.pos[*i];
-            let unbound = a
-                .args
-                .iter()
-                .filter(|t| matches!(t, LTerm::Var(x) if !bound[*x]))
-                .count();
-            let n = facts.get(&a.predicate).map_or(0, Vec::len);
-            (unbound, n)
-        };
-        let (k, &best) = left
-            .iter()
-            .enumerate()
-            .min_by_key(|(_, i)| score(i))
-            .expect("non-empty");
-        left.remove(k);
-        for t in &v.pos[best].args {
-            if let LTerm::Var(x) = t {
-                bound[*x] = true;
-            }
-        }
-        order.push(best);
-    }
-    let mut binding = vec![None; v.var_objects.len()];
-    join(v, &order, 0, facts, &allowed, &mut binding, out);
-}
-
-fn join(
-    v: &Variant,
-    order: &[usize],
-    k: usize,
-    facts: &Facts,
-    allowed: &[Vec<bool>],
-    b: &mut Vec<Option<u32>>,
-    out: &mut dyn FnMut(&[Option<u32>]),
-) {
-    if k == order.len() {
-        free_vars(v, 0, allowed, b, out);
-        return;
-    }
-    let atom = &v.pos[order[k]];
-    let Some(fs) = facts.get(&atom.predicate) else {
-        return;
-    };
-    'facts: for f in fs {
-        let mut newly = Vec::new();
-        for (t, &o) in atom.args.iter().zip(f) {
-            match *t {
-                LTerm::Obj(c) if c != o => {
-                    for i in newly.drain(..) {
-                        b[i] = None;
-                    }
-                    continue 'facts;
-                }
-                LTerm::Obj(_) => {}
-                LTerm::Var(i) => match b[i] {
-                    Some(x) if x != o => {
-                        for j in newly.drain(..) {
-                            b[j] = None;
-                        }
-                        continue 'facts;
-                    }
-                    Some(_) => {}
-                    None => {
-                        if !allowed[i][o as usize] {
-                            for j in newly.drain(..) {
-                                b[j] = None;
-                            }
-                            continue 'facts;
-                        }
-                        b[i] = Some(o);
-                        newly.push(i);
-                    }
-                },
-            }
-        }
-        join(v, order, k + 1, facts, allowed, b, out);
-        for i in newly {
-            b[i] = None;
-        }
-    }
-}
-
-fn free_vars(
-    v: &Variant,
-    k: usize,
-    allowed: &[Vec<bool>],
-    b: &mut Vec<Option<u32>>,
-    out: &mut dyn FnMut(&[Option<u32>]),
-) {
-    let Some(&var) = v.needed.iter().skip(k).find(|&&i| b[i].is_none()) else {
-        let eq_ok = v
-            .eqs
-            .iter()
-            .all(|&(x, y, p)| (bind(x, b) == bind(y, b)) == p);
-        if eq_ok {
-            out(b);
-        }
-        return;
-    };
-    for &o in &v.var_objects[var] {
-        if allowed[var][o as usize] {
-            b[var] = Some(o);
-            free_vars(v, k, allowed, b, out);
-        }
-    }
-    b[var] = None;
 }
 
 fn ground_atom(a: &LAtom, b: &[Option<u32>]) -> GroundAtom {
@@ -312,6 +156,7 @@ struct EffectCtx<'a> {
     conv: &'a Converter<'a>,
     cost_values: &'a HashMap<(String, Vec<u32>), i64>,
     use_costs: bool,
+    memory: MemoryLimit,
 }
 
 /// Instantiate an action's effect under a binding: foralls expanded, conditions in DNF.
@@ -344,29 +189,26 @@ fn ground_effect(
             }
         }
         Effect::Forall(vars, body, _) => {
-            #[allow(clippy::too_many_arguments)]
-            fn rec(
-                cx: &EffectCtx,
-                vars: &[crate::pddl::Typed],
-                i: usize,
-                body: &Effect,
-                scope: &mut Scope,
-                cond: &[(GroundAtom, bool)],
-                out: &mut Vec<EffLit>,
-                cost: &mut u64,
-            ) -> Result<(), Diagnostic> {
-                if i == vars.len() {
-                    return ground_effect(cx, body, scope, cond, out, cost);
+            let domains: Vec<Vec<u32>> = vars.iter().map(|v| u.objects_of(&v.ty)).collect();
+            formula::for_each_assignment(&domains, &mut |objs| {
+                let n = scope.names.len();
+                for (v, &o) in vars.iter().zip(objs) {
+                    scope.names.push((v.name.name.clone(), LTerm::Obj(o)));
                 }
-                for o in cx.conv.universe.objects_of(&vars[i].ty) {
-                    scope.names.push((vars[i].name.name.clone(), LTerm::Obj(o)));
-                    let r = rec(cx, vars, i + 1, body, scope, cond, out, cost);
-                    scope.names.pop();
-                    r?;
+                let r = ground_effect(cx, body, scope, cond, out, cost);
+                scope.names.truncate(n);
+                r?;
+                if out.len().is_multiple_of(MEMORY_CHECK_EVERY) && !cx.memory.allows(0) {
+                    return Err(memory_hit(
+                        cx.memory,
+                        format!(
+                            "after {} effects of one ground action",
+                            thousands(out.len() as u64)
+                        ),
+                    ));
                 }
-                Ok(())
-            }
-            rec(cx, vars, 0, body, scope, cond, out, cost)?;
+                Ok(true)
+            })?;
         }
         Effect::When(c, body, span) => {
             let f = cx.conv.convert(c, true, scope)?;
@@ -447,22 +289,60 @@ fn ground_effect(
                             .label("costs must be non-negative"),
                     );
                 }
-                *cost += n as u64;
+                *cost = cost.checked_add(n as u64).ok_or_else(|| {
+                    Diagnostic::at(
+                        &cx.conv.source,
+                        *span,
+                        "the costs of this action add up to more than 2^64 - 1",
+                    )
+                    .label("cost overflows")
+                })?;
             }
         }
     }
     Ok(())
 }
 
-/// The most ground actions (both models together) a grounding may produce.
-pub const MAX_GROUND_ACTIONS: usize = 2_000_000;
-
-/// Ground both models. `extra` are atoms that a modification may add: they seed the
-/// reachability like initial atoms.
+/// Ground both models within the default memory limit (three quarters of the machine's
+/// memory, see [`MemoryLimit::machine_default`]). `extra` are atoms that a modification may
+/// add: they seed the reachability like initial atoms.
 pub fn ground(
     universe: Universe,
     models: [(&Domain, &Problem); 2],
     extra: &[GroundAtom],
+) -> Result<Grounding, Diagnostics> {
+    ground_within(universe, models, extra, MemoryLimit::machine_default())
+}
+
+/// How many new bindings or ground actions between two looks at the live heap.
+const MEMORY_CHECK_EVERY: usize = 4096;
+
+/// The limit met while grounding (exit 3): the live heap, and how far grounding got.
+fn memory_hit(memory: MemoryLimit, progress: String) -> Diagnostic {
+    Diagnostic::limit(LimitHit {
+        resource: "memory",
+        reached: format!(
+            "{} in use while grounding, {progress}",
+            human_bytes(live_bytes() as u64),
+        ),
+        flag: format!("--max-memory (now {memory})"),
+    })
+}
+
+fn actions_built(raw: &[Vec<RawAction>; 2]) -> String {
+    format!(
+        "after {} ground actions",
+        thousands((raw[0].len() + raw[1].len()) as u64)
+    )
+}
+
+/// [`ground`] with a memory limit: grounding stops with a resource-limit diagnostic (exit 3)
+/// when the live heap passes `memory`.
+pub fn ground_within(
+    universe: Universe,
+    models: [(&Domain, &Problem); 2],
+    extra: &[GroundAtom],
+    memory: MemoryLimit,
 ) -> Result<Grounding, Diagnostics> {
     let u = &universe;
     let mut errs = Diagnostics::default();
@@ -567,27 +447,18 @@ pub fn ground(
                 conv: &conv,
                 cost_values: &cost_values[side],
                 use_costs: models[side].1.metric_minimize_total_cost,
+                memory,
             };
             for v in &s.variants {
-                let mut bindings = Vec::new();
-                let room = MAX_GROUND_ACTIONS.saturating_sub(raw[0].len() + raw[1].len());
+                let mut bindings: Vec<Vec<Option<u32>>> = Vec::new();
+                let mut over = false;
                 enumerate(v, &facts, nobj, &mut |b| {
-                    if bindings.len() <= room {
-                        bindings.push(b.to_vec())
-                    }
+                    bindings.push(b.to_vec());
+                    over = bindings.len().is_multiple_of(MEMORY_CHECK_EVERY) && !memory.allows(0);
+                    !over
                 });
-                if bindings.len() > room {
-                    errs.push(
-                        Diagnostic::at(
-                            &s.source,
-                            s.action.name.span,
-                            format!(
-                                "grounding gives more than {MAX_GROUND_ACTIONS} ground actions"
-                            ),
-                        )
-                        .label("this action's instances pass the cap")
-                        .help("the problem is too large to ground here; give fewer objects"),
-                    );
+                if over {
+                    errs.push(memory_hit(memory, actions_built(&raw)));
                     return Err(errs);
                 }
                 for b in bindings {
@@ -618,6 +489,10 @@ pub fn ground(
                     }
                     let pre_pos = v.pos.iter().map(|a| ground_atom(a, &b)).collect();
                     let pre_neg = v.neg.iter().map(|a| ground_atom(a, &b)).collect();
+                    if raw[side].len().is_multiple_of(MEMORY_CHECK_EVERY) && !memory.allows(0) {
+                        errs.push(memory_hit(memory, actions_built(&raw)));
+                        return Err(errs);
+                    }
                     raw[side].push(RawAction {
                         name,
                         cost,

@@ -1,6 +1,7 @@
 //! The PDDL front end: a reader and parser of our own with a byte span on every node.
 
 pub mod ast;
+mod check;
 pub mod parse;
 pub mod sexp;
 

@@ -2,8 +2,7 @@
 
 use super::ast::*;
 use super::sexp::{self, Sexp};
-use crate::diag::{Diagnostic, Diagnostics, Source, Span, did_you_mean};
-use std::collections::HashMap;
+use crate::diag::{Diagnostic, Diagnostics, Source, Span};
 use std::sync::Arc;
 
 /// Requirements this reader understands; anything else is refused by name.
@@ -577,7 +576,7 @@ pub fn parse_domain(src: &Arc<Source>) -> Result<Domain, Diagnostics> {
         Some(d)
     })();
     if let Some(d) = &domain {
-        check_domain(&mut p, d);
+        super::check::check_domain(src, d, &mut p.errors);
     }
     match domain {
         Some(d) if p.errors.is_empty() => Ok(d),
@@ -694,217 +693,11 @@ pub fn parse_problem(src: &Arc<Source>) -> Result<Problem, Diagnostics> {
         if !saw_goal {
             p.err(def_span, "the problem has no `(:goal ...)`", "goal missing");
         }
+        super::check::check_problem(src, &pr, &mut p.errors);
         Some(pr)
     })();
     match problem {
         Some(pr) if p.errors.is_empty() => Ok(pr),
         _ => Err(Diagnostics(p.errors)),
-    }
-}
-
-/// Names, arities and variables in a domain's action bodies.
-/// Every type named in the domain is declared (or `object`).
-fn check_types(p: &mut Parser, d: &Domain) {
-    let mut known: Vec<&str> = vec!["object"];
-    for t in &d.types {
-        known.push(&t.name.name);
-        known.extend(t.ty.alternatives.iter().map(|n| n.name.as_str()));
-    }
-    // Parents named in `:types` count as declared (PDDL allows `a b - c` with c implicit).
-    let mut lists: Vec<&[Typed]> = vec![&d.constants];
-    lists.extend(d.predicates.iter().map(|pr| pr.params.as_slice()));
-    lists.extend(d.actions.iter().map(|a| a.params.as_slice()));
-    fn cond_vars<'a>(c: &'a Condition, out: &mut Vec<&'a [Typed]>) {
-        match c {
-            Condition::Exists(v, b, _) | Condition::Forall(v, b, _) => {
-                out.push(v);
-                cond_vars(b, out);
-            }
-            Condition::Not(b, _) => cond_vars(b, out),
-            Condition::And(cs, _) | Condition::Or(cs, _) => {
-                cs.iter().for_each(|c| cond_vars(c, out))
-            }
-            Condition::Imply(a, b, _) => {
-                cond_vars(a, out);
-                cond_vars(b, out);
-            }
-            Condition::Atom(_) | Condition::Equal(..) => {}
-        }
-    }
-    fn eff_vars<'a>(e: &'a Effect, out: &mut Vec<&'a [Typed]>) {
-        match e {
-            Effect::Forall(v, b, _) => {
-                out.push(v);
-                eff_vars(b, out);
-            }
-            Effect::When(c, b, _) => {
-                cond_vars(c, out);
-                eff_vars(b, out);
-            }
-            Effect::And(es, _) => es.iter().for_each(|e| eff_vars(e, out)),
-            _ => {}
-        }
-    }
-    for a in &d.actions {
-        if let Some(c) = &a.precondition {
-            cond_vars(c, &mut lists);
-        }
-        if let Some(e) = &a.effect {
-            eff_vars(e, &mut lists);
-        }
-    }
-    for list in lists {
-        for t in list {
-            for ty in &t.ty.alternatives {
-                if !known.contains(&ty.name.as_str()) {
-                    let msg = match did_you_mean(&ty.name, known.iter().copied()) {
-                        Some(m) => format!("unknown type `{}` (did you mean `{m}`?)", ty.name),
-                        None => format!("unknown type `{}`", ty.name),
-                    };
-                    p.err(ty.span, msg, "not declared in `:types`");
-                }
-            }
-        }
-    }
-}
-
-fn check_domain(p: &mut Parser, d: &Domain) {
-    check_types(p, d);
-    let preds: HashMap<&str, usize> = d
-        .predicates
-        .iter()
-        .map(|pr| (pr.name.name.as_str(), pr.params.len()))
-        .collect();
-    let consts: Vec<&str> = d.constants.iter().map(|c| c.name.name.as_str()).collect();
-    for a in &d.actions {
-        let mut scope: Vec<&str> = a.params.iter().map(|t| t.name.name.as_str()).collect();
-        if let Some(c) = &a.precondition {
-            check_condition(p, c, &preds, &consts, &mut scope);
-        }
-        if let Some(e) = &a.effect {
-            check_effect(p, e, &preds, &consts, &mut scope);
-        }
-    }
-}
-
-fn check_atom(
-    p: &mut Parser,
-    atom: &AtomExpr,
-    preds: &HashMap<&str, usize>,
-    consts: &[&str],
-    scope: &[&str],
-) {
-    match preds.get(atom.predicate.name.as_str()) {
-        None => {
-            let mut d = Diagnostic::at(
-                p.src,
-                atom.predicate.span,
-                format!("unknown predicate `{}`", atom.predicate.name),
-            )
-            .label("not declared in `:predicates`");
-            if let Some(m) = did_you_mean(&atom.predicate.name, preds.keys().copied()) {
-                d.message = format!(
-                    "unknown predicate `{}` (did you mean `{m}`?)",
-                    atom.predicate.name
-                );
-            }
-            p.errors.push(d);
-        }
-        Some(&n) if n != atom.args.len() => p.err(
-            atom.span,
-            format!(
-                "`{}` takes {n} argument(s), found {}",
-                atom.predicate.name,
-                atom.args.len()
-            ),
-            "wrong number of arguments",
-        ),
-        _ => {}
-    }
-    for t in &atom.args {
-        check_term(p, t, consts, scope);
-    }
-}
-
-fn check_term(p: &mut Parser, t: &Term, consts: &[&str], scope: &[&str]) {
-    match t {
-        Term::Var(n) if !scope.contains(&n.name.as_str()) => p.err(
-            n.span,
-            format!("unbound variable `{}`", n.name),
-            "not a parameter or quantified variable",
-        ),
-        Term::Const(n) if !consts.contains(&n.name.as_str()) => {
-            let mut msg = format!("unknown constant `{}`", n.name);
-            if let Some(m) = did_you_mean(&n.name, consts.iter().copied()) {
-                msg = format!("{msg} (did you mean `{m}`?)");
-            }
-            p.err(n.span, msg, "not declared in `:constants`")
-        }
-        _ => {}
-    }
-}
-
-fn check_condition<'d>(
-    p: &mut Parser,
-    c: &'d Condition,
-    preds: &HashMap<&str, usize>,
-    consts: &[&str],
-    scope: &mut Vec<&'d str>,
-) {
-    match c {
-        Condition::Atom(a) => check_atom(p, a, preds, consts, scope),
-        Condition::Equal(a, b, _) => {
-            check_term(p, a, consts, scope);
-            check_term(p, b, consts, scope);
-        }
-        Condition::Not(c, _) => check_condition(p, c, preds, consts, scope),
-        Condition::And(cs, _) | Condition::Or(cs, _) => {
-            for c in cs {
-                check_condition(p, c, preds, consts, scope);
-            }
-        }
-        Condition::Imply(a, b, _) => {
-            check_condition(p, a, preds, consts, scope);
-            check_condition(p, b, preds, consts, scope);
-        }
-        Condition::Exists(vars, body, _) | Condition::Forall(vars, body, _) => {
-            let n = scope.len();
-            scope.extend(vars.iter().map(|v| v.name.name.as_str()));
-            check_condition(p, body, preds, consts, scope);
-            scope.truncate(n);
-        }
-    }
-}
-
-fn check_effect<'d>(
-    p: &mut Parser,
-    e: &'d Effect,
-    preds: &HashMap<&str, usize>,
-    consts: &[&str],
-    scope: &mut Vec<&'d str>,
-) {
-    match e {
-        Effect::Add(a) | Effect::Delete(a) => check_atom(p, a, preds, consts, scope),
-        Effect::And(es, _) => {
-            for e in es {
-                check_effect(p, e, preds, consts, scope);
-            }
-        }
-        Effect::Forall(vars, body, _) => {
-            let n = scope.len();
-            scope.extend(vars.iter().map(|v| v.name.name.as_str()));
-            check_effect(p, body, preds, consts, scope);
-            scope.truncate(n);
-        }
-        Effect::When(c, body, _) => {
-            check_condition(p, c, preds, consts, scope);
-            check_effect(p, body, preds, consts, scope);
-        }
-        Effect::IncreaseCost(CostValue::Function(f), _) => {
-            for t in &f.args {
-                check_term(p, t, consts, scope);
-            }
-        }
-        Effect::IncreaseCost(..) => {}
     }
 }

@@ -103,15 +103,41 @@ fn tokenize(src: &Arc<Source>, errors: &mut Vec<Diagnostic>) -> Vec<Tok> {
     toks
 }
 
+/// The deepest nesting of parentheses read. Every later walk over a formula (parsing,
+/// checking, normal forms, grounding, dropping the tree) recurses once per level, so this
+/// bound is what keeps them within a thread's stack; real PDDL nests a few dozen levels.
+pub const MAX_DEPTH: usize = 256;
+
 /// Read every top-level expression of a file. Unbalanced parentheses are reported and the
-/// reader recovers, so one stray `)` does not hide the rest of the file's errors.
+/// reader recovers, so one stray `)` does not hide the rest of the file's errors. A list
+/// nested deeper than [`MAX_DEPTH`] is reported at its `(` and skipped whole.
 pub fn read(src: &Arc<Source>) -> (Vec<Sexp>, Vec<Diagnostic>) {
     let mut errors = Vec::new();
     let toks = tokenize(src, &mut errors);
     let mut stack: Vec<(usize, Vec<Sexp>)> = Vec::new();
     let mut top = Vec::new();
+    // While skipping a too-deep list: how many of its lists are still open.
+    let mut skipping = 0usize;
     for tok in toks {
+        if skipping > 0 {
+            match tok {
+                Tok::Open(_) => skipping += 1,
+                Tok::Close(_) => skipping -= 1,
+                Tok::Name(..) => {}
+            }
+            continue;
+        }
         match tok {
+            Tok::Open(at) if stack.len() == MAX_DEPTH => {
+                errors.push(
+                    Diagnostic::at(src, Span::new(at, at + 1), "parentheses nested too deeply")
+                        .label(format!("level {} opens here", MAX_DEPTH + 1))
+                        .help(format!(
+                            "gsd reads at most {MAX_DEPTH} levels of nesting; this list is skipped"
+                        )),
+                );
+                skipping = 1;
+            }
             Tok::Open(at) => stack.push((at, Vec::new())),
             Tok::Close(at) => match stack.pop() {
                 Some((start, items)) => {
