@@ -5,7 +5,8 @@
 //! wide input, not deep input, and must not cost a stack frame per atom or variable.
 
 use super::formula::{LAtom, LTerm};
-use std::collections::{HashMap, HashSet};
+use std::cmp::Reverse;
+use std::collections::{BinaryHeap, HashMap, HashSet};
 
 /// One disjunct of a lifted precondition, ready to be joined against reachable facts.
 pub(super) struct Variant {
@@ -64,39 +65,65 @@ pub(super) fn enumerate(
 }
 
 /// Join order: first the atoms without variables (plain lookups), then greedily the atom with
-/// most already-bound variables, then fewest facts. A repeated atom is joined once.
+/// fewest unbound variables, then fewest facts. A repeated atom is joined once.
+///
+/// The greedy choice uses a heap with lazy updates: binding a variable only lowers the scores
+/// of the atoms that mention it, so a precondition of `n` atoms is ordered in `O(n log n)`,
+/// not `O(n²)`.
 fn join_order(v: &Variant, facts: &Facts) -> Vec<usize> {
     let mut seen = HashSet::new();
     let distinct: Vec<usize> = (0..v.pos.len())
         .filter(|&i| seen.insert(&v.pos[i]))
         .collect();
-    let has_var = |i: usize| v.pos[i].args.iter().any(|t| matches!(t, LTerm::Var(_)));
-    let mut order: Vec<usize> = distinct.iter().copied().filter(|&i| !has_var(i)).collect();
-    let mut left: Vec<usize> = distinct.into_iter().filter(|&i| has_var(i)).collect();
+    let vars_of = |i: usize| {
+        v.pos[i].args.iter().filter_map(|t| match t {
+            LTerm::Var(x) => Some(*x),
+            LTerm::Obj(_) => None,
+        })
+    };
+    let mut order: Vec<usize> = Vec::with_capacity(distinct.len());
+    let mut mentions: Vec<Vec<usize>> = vec![Vec::new(); v.var_objects.len()];
+    let mut lifted = Vec::new();
+    for &i in &distinct {
+        if vars_of(i).next().is_none() {
+            order.push(i);
+        } else {
+            for x in vars_of(i) {
+                mentions[x].push(i);
+            }
+            lifted.push(i);
+        }
+    }
     let mut bound = vec![false; v.var_objects.len()];
-    while !left.is_empty() {
-        let score = |i: usize| {
-            let a = &v.pos[i];
-            let unbound = a
-                .args
-                .iter()
-                .filter(|t| matches!(t, LTerm::Var(x) if !bound[*x]))
-                .count();
-            (unbound, facts.get(&a.predicate).map_or(0, Vec::len))
-        };
-        let mut best = 0;
-        for k in 1..left.len() {
-            if score(left[k]) < score(left[best]) {
-                best = k;
+    let mut placed = vec![false; v.pos.len()];
+    let score = |i: usize, bound: &[bool]| {
+        let unbound = vars_of(i).filter(|&x| !bound[x]).count();
+        (
+            unbound,
+            facts.get(&v.pos[i].predicate).map_or(0, Vec::len),
+            i,
+        )
+    };
+    let mut heap: BinaryHeap<Reverse<(usize, usize, usize)>> =
+        lifted.iter().map(|&i| Reverse(score(i, &bound))).collect();
+    while let Some(Reverse(entry)) = heap.pop() {
+        let i = entry.2;
+        // A stale entry: the atom was placed, or its score dropped and a fresher entry exists.
+        if placed[i] || score(i, &bound) != entry {
+            continue;
+        }
+        placed[i] = true;
+        order.push(i);
+        for x in vars_of(i) {
+            if !bound[x] {
+                bound[x] = true;
+                for &j in &mentions[x] {
+                    if !placed[j] {
+                        heap.push(Reverse(score(j, &bound)));
+                    }
+                }
             }
         }
-        let atom = left.swap_remove(best);
-        for t in &v.pos[atom].args {
-            if let LTerm::Var(x) = t {
-                bound[*x] = true;
-            }
-        }
-        order.push(atom);
     }
     order
 }

@@ -5,8 +5,10 @@
 //! delete relaxation, as Fast Downward's translator does). One grounding then serves every
 //! design: a modification only changes initial states.
 
+mod effect;
 mod formula;
 mod join;
+mod raw;
 pub mod task;
 pub mod universe;
 
@@ -15,9 +17,11 @@ pub use universe::Universe;
 
 use crate::diag::{Diagnostic, Diagnostics, Source};
 use crate::limits::{LimitHit, MemoryLimit, human_bytes, live_bytes, thousands};
-use crate::pddl::{CostValue, Domain, Effect, Problem};
-use formula::{Converter, LAtom, LTerm, Lit, Scope, dnf};
+use crate::pddl::{Domain, Problem};
+use effect::{EffectCtx, ground_atom, ground_effect};
+use formula::{Converter, LTerm, Lit, Scope, dnf};
 use join::{Facts, Variant, bind, enumerate};
+use raw::RawAction;
 use std::collections::{HashMap, HashSet};
 use std::sync::Arc;
 
@@ -132,175 +136,6 @@ fn lift_schemas<'a>(
         });
     }
     out
-}
-
-fn ground_atom(a: &LAtom, b: &[Option<u32>]) -> GroundAtom {
-    GroundAtom {
-        predicate: a.predicate,
-        args: a
-            .args
-            .iter()
-            .map(|&t| bind(t, b).unwrap_or(u32::MAX))
-            .collect(),
-    }
-}
-
-/// A ground effect literal under a conjunction of ground conditions.
-struct EffLit {
-    cond: Vec<(GroundAtom, bool)>,
-    atom: GroundAtom,
-    add: bool,
-}
-
-struct EffectCtx<'a> {
-    conv: &'a Converter<'a>,
-    cost_values: &'a HashMap<(String, Vec<u32>), i64>,
-    use_costs: bool,
-    memory: MemoryLimit,
-}
-
-/// Instantiate an action's effect under a binding: foralls expanded, conditions in DNF.
-fn ground_effect(
-    cx: &EffectCtx,
-    e: &Effect,
-    scope: &mut Scope,
-    cond: &[(GroundAtom, bool)],
-    out: &mut Vec<EffLit>,
-    cost: &mut u64,
-) -> Result<(), Diagnostic> {
-    let u = cx.conv.universe;
-    match e {
-        Effect::Add(a) | Effect::Delete(a) => {
-            let f = cx
-                .conv
-                .convert(&crate::pddl::Condition::Atom(a.clone()), true, scope)?;
-            if let formula::Formula::Lit(Lit::Atom(la, _)) = f {
-                let atom = ground_atom(&la, &[]);
-                out.push(EffLit {
-                    cond: cond.to_vec(),
-                    atom,
-                    add: matches!(e, Effect::Add(_)),
-                });
-            }
-        }
-        Effect::And(es, _) => {
-            for e in es {
-                ground_effect(cx, e, scope, cond, out, cost)?;
-            }
-        }
-        Effect::Forall(vars, body, _) => {
-            let domains: Vec<Vec<u32>> = vars.iter().map(|v| u.objects_of(&v.ty)).collect();
-            formula::for_each_assignment(&domains, &mut |objs| {
-                let n = scope.names.len();
-                for (v, &o) in vars.iter().zip(objs) {
-                    scope.names.push((v.name.name.clone(), LTerm::Obj(o)));
-                }
-                let r = ground_effect(cx, body, scope, cond, out, cost);
-                scope.names.truncate(n);
-                r?;
-                if out.len().is_multiple_of(MEMORY_CHECK_EVERY) && !cx.memory.allows(0) {
-                    return Err(memory_hit(
-                        cx.memory,
-                        format!(
-                            "after {} effects of one ground action",
-                            thousands(out.len() as u64)
-                        ),
-                    ));
-                }
-                Ok(true)
-            })?;
-        }
-        Effect::When(c, body, span) => {
-            let f = cx.conv.convert(c, true, scope)?;
-            let Some(disjuncts) = dnf(&f) else {
-                return Err(Diagnostic::at(
-                    &cx.conv.source,
-                    *span,
-                    "this condition has too many cases in disjunctive normal form",
-                ));
-            };
-            for conj in disjuncts {
-                let mut c2 = cond.to_vec();
-                let mut ok = true;
-                for lit in conj {
-                    match lit {
-                        Lit::Atom(a, p) => c2.push((ground_atom(&a, &[]), p)),
-                        Lit::Eq(x, y, p) => ok &= (bind(x, &[]) == bind(y, &[])) == p,
-                    }
-                }
-                if ok {
-                    ground_effect(cx, body, scope, &c2, out, cost)?;
-                }
-            }
-        }
-        Effect::IncreaseCost(v, span) => {
-            if !cond.is_empty() {
-                return Err(Diagnostic::at(
-                    &cx.conv.source,
-                    *span,
-                    "a cost inside `when` is not supported",
-                )
-                .label("conditional cost"));
-            }
-            if cx.use_costs {
-                let n = match v {
-                    CostValue::Number(n, _) => *n,
-                    CostValue::Function(f) => {
-                        let mut args = Vec::new();
-                        for t in &f.args {
-                            match cx.conv.term(t, scope)? {
-                                LTerm::Obj(o) => args.push(o),
-                                LTerm::Var(_) => {
-                                    return Err(Diagnostic::at(
-                                        &cx.conv.source,
-                                        f.span,
-                                        "unbound variable in a cost",
-                                    ));
-                                }
-                            }
-                        }
-                        match cx
-                            .cost_values
-                            .get(&(f.predicate.name.clone(), args.clone()))
-                        {
-                            Some(v) => *v,
-                            None => {
-                                let shown: Vec<&str> = args
-                                    .iter()
-                                    .map(|&o| u.symbols.objects[o as usize].as_str())
-                                    .collect();
-                                return Err(Diagnostic::at(
-                                    &cx.conv.source,
-                                    f.span,
-                                    format!(
-                                        "no value for `({} {})` in the problem's `:init`",
-                                        f.predicate.name,
-                                        shown.join(" ")
-                                    ),
-                                )
-                                .label("cost function undefined"));
-                            }
-                        }
-                    }
-                };
-                if n < 0 {
-                    return Err(
-                        Diagnostic::at(&cx.conv.source, *span, "negative action cost")
-                            .label("costs must be non-negative"),
-                    );
-                }
-                *cost = cost.checked_add(n as u64).ok_or_else(|| {
-                    Diagnostic::at(
-                        &cx.conv.source,
-                        *span,
-                        "the costs of this action add up to more than 2^64 - 1",
-                    )
-                    .label("cost overflows")
-                })?;
-            }
-        }
-    }
-    Ok(())
 }
 
 /// Ground both models within the default memory limit (three quarters of the machine's
@@ -562,107 +397,6 @@ pub fn ground_within(
         table,
         models: models_out,
     })
-}
-
-/// A ground action before the table fixes atom ids.
-struct RawAction {
-    name: String,
-    cost: u64,
-    pre_pos: Vec<GroundAtom>,
-    pre_neg: Vec<GroundAtom>,
-    effs: Vec<EffLit>,
-}
-
-impl RawAction {
-    /// Drop what can never hold: negative literals on unreachable atoms are true, effects
-    /// whose condition needs an unreachable atom never fire, deletes of unreachable atoms do
-    /// nothing.
-    fn into_action(
-        self,
-        reached: &HashSet<GroundAtom>,
-        id: &dyn Fn(&GroundAtom) -> AtomId,
-    ) -> Option<GroundAction> {
-        let ids = |v: &[GroundAtom]| -> Vec<AtomId> {
-            let mut out: Vec<AtomId> = v.iter().filter(|a| reached.contains(*a)).map(id).collect();
-            out.sort_unstable();
-            out.dedup();
-            out
-        };
-        if !self.pre_pos.iter().all(|a| reached.contains(a)) {
-            return None;
-        }
-        let pre_pos = ids(&self.pre_pos);
-        let pre_neg = ids(&self.pre_neg);
-        if pre_pos.iter().any(|a| pre_neg.contains(a)) {
-            return None;
-        }
-        let mut add = Vec::new();
-        let mut del = Vec::new();
-        let mut cond: Vec<CondEffect> = Vec::new();
-        for e in self.effs {
-            if !reached.contains(&e.atom) || !e.cond.iter().all(|(a, p)| !p || reached.contains(a))
-            {
-                continue;
-            }
-            let a = id(&e.atom);
-            if e.cond.is_empty() {
-                if e.add {
-                    add.push(a)
-                } else {
-                    del.push(a)
-                }
-                continue;
-            }
-            let mut pos: Vec<AtomId> = e.cond.iter().filter(|l| l.1).map(|l| id(&l.0)).collect();
-            let mut neg: Vec<AtomId> = e
-                .cond
-                .iter()
-                .filter(|l| !l.1 && reached.contains(&l.0))
-                .map(|l| id(&l.0))
-                .collect();
-            pos.sort_unstable();
-            pos.dedup();
-            neg.sort_unstable();
-            neg.dedup();
-            if pos.iter().any(|x| neg.contains(x)) {
-                continue;
-            }
-            match cond.iter_mut().find(|c| c.pos == pos && c.neg == neg) {
-                Some(c) => {
-                    if e.add {
-                        c.add.push(a)
-                    } else {
-                        c.del.push(a)
-                    }
-                }
-                None => cond.push(CondEffect {
-                    pos,
-                    neg,
-                    add: if e.add { vec![a] } else { vec![] },
-                    del: if e.add { vec![] } else { vec![a] },
-                }),
-            }
-        }
-        for v in [&mut add, &mut del] {
-            v.sort_unstable();
-            v.dedup();
-        }
-        for c in &mut cond {
-            c.add.sort_unstable();
-            c.add.dedup();
-            c.del.sort_unstable();
-            c.del.dedup();
-        }
-        Some(GroundAction {
-            name: self.name,
-            cost: self.cost,
-            pre_pos,
-            pre_neg,
-            add,
-            del,
-            cond,
-        })
-    }
 }
 
 fn goal_mismatch(

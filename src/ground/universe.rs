@@ -40,6 +40,16 @@ impl Universe {
         set.into_iter().collect()
     }
 
+    /// Whether an object has one of the types of `ty`: a binary search per alternative, not
+    /// a copy of the type's objects (an `:init` of many atoms over many objects stays fast).
+    fn has_type(&self, o: u32, ty: &TypeRef) -> bool {
+        ty.alternatives.iter().any(|t| {
+            self.type_objects
+                .get(&t.name)
+                .is_some_and(|objs| objs.binary_search(&o).is_ok())
+        })
+    }
+
     pub fn build(models: [(&Domain, &Problem); 2]) -> Result<Universe, Diagnostics> {
         let mut errs = Diagnostics::default();
         // Types: parent links from both domains.
@@ -203,7 +213,7 @@ impl Universe {
             match self.object(&n.name) {
                 Some(o) => {
                     let ty = &self.param_types[pid as usize][args.len()];
-                    if self.objects_of(ty).binary_search(&o).is_err() {
+                    if !self.has_type(o, ty) {
                         let want: Vec<&str> =
                             ty.alternatives.iter().map(|t| t.name.as_str()).collect();
                         return Err(Diagnostic::at(
