@@ -50,18 +50,20 @@ fn nested(head: &str, depth: usize, inner: &str) -> String {
 #[test]
 fn two_hundred_thousand_parentheses_are_an_error_not_an_abort() {
     let text = format!("{}{}", "(".repeat(200_000), ")".repeat(200_000));
-    // Level 257 is the 257th `(`, at column 257 of line 1.
+    // The first level past the limit is opened by the `(` at column MAX_DEPTH + 1.
+    let column = gsd::pddl::sexp::MAX_DEPTH + 1;
     plan(&text, &problem("(p)"))
         .code(2)
         .stderr(predicate::str::contains("parentheses nested too deeply"))
-        .stderr(predicate::str::contains("d.pddl:1:257"));
+        .stderr(predicate::str::contains(format!("d.pddl:1:{column}")));
 }
 
 #[test]
-fn a_goal_nine_thousand_deep_is_an_error_at_level_257() {
-    // `(define` is level 1, `(:goal` level 2, so the 255th `(and ` is level 257. Each
-    // `(and ` is 5 bytes; columns are 1-based.
-    let column = PROBLEM_HEAD.len() + 254 * 5 + 1;
+fn a_goal_nine_thousand_deep_is_an_error_one_level_past_the_limit() {
+    // `(define` is level 1, `(:goal` level 2, so the (MAX_DEPTH - 1)th `(and ` is level
+    // MAX_DEPTH + 1, after MAX_DEPTH - 2 others. Each `(and ` is 5 bytes; columns are 1-based.
+    let max = gsd::pddl::sexp::MAX_DEPTH;
+    let column = PROBLEM_HEAD.len() + (max - 2) * 5 + 1;
     plan(DOMAIN, &problem(&nested("and", 9_000, "(p)")))
         .code(2)
         .stderr(predicate::str::contains("parentheses nested too deeply"))

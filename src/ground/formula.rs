@@ -124,10 +124,12 @@ impl Converter<'_> {
             )),
             Condition::Not(inner, _) => self.convert(inner, !positive, scope)?,
             Condition::And(cs, _) | Condition::Or(cs, _) => {
-                let parts = cs
-                    .iter()
-                    .map(|c| self.convert(c, positive, scope))
-                    .collect::<Result<Vec<_>, _>>()?;
+                // A plain loop: in unoptimised builds an iterator chain costs a dozen stack
+                // frames per nesting level.
+                let mut parts = Vec::with_capacity(cs.len());
+                for c in cs {
+                    parts.push(self.convert(c, positive, scope)?);
+                }
                 let conj = matches!(c, Condition::And(..)) == positive;
                 if conj {
                     Formula::And(parts)
@@ -135,10 +137,18 @@ impl Converter<'_> {
                     Formula::Or(parts)
                 }
             }
-            Condition::Imply(a, b, span) => {
-                let rewritten =
-                    Condition::Or(vec![Condition::Not(a.clone(), *span), (**b).clone()], *span);
-                self.convert(&rewritten, positive, scope)?
+            Condition::Imply(a, b, _) => {
+                // `a → b` is `¬a ∨ b`, converted in place: rewriting it into a new tree
+                // would copy both sides at every level of a nested `imply`.
+                let parts = vec![
+                    self.convert(a, !positive, scope)?,
+                    self.convert(b, positive, scope)?,
+                ];
+                if positive {
+                    Formula::Or(parts)
+                } else {
+                    Formula::And(parts)
+                }
             }
             Condition::Exists(vars, body, span) | Condition::Forall(vars, body, span) => {
                 let existential = matches!(c, Condition::Exists(..)) == positive;

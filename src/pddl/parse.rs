@@ -254,7 +254,15 @@ impl<'a> Parser<'a> {
     }
 
     fn conditions(&mut self, items: &[Sexp]) -> Vec<Condition> {
-        items.iter().filter_map(|c| self.condition(c)).collect()
+        // A plain loop: in unoptimised builds an iterator chain costs several stack frames
+        // per nesting level.
+        let mut out = Vec::with_capacity(items.len());
+        for c in items {
+            if let Some(c) = self.condition(c) {
+                out.push(c);
+            }
+        }
+        out
     }
 
     fn effect(&mut self, s: &Sexp) -> Option<Effect> {

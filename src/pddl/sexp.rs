@@ -105,8 +105,10 @@ fn tokenize(src: &Arc<Source>, errors: &mut Vec<Diagnostic>) -> Vec<Tok> {
 
 /// The deepest nesting of parentheses read. Every later walk over a formula (parsing,
 /// checking, normal forms, grounding, dropping the tree) recurses once per level, so this
-/// bound is what keeps them within a thread's stack; real PDDL nests a few dozen levels.
-pub const MAX_DEPTH: usize = 256;
+/// bound is what keeps them within a thread's stack: at this depth an unoptimised build
+/// needs about 1 MiB of stack, within the 2 MiB of a spawned thread such as the explorer's
+/// reload thread. Real PDDL nests a few dozen levels.
+pub const MAX_DEPTH: usize = 128;
 
 /// Read every top-level expression of a file. Unbalanced parentheses are reported and the
 /// reader recovers, so one stray `)` does not hide the rest of the file's errors. A list
