@@ -324,3 +324,85 @@ fn grounding_past_the_memory_limit_is_a_resource_limit() {
     // It stopped near the limit, not after building everything.
     assert!(gsd::limits::peak_bytes() < (memory.bytes + (64 << 20)) as usize);
 }
+
+// ---------------------------------------------------------------------------------------
+// Bounded fuzzing with deep and wide shapes, not only mutated samples: any nesting of the
+// connectives, to any depth around the limit, in a goal, a precondition or an effect, parses
+// and grounds to an answer or an error, never a panic or an overflow (on the test thread's
+// 2 MiB stack, like the explorer's reload thread).
+
+mod shapes {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Wrap `inner` in the condition connectives listed, innermost first.
+    fn condition(ops: &[u8], inner: &str) -> String {
+        ops.iter().fold(inner.to_string(), |f, op| match op % 7 {
+            0 => format!("(and {f})"),
+            1 => format!("(or (q) {f})"),
+            2 => format!("(not {f})"),
+            3 => format!("(imply (q) {f})"),
+            4 => format!("(exists (?e) {f})"),
+            5 => format!("(forall (?f) {f})"),
+            _ => format!("(and (q) {f} (p))"),
+        })
+    }
+
+    fn effect(ops: &[u8]) -> String {
+        ops.iter().fold("(p)".to_string(), |e, op| match op % 3 {
+            0 => format!("(and {e} (not (q)))"),
+            1 => format!("(when (q) {e})"),
+            _ => format!("(forall (?w) {e})"),
+        })
+    }
+
+    fn run(domain: String, problem: String) -> Result<usize, String> {
+        let d =
+            gsd::pddl::parse_domain(&Source::new("d.pddl", domain)).map_err(|e| e.to_string())?;
+        let p =
+            gsd::pddl::parse_problem(&Source::new("p.pddl", problem)).map_err(|e| e.to_string())?;
+        // Nested `forall` effects multiply: the memory limit, not the machine, stops them.
+        let models = [(&d, &p), (&d, &p)];
+        let u = gsd::ground::Universe::build(models).map_err(|e| e.to_string())?;
+        let memory = MemoryLimit {
+            bytes: gsd::limits::live_bytes() as u64 + (256 << 20),
+        };
+        let g = gsd::ground::ground_within(u, models, &[], memory).map_err(|e| e.to_string())?;
+        Ok(g.model(gsd::ground::Side::Robot).actions.len())
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+
+        #[test]
+        fn any_nesting_is_an_answer_or_an_error(
+            ops in prop::collection::vec(any::<u8>(), 0..150),
+            wide in 0usize..100,
+            place in 0u8..3,
+        ) {
+            let max = gsd::pddl::sexp::MAX_DEPTH;
+            let wide_and = format!("(and {})", "(q) ".repeat(wide));
+            let (domain, problem, depth) = match place {
+                0 => {
+                    let goal = condition(&ops, &wide_and);
+                    (DOMAIN.to_string(), super::problem(&goal), ops.len() + 3)
+                }
+                1 => {
+                    let pre = condition(&ops, &wide_and);
+                    let d = DOMAIN.replace(":precondition (q)", &format!(":precondition {pre}"));
+                    (d, super::problem("(p)"), ops.len() + 3)
+                }
+                _ => {
+                    let d = DOMAIN.replace(":effect (p)", &format!(":effect {}", effect(&ops)));
+                    (d, super::problem("(p)"), ops.len() + 3)
+                }
+            };
+            let problem = problem.replace("(:init", "(:objects o1 o2) (:init");
+            match run(domain, problem) {
+                Ok(_) => prop_assert!(depth <= max),
+                Err(e) if depth > max => prop_assert!(e.contains("nested too deeply"), "{e}"),
+                Err(_) => {}
+            }
+        }
+    }
+}

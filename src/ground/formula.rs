@@ -7,6 +7,7 @@
 use super::universe::Universe;
 use crate::diag::{Diagnostic, Source, Span};
 use crate::pddl::{Condition, Term, Typed};
+use std::cell::Cell;
 use std::sync::Arc;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -69,12 +70,53 @@ impl Scope {
 /// The most disjuncts a condition may expand to before we refuse it.
 pub const MAX_DISJUNCTS: usize = 4096;
 
+/// The most literals one condition may expand to, counting each copy a quantifier makes, and
+/// the most literals its disjunctive normal form may hold in all. Nested quantifiers multiply:
+/// ten `forall` over two objects each make 1,024 copies of their body.
+pub const MAX_LITERALS: usize = 1 << 20;
+
 pub struct Converter<'u> {
     pub universe: &'u Universe,
     pub source: Arc<Source>,
+    /// Literals made by the conversion under way, against [`MAX_LITERALS`].
+    literals: Cell<usize>,
 }
 
-impl Converter<'_> {
+impl<'u> Converter<'u> {
+    pub fn new(universe: &'u Universe, source: Arc<Source>) -> Self {
+        Converter {
+            universe,
+            source,
+            literals: Cell::new(0),
+        }
+    }
+
+    /// One more literal made; an error at `span` past [`MAX_LITERALS`].
+    fn count_literal(&self, span: Span) -> Result<(), Diagnostic> {
+        let n = self.literals.get() + 1;
+        self.literals.set(n);
+        if n > MAX_LITERALS {
+            return Err(Diagnostic::at(
+                &self.source,
+                span,
+                format!("this condition expands to more than {MAX_LITERALS} literals"),
+            )
+            .label("the quantifiers around it copy it too often"));
+        }
+        Ok(())
+    }
+
+    /// Negation normal form of one condition, its quantifiers expanded.
+    pub fn convert(
+        &self,
+        c: &Condition,
+        positive: bool,
+        scope: &mut Scope,
+    ) -> Result<Formula, Diagnostic> {
+        self.literals.set(0);
+        self.convert_in(c, positive, scope)
+    }
+
     pub fn term(&self, t: &Term, scope: &Scope) -> Result<LTerm, Diagnostic> {
         match t {
             Term::Var(n) => scope.lookup(&n.name).ok_or_else(|| {
@@ -95,7 +137,7 @@ impl Converter<'_> {
         }
     }
 
-    pub fn convert(
+    fn convert_in(
         &self,
         c: &Condition,
         positive: bool,
@@ -103,6 +145,7 @@ impl Converter<'_> {
     ) -> Result<Formula, Diagnostic> {
         Ok(match c {
             Condition::Atom(a) => {
+                self.count_literal(a.span)?;
                 let predicate = self.universe.predicate(&a.predicate.name).ok_or_else(|| {
                     Diagnostic::at(
                         &self.source,
@@ -117,18 +160,21 @@ impl Converter<'_> {
                     .collect::<Result<_, _>>()?;
                 Formula::Lit(Lit::Atom(LAtom { predicate, args }, positive))
             }
-            Condition::Equal(a, b, _) => Formula::Lit(Lit::Eq(
-                self.term(a, scope)?,
+            Condition::Equal(a, b, span) => Formula::Lit(Lit::Eq(
+                {
+                    self.count_literal(*span)?;
+                    self.term(a, scope)?
+                },
                 self.term(b, scope)?,
                 positive,
             )),
-            Condition::Not(inner, _) => self.convert(inner, !positive, scope)?,
+            Condition::Not(inner, _) => self.convert_in(inner, !positive, scope)?,
             Condition::And(cs, _) | Condition::Or(cs, _) => {
                 // A plain loop: in unoptimised builds an iterator chain costs a dozen stack
                 // frames per nesting level.
                 let mut parts = Vec::with_capacity(cs.len());
                 for c in cs {
-                    parts.push(self.convert(c, positive, scope)?);
+                    parts.push(self.convert_in(c, positive, scope)?);
                 }
                 let conj = matches!(c, Condition::And(..)) == positive;
                 if conj {
@@ -141,8 +187,8 @@ impl Converter<'_> {
                 // `a → b` is `¬a ∨ b`, converted in place: rewriting it into a new tree
                 // would copy both sides at every level of a nested `imply`.
                 let parts = vec![
-                    self.convert(a, !positive, scope)?,
-                    self.convert(b, positive, scope)?,
+                    self.convert_in(a, !positive, scope)?,
+                    self.convert_in(b, positive, scope)?,
                 ];
                 if positive {
                     Formula::Or(parts)
@@ -160,7 +206,7 @@ impl Converter<'_> {
                             .push((v.name.name.clone(), LTerm::Var(scope.var_types.len())));
                         scope.var_types.push(self.universe.objects_of(&v.ty));
                     }
-                    let f = self.convert(body, positive, scope)?;
+                    let f = self.convert_in(body, positive, scope)?;
                     scope.names.truncate(n);
                     f
                 } else {
@@ -195,7 +241,7 @@ impl Converter<'_> {
             for (v, &o) in vars.iter().zip(objs) {
                 scope.names.push((v.name.name.clone(), LTerm::Obj(o)));
             }
-            let f = self.convert(body, positive, scope);
+            let f = self.convert_in(body, positive, scope);
             scope.names.truncate(n);
             out.push(f?);
             if out.len() > MAX_DISJUNCTS {
@@ -246,13 +292,25 @@ pub fn for_each_assignment<E>(
 /// Disjunctive normal form: a list of conjunctions of literals. `None` when it grows past
 /// [`MAX_DISJUNCTS`].
 pub fn dnf(f: &Formula) -> Option<Vec<Vec<Lit>>> {
+    let d = dnf_in(f)?;
+    (literals(&d) <= MAX_LITERALS).then_some(d)
+}
+
+fn literals(d: &[Vec<Lit>]) -> usize {
+    d.iter().map(Vec::len).sum()
+}
+
+fn dnf_in(f: &Formula) -> Option<Vec<Vec<Lit>>> {
     match f {
         Formula::Lit(l) => Some(vec![vec![l.clone()]]),
         Formula::Or(parts) => {
             let mut out = Vec::new();
+            let mut size = 0usize;
             for p in parts {
-                out.extend(dnf(p)?);
-                if out.len() > MAX_DISJUNCTS {
+                let d = dnf_in(p)?;
+                size += literals(&d);
+                out.extend(d);
+                if out.len() > MAX_DISJUNCTS || size > MAX_LITERALS {
                     return None;
                 }
             }
@@ -260,9 +318,15 @@ pub fn dnf(f: &Formula) -> Option<Vec<Vec<Lit>>> {
         }
         Formula::And(parts) => {
             let mut acc: Vec<Vec<Lit>> = vec![Vec::new()];
+            let mut size = 0usize;
             for p in parts {
-                let d = dnf(p)?;
-                if acc.len() * d.len() > MAX_DISJUNCTS {
+                let d = dnf_in(p)?;
+                let d_size = literals(&d);
+                // Every case of `acc` meets every case of `d`.
+                size = size
+                    .saturating_mul(d.len())
+                    .saturating_add(acc.len().saturating_mul(d_size));
+                if acc.len() * d.len() > MAX_DISJUNCTS || size > MAX_LITERALS {
                     return None;
                 }
                 if let [only] = d.as_slice() {

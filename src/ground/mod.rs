@@ -73,10 +73,7 @@ fn lift_schemas<'a>(
     d: &'a Domain,
     errs: &mut Diagnostics,
 ) -> Vec<Schema<'a>> {
-    let conv = Converter {
-        universe: u,
-        source: d.source.clone(),
-    };
+    let conv = Converter::new(u, d.source.clone());
     let mut out = Vec::new();
     for a in &d.actions {
         let mut scope = Scope::new(&a.params, u, true);
@@ -197,10 +194,7 @@ pub fn ground_within(
     // Goals, each in DNF over ground atoms.
     let mut goals: [Vec<Vec<(GroundAtom, bool)>>; 2] = Default::default();
     for (i, (_, p)) in models.iter().enumerate() {
-        let conv = Converter {
-            universe: u,
-            source: p.source.clone(),
-        };
+        let conv = Converter::new(u, p.source.clone());
         let mut scope = Scope::new(&[], u, false);
         let Some(g) = &p.goal else { continue };
         match conv.convert(g, true, &mut scope).map(|f| dnf(&f)) {
@@ -274,10 +268,7 @@ pub fn ground_within(
         raw = Default::default();
         for s in &schemas {
             let side = s.side.index();
-            let conv = Converter {
-                universe: u,
-                source: s.source.clone(),
-            };
+            let conv = Converter::new(u, s.source.clone());
             let cx = EffectCtx {
                 conv: &conv,
                 cost_values: &cost_values[side],
