@@ -5,7 +5,10 @@
 //! delete relaxation, as Fast Downward's translator does). One grounding then serves every
 //! design: a modification only changes initial states.
 
+mod effect;
 mod formula;
+mod join;
+mod raw;
 pub mod task;
 pub mod universe;
 
@@ -13,8 +16,12 @@ pub use task::*;
 pub use universe::Universe;
 
 use crate::diag::{Diagnostic, Diagnostics, Source};
-use crate::pddl::{CostValue, Domain, Effect, Problem};
-use formula::{Converter, LAtom, LTerm, Lit, Scope, dnf};
+use crate::limits::{LimitHit, MemoryLimit, human_bytes, live_bytes, thousands};
+use crate::pddl::{Domain, Problem};
+use effect::{EffectCtx, ground_atom, ground_effect};
+use formula::{Converter, LTerm, Lit, Scope, dnf};
+use join::{Facts, Variant, bind, enumerate};
+use raw::RawAction;
 use std::collections::{HashMap, HashSet};
 use std::sync::Arc;
 
@@ -53,16 +60,6 @@ impl Grounding {
     }
 }
 
-/// One disjunct of a lifted precondition, ready to be joined against reachable facts.
-struct Variant {
-    var_objects: Vec<Vec<u32>>,
-    /// Variables that must be bound (the named parameters and existential variables used).
-    needed: Vec<usize>,
-    pos: Vec<LAtom>,
-    neg: Vec<LAtom>,
-    eqs: Vec<(LTerm, LTerm, bool)>,
-}
-
 struct Schema<'a> {
     side: Side,
     variants: Vec<Variant>,
@@ -70,18 +67,13 @@ struct Schema<'a> {
     source: Arc<Source>,
 }
 
-type Facts = HashMap<u32, Vec<Vec<u32>>>;
-
 fn lift_schemas<'a>(
     u: &Universe,
     side: Side,
     d: &'a Domain,
     errs: &mut Diagnostics,
 ) -> Vec<Schema<'a>> {
-    let conv = Converter {
-        universe: u,
-        source: d.source.clone(),
-    };
+    let conv = Converter::new(u, d.source.clone());
     let mut out = Vec::new();
     for a in &d.actions {
         let mut scope = Scope::new(&a.params, u, true);
@@ -108,32 +100,20 @@ fn lift_schemas<'a>(
                 neg: Vec::new(),
                 eqs: Vec::new(),
             };
+            let mut is_needed = vec![false; v.var_objects.len()];
+            for &i in &v.needed {
+                is_needed[i] = true;
+            }
             for lit in conj {
-                let vars: Vec<usize> = match &lit {
-                    Lit::Atom(at, _) => at
-                        .args
-                        .iter()
-                        .filter_map(|t| {
-                            if let LTerm::Var(i) = t {
-                                Some(*i)
-                            } else {
-                                None
-                            }
-                        })
-                        .collect(),
-                    Lit::Eq(a, b, _) => [a, b]
-                        .iter()
-                        .filter_map(|t| {
-                            if let LTerm::Var(i) = t {
-                                Some(*i)
-                            } else {
-                                None
-                            }
-                        })
-                        .collect(),
+                let terms: &[LTerm] = match &lit {
+                    Lit::Atom(at, _) => &at.args,
+                    Lit::Eq(a, b, _) => &[*a, *b],
                 };
-                for i in vars {
-                    if !v.needed.contains(&i) {
+                for t in terms {
+                    if let LTerm::Var(i) = *t
+                        && !is_needed[i]
+                    {
+                        is_needed[i] = true;
                         v.needed.push(i);
                     }
                 }
@@ -155,314 +135,46 @@ fn lift_schemas<'a>(
     out
 }
 
-fn bind(t: LTerm, b: &[Option<u32>]) -> Option<u32> {
-    match t {
-        LTerm::Obj(o) => Some(o),
-        LTerm::Var(i) => b[i],
-    }
-}
-
-/// Every binding of the variant's variables that satisfies its positive atoms in `facts`,
-/// its equalities and the parameters' types.
-fn enumerate(v: &Variant, facts: &Facts, nobjects: usize, out: &mut dyn FnMut(&[Option<u32>])) {
-    let allowed: Vec<Vec<bool>> = v
-        .var_objects
-        .iter()
-        .map(|objs| {
-            let mut m = vec![false; nobjects];
-            for &o in objs {
-                m[o as usize] = true;
-            }
-            m
-        })
-        .collect();
-    // Join order: greedily the atom with most already-bound variables, then fewest facts.
-    let mut order: Vec<usize> = Vec::new();
-    let mut bound = vec![false; v.var_objects.len()];
-    let mut left: Vec<usize> = (0..v.pos.len()).collect();
-    while !left.is_empty() {
-        let score = |i: &usize| {
-            let a = &v.pos[*i];
-            let unbound = a
-                .args
-                .iter()
-                .filter(|t| matches!(t, LTerm::Var(x) if !bound[*x]))
-                .count();
-            let n = facts.get(&a.predicate).map_or(0, Vec::len);
-            (unbound, n)
-        };
-        let (k, &best) = left
-            .iter()
-            .enumerate()
-            .min_by_key(|(_, i)| score(i))
-            .expect("non-empty");
-        left.remove(k);
-        for t in &v.pos[best].args {
-            if let LTerm::Var(x) = t {
-                bound[*x] = true;
-            }
-        }
-        order.push(best);
-    }
-    let mut binding = vec![None; v.var_objects.len()];
-    join(v, &order, 0, facts, &allowed, &mut binding, out);
-}
-
-fn join(
-    v: &Variant,
-    order: &[usize],
-    k: usize,
-    facts: &Facts,
-    allowed: &[Vec<bool>],
-    b: &mut Vec<Option<u32>>,
-    out: &mut dyn FnMut(&[Option<u32>]),
-) {
-    if k == order.len() {
-        free_vars(v, 0, allowed, b, out);
-        return;
-    }
-    let atom = &v.pos[order[k]];
-    let Some(fs) = facts.get(&atom.predicate) else {
-        return;
-    };
-    'facts: for f in fs {
-        let mut newly = Vec::new();
-        for (t, &o) in atom.args.iter().zip(f) {
-            match *t {
-                LTerm::Obj(c) if c != o => {
-                    for i in newly.drain(..) {
-                        b[i] = None;
-                    }
-                    continue 'facts;
-                }
-                LTerm::Obj(_) => {}
-                LTerm::Var(i) => match b[i] {
-                    Some(x) if x != o => {
-                        for j in newly.drain(..) {
-                            b[j] = None;
-                        }
-                        continue 'facts;
-                    }
-                    Some(_) => {}
-                    None => {
-                        if !allowed[i][o as usize] {
-                            for j in newly.drain(..) {
-                                b[j] = None;
-                            }
-                            continue 'facts;
-                        }
-                        b[i] = Some(o);
-                        newly.push(i);
-                    }
-                },
-            }
-        }
-        join(v, order, k + 1, facts, allowed, b, out);
-        for i in newly {
-            b[i] = None;
-        }
-    }
-}
-
-fn free_vars(
-    v: &Variant,
-    k: usize,
-    allowed: &[Vec<bool>],
-    b: &mut Vec<Option<u32>>,
-    out: &mut dyn FnMut(&[Option<u32>]),
-) {
-    let Some(&var) = v.needed.iter().skip(k).find(|&&i| b[i].is_none()) else {
-        let eq_ok = v
-            .eqs
-            .iter()
-            .all(|&(x, y, p)| (bind(x, b) == bind(y, b)) == p);
-        if eq_ok {
-            out(b);
-        }
-        return;
-    };
-    for &o in &v.var_objects[var] {
-        if allowed[var][o as usize] {
-            b[var] = Some(o);
-            free_vars(v, k, allowed, b, out);
-        }
-    }
-    b[var] = None;
-}
-
-fn ground_atom(a: &LAtom, b: &[Option<u32>]) -> GroundAtom {
-    GroundAtom {
-        predicate: a.predicate,
-        args: a
-            .args
-            .iter()
-            .map(|&t| bind(t, b).unwrap_or(u32::MAX))
-            .collect(),
-    }
-}
-
-/// A ground effect literal under a conjunction of ground conditions.
-struct EffLit {
-    cond: Vec<(GroundAtom, bool)>,
-    atom: GroundAtom,
-    add: bool,
-}
-
-struct EffectCtx<'a> {
-    conv: &'a Converter<'a>,
-    cost_values: &'a HashMap<(String, Vec<u32>), i64>,
-    use_costs: bool,
-}
-
-/// Instantiate an action's effect under a binding: foralls expanded, conditions in DNF.
-fn ground_effect(
-    cx: &EffectCtx,
-    e: &Effect,
-    scope: &mut Scope,
-    cond: &[(GroundAtom, bool)],
-    out: &mut Vec<EffLit>,
-    cost: &mut u64,
-) -> Result<(), Diagnostic> {
-    let u = cx.conv.universe;
-    match e {
-        Effect::Add(a) | Effect::Delete(a) => {
-            let f = cx
-                .conv
-                .convert(&crate::pddl::Condition::Atom(a.clone()), true, scope)?;
-            if let formula::Formula::Lit(Lit::Atom(la, _)) = f {
-                let atom = ground_atom(&la, &[]);
-                out.push(EffLit {
-                    cond: cond.to_vec(),
-                    atom,
-                    add: matches!(e, Effect::Add(_)),
-                });
-            }
-        }
-        Effect::And(es, _) => {
-            for e in es {
-                ground_effect(cx, e, scope, cond, out, cost)?;
-            }
-        }
-        Effect::Forall(vars, body, _) => {
-            #[allow(clippy::too_many_arguments)]
-            fn rec(
-                cx: &EffectCtx,
-                vars: &[crate::pddl::Typed],
-                i: usize,
-                body: &Effect,
-                scope: &mut Scope,
-                cond: &[(GroundAtom, bool)],
-                out: &mut Vec<EffLit>,
-                cost: &mut u64,
-            ) -> Result<(), Diagnostic> {
-                if i == vars.len() {
-                    return ground_effect(cx, body, scope, cond, out, cost);
-                }
-                for o in cx.conv.universe.objects_of(&vars[i].ty) {
-                    scope.names.push((vars[i].name.name.clone(), LTerm::Obj(o)));
-                    let r = rec(cx, vars, i + 1, body, scope, cond, out, cost);
-                    scope.names.pop();
-                    r?;
-                }
-                Ok(())
-            }
-            rec(cx, vars, 0, body, scope, cond, out, cost)?;
-        }
-        Effect::When(c, body, span) => {
-            let f = cx.conv.convert(c, true, scope)?;
-            let Some(disjuncts) = dnf(&f) else {
-                return Err(Diagnostic::at(
-                    &cx.conv.source,
-                    *span,
-                    "this condition has too many cases in disjunctive normal form",
-                ));
-            };
-            for conj in disjuncts {
-                let mut c2 = cond.to_vec();
-                let mut ok = true;
-                for lit in conj {
-                    match lit {
-                        Lit::Atom(a, p) => c2.push((ground_atom(&a, &[]), p)),
-                        Lit::Eq(x, y, p) => ok &= (bind(x, &[]) == bind(y, &[])) == p,
-                    }
-                }
-                if ok {
-                    ground_effect(cx, body, scope, &c2, out, cost)?;
-                }
-            }
-        }
-        Effect::IncreaseCost(v, span) => {
-            if !cond.is_empty() {
-                return Err(Diagnostic::at(
-                    &cx.conv.source,
-                    *span,
-                    "a cost inside `when` is not supported",
-                )
-                .label("conditional cost"));
-            }
-            if cx.use_costs {
-                let n = match v {
-                    CostValue::Number(n, _) => *n,
-                    CostValue::Function(f) => {
-                        let mut args = Vec::new();
-                        for t in &f.args {
-                            match cx.conv.term(t, scope)? {
-                                LTerm::Obj(o) => args.push(o),
-                                LTerm::Var(_) => {
-                                    return Err(Diagnostic::at(
-                                        &cx.conv.source,
-                                        f.span,
-                                        "unbound variable in a cost",
-                                    ));
-                                }
-                            }
-                        }
-                        match cx
-                            .cost_values
-                            .get(&(f.predicate.name.clone(), args.clone()))
-                        {
-                            Some(v) => *v,
-                            None => {
-                                let shown: Vec<&str> = args
-                                    .iter()
-                                    .map(|&o| u.symbols.objects[o as usize].as_str())
-                                    .collect();
-                                return Err(Diagnostic::at(
-                                    &cx.conv.source,
-                                    f.span,
-                                    format!(
-                                        "no value for `({} {})` in the problem's `:init`",
-                                        f.predicate.name,
-                                        shown.join(" ")
-                                    ),
-                                )
-                                .label("cost function undefined"));
-                            }
-                        }
-                    }
-                };
-                if n < 0 {
-                    return Err(
-                        Diagnostic::at(&cx.conv.source, *span, "negative action cost")
-                            .label("costs must be non-negative"),
-                    );
-                }
-                *cost += n as u64;
-            }
-        }
-    }
-    Ok(())
-}
-
-/// The most ground actions (both models together) a grounding may produce.
-pub const MAX_GROUND_ACTIONS: usize = 2_000_000;
-
-/// Ground both models. `extra` are atoms that a modification may add: they seed the
-/// reachability like initial atoms.
+/// Ground both models within the default memory limit (three quarters of the machine's
+/// memory, see [`MemoryLimit::machine_default`]). `extra` are atoms that a modification may
+/// add: they seed the reachability like initial atoms.
 pub fn ground(
     universe: Universe,
     models: [(&Domain, &Problem); 2],
     extra: &[GroundAtom],
+) -> Result<Grounding, Diagnostics> {
+    ground_within(universe, models, extra, MemoryLimit::machine_default())
+}
+
+/// How many new bindings or ground actions between two looks at the live heap.
+const MEMORY_CHECK_EVERY: usize = 4096;
+
+/// The limit met while grounding (exit 3): the live heap, and how far grounding got.
+fn memory_hit(memory: MemoryLimit, progress: String) -> Diagnostic {
+    Diagnostic::limit(LimitHit {
+        resource: "memory",
+        reached: format!(
+            "{} in use while grounding, {progress}",
+            human_bytes(live_bytes() as u64),
+        ),
+        flag: format!("--max-memory (now {memory})"),
+    })
+}
+
+fn actions_built(raw: &[Vec<RawAction>; 2]) -> String {
+    format!(
+        "after {} ground actions",
+        thousands((raw[0].len() + raw[1].len()) as u64)
+    )
+}
+
+/// [`ground`] with a memory limit: grounding stops with a resource-limit diagnostic (exit 3)
+/// when the live heap passes `memory`.
+pub fn ground_within(
+    universe: Universe,
+    models: [(&Domain, &Problem); 2],
+    extra: &[GroundAtom],
+    memory: MemoryLimit,
 ) -> Result<Grounding, Diagnostics> {
     let u = &universe;
     let mut errs = Diagnostics::default();
@@ -482,10 +194,7 @@ pub fn ground(
     // Goals, each in DNF over ground atoms.
     let mut goals: [Vec<Vec<(GroundAtom, bool)>>; 2] = Default::default();
     for (i, (_, p)) in models.iter().enumerate() {
-        let conv = Converter {
-            universe: u,
-            source: p.source.clone(),
-        };
+        let conv = Converter::new(u, p.source.clone());
         let mut scope = Scope::new(&[], u, false);
         let Some(g) = &p.goal else { continue };
         match conv.convert(g, true, &mut scope).map(|f| dnf(&f)) {
@@ -559,35 +268,23 @@ pub fn ground(
         raw = Default::default();
         for s in &schemas {
             let side = s.side.index();
-            let conv = Converter {
-                universe: u,
-                source: s.source.clone(),
-            };
+            let conv = Converter::new(u, s.source.clone());
             let cx = EffectCtx {
                 conv: &conv,
                 cost_values: &cost_values[side],
                 use_costs: models[side].1.metric_minimize_total_cost,
+                memory,
             };
             for v in &s.variants {
-                let mut bindings = Vec::new();
-                let room = MAX_GROUND_ACTIONS.saturating_sub(raw[0].len() + raw[1].len());
+                let mut bindings: Vec<Vec<Option<u32>>> = Vec::new();
+                let mut over = false;
                 enumerate(v, &facts, nobj, &mut |b| {
-                    if bindings.len() <= room {
-                        bindings.push(b.to_vec())
-                    }
+                    bindings.push(b.to_vec());
+                    over = bindings.len().is_multiple_of(MEMORY_CHECK_EVERY) && !memory.allows(0);
+                    !over
                 });
-                if bindings.len() > room {
-                    errs.push(
-                        Diagnostic::at(
-                            &s.source,
-                            s.action.name.span,
-                            format!(
-                                "grounding gives more than {MAX_GROUND_ACTIONS} ground actions"
-                            ),
-                        )
-                        .label("this action's instances pass the cap")
-                        .help("the problem is too large to ground here; give fewer objects"),
-                    );
+                if over {
+                    errs.push(memory_hit(memory, actions_built(&raw)));
                     return Err(errs);
                 }
                 for b in bindings {
@@ -618,6 +315,10 @@ pub fn ground(
                     }
                     let pre_pos = v.pos.iter().map(|a| ground_atom(a, &b)).collect();
                     let pre_neg = v.neg.iter().map(|a| ground_atom(a, &b)).collect();
+                    if raw[side].len().is_multiple_of(MEMORY_CHECK_EVERY) && !memory.allows(0) {
+                        errs.push(memory_hit(memory, actions_built(&raw)));
+                        return Err(errs);
+                    }
                     raw[side].push(RawAction {
                         name,
                         cost,
@@ -687,107 +388,6 @@ pub fn ground(
         table,
         models: models_out,
     })
-}
-
-/// A ground action before the table fixes atom ids.
-struct RawAction {
-    name: String,
-    cost: u64,
-    pre_pos: Vec<GroundAtom>,
-    pre_neg: Vec<GroundAtom>,
-    effs: Vec<EffLit>,
-}
-
-impl RawAction {
-    /// Drop what can never hold: negative literals on unreachable atoms are true, effects
-    /// whose condition needs an unreachable atom never fire, deletes of unreachable atoms do
-    /// nothing.
-    fn into_action(
-        self,
-        reached: &HashSet<GroundAtom>,
-        id: &dyn Fn(&GroundAtom) -> AtomId,
-    ) -> Option<GroundAction> {
-        let ids = |v: &[GroundAtom]| -> Vec<AtomId> {
-            let mut out: Vec<AtomId> = v.iter().filter(|a| reached.contains(*a)).map(id).collect();
-            out.sort_unstable();
-            out.dedup();
-            out
-        };
-        if !self.pre_pos.iter().all(|a| reached.contains(a)) {
-            return None;
-        }
-        let pre_pos = ids(&self.pre_pos);
-        let pre_neg = ids(&self.pre_neg);
-        if pre_pos.iter().any(|a| pre_neg.contains(a)) {
-            return None;
-        }
-        let mut add = Vec::new();
-        let mut del = Vec::new();
-        let mut cond: Vec<CondEffect> = Vec::new();
-        for e in self.effs {
-            if !reached.contains(&e.atom) || !e.cond.iter().all(|(a, p)| !p || reached.contains(a))
-            {
-                continue;
-            }
-            let a = id(&e.atom);
-            if e.cond.is_empty() {
-                if e.add {
-                    add.push(a)
-                } else {
-                    del.push(a)
-                }
-                continue;
-            }
-            let mut pos: Vec<AtomId> = e.cond.iter().filter(|l| l.1).map(|l| id(&l.0)).collect();
-            let mut neg: Vec<AtomId> = e
-                .cond
-                .iter()
-                .filter(|l| !l.1 && reached.contains(&l.0))
-                .map(|l| id(&l.0))
-                .collect();
-            pos.sort_unstable();
-            pos.dedup();
-            neg.sort_unstable();
-            neg.dedup();
-            if pos.iter().any(|x| neg.contains(x)) {
-                continue;
-            }
-            match cond.iter_mut().find(|c| c.pos == pos && c.neg == neg) {
-                Some(c) => {
-                    if e.add {
-                        c.add.push(a)
-                    } else {
-                        c.del.push(a)
-                    }
-                }
-                None => cond.push(CondEffect {
-                    pos,
-                    neg,
-                    add: if e.add { vec![a] } else { vec![] },
-                    del: if e.add { vec![] } else { vec![a] },
-                }),
-            }
-        }
-        for v in [&mut add, &mut del] {
-            v.sort_unstable();
-            v.dedup();
-        }
-        for c in &mut cond {
-            c.add.sort_unstable();
-            c.add.dedup();
-            c.del.sort_unstable();
-            c.del.dedup();
-        }
-        Some(GroundAction {
-            name: self.name,
-            cost: self.cost,
-            pre_pos,
-            pre_neg,
-            add,
-            del,
-            cond,
-        })
-    }
 }
 
 fn goal_mismatch(
