@@ -2,7 +2,9 @@
 //!
 //! The library holds everything: the PDDL front end ([`pddl`]), grounding ([`ground`]), the
 //! model pair and its modifications ([`pair`]), the engines that compute the bounds
-//! ([`engine`]). The binary's CLI and TUI are thin layers over it.
+//! ([`engine`]). The binary's CLI and TUI are thin layers over it. The explorer ([`tui`])
+//! is behind the default-on `tui` feature: without it the library builds without ratatui,
+//! crossterm and notify.
 
 pub mod compile;
 pub mod design;
@@ -13,4 +15,5 @@ pub mod limits;
 pub mod pair;
 pub mod pddl;
 pub mod plan;
+#[cfg(feature = "tui")]
 pub mod tui;

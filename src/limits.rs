@@ -98,7 +98,13 @@ impl MemoryLimit {
         let total = std::fs::read_to_string("/proc/meminfo").ok().and_then(|s| {
             s.lines()
                 .find_map(|l| l.strip_prefix("MemTotal:"))
-                .and_then(|rest| rest.trim().trim_end_matches("kB").trim().parse::<u64>().ok())
+                .and_then(|rest| {
+                    rest.trim()
+                        .trim_end_matches("kB")
+                        .trim()
+                        .parse::<u64>()
+                        .ok()
+                })
                 .map(|kib| kib.saturating_mul(1024))
         });
         MemoryLimit {

@@ -43,8 +43,7 @@ fn solve(c: &Compiled) -> Option<(u64, Vec<String>)> {
         &c.domain,
         &c.problem,
         (Path::new("domain.pddl"), Path::new("problem.pddl")),
-        MAX_STATES,
-        None,
+        gsd::engine::reach::Budget::states(MAX_STATES, None),
     )
     .unwrap_or_else(|e| panic!("the compiled task does not solve: {e}\n{}", c.domain));
     s.solution.map(|s| (s.cost, s.plan))
@@ -339,7 +338,12 @@ fn planner_is_optimal_with_costs() {
         let g = gsd::plan::ground_task(&d, &p).expect("grounds");
         let model = &g.models[0];
         let task = StateTask::new(&g.table, model, &model.init);
-        let found = gsd::plan::search(&task, model, MAX_STATES, None).expect("search");
+        let found = gsd::plan::search(
+            &task,
+            model,
+            gsd::engine::reach::Budget::states(MAX_STATES, None),
+        )
+        .expect("search");
         // Independently: Bellman-Ford over the whole reachable graph, explored here without
         // the engine's shortcuts.
         let reach = explore_all(&task);
@@ -412,7 +416,10 @@ fn planner_stops_when_cancelled() {
     let g = gsd::plan::ground_task(&d, &p).expect("grounds");
     let flag = std::sync::atomic::AtomicBool::new(true);
     assert_eq!(
-        gsd::plan::search_grounding(&g, MAX_STATES, Some(&flag)),
+        gsd::plan::search_grounding(
+            &g,
+            gsd::engine::reach::Budget::states(MAX_STATES, Some(&flag))
+        ),
         Err(gsd::engine::reach::Interrupt::Cancelled)
     );
 }

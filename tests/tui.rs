@@ -161,9 +161,6 @@ fn startup_shows_both_bounds_and_toggling_recomputes_them() {
     for &a in &hose.upper.as_ref().expect("witness").robot_only {
         assert!(find(&screen, table.name(a)).is_some(), "{}", table.name(a));
     }
-
-    // The benchmark hook measures the same path (its value is not asserted).
-    assert!(gsd::tui::bench_toggle(&reference).is_ok());
 }
 
 /// `w`, the proposed path replaced by `out`, `Enter`: the dialog closes on success.

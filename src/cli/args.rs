@@ -1,4 +1,9 @@
-use clap::{Args, Parser, Subcommand};
+//! The command line's flags, parsed once by clap into typed values.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use gsd::engine::{PlanSet, Reachability};
+use gsd::limits::MemoryLimit;
+use gsd::pair::Limit;
 use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
@@ -11,6 +16,102 @@ pub struct Cli {
     /// Explorer theme: a bundled name (dark, light, high-contrast) or a TOML file.
     #[arg(long, global = true)]
     pub theme: Option<String>,
+    #[command(flatten)]
+    pub limits: SearchLimits,
+}
+
+/// The resource limits of every command that searches (SPEC §9): a search stops with exit 3
+/// at the first one it reaches.
+#[derive(Args, Debug, Clone, Copy)]
+pub struct SearchLimits {
+    /// Cap on the process's live heap, e.g. `4G`, `512M` or `none` [default: 3/4 of the
+    /// machine's memory].
+    #[arg(long, value_name = "SIZE", global = true)]
+    pub max_memory: Option<MemoryLimit>,
+    /// Cap on the states a search stores per model [default: none; memory is the limit].
+    #[arg(long, value_name = "N", global = true)]
+    pub max_states: Option<usize>,
+}
+
+impl SearchLimits {
+    /// `--max-memory`, or its default.
+    pub fn memory(&self) -> MemoryLimit {
+        self.max_memory.unwrap_or_else(MemoryLimit::machine_default)
+    }
+    /// `--max-states`, or the engine's default (no cap in practice).
+    pub fn states(&self) -> usize {
+        self.max_states.unwrap_or(gsd::engine::DEFAULT_MAX_STATES)
+    }
+}
+
+/// Which reachability search the engine runs.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EngineArg {
+    /// Explicit-state search (the default, fastest here).
+    Explicit,
+    /// BDDs; models with conditional effects still search explicitly.
+    Symbolic,
+}
+
+impl From<EngineArg> for Reachability {
+    fn from(e: EngineArg) -> Self {
+        match e {
+            EngineArg::Explicit => Reachability::Explicit,
+            EngineArg::Symbolic => Reachability::Symbolic,
+        }
+    }
+}
+
+/// Candidate modifications when the pair names none.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CandidateSet {
+    /// SPEC §3: add or remove each differing atom for both.
+    Default,
+    /// The paper's: add to the human each atom of the robot's initial state it lacks.
+    RestoreHuman,
+}
+
+/// A design method (all give the same answer).
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MethodArg {
+    /// The fastest exact method.
+    Auto,
+    /// The paper's Algorithm 1 over the compiled tasks.
+    Main,
+    /// Algorithm 1 over the flattened compilation.
+    MainFl,
+    /// Every subset by cost.
+    Naive,
+}
+
+impl From<MethodArg> for gsd::design::Method {
+    fn from(m: MethodArg) -> Self {
+        use gsd::design::Method;
+        match m {
+            MethodArg::Auto => Method::Auto,
+            MethodArg::Main => Method::Main,
+            MethodArg::MainFl => Method::MainFl,
+            MethodArg::Naive => Method::Naive,
+        }
+    }
+}
+
+/// `--max-lower` / `--max-upper`: a whole number ≥ 0, or `any`.
+pub fn parse_limit(s: &str) -> Result<Limit, String> {
+    if s == "any" {
+        return Ok(Limit::Any);
+    }
+    if !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit()) {
+        return s.parse().map(Limit::AtMost).map_err(|_| {
+            format!(
+                "`{s}` is too large: expected a whole number from 0 to {} or `any`",
+                usize::MAX
+            )
+        });
+    }
+    Err(format!(
+        "`{s}` is not a limit: expected a whole number ≥ 0 (such as 0 or 3) or `any`"
+    ))
 }
 
 /// Where the pair comes from: a manifest, or the files directly.
@@ -30,18 +131,24 @@ pub struct PairArgs {
     /// The human's problem (the same goal as the robot's).
     #[arg(long, value_name = "P2")]
     pub human_problem: Option<PathBuf>,
-    /// Candidate modifications when the pair names none: `default` (SPEC §3: add or remove
-    /// each differing atom for both) or `restore-human` (the paper's: add to the human each
-    /// atom of the robot's initial state it lacks).
-    #[arg(long, value_name = "SET", default_value = "default")]
-    pub candidates: String,
-    /// Cap on reachable states per model.
-    #[arg(long, default_value_t = gsd::engine::DEFAULT_MAX_STATES)]
-    pub max_states: usize,
-    /// Reachability search: `explicit` (the default, fastest here) or `symbolic` (BDDs;
-    /// models with conditional effects still search explicitly).
-    #[arg(long, default_value = "explicit", value_parser = ["explicit", "symbolic"])]
-    pub engine: String,
+    /// Candidate modifications when the pair names none.
+    #[arg(long, value_name = "SET", value_enum, default_value_t = CandidateSet::Default)]
+    pub candidates: CandidateSet,
+    /// Reachability search.
+    #[arg(long, value_enum, default_value_t = EngineArg::Explicit)]
+    pub engine: EngineArg,
+    /// Cap on the ground actions grounding makes (exit 3 when reached).
+    #[arg(long, value_name = "N", default_value_t = gsd::ground::MAX_GROUND_ACTIONS)]
+    pub max_ground_actions: usize,
+}
+
+/// `--plans`: which plans' final states count (SPEC §6).
+#[derive(Args, Debug, Clone, Copy)]
+pub struct PlansArg {
+    /// Which plans' final states count (SPEC §6): `all` (the paper's), `optimal` (GD*),
+    /// `cost:C` (plans of cost at most C) or `slack:S` (at most the optimum plus S).
+    #[arg(long, value_name = "SET", default_value = "all")]
+    pub plans: PlanSet,
 }
 
 #[derive(Subcommand, Debug)]
@@ -66,39 +173,14 @@ pub enum Command {
         /// Apply a modification by name (repeatable).
         #[arg(long = "apply", value_name = "NAME")]
         apply: Vec<String>,
-        /// Which plans' final states count (SPEC §6): `all` (the paper's), `optimal` (GD*),
-        /// `cost:C` (plans of cost at most C) or `slack:S` (at most the optimum plus S).
-        #[arg(long, value_name = "SET", default_value = "all")]
-        plans: String,
+        #[command(flatten)]
+        plans: PlansArg,
         /// Print JSON (the shapes are in docs/formats.md).
         #[arg(long)]
         json: bool,
     },
     /// Cheapest sets of modifications that bring the bounds within limits (SPEC §3).
-    Design {
-        #[command(flatten)]
-        pair: PairArgs,
-        /// Limit on MnGD (a number or `any`); default from the manifest's [search], else 0.
-        #[arg(long, value_name = "L")]
-        max_lower: Option<String>,
-        /// Limit on MxGD (a number or `any`); default from the manifest's [search], else 0.
-        #[arg(long, value_name = "K")]
-        max_upper: Option<String>,
-        /// `auto` (fastest exact), `main` / `main-fl` (the paper's Algorithm 1 over the
-        /// compiled tasks), `naive` (every subset by cost); all give the same answer.
-        #[arg(long, default_value = "auto", value_parser = ["auto", "main", "main-fl", "naive"])]
-        method: String,
-        /// Every cheapest design, not just one.
-        #[arg(long)]
-        all: bool,
-        /// Which plans' final states count (SPEC §6): `all` (the paper's), `optimal` (GD*),
-        /// `cost:C` (plans of cost at most C) or `slack:S` (at most the optimum plus S).
-        #[arg(long, value_name = "SET", default_value = "all")]
-        plans: String,
-        /// Print JSON (see docs/design-search.md).
-        #[arg(long)]
-        json: bool,
-    },
+    Design(DesignArgs),
     /// Write the paper's compiled planning task (M^λ, flattened, or with design) as PDDL.
     Compile(crate::cli::compile_cmd::CompileArgs),
     /// Solve a PDDL task optimally with the built-in planner.
@@ -110,4 +192,33 @@ pub enum Command {
         #[command(flatten)]
         pair: PairArgs,
     },
+}
+
+/// `gsd design`.
+#[derive(Args, Debug)]
+pub struct DesignArgs {
+    #[command(flatten)]
+    pub pair: PairArgs,
+    /// Limit on MnGD: a whole number ≥ 0 or `any`; default from the manifest's [search],
+    /// else 0.
+    #[arg(long, value_name = "L", value_parser = parse_limit, allow_hyphen_values = true)]
+    pub max_lower: Option<Limit>,
+    /// Limit on MxGD: a whole number ≥ 0 or `any`; default from the manifest's [search],
+    /// else 0.
+    #[arg(long, value_name = "K", value_parser = parse_limit, allow_hyphen_values = true)]
+    pub max_upper: Option<Limit>,
+    /// How to search (all methods give the same answer).
+    #[arg(long, value_enum, default_value_t = MethodArg::Auto)]
+    pub method: MethodArg,
+    /// Every cheapest design, not just one.
+    #[arg(long)]
+    pub all: bool,
+    /// Give up (exit 3) after checking this many designs.
+    #[arg(long, value_name = "N", default_value_t = gsd::design::DEFAULT_MAX_DESIGNS)]
+    pub max_designs: usize,
+    #[command(flatten)]
+    pub plans: PlansArg,
+    /// Print JSON (see docs/design-search.md).
+    #[arg(long)]
+    pub json: bool,
 }

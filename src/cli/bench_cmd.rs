@@ -1,16 +1,18 @@
 //! `gsd bench`: times the bound computations and the design methods on the samples and on
 //! the paper's 125 pairs, per instance, and summarises per domain (median, max).
 
+use super::args::{MethodArg, SearchLimits};
 use super::commands::Failure;
 use clap::Args;
 use gsd::design::{self, Method, Outcome, SearchConfig, SearchError};
-use gsd::diag::Diagnostic;
 use gsd::engine::{Engine, EngineError, ExplicitEngine, Limits, divergence};
 use gsd::ground::Side;
+use gsd::limits::MemoryLimit;
 use gsd::pair::{
     Design, Disk, PAPER_DOMAINS, Pair, load_files, load_manifest, paper_pair_files,
     restore_human_candidates,
 };
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -24,9 +26,14 @@ pub struct BenchArgs {
     /// The paper's benchmark folder; skipped when absent.
     #[arg(long, default_value = "../shared/paper-benchmarks")]
     pub paper: PathBuf,
-    /// Methods to time (comma-separated): auto, main, main-fl, naive.
-    #[arg(long, default_value = "auto,main,main-fl,naive", value_delimiter = ',')]
-    pub methods: Vec<String>,
+    /// Methods to time (comma-separated).
+    #[arg(
+        long,
+        value_enum,
+        default_value = "auto,main,main-fl,naive",
+        value_delimiter = ','
+    )]
+    pub methods: Vec<MethodArg>,
     /// Only the first N pairs of each paper domain.
     #[arg(long)]
     pub per_domain: Option<usize>,
@@ -89,7 +96,14 @@ fn upper_only(pair: &Arc<Pair>, d: &Design) -> Option<Duration> {
     r.map(|_| t)
 }
 
-fn measure(group: &str, name: &str, pair: Pair, methods: &[Method], limit: Duration) -> Row {
+fn measure(
+    group: &str,
+    name: &str,
+    pair: Pair,
+    methods: &[Method],
+    limit: Duration,
+    memory: MemoryLimit,
+) -> Row {
     let pair = Arc::new(pair);
     let mut times = Vec::new();
     let mut cheapest = Design::empty();
@@ -101,6 +115,7 @@ fn measure(group: &str, name: &str, pair: Pair, methods: &[Method], limit: Durat
             pair.clone(),
             Limits {
                 cancel: Some(cancel.clone()),
+                memory,
                 ..Limits::default()
             },
         );
@@ -109,6 +124,7 @@ fn measure(group: &str, name: &str, pair: Pair, methods: &[Method], limit: Durat
             max_lower: pair.max_lower.unwrap_or(gsd::pair::Limit::AtMost(0)),
             max_upper: pair.max_upper.unwrap_or(gsd::pair::Limit::AtMost(0)),
             cancel: Some(cancel.clone()),
+            memory,
             ..Default::default()
         };
         // A watchdog sets the cancel flag once the limit passes.
@@ -159,7 +175,7 @@ fn measure(group: &str, name: &str, pair: Pair, methods: &[Method], limit: Durat
         times.push(t.map_or(Cell::Failed, Cell::Took));
     }
     // The explorer: a toggle of the first modification to the redrawn bounds (120×40).
-    times.push(gsd::tui::bench_toggle(&pair).map_or(Cell::Failed, Cell::Took));
+    times.push(toggle_cell(&pair));
 
     Row {
         group: group.into(),
@@ -185,12 +201,9 @@ fn cell(c: Cell, limit: Duration) -> String {
     }
 }
 
-pub fn run(args: &BenchArgs) -> Result<(), Failure> {
-    let methods: Vec<Method> = args
-        .methods
-        .iter()
-        .map(|m| Method::parse(m).ok_or_else(|| Diagnostic::plain(format!("unknown method `{m}`"))))
-        .collect::<Result<_, _>>()?;
+pub fn run(out: &mut dyn Write, args: &BenchArgs, limits: &SearchLimits) -> Result<(), Failure> {
+    let methods: Vec<Method> = args.methods.iter().map(|&m| m.into()).collect();
+    let memory = limits.memory();
     let limit = Duration::from_secs_f64(args.limit_s.max(0.001));
     let mut rows = Vec::new();
     let mut samples: Vec<PathBuf> = std::fs::read_dir(&args.samples)
@@ -205,7 +218,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
     for s in samples {
         let pair = load_manifest(&s, &Disk)?;
         let name = pair.name.clone();
-        rows.push(measure("samples", &name, pair, &methods, limit));
+        rows.push(measure("samples", &name, pair, &methods, limit, memory));
     }
     if args.paper.is_dir() {
         for domain in PAPER_DOMAINS {
@@ -224,6 +237,7 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
                         pair,
                         &methods,
                         limit,
+                        memory,
                     ));
                 }
             }
@@ -237,10 +251,11 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
     let mut header: Vec<String> = methods.iter().map(|m| m.name().to_string()).collect();
     header.extend(COLUMNS.iter().map(|s| s.to_string()));
     if args.instances {
-        println!("| group | instance | {} | note |", header.join(" | "));
-        println!("|---|---|{}---|", "---:|".repeat(header.len()));
+        writeln!(out, "| group | instance | {} | note |", header.join(" | "))?;
+        writeln!(out, "|---|---|{}---|", "---:|".repeat(header.len()))?;
         for r in &rows {
-            println!(
+            writeln!(
+                out,
                 "| {} | {} | {} | {} |",
                 r.group,
                 r.name,
@@ -250,16 +265,17 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
                     .collect::<Vec<_>>()
                     .join(" | "),
                 r.note
-            );
+            )?;
         }
-        println!();
+        writeln!(out)?;
     }
-    println!(
+    writeln!(
+        out,
         "Milliseconds per instance, median / max over each group (fresh engine per measurement)."
-    );
-    println!();
-    println!("| group | n | {} |", header.join(" | "));
-    println!("|---|---:|{}", "---:|".repeat(header.len()));
+    )?;
+    writeln!(out)?;
+    writeln!(out, "| group | n | {} |", header.join(" | "))?;
+    writeln!(out, "|---|---:|{}", "---:|".repeat(header.len()))?;
     let mut groups: Vec<&str> = rows.iter().map(|r| r.group.as_str()).collect();
     groups.dedup();
     for g in groups {
@@ -298,7 +314,15 @@ pub fn run(args: &BenchArgs) -> Result<(), Failure> {
                 text
             })
             .collect();
-        println!("| {g} | {} | {} |", rs.len(), cells.join(" | "));
+        writeln!(out, "| {g} | {} | {} |", rs.len(), cells.join(" | "))?;
+    }
+    if gsd::limits::counting() {
+        writeln!(out)?;
+        writeln!(
+            out,
+            "Peak heap over the whole run: {} (limit {memory}).",
+            gsd::limits::human_bytes(gsd::limits::peak_bytes() as u64)
+        )?;
     }
     Ok(())
 }
@@ -315,4 +339,58 @@ pub fn paper_pair(domain_dir: &Path, i: usize, k: usize) -> Result<Pair, Failure
             .map_or(String::new(), |n| n.to_string_lossy().into_owned())
     );
     Ok(pair)
+}
+
+#[cfg(feature = "tui")]
+fn toggle_cell(pair: &Pair) -> Cell {
+    bench_toggle(pair).map_or(Cell::Failed, Cell::Took)
+}
+
+#[cfg(not(feature = "tui"))]
+fn toggle_cell(_pair: &Pair) -> Cell {
+    Cell::Failed
+}
+
+/// The time from a toggle of the pair's first modification to its bounds drawn on a 120×40
+/// screen (recomputation on the worker, the event round trip, and the redraw into a
+/// `TestBackend`), as a user's first toggle after start-up sees it. The start-up computation
+/// itself is not timed.
+#[cfg(feature = "tui")]
+fn bench_toggle(pair: &Pair) -> Result<Duration, String> {
+    use crossterm::event::KeyCode;
+    use gsd::tui::{App, Options, PairSource, Theme, source::Snapshot, ui};
+    use ratatui::{Terminal, backend::TestBackend};
+    const LIMIT: Duration = Duration::from_secs(3600);
+    if pair.modifications.is_empty() {
+        return Err("the pair has no modification to toggle".into());
+    }
+    let mut app = App::new(
+        PairSource::of(pair),
+        pair.clone(),
+        Snapshot::new(),
+        vec![Theme::default_theme()],
+        Options {
+            watch: false,
+            size: (120, 40),
+            ..Options::default()
+        },
+    );
+    let mut term = Terminal::new(TestBackend::new(120, 40)).map_err(|e| e.to_string())?;
+    if !app.settle(LIMIT) {
+        return Err("the start-up computation did not finish".into());
+    }
+    let start = Instant::now();
+    app.key(KeyCode::Char('1'));
+    if !app.wait_until(LIMIT, |a| {
+        !a.is_computing_bounds() && a.computed().is_some_and(|c| &c.design == a.design())
+    }) {
+        return Err("the recomputation did not finish".into());
+    }
+    term.draw(|f| ui::draw(f, &app))
+        .map_err(|e| e.to_string())?;
+    let took = start.elapsed();
+    match app.computed().map(|c| &c.result) {
+        Some(Err(e)) => Err(e.to_string()),
+        _ => Ok(took),
+    }
 }

@@ -1,19 +1,24 @@
-use super::args::{Cli, Command, PairArgs};
-use super::{EXIT_BAD_INPUT, EXIT_LIMIT};
+use super::args::{CandidateSet, Cli, Command, PairArgs, SearchLimits};
+use super::{EXIT_BAD_INPUT, EXIT_IO, EXIT_LIMIT};
 use gsd::diag::{Diagnostic, Diagnostics};
-use gsd::engine::{
-    Bounds, Engine, EngineError, ExplicitEngine, Limits, PlanSet, Reachability, Witness,
-};
+use gsd::engine::{Bounds, Engine, EngineError, ExplicitEngine, Limits, PlanSet, Witness};
 use gsd::ground::Side;
+use gsd::limits::LimitHit;
 use gsd::pair::{self, Disk, Pair, PairFiles};
 use serde_json::{Value, json};
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
+use std::process::ExitCode;
 use std::sync::Arc;
 
 /// A command's failure: what to print and the exit code.
+#[derive(Debug)]
 pub enum Failure {
+    /// Bad input (exit 2), or a limit reached while reading or grounding (exit 3).
     Input(Diagnostics),
-    Limit(String),
+    /// A resource limit reached by a search (exit 3).
+    Limit(LimitHit),
+    /// Writing the output failed (a closed pipe ends quietly).
+    Io(std::io::Error),
 }
 
 impl From<Diagnostics> for Failure {
@@ -26,68 +31,101 @@ impl From<Diagnostic> for Failure {
         Failure::Input(d.into())
     }
 }
+impl From<LimitHit> for Failure {
+    fn from(hit: LimitHit) -> Self {
+        Failure::Limit(hit)
+    }
+}
+impl From<std::io::Error> for Failure {
+    fn from(e: std::io::Error) -> Self {
+        Failure::Io(e)
+    }
+}
 impl From<EngineError> for Failure {
     fn from(e: EngineError) -> Self {
-        Failure::Limit(e.to_string())
+        match e {
+            EngineError::Limit(hit) => Failure::Limit(hit),
+            // Nothing in the CLI cancels; say what happened all the same.
+            EngineError::Cancelled => {
+                Failure::Input(Diagnostic::plain("the search was cancelled").into())
+            }
+        }
     }
 }
 
-pub fn run(cli: Cli) -> i32 {
+/// Runs a command, printing to a locked stdout; the exit code says how it ended.
+pub fn run(cli: Cli) -> ExitCode {
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    let limits = cli.limits;
     let result = match cli.command {
-        Some(Command::Check { pair }) => check(&pair),
-        Some(Command::Diff { pair, json }) => diff(&pair, json),
+        Some(Command::Check { pair }) => check(&mut out, &pair),
+        Some(Command::Diff { pair, json }) => diff(&mut out, &pair, &limits, json),
         Some(Command::Bounds {
             pair,
             apply,
             plans,
             json,
-        }) => bounds(&pair, &apply, &plans, json),
-        Some(Command::Design {
-            pair,
-            max_lower,
-            max_upper,
-            method,
-            all,
-            plans,
-            json,
-        }) => super::design_cmd::run(
-            &pair,
-            max_lower.as_deref(),
-            max_upper.as_deref(),
-            &method,
-            all,
-            &plans,
-            json,
-        ),
-        Some(Command::Compile(a)) => super::compile_cmd::run(&a),
-        Some(Command::Plan(a)) => super::plan_cmd::run(&a),
-        Some(Command::Bench(a)) => super::bench_cmd::run(&a),
-        Some(Command::Tui { pair }) => explore_args(&pair, cli.theme),
-        None => explore(cli.pair, cli.theme),
+        }) => bounds(&mut out, &pair, &limits, &apply, plans.plans, json),
+        Some(Command::Design(a)) => super::design_cmd::run(&mut out, &a, &limits),
+        Some(Command::Compile(a)) => super::compile_cmd::run(&mut out, &a),
+        Some(Command::Plan(a)) => super::plan_cmd::run(&mut out, &a, &limits),
+        Some(Command::Bench(a)) => super::bench_cmd::run(&mut out, &a, &limits),
+        Some(Command::Tui { pair }) => explore_args(&pair, &limits, cli.theme),
+        None => explore(cli.pair, &limits, cli.theme),
     };
+    let result = result.and_then(|()| out.flush().map_err(Failure::Io));
+    exit_code(result)
+}
+
+fn exit_code(result: Result<(), Failure>) -> ExitCode {
+    let styled = std::io::stderr().is_terminal();
+    // Writing to stderr may fail too: there is nowhere left to report that.
+    let mut err = std::io::stderr().lock();
     match result {
-        Ok(()) => 0,
+        Ok(()) => ExitCode::SUCCESS,
         Err(Failure::Input(d)) => {
-            eprintln!("{}", d.render(std::io::stderr().is_terminal()));
-            if d.limit().is_some() {
+            let _ = writeln!(err, "{}", d.render(styled));
+            ExitCode::from(if d.limit().is_some() {
                 EXIT_LIMIT
             } else {
                 EXIT_BAD_INPUT
-            }
+            })
         }
-        Err(Failure::Limit(msg)) => {
-            eprintln!("error: {msg}");
-            EXIT_LIMIT
+        Err(Failure::Limit(hit)) => {
+            let _ = writeln!(err, "{}", Diagnostic::limit(hit).render(styled));
+            ExitCode::from(EXIT_LIMIT)
+        }
+        // `gsd bounds | head`: the reader has what it wanted.
+        Err(Failure::Io(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(Failure::Io(e)) => {
+            let _ = writeln!(err, "error: cannot write the output: {e}");
+            ExitCode::from(EXIT_IO)
         }
     }
 }
 
+#[cfg(feature = "tui")]
 /// The explorer, on a pair or (with none) on the greenhouse sample built into the binary.
-fn explore(pair: Option<std::path::PathBuf>, theme: Option<String>) -> Result<(), Failure> {
+fn explore(
+    pair: Option<std::path::PathBuf>,
+    limits: &SearchLimits,
+    theme: Option<String>,
+) -> Result<(), Failure> {
     need_terminal()?;
-    gsd::tui::run(pair, theme).map_err(tui_failure)
+    gsd::tui::run(pair, theme, explorer_options(limits)).map_err(tui_failure)
 }
 
+#[cfg(feature = "tui")]
+fn explorer_options(limits: &SearchLimits) -> gsd::tui::Options {
+    gsd::tui::Options {
+        max_states: limits.states(),
+        memory: limits.memory(),
+        ..gsd::tui::Options::default()
+    }
+}
+
+#[cfg(feature = "tui")]
 fn need_terminal() -> Result<(), Failure> {
     if std::io::stdout().is_terminal() && std::io::stdin().is_terminal() {
         return Ok(());
@@ -97,17 +135,21 @@ fn need_terminal() -> Result<(), Failure> {
         .into())
 }
 
+#[cfg(feature = "tui")]
 /// `gsd tui` with the files given directly or another candidate set: load here, explore there.
-fn explore_args(args: &PairArgs, theme: Option<String>) -> Result<(), Failure> {
-    let direct =
-        args.robot_domain.is_some() || args.robot_problem.is_some() || args.human_problem.is_some();
-    if !direct && args.candidates == "default" {
-        return explore(args.pair.clone(), theme);
+fn explore_args(
+    args: &PairArgs,
+    limits: &SearchLimits,
+    theme: Option<String>,
+) -> Result<(), Failure> {
+    if !direct(args) && args.candidates == CandidateSet::Default {
+        return explore(args.pair.clone(), limits, theme);
     }
     need_terminal()?;
-    gsd::tui::run_pair(load(args)?, theme).map_err(tui_failure)
+    gsd::tui::run_pair(load(args)?, theme, explorer_options(limits)).map_err(tui_failure)
 }
 
+#[cfg(feature = "tui")]
 fn tui_failure(e: gsd::tui::TuiError) -> Failure {
     match e {
         gsd::tui::TuiError::Load(d) => Failure::Input(d),
@@ -115,10 +157,33 @@ fn tui_failure(e: gsd::tui::TuiError) -> Failure {
     }
 }
 
+#[cfg(not(feature = "tui"))]
+fn explore(
+    _pair: Option<std::path::PathBuf>,
+    _limits: &SearchLimits,
+    _theme: Option<String>,
+) -> Result<(), Failure> {
+    Err(Diagnostic::plain("this gsd was built without the explorer")
+        .help("build it with the default `tui` feature, or use `gsd bounds` / `gsd design`")
+        .into())
+}
+
+#[cfg(not(feature = "tui"))]
+fn explore_args(
+    args: &PairArgs,
+    limits: &SearchLimits,
+    theme: Option<String>,
+) -> Result<(), Failure> {
+    explore(args.pair.clone(), limits, theme)
+}
+
+/// Whether the files are given directly (not through a manifest).
+fn direct(args: &PairArgs) -> bool {
+    args.robot_domain.is_some() || args.robot_problem.is_some() || args.human_problem.is_some()
+}
+
 pub fn load(args: &PairArgs) -> Result<Pair, Failure> {
-    let direct =
-        args.robot_domain.is_some() || args.robot_problem.is_some() || args.human_problem.is_some();
-    let mut pair = match (&args.pair, direct) {
+    let mut pair = match (&args.pair, direct(args)) {
         (Some(_), true) => return Err(Diagnostic::plain("give either a pair manifest or the files (--robot-domain ...), not both").into()),
         (Some(p), false) => pair::load_manifest(p, &Disk)?,
         (None, true) => {
@@ -134,87 +199,76 @@ pub fn load(args: &PairArgs) -> Result<Pair, Failure> {
         }
         (None, false) => return Err(Diagnostic::plain("no pair given: pass a pair.toml (or its folder), or --robot-domain D --robot-problem P --human-problem P2").into()),
     };
-    match args.candidates.as_str() {
-        "default" => {}
-        "restore-human" if pair.default_modifications => {
+    match args.candidates {
+        CandidateSet::Default => {}
+        CandidateSet::RestoreHuman if pair.default_modifications => {
             let m = pair::restore_human_candidates(&pair.grounding);
             pair.set_modifications(m);
         }
-        "restore-human" => {
+        CandidateSet::RestoreHuman => {
             return Err(Diagnostic::plain("--candidates restore-human replaces the default candidates, but this pair names its own modifications").help("remove the [[modification]] entries, or drop --candidates").into());
-        }
-        other => {
-            return Err(
-                Diagnostic::plain(format!("unknown candidate set `{other}`"))
-                    .help("expected `default` or `restore-human`")
-                    .into(),
-            );
         }
     }
     Ok(pair)
 }
 
-fn engine(args: &PairArgs, pair: Pair) -> ExplicitEngine {
-    ExplicitEngine::new(Arc::new(pair), limits(args))
+fn engine(args: &PairArgs, limits: &SearchLimits, pair: Pair) -> ExplicitEngine {
+    ExplicitEngine::new(Arc::new(pair), engine_limits(args, limits, PlanSet::All))
 }
 
-/// The engine limits the pair arguments ask for.
-pub fn limits(args: &PairArgs) -> Limits {
-    let reachability = match args.engine.as_str() {
-        "symbolic" => Reachability::Symbolic,
-        _ => Reachability::Explicit,
-    };
+/// The engine limits the flags ask for.
+pub fn engine_limits(args: &PairArgs, limits: &SearchLimits, plans: PlanSet) -> Limits {
     Limits {
-        max_states: args.max_states,
+        max_states: limits.states(),
+        memory: limits.memory(),
         cancel: None,
-        reachability,
-        plans: PlanSet::All,
+        reachability: args.engine.into(),
+        plans,
     }
 }
 
-/// `--plans`: which plans' final states count.
-pub fn plan_set(flag: &str) -> Result<PlanSet, Failure> {
-    PlanSet::parse(flag).ok_or_else(|| {
-        Diagnostic::plain(format!(
-            "--plans expects `all`, `optimal`, `cost:N` or `slack:N` (N a non-negative integer), found `{flag}`"
-        ))
-        .into()
-    })
-}
-
-fn check(args: &PairArgs) -> Result<(), Failure> {
+fn check(out: &mut dyn Write, args: &PairArgs) -> Result<(), Failure> {
     let pair = load(args)?;
     let g = &pair.grounding;
-    println!("pair {}", pair.name);
-    println!("objects {}", g.universe.num_objects());
-    println!(
+    writeln!(out, "pair {}", pair.name)?;
+    writeln!(out, "objects {}", g.universe.num_objects())?;
+    writeln!(
+        out,
         "atoms {} ({} static, {} state variables)",
         g.table.len(),
         g.table.num_static(),
         g.table.num_vars()
-    );
+    )?;
     for side in Side::BOTH {
         let m = g.model(side);
-        println!(
+        writeln!(
+            out,
             "{} ground actions {}  initial atoms {}",
             side.name(),
             m.actions.len(),
             m.init.len()
-        );
+        )?;
     }
-    let origin = match (pair.default_modifications, args.candidates.as_str()) {
-        (true, "restore-human") => " (the paper's: restore to the human each atom it lacks)",
+    let origin = match (pair.default_modifications, args.candidates) {
+        (true, CandidateSet::RestoreHuman) => {
+            " (the paper's: restore to the human each atom it lacks)"
+        }
         (true, _) => " (defaults: add or remove each differing atom)",
         _ => "",
     };
-    println!("modifications {}{origin}", pair.modifications.len());
+    writeln!(out, "modifications {}{origin}", pair.modifications.len())?;
     Ok(())
 }
 
 /// Atoms whose value can differ between some state of one model and some state of the other:
 /// the initial differences plus every atom either model's actions can change.
-fn diff(args: &PairArgs, as_json: bool) -> Result<(), Failure> {
-    let eng = engine(args, load(args)?);
+fn diff(
+    out: &mut dyn Write,
+    args: &PairArgs,
+    limits: &SearchLimits,
+    as_json: bool,
+) -> Result<(), Failure> {
+    let eng = engine(args, limits, load(args)?);
     let pair = eng.pair();
     let g = &pair.grounding;
     let t = &g.table;
@@ -252,35 +306,42 @@ fn diff(args: &PairArgs, as_json: bool) -> Result<(), Failure> {
     });
     if as_json {
         let v = json!({"robot_only": robot_only, "human_only": human_only, "shared": r.iter().filter(|a| h.contains(a)).count(), "may_differ": may_differ});
-        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        writeln!(
+            out,
+            "{}",
+            serde_json::to_string_pretty(&v).unwrap_or_default()
+        )?;
         return Ok(());
     }
-    println!(
+    writeln!(
+        out,
         "initial state: {} atoms shared",
         r.iter().filter(|a| h.contains(a)).count()
-    );
-    println!("only the robot's model has ({}):", robot_only.len());
+    )?;
+    writeln!(out, "only the robot's model has ({}):", robot_only.len())?;
     for a in &robot_only {
-        println!("  R {a}");
+        writeln!(out, "  R {a}")?;
     }
-    println!("only the human's model has ({}):", human_only.len());
+    writeln!(out, "only the human's model has ({}):", human_only.len())?;
     for a in &human_only {
-        println!("  H {a}");
+        writeln!(out, "  H {a}")?;
     }
     match may_differ {
         Some(atoms) => {
-            println!(
+            writeln!(
+                out,
                 "atoms on which a human final state and a robot final state can disagree ({} of {}):",
                 atoms.len(),
                 t.len()
-            );
+            )?;
             for a in &atoms {
-                println!("  {a}");
+                writeln!(out, "  {a}")?;
             }
         }
-        None => println!(
+        None => writeln!(
+            out,
             "final states: a model has no plan without a design, so no final states to compare"
-        ),
+        )?,
     }
     Ok(())
 }
@@ -305,18 +366,18 @@ pub fn bounds_json(pair: &Pair, b: &Bounds, applied: &[String]) -> Value {
     })
 }
 
-fn bounds(args: &PairArgs, apply: &[String], plans: &str, as_json: bool) -> Result<(), Failure> {
-    let plans = plan_set(plans)?;
+fn bounds(
+    out: &mut dyn Write,
+    args: &PairArgs,
+    limits: &SearchLimits,
+    apply: &[String],
+    plans: PlanSet,
+    as_json: bool,
+) -> Result<(), Failure> {
     let pair = load(args)?;
     let design = pair.design_from_names(apply)?;
     let applied = pair.design_names(&design);
-    let eng = ExplicitEngine::new(
-        Arc::new(pair),
-        Limits {
-            plans,
-            ..limits(args)
-        },
-    );
+    let eng = ExplicitEngine::new(Arc::new(pair), engine_limits(args, limits, plans));
     let b = eng.bounds(&design)?;
     let pair = eng.pair();
     if as_json {
@@ -325,13 +386,14 @@ fn bounds(args: &PairArgs, apply: &[String], plans: &str, as_json: bool) -> Resu
         if plans != PlanSet::All {
             v["plans"] = json!(plans.name());
         }
-        println!("{}", serde_json::to_string(&v).unwrap_or_default());
+        writeln!(out, "{}", serde_json::to_string(&v).unwrap_or_default())?;
         return Ok(());
     }
     if plans != PlanSet::All {
-        println!("plans counted: {}", plans.name());
+        writeln!(out, "plans counted: {}", plans.name())?;
     }
-    println!(
+    writeln!(
+        out,
         "pair {}  design {}",
         pair.name,
         if applied.is_empty() {
@@ -339,33 +401,40 @@ fn bounds(args: &PairArgs, apply: &[String], plans: &str, as_json: bool) -> Resu
         } else {
             applied.join(", ")
         }
-    );
+    )?;
     let explored = |side| {
         eng.final_states(side, &design)
             .map(|f| f.explored())
             .unwrap_or(0)
     };
-    println!(
+    writeln!(
+        out,
         "fluents {}  final states: human {}, robot {}  (states explored: human {}, robot {})",
         b.fluents,
         b.human_final_states,
         b.robot_final_states,
         explored(Side::Human),
         explored(Side::Robot)
-    );
+    )?;
     match (&b.lower, &b.upper) {
         (Some(lo), Some(hi)) => {
-            println!(
+            writeln!(
+                out,
                 "MnGD (lower) {}   MxGD (upper) {}   gap {}",
                 lo.value,
                 hi.value,
                 hi.value - lo.value
-            );
+            )?;
             for (label, w) in [("lower", lo), ("upper", hi)] {
-                print_witness(pair, label, w);
+                print_witness(out, pair, label, w)?;
             }
         }
-        _ => println!("status {}: {}", b.status.name(), unsolvable_text(b.status)),
+        _ => writeln!(
+            out,
+            "status {}: {}",
+            b.status.name(),
+            unsolvable_text(b.status)
+        )?,
     }
     Ok(())
 }
@@ -382,29 +451,37 @@ pub fn unsolvable_text(s: gsd::engine::Status) -> &'static str {
     }
 }
 
-fn print_witness(pair: &Pair, label: &str, w: &Witness) {
+fn print_witness(
+    out: &mut dyn Write,
+    pair: &Pair,
+    label: &str,
+    w: &Witness,
+) -> Result<(), Failure> {
     let t = &pair.grounding.table;
-    println!("{label} witness ({} atoms differ):", w.value);
+    writeln!(out, "{label} witness ({} atoms differ):", w.value)?;
     for &a in &w.human_only {
-        println!("  H only  {}", t.name(a));
+        writeln!(out, "  H only  {}", t.name(a))?;
     }
     for &a in &w.robot_only {
-        println!("  R only  {}", t.name(a));
+        writeln!(out, "  R only  {}", t.name(a))?;
     }
-    println!(
+    writeln!(
+        out,
         "  human plan: {}",
         if w.human_plan.is_empty() {
             "(empty)".into()
         } else {
             w.human_plan.join(" ")
         }
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "  robot plan: {}",
         if w.robot_plan.is_empty() {
             "(empty)".into()
         } else {
             w.robot_plan.join(" ")
         }
-    );
+    )?;
+    Ok(())
 }

@@ -2,11 +2,48 @@
 //! DIR/problem.pddl.
 
 use super::commands::Failure;
-use clap::Args;
+use clap::{Args, ValueEnum};
 use gsd::compile::{self, Bound, Compiled, Costs};
 use gsd::diag::Diagnostic;
 use gsd::pair::{Design, Pair};
+use std::io::Write;
 use std::path::{Path, PathBuf};
+
+/// Which bound a compiled task's optimal cost gives.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BoundArg {
+    /// MnGD.
+    Lower,
+    /// MxGD.
+    Upper,
+}
+
+impl From<BoundArg> for Bound {
+    fn from(b: BoundArg) -> Self {
+        match b {
+            BoundArg::Lower => Bound::Lower,
+            BoundArg::Upper => Bound::Upper,
+        }
+    }
+}
+
+/// The compiled task's action costs.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CostsArg {
+    /// 0/1 costs.
+    Exact,
+    /// The paper's magnitudes.
+    Paper,
+}
+
+impl From<CostsArg> for Costs {
+    fn from(c: CostsArg) -> Self {
+        match c {
+            CostsArg::Exact => Costs::Exact,
+            CostsArg::Paper => Costs::Paper,
+        }
+    }
+}
 
 #[derive(Args, Debug)]
 pub struct CompileArgs {
@@ -14,8 +51,8 @@ pub struct CompileArgs {
     pub pair: super::args::PairArgs,
     /// Which bound the optimal cost gives: `lower` (MnGD) or `upper` (MxGD). Required unless
     /// --design (the design compilation is the lower one).
-    #[arg(long, value_parser = ["lower", "upper"])]
-    pub bound: Option<String>,
+    #[arg(long, value_enum)]
+    pub bound: Option<BoundArg>,
     /// The flattened variant: human and robot actions interleave.
     #[arg(long)]
     pub flat: bool,
@@ -26,9 +63,9 @@ pub struct CompileArgs {
     /// commas; repeatable; an empty value is the empty design.
     #[arg(long, value_name = "NAME,NAME...")]
     pub exclude: Vec<String>,
-    /// `exact` (0/1 costs) or `paper` (the paper's magnitudes).
-    #[arg(long, default_value = "exact", value_parser = ["exact", "paper"])]
-    pub costs: String,
+    /// The compiled task's action costs.
+    #[arg(long, value_enum, default_value_t = CostsArg::Exact)]
+    pub costs: CostsArg,
     /// Apply a modification by name before compiling a bound (repeatable).
     #[arg(long = "apply", value_name = "NAME")]
     pub apply: Vec<String>,
@@ -40,8 +77,8 @@ pub struct CompileArgs {
     pub json: bool,
 }
 
-pub fn run(args: &CompileArgs) -> Result<(), Failure> {
-    let costs = Costs::parse(&args.costs).unwrap_or_default();
+pub fn run(out: &mut dyn Write, args: &CompileArgs) -> Result<(), Failure> {
+    let costs = args.costs.into();
     let pair = super::commands::load(&args.pair)?;
     let compiled = compiled(args, &pair, costs)?;
     let domain = args.out.join("domain.pddl");
@@ -50,17 +87,18 @@ pub fn run(args: &CompileArgs) -> Result<(), Failure> {
     write(&args.out, &problem, &compiled.problem)?;
     if args.json {
         let s = |p: &Path| serde_json::to_string(&p.display().to_string()).unwrap_or_default();
-        println!(
+        writeln!(
+            out,
             "{{\"domain\": {}, \"problem\": {}, \"fluents\": {}, \"bound\": \"{}\", \"bound_from_cost\": {}}}",
             s(&domain),
             s(&problem),
             compiled.fluents,
             compiled.bound().name(),
             serde_json::to_string(&compiled.cost_formula()).unwrap_or_default()
-        );
+        )?;
         return Ok(());
     }
-    println!("wrote {} and {}", domain.display(), problem.display());
+    writeln!(out, "wrote {} and {}", domain.display(), problem.display())?;
     let what = match compiled.kind {
         compile::Kind::Design { budget } => format!(
             "design compilation M^lambda_U, budget {budget}, {} design(s) excluded: a plan exists iff a design of cost {budget} gives MnGD = 0",
@@ -75,13 +113,13 @@ pub fn run(args: &CompileArgs) -> Result<(), Failure> {
             compiled.cost_formula()
         ),
     };
-    println!("{what}");
-    println!("fluents {}", compiled.fluents);
+    writeln!(out, "{what}")?;
+    writeln!(out, "fluents {}", compiled.fluents)?;
     Ok(())
 }
 
 fn compiled(args: &CompileArgs, pair: &Pair, costs: Costs) -> Result<Compiled, Diagnostic> {
-    let bound = args.bound.as_deref().and_then(Bound::parse);
+    let bound = args.bound.map(Bound::from);
     match args.design {
         Some(budget) => {
             if bound == Some(Bound::Upper) {

@@ -1,64 +1,50 @@
 //! `gsd design`.
 
-use super::args::PairArgs;
-use super::commands::{Failure, load};
-use gsd::design::{self, Method, Outcome, SearchConfig, SearchError, SearchResult};
+use super::args::{DesignArgs, SearchLimits};
+use super::commands::{Failure, engine_limits, load};
+use gsd::design::{self, Outcome, SearchConfig, SearchError, SearchResult};
 use gsd::diag::Diagnostic;
-use gsd::engine::{ExplicitEngine, Limits};
+use gsd::engine::ExplicitEngine;
 use gsd::pair::{Limit, Pair};
 use serde_json::json;
+use std::io::Write;
 use std::sync::Arc;
 
-fn limit(flag: Option<&str>, manifest: Option<Limit>, name: &str) -> Result<Limit, Failure> {
-    match flag {
-        Some(s) => Limit::parse(s).ok_or_else(|| {
-            Diagnostic::plain(format!(
-                "{name} expects a non-negative integer or `any`, found `{s}`"
-            ))
-            .into()
-        }),
-        None => Ok(manifest.unwrap_or(Limit::AtMost(0))),
-    }
-}
-
-pub fn run(
-    args: &PairArgs,
-    l: Option<&str>,
-    k: Option<&str>,
-    method: &str,
-    all: bool,
-    plans: &str,
-    json: bool,
-) -> Result<(), Failure> {
-    let plans = super::commands::plan_set(plans)?;
-    let pair = load(args)?;
+pub fn run(out: &mut dyn Write, args: &DesignArgs, limits: &SearchLimits) -> Result<(), Failure> {
+    let pair = load(&args.pair)?;
     let cfg = SearchConfig {
-        max_lower: limit(l, pair.max_lower, "--max-lower")?,
-        max_upper: limit(k, pair.max_upper, "--max-upper")?,
-        method: Method::parse(method)
-            .ok_or_else(|| Diagnostic::plain(format!("unknown method `{method}`")))?,
-        all,
-        ..Default::default()
+        max_lower: args
+            .max_lower
+            .or(pair.max_lower)
+            .unwrap_or(Limit::AtMost(0)),
+        max_upper: args
+            .max_upper
+            .or(pair.max_upper)
+            .unwrap_or(Limit::AtMost(0)),
+        method: args.method.into(),
+        all: args.all,
+        cancel: None,
+        max_designs: args.max_designs,
+        memory: limits.memory(),
     };
     let engine = ExplicitEngine::new(
         Arc::new(pair),
-        Limits {
-            plans,
-            ..super::commands::limits(args)
-        },
+        engine_limits(&args.pair, limits, args.plans.plans),
     );
     let result = design::search(&engine, &cfg, &mut |_| {}).map_err(|e| match e {
         SearchError::Compile(m) => Failure::Input(Diagnostic::plain(m).into()),
-        other => Failure::Limit(other.to_string()),
+        SearchError::Limit(hit) => Failure::Limit(hit),
+        SearchError::Engine(e) => Failure::from(e),
     })?;
     let pair = gsd::engine::Engine::pair(&engine);
-    if json {
-        println!(
+    if args.json {
+        writeln!(
+            out,
             "{}",
             serde_json::to_string(&result_json(pair, &result)).unwrap_or_default()
-        );
+        )?;
     } else {
-        print_result(pair, &cfg, &result);
+        print_result(out, pair, &cfg, &result)?;
     }
     Ok(())
 }
@@ -85,20 +71,27 @@ pub fn result_json(pair: &Pair, r: &SearchResult) -> serde_json::Value {
     }
 }
 
-fn print_result(pair: &Pair, cfg: &SearchConfig, r: &SearchResult) {
-    println!(
+fn print_result(
+    out: &mut dyn Write,
+    pair: &Pair,
+    cfg: &SearchConfig,
+    r: &SearchResult,
+) -> Result<(), Failure> {
+    writeln!(
+        out,
         "pair {}  limits MnGD ≤ {}, MxGD ≤ {}  method {}",
         pair.name,
         cfg.max_lower,
         cfg.max_upper,
         r.method.name()
-    );
+    )?;
     match &r.outcome {
         Outcome::Found { cost, designs } => {
-            println!("cheapest cost {cost}: {} design(s)", designs.len());
+            writeln!(out, "cheapest cost {cost}: {} design(s)", designs.len())?;
             for f in designs {
                 let names = pair.design_names(&f.design);
-                println!(
+                writeln!(
+                    out,
                     "  {{{}}}  MnGD {}  MxGD {}",
                     if names.is_empty() {
                         "no change".into()
@@ -107,22 +100,26 @@ fn print_result(pair: &Pair, cfg: &SearchConfig, r: &SearchResult) {
                     },
                     f.lower,
                     f.upper
-                );
+                )?;
             }
         }
         Outcome::None(reason) => match reason {
-            design::NoneReason::Bounds => println!(
+            design::NoneReason::Bounds => writeln!(
+                out,
                 "no design: some designs give both models a plan, none brings the bounds within the limits"
-            ),
-            design::NoneReason::Unsolvable => println!(
+            )?,
+            design::NoneReason::Unsolvable => writeln!(
+                out,
                 "no design: no subset of the {} candidate modifications gives both models a plan",
                 pair.modifications.len()
-            ),
+            )?,
         },
     }
-    println!(
+    writeln!(
+        out,
         "{} designs checked in {:.1} ms",
         r.designs_checked,
         r.elapsed.as_secs_f64() * 1e3
-    );
+    )?;
+    Ok(())
 }

@@ -10,6 +10,8 @@ pub mod plan_cmd;
 pub use args::Cli;
 pub use commands::run;
 
-/// Exit codes: 0 computed (whatever the status), 2 bad input, 3 a resource limit hit.
-pub const EXIT_BAD_INPUT: i32 = 2;
-pub const EXIT_LIMIT: i32 = 3;
+/// Exit codes: 0 computed (whatever the status), 1 the output could not be written, 2 bad
+/// input, 3 a resource limit hit.
+pub const EXIT_IO: u8 = 1;
+pub const EXIT_BAD_INPUT: u8 = 2;
+pub const EXIT_LIMIT: u8 = 3;

@@ -1,9 +1,12 @@
 //! `gsd plan`: solve a PDDL task optimally with the built-in planner.
 
+use super::args::SearchLimits;
 use super::commands::Failure;
 use clap::Args;
+use gsd::engine::reach::Budget;
 use gsd::plan::{self, PlanError};
 use serde_json::json;
+use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -15,16 +18,20 @@ pub struct PlanArgs {
     /// Print `{"status": "solved"|"no-plan", "cost", "plan", "expanded", "states"}`.
     #[arg(long)]
     pub json: bool,
-    /// Cap on the states the search stores (exit 3 when reached).
-    #[arg(long, default_value_t = gsd::engine::DEFAULT_MAX_STATES)]
-    pub max_states: usize,
 }
 
-pub fn run(args: &PlanArgs) -> Result<(), Failure> {
-    let s = match plan::solve_files(&args.domain, &args.problem, args.max_states) {
+pub fn run(out: &mut dyn Write, args: &PlanArgs, limits: &SearchLimits) -> Result<(), Failure> {
+    let budget = Budget {
+        max_states: limits.states(),
+        memory: limits.memory(),
+        cancel: None,
+    };
+    let s = match plan::solve_files(&args.domain, &args.problem, budget) {
         Ok(s) => s,
         Err(PlanError::Input(d)) => return Err(Failure::Input(d)),
-        Err(e @ PlanError::Interrupted(_)) => return Err(Failure::Limit(e.to_string())),
+        Err(PlanError::Interrupted(i)) => {
+            return Err(gsd::engine::interrupt_error("by the planner", i).into());
+        }
     };
     if args.json {
         let v = match &s.solution {
@@ -37,25 +44,27 @@ pub fn run(args: &PlanArgs) -> Result<(), Failure> {
             }),
             None => json!({"status": "no-plan", "expanded": s.expanded, "states": s.states}),
         };
-        println!("{v}");
+        writeln!(out, "{v}")?;
         return Ok(());
     }
     match &s.solution {
         Some(sol) => {
             for step in &sol.plan {
-                println!("{step}");
+                writeln!(out, "{step}")?;
             }
-            println!(
+            writeln!(
+                out,
                 "cost {} ({} actions, optimal; {} states expanded)",
                 sol.cost,
                 sol.plan.len(),
                 s.expanded
-            );
+            )?;
         }
-        None => println!(
+        None => writeln!(
+            out,
             "no plan (the whole reachable space, {} states, was searched)",
             s.states
-        ),
+        )?,
     }
     Ok(())
 }

@@ -16,6 +16,7 @@ pub mod paper;
 
 use crate::engine::{Engine, EngineError, PlanSet, Status};
 use crate::ground::Side;
+use crate::limits::{LimitHit, MemoryLimit, thousands};
 use crate::pair::{Design, Limit};
 use order::CostOrder;
 use std::sync::Arc;
@@ -62,7 +63,13 @@ pub struct SearchConfig {
     pub cancel: Option<Arc<AtomicBool>>,
     /// Give up (as a resource limit) after checking this many designs.
     pub max_designs: usize,
+    /// Cap on the process's live heap for the walk's own structures and the planner's
+    /// searches (the engine's searches have their own, in its `Limits`).
+    pub memory: MemoryLimit,
 }
+
+/// Designs checked before the walk gives up, unless `--max-designs` says otherwise.
+pub const DEFAULT_MAX_DESIGNS: usize = 1_000_000;
 
 impl Default for SearchConfig {
     fn default() -> Self {
@@ -72,7 +79,8 @@ impl Default for SearchConfig {
             method: Method::Auto,
             all: false,
             cancel: None,
-            max_designs: 1_000_000,
+            max_designs: DEFAULT_MAX_DESIGNS,
+            memory: MemoryLimit::machine_default(),
         }
     }
 }
@@ -126,15 +134,26 @@ pub struct SearchResult {
     pub elapsed: Duration,
 }
 
-/// Errors of the search: the engine's, or the design cap.
+/// Errors of the search: the engine's, a resource limit of the walk or the planner, or a
+/// compilation that cannot be built.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum SearchError {
     Engine(EngineError),
-    DesignLimit(usize),
+    /// Designs checked, the walk's memory, or the planner's states or memory on a compiled
+    /// task.
+    Limit(LimitHit),
     /// The paper's compilation could not be built (e.g. a disjunctive goal).
     Compile(String),
-    /// The built-in planner passed its state cap on a compiled task.
-    PlannerLimit(usize),
+}
+
+impl SearchError {
+    /// The resource limit this error reports, if it is one (the CLI exits 3 for it).
+    pub fn limit(&self) -> Option<&LimitHit> {
+        match self {
+            SearchError::Limit(hit) | SearchError::Engine(EngineError::Limit(hit)) => Some(hit),
+            _ => None,
+        }
+    }
 }
 
 impl From<EngineError> for SearchError {
@@ -147,12 +166,8 @@ impl std::fmt::Display for SearchError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             SearchError::Engine(e) => write!(f, "{e}"),
-            SearchError::DesignLimit(n) => write!(f, "gave up after checking {n} designs"),
+            SearchError::Limit(hit) => write!(f, "{hit}"),
             SearchError::Compile(m) => write!(f, "{m}"),
-            SearchError::PlannerLimit(n) => write!(
-                f,
-                "the built-in planner passed {n} states on the compiled task"
-            ),
         }
     }
 }
@@ -168,7 +183,9 @@ pub(crate) struct Ticker<'a> {
 }
 
 impl Ticker<'_> {
-    pub(crate) fn tick(&mut self, budget: u64) -> Result<(), SearchError> {
+    /// Called before each design is checked; `growth` is the bytes the walk's own
+    /// structures take on for the next one.
+    pub(crate) fn tick(&mut self, budget: u64, growth: usize) -> Result<(), SearchError> {
         self.checked += 1;
         self.budget = budget;
         if self
@@ -180,7 +197,17 @@ impl Ticker<'_> {
             return Err(EngineError::Cancelled.into());
         }
         if self.checked > self.cfg.max_designs {
-            return Err(SearchError::DesignLimit(self.cfg.max_designs));
+            return Err(SearchError::Limit(LimitHit {
+                resource: "designs",
+                reached: format!(
+                    "{} designs checked (up to cost {budget}) without finishing the search",
+                    thousands(self.cfg.max_designs as u64)
+                ),
+                flag: format!("--max-designs {}", self.cfg.max_designs),
+            }));
+        }
+        if !self.cfg.memory.allows(growth) {
+            return Err(SearchError::Limit(self.memory_hit()));
         }
         (self.progress)(&Progress {
             designs_checked: self.checked,
@@ -188,6 +215,20 @@ impl Ticker<'_> {
             elapsed: self.start.elapsed(),
         });
         Ok(())
+    }
+}
+
+impl Ticker<'_> {
+    pub(crate) fn memory_hit(&self) -> LimitHit {
+        crate::engine::memory_hit(
+            crate::limits::live_bytes() as u64,
+            &format!(
+                "{} designs checked (up to cost {})",
+                thousands(self.checked as u64),
+                self.budget
+            ),
+            self.cfg.memory,
+        )
     }
 }
 
@@ -295,11 +336,13 @@ fn walk(
     let mut found: Vec<Found> = Vec::new();
     let mut best: Option<u64> = None;
     let mut solvable = false;
-    for (d, cost) in CostOrder::new(costs) {
+    let mut order = CostOrder::new(costs);
+    while let Some((d, cost)) = order.next() {
         if best.is_some_and(|b| cost > b) {
             break;
         }
-        t.tick(cost)?;
+        let growth = order.growth_bytes() + crate::engine::reach::vec_growth(&found, 1);
+        t.tick(cost, growth)?;
         if let Some((lower, upper)) = qualifies(engine, cfg, &d, decomposed, &mut solvable)? {
             best = Some(cost);
             found.push(Found {

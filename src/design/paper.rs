@@ -13,35 +13,52 @@
 
 use super::{Found, Outcome, SearchConfig, SearchError, Ticker, finish, order::CostOrder};
 use crate::compile::{self, Bound, Compiled, Costs};
-use crate::engine::reach::Interrupt;
-use crate::engine::{DEFAULT_MAX_STATES, Engine, EngineError};
+use crate::engine::reach::{Budget, Interrupt};
+use crate::engine::{DEFAULT_MAX_STATES, Engine, EngineError, interrupt_error};
 use crate::ground::Side;
 use crate::pair::{Design, Limit};
 use crate::plan::{self, PlanError};
 use std::path::Path;
 
 fn solve(c: &Compiled, cfg: &SearchConfig) -> Result<Option<plan::Solution>, SearchError> {
-    let cancel = cfg.cancel.as_deref();
+    let budget = Budget {
+        max_states: DEFAULT_MAX_STATES,
+        memory: cfg.memory,
+        cancel: cfg.cancel.as_deref(),
+    };
     let names = (
         Path::new("compiled/domain.pddl"),
         Path::new("compiled/problem.pddl"),
     );
-    match plan::solve_text(&c.domain, &c.problem, names, DEFAULT_MAX_STATES, cancel) {
+    match plan::solve_text(&c.domain, &c.problem, names, budget) {
         Ok(s) => Ok(s.solution),
         Err(PlanError::Interrupted(Interrupt::Cancelled)) => Err(EngineError::Cancelled.into()),
-        Err(PlanError::Interrupted(Interrupt::StateLimit(n))) => Err(SearchError::PlannerLimit(n)),
+        Err(PlanError::Interrupted(i)) => Err(SearchError::Engine(interrupt_error(
+            "by the planner on a compiled task",
+            i,
+        ))),
         Err(PlanError::Input(d)) => Err(SearchError::Compile(d.to_string())),
     }
 }
 
-/// Every total cost some subset of the candidates has, in increasing order.
-fn reachable_costs(costs: &[u64]) -> Vec<u64> {
+/// Every total cost some subset of the candidates has, in increasing order. With many
+/// distinct costs the set of sums grows fast (up to 2^n): each step checks the memory
+/// limit first.
+fn reachable_costs(costs: &[u64], t: &Ticker) -> Result<Vec<u64>, SearchError> {
     let mut sums = std::collections::BTreeSet::from([0u64]);
     for &c in costs {
-        let next: Vec<u64> = sums.iter().map(|s| s + c).collect();
+        // A B-tree entry is a u64 plus its share of a node; the step's vector beside it.
+        if !t
+            .cfg
+            .memory
+            .allows(sums.len() * 3 * std::mem::size_of::<u64>())
+        {
+            return Err(SearchError::Limit(t.memory_hit()));
+        }
+        let next: Vec<u64> = sums.iter().map(|s| s.saturating_add(c)).collect();
         sums.extend(next);
     }
-    sums.into_iter().collect()
+    Ok(sums.into_iter().collect())
 }
 
 pub(crate) fn main(
@@ -54,11 +71,11 @@ pub(crate) fn main(
     let compile_err = |d: crate::diag::Diagnostic| SearchError::Compile(d.to_string());
     let costs: Vec<u64> = pair.modifications.iter().map(|m| m.cost).collect();
     let mut solvable = false;
-    for tau in reachable_costs(&costs) {
+    for tau in reachable_costs(&costs, t)? {
         let mut found: Vec<Design> = Vec::new();
         let mut qualifying: Vec<Found> = Vec::new();
         loop {
-            t.tick(tau)?;
+            t.tick(tau, crate::engine::reach::vec_growth(&found, 1))?;
             let task = match cfg.max_lower {
                 Limit::AtMost(0) => compile::design_task(pair, tau, &found, flat),
                 _ => compile::design_task_counting(pair, tau, &found, flat),

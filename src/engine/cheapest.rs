@@ -1,11 +1,10 @@
 //! Uniform-cost search (Dijkstra) over packed states with non-negative action costs: the
 //! built-in planner's search and the engine's search for final states of cheap plans.
 
-use super::reach::{Interrupt, StateStore};
+use super::reach::{Budget, Interrupt, StateStore, vec_growth};
 use super::task::StateTask;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Every state a uniform-cost search stored, with the parent of its cheapest known path.
 pub struct Cheapest {
@@ -24,12 +23,12 @@ type Entry = (Reverse<u64>, u32);
 /// goal-tested when expanded, never when generated (so zero-cost actions are exact). Nothing
 /// costing more than `bound` is stored or expanded. `at_goal(state, cost)` is called for each
 /// goal state expanded and returns the bound from then on, or `None` to stop. Stops with
-/// [`Interrupt::StateLimit`] once more than `max_states` states are stored, and with
-/// [`Interrupt::Cancelled`] soon after `cancel` is set.
+/// [`Interrupt::StateLimit`] once more than `budget.max_states` states are stored, with
+/// [`Interrupt::MemoryLimit`] before a growth that would pass `budget.memory`, and with
+/// [`Interrupt::Cancelled`] soon after `budget.cancel` is set.
 pub fn uniform_cost(
     task: &StateTask,
-    max_states: usize,
-    cancel: Option<&AtomicBool>,
+    budget: Budget,
     mut bound: u64,
     at_goal: &mut dyn FnMut(u32, u64) -> Option<u64>,
 ) -> Result<Cheapest, Interrupt> {
@@ -51,8 +50,11 @@ pub fn uniform_cost(
             break;
         }
         closed[i] = true;
-        if expanded.is_multiple_of(4096) && cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
-            return Err(Interrupt::Cancelled);
+        if expanded.is_multiple_of(4096) {
+            if budget.cancelled() {
+                return Err(Interrupt::Cancelled);
+            }
+            budget.reserve(0, store.len())?;
         }
         expanded += 1;
         cur.copy_from_slice(store.get(id));
@@ -70,11 +72,24 @@ pub fn uniform_cost(
             if ng > bound {
                 continue;
             }
+            // Per new state: the store, three parallel vectors, and an open-list entry.
+            let growth = store.growth_bytes()
+                + vec_growth(&parent, 1)
+                + vec_growth(&cost, 1)
+                + vec_growth(&closed, 1)
+                + if open.len() == open.capacity() {
+                    open.capacity().max(4) * 2 * std::mem::size_of::<Entry>()
+                } else {
+                    0
+                };
+            if growth > 0 {
+                budget.reserve(growth, store.len())?;
+            }
             let (nid, new) = store.insert(&next);
             let n = nid as usize;
             if new {
-                if store.len() > max_states {
-                    return Err(Interrupt::StateLimit(max_states));
+                if store.len() > budget.max_states {
+                    return Err(Interrupt::StateLimit(budget.max_states));
                 }
                 cost.push(ng);
                 parent.push((id, a.index));

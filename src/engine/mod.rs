@@ -13,38 +13,64 @@ pub mod symbolic;
 pub mod task;
 
 use crate::ground::{AtomId, Side};
+use crate::limits::{LimitHit, MemoryLimit, human_bytes, thousands};
 use crate::pair::{Design, Pair};
 use divergence::StateSet;
-use reach::{Interrupt, Reach};
+use reach::{Budget, Interrupt, Reach};
 use std::collections::HashMap;
 use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex};
 use symbolic::SymReach;
 use task::StateTask;
 
-/// Default cap on the states explored per model.
-pub const DEFAULT_MAX_STATES: usize = 5_000_000;
+/// Default cap on the states stored per model: none in practice (state ids are 32-bit);
+/// the memory limit ([`Limits::memory`]) is what stops a search.
+pub const DEFAULT_MAX_STATES: usize = u32::MAX as usize;
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum EngineError {
-    /// A model has more reachable states than the cap.
-    StateLimit {
-        side: Side,
-        limit: usize,
-    },
+    /// A resource limit reached: states stored or memory (exit 3 in the CLI).
+    Limit(LimitHit),
     Cancelled,
 }
 
 impl std::fmt::Display for EngineError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            EngineError::StateLimit { side, limit } => write!(
-                f,
-                "the {} model has more than {limit} reachable states (raise --max-states, or make the problem smaller)",
-                side.name()
-            ),
+            EngineError::Limit(hit) => write!(f, "{hit}"),
             EngineError::Cancelled => write!(f, "cancelled"),
         }
+    }
+}
+
+/// A search's interruption as the engine reports it: which model, what was reached, the
+/// flag that raises the limit.
+pub fn interrupt_error(what: &str, i: Interrupt) -> EngineError {
+    match i {
+        Interrupt::StateLimit(limit) => EngineError::Limit(LimitHit {
+            resource: "states",
+            reached: format!("more than {} states stored {what}", thousands(limit as u64)),
+            flag: format!("--max-states {limit}"),
+        }),
+        Interrupt::MemoryLimit {
+            live,
+            states,
+            limit,
+        } => EngineError::Limit(memory_hit(
+            live,
+            &format!("{} states stored {what}", thousands(states as u64)),
+            limit,
+        )),
+        Interrupt::Cancelled => EngineError::Cancelled,
+    }
+}
+
+/// The memory limit reached at `live` bytes, with `holding` saying what was held.
+pub fn memory_hit(live: u64, holding: &str, limit: MemoryLimit) -> LimitHit {
+    LimitHit {
+        resource: "memory",
+        reached: format!("{} with {holding}", human_bytes(live)),
+        flag: format!("--max-memory {limit}"),
     }
 }
 
@@ -226,9 +252,13 @@ pub trait Engine: Send + Sync {
                 robot_only,
             })
         };
-        let lo = divergence::min_divergence(&h.set, &r.set).expect("both non-empty");
-        let hi =
-            divergence::max_divergence(&h.set, &r.set, fluents as u32).expect("both non-empty");
+        // Both sets are non-empty (status Ok), so both extremes exist.
+        let (Some(lo), Some(hi)) = (
+            divergence::min_divergence(&h.set, &r.set),
+            divergence::max_divergence(&h.set, &r.set, fluents as u32),
+        ) else {
+            return Ok(out);
+        };
         out.lower = Some(witness(lo)?);
         out.upper = Some(witness(hi)?);
         Ok(out)
@@ -284,12 +314,25 @@ impl PlanSet {
     }
 }
 
+impl std::str::FromStr for PlanSet {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        PlanSet::parse(s).ok_or_else(|| {
+            format!(
+                "`{s}` is not a plan set: expected `all`, `optimal`, `cost:N` or `slack:N` (N a whole number ≥ 0)"
+            )
+        })
+    }
+}
+
 /// Limits an engine respects.
 #[derive(Clone, Debug)]
 pub struct Limits {
     /// Cap on reachable states per model (explicit), and on final states enumerated and
     /// BDD nodes (symbolic).
     pub max_states: usize,
+    /// Cap on the process's live heap: a search stops before a growth would pass it.
+    pub memory: MemoryLimit,
     pub cancel: Option<Arc<AtomicBool>>,
     pub reachability: Reachability,
     /// Not strictly a limit: which plans count. Not `All` means explicit search.
@@ -300,6 +343,7 @@ impl Default for Limits {
     fn default() -> Self {
         Limits {
             max_states: DEFAULT_MAX_STATES,
+            memory: MemoryLimit::machine_default(),
             cancel: None,
             reachability: Reachability::Explicit,
             plans: PlanSet::All,
@@ -349,12 +393,14 @@ impl ExplicitEngine {
         let model = g.model(side);
         let task =
             StateTask::new(&g.table, model, &key.1).without_actions(g.table.num_vars(), &key.2);
-        let interrupt = |e| match e {
-            Interrupt::StateLimit(limit) => EngineError::StateLimit { side, limit },
-            Interrupt::Cancelled => EngineError::Cancelled,
-        };
-        let cancel = self.limits.cancel.as_deref();
+        let what = format!("of the {}'s model", side.name());
+        let interrupt = |e| interrupt_error(&what, e);
         let max = self.limits.max_states;
+        let budget = Budget {
+            max_states: max,
+            memory: self.limits.memory,
+            cancel: self.limits.cancel.as_deref(),
+        };
         let fw = bits::words_for(g.table.len());
         let base = bits::from_indices(fw, task.static_true.iter().map(|&a| a as usize));
         // A state over the variables, as a state over F (static atoms of this init added).
@@ -368,15 +414,20 @@ impl ExplicitEngine {
         let symbolic = self.limits.reachability == Reachability::Symbolic
             && symbolic::supports(&g.table, model);
         let (search, goal_words): (Search, Vec<Vec<u64>>) = if self.limits.plans != PlanSet::All {
-            let r = Reach::explore_cheapest(&task, self.limits.plans, max, cancel)
-                .map_err(interrupt)?;
+            let r = Reach::explore_cheapest(&task, self.limits.plans, budget).map_err(interrupt)?;
             let goals = r.goals.iter().map(|&id| r.store.get(id).to_vec()).collect();
             (Search::Explicit(r), goals)
         } else if symbolic {
-            let s = SymReach::explore(&g.table, &task, max, cancel).map_err(interrupt)?;
-            if s.count_goal_states() > max as f64 {
-                return Err(EngineError::StateLimit { side, limit: max });
+            let s = SymReach::explore(&g.table, &task, budget).map_err(interrupt)?;
+            let goals = s.count_goal_states();
+            if goals > max as f64 {
+                return Err(interrupt(Interrupt::StateLimit(max)));
             }
+            // Enumerated, each final state is a vector here and a row of the state set.
+            let bytes = goals * (task.words * 16 + 24) as f64;
+            budget
+                .reserve(bytes.min(usize::MAX as f64) as usize, goals as usize)
+                .map_err(interrupt)?;
             let goals = s.goal_states(task.words);
             (Search::Symbolic(s, goals.clone()), goals)
         } else {
@@ -388,7 +439,7 @@ impl ExplicitEngine {
                 })
             };
             let Some(r) =
-                Reach::explore_until(&task, max, cancel, &mut keep_going).map_err(interrupt)?
+                Reach::explore_until(&task, budget, &mut keep_going).map_err(interrupt)?
             else {
                 return Ok(None);
             };
@@ -423,7 +474,9 @@ impl ExplicitEngine {
         let f = Arc::new(f);
         let mut cache = self.cache.lock().map_err(|_| EngineError::Cancelled)?;
         let held: usize = cache.values().map(|f| f.explored()).sum();
-        if held + f.explored() > CACHE_STATE_BUDGET {
+        // Past half the memory limit the cache gives way, so the next search has room.
+        let memory_tight = crate::limits::live_bytes() as u64 > self.limits.memory.bytes / 2;
+        if held + f.explored() > CACHE_STATE_BUDGET || memory_tight {
             cache.clear();
         }
         cache.insert(key, f.clone());
@@ -448,7 +501,8 @@ impl Engine for ExplicitEngine {
         }
         match self.compute(side, &key, None)? {
             Some(f) => self.remember(key, f),
-            None => unreachable!("a search without a limit runs to the end"),
+            // A search without `within` runs to the end or stops with an error.
+            None => Err(EngineError::Cancelled),
         }
     }
     fn final_states_within(

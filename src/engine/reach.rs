@@ -4,6 +4,7 @@
 use super::PlanSet;
 use super::cheapest::uniform_cost;
 use super::task::StateTask;
+use crate::limits::MemoryLimit;
 use hashbrown::HashTable;
 use std::hash::BuildHasher;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -11,8 +12,65 @@ use std::sync::atomic::{AtomicBool, Ordering};
 /// Why a search stopped before it finished.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Interrupt {
+    /// More states than the cap (`--max-states`).
     StateLimit(usize),
+    /// The next growth of the search's structures would pass the memory limit.
+    MemoryLimit {
+        /// Live heap bytes when it stopped.
+        live: u64,
+        /// States stored (or BDD nodes, for the symbolic search) when it stopped.
+        states: usize,
+        limit: MemoryLimit,
+    },
     Cancelled,
+}
+
+/// What a search may use: states stored, memory, and a cancel flag.
+#[derive(Clone, Copy, Debug)]
+pub struct Budget<'a> {
+    pub max_states: usize,
+    pub memory: MemoryLimit,
+    pub cancel: Option<&'a AtomicBool>,
+}
+
+impl<'a> Budget<'a> {
+    /// A cap on states only (memory unlimited).
+    pub fn states(max_states: usize, cancel: Option<&'a AtomicBool>) -> Self {
+        Budget {
+            max_states,
+            memory: MemoryLimit::UNLIMITED,
+            cancel,
+        }
+    }
+
+    /// Whether the search has been cancelled.
+    pub fn cancelled(&self) -> bool {
+        self.cancel.is_some_and(|c| c.load(Ordering::Relaxed))
+    }
+
+    /// `Err` unless `extra` more bytes stay within the memory limit; `states` is the figure
+    /// reported.
+    pub fn reserve(&self, extra: usize, states: usize) -> Result<(), Interrupt> {
+        if self.memory.allows(extra) {
+            Ok(())
+        } else {
+            Err(Interrupt::MemoryLimit {
+                live: crate::limits::live_bytes() as u64,
+                states,
+                limit: self.memory,
+            })
+        }
+    }
+}
+
+/// The bytes `v` allocates when it next grows by `extra` elements (0 if it has room): a
+/// `Vec` doubles, and the old buffer is live while the new one is filled.
+pub fn vec_growth<T>(v: &Vec<T>, extra: usize) -> usize {
+    if v.len() + extra <= v.capacity() {
+        0
+    } else {
+        (v.capacity() * 2).max(v.len() + extra).max(4) * std::mem::size_of::<T>()
+    }
 }
 
 /// Packed states, deduplicated.
@@ -62,6 +120,17 @@ impl StateStore {
         });
         (id, true)
     }
+    /// The bytes the next insert of a new state allocates (0 when arena and table have room).
+    pub fn growth_bytes(&self) -> usize {
+        let table = if self.table.len() < self.table.capacity() {
+            0
+        } else {
+            // hashbrown doubles its buckets (8/7 of the items, rounded up to a power of two)
+            // and holds a u32 and a control byte per bucket.
+            ((self.table.capacity() + 1) * 2 * 8 / 7).next_power_of_two() * 5
+        };
+        vec_growth(&self.arena, self.words) + table
+    }
     pub fn find(&self, state: &[u64]) -> Option<u32> {
         let h = self.hasher.hash_one(state);
         self.table.find(h, |&id| self.get(id) == state).copied()
@@ -78,21 +147,17 @@ pub struct Reach {
 }
 
 impl Reach {
-    pub fn explore(
-        task: &StateTask,
-        max_states: usize,
-        cancel: Option<&AtomicBool>,
-    ) -> Result<Reach, Interrupt> {
-        let finished = Self::explore_until(task, max_states, cancel, &mut |_| true)?;
-        Ok(finished.expect("the search only stops early when told to"))
+    pub fn explore(task: &StateTask, budget: Budget) -> Result<Reach, Interrupt> {
+        let finished = Self::explore_until(task, budget, &mut |_| true)?;
+        // `keep_going` never says stop, so the search ran to the end.
+        finished.ok_or(Interrupt::Cancelled)
     }
 
     /// As [`Reach::explore`], but each goal state is shown to `keep_going` as soon as it is
     /// found; when that returns false the search stops and returns `None`.
     pub fn explore_until(
         task: &StateTask,
-        max_states: usize,
-        cancel: Option<&AtomicBool>,
+        budget: Budget,
         keep_going: &mut dyn FnMut(&[u64]) -> bool,
     ) -> Result<Option<Reach>, Interrupt> {
         let mut store = StateStore::new(task.words);
@@ -112,8 +177,12 @@ impl Reach {
         let mut applicable = Vec::new();
         let mut i = 0usize;
         while i < store.len() {
-            if i.is_multiple_of(4096) && cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
-                return Err(Interrupt::Cancelled);
+            if i.is_multiple_of(4096) {
+                if budget.cancelled() {
+                    return Err(Interrupt::Cancelled);
+                }
+                // What else grows (goals, successor lists) is checked here.
+                budget.reserve(0, store.len())?;
             }
             cur.copy_from_slice(store.get(i as u32));
             if task.is_goal(&cur) {
@@ -126,11 +195,15 @@ impl Reach {
             for &ai in &applicable {
                 let a = &task.actions[ai as usize];
                 StateTask::apply(a, &cur, &mut next);
+                let growth = store.growth_bytes() + vec_growth(&parent, 1);
+                if growth > 0 {
+                    budget.reserve(growth, store.len())?;
+                }
                 let (_, new) = store.insert(&next);
                 if new {
                     parent.push((i as u32, a.index));
-                    if store.len() > max_states {
-                        return Err(Interrupt::StateLimit(max_states));
+                    if store.len() > budget.max_states {
+                        return Err(Interrupt::StateLimit(budget.max_states));
                     }
                 }
             }
@@ -149,8 +222,7 @@ impl Reach {
     pub fn explore_cheapest(
         task: &StateTask,
         plans: PlanSet,
-        max_states: usize,
-        cancel: Option<&AtomicBool>,
+        budget: Budget,
     ) -> Result<Reach, Interrupt> {
         let mut goals = Vec::new();
         let fixed = match plans {
@@ -168,7 +240,7 @@ impl Reach {
         }
         // The first goal expanded is an optimal one: its cost fixes a relative bound.
         let mut optimum = None;
-        let found = uniform_cost(task, max_states, cancel, fixed, &mut |id, cost| {
+        let found = uniform_cost(task, budget, fixed, &mut |id, cost| {
             let o = *optimum.get_or_insert(cost);
             goals.push(id);
             Some(match plans {

@@ -6,12 +6,10 @@
 //! Actions with conditional effects are not handled here; the caller uses the explicit
 //! engine for such models.
 
+use super::reach::{Budget, Interrupt};
 use super::task::StateTask;
 use crate::ground::{FluentTable, GroundModel};
 use biodivine_lib_bdd::{Bdd, BddValuation, BddVariable, BddVariableSet};
-use std::sync::atomic::{AtomicBool, Ordering};
-
-use super::reach::Interrupt;
 
 struct SymAction {
     index: u32,
@@ -31,6 +29,10 @@ pub struct SymReach {
     nvars: usize,
 }
 
+/// Bytes per BDD node in biodivine-lib-bdd (a 16-bit variable and two 32-bit pointers,
+/// padded), counted twice: an operation builds its result beside its operands.
+pub const BDD_NODE_BYTES: usize = 24;
+
 /// Whether every action of the model is plain STRIPS (no conditional effects) and the
 /// variables fit the BDD library's 16-bit variable ids.
 pub fn supports(table: &FluentTable, model: &GroundModel) -> bool {
@@ -42,12 +44,14 @@ fn bits_of(words: &[u64], nvars: usize) -> impl Iterator<Item = (usize, bool)> +
 }
 
 impl SymReach {
+    /// `budget.max_states` caps the BDD nodes of the reached set; before each layer the
+    /// memory limit must allow the layer's image to be as large again as the reached set.
     pub fn explore(
         table: &FluentTable,
         task: &StateTask,
-        max_nodes: usize,
-        cancel: Option<&AtomicBool>,
+        budget: Budget,
     ) -> Result<SymReach, Interrupt> {
+        let max_nodes = budget.max_states;
         let nvars = table.num_vars();
         // One spare variable, always false, so that a model without state variables still
         // has a well-formed variable set.
@@ -96,9 +100,13 @@ impl SymReach {
         let mut frontier = init.clone();
         let mut layers = vec![init];
         while !frontier.is_false() {
-            if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+            if budget.cancelled() {
                 return Err(Interrupt::Cancelled);
             }
+            budget.reserve(
+                reached.size().saturating_mul(BDD_NODE_BYTES),
+                reached.size(),
+            )?;
             let mut next = vars.mk_false();
             for a in &actions {
                 let applicable = frontier.select(&a.pre);

@@ -15,13 +15,12 @@
 
 use crate::diag::{Diagnostic, Diagnostics, Source};
 use crate::engine::cheapest::uniform_cost;
-use crate::engine::reach::Interrupt;
+use crate::engine::reach::{Budget, Interrupt};
 use crate::engine::task::StateTask;
 use crate::ground::{self, GroundModel, Grounding, Side, Universe};
 use crate::pddl::{self, Domain, Problem};
 use std::path::Path;
 use std::sync::Arc;
-use std::sync::atomic::AtomicBool;
 
 /// An optimal plan.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -66,27 +65,21 @@ impl std::fmt::Display for PlanError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             PlanError::Input(d) => write!(f, "{d}"),
-            PlanError::Interrupted(Interrupt::StateLimit(n)) => write!(
+            PlanError::Interrupted(i) => write!(
                 f,
-                "the search stored more than {n} states (raise --max-states, or make the task smaller)"
+                "{}",
+                crate::engine::interrupt_error("by the planner", i.clone())
             ),
-            PlanError::Interrupted(Interrupt::Cancelled) => write!(f, "cancelled"),
         }
     }
 }
 
 /// Uniform-cost search from `task.init` to its first goal state. `model` is the ground model
-/// `task` was built from (it names the actions of the plan). Stops with
-/// [`Interrupt::StateLimit`] once more than `max_states` states are stored, and with
-/// [`Interrupt::Cancelled`] soon after `cancel` is set.
-pub fn search(
-    task: &StateTask,
-    model: &GroundModel,
-    max_states: usize,
-    cancel: Option<&AtomicBool>,
-) -> Result<Search, Interrupt> {
+/// `task` was built from (it names the actions of the plan). Stops with an [`Interrupt`] at
+/// the budget's state cap or memory limit, or soon after its cancel flag is set.
+pub fn search(task: &StateTask, model: &GroundModel, budget: Budget) -> Result<Search, Interrupt> {
     let mut goal = None;
-    let found = uniform_cost(task, max_states, cancel, u64::MAX, &mut |id, cost| {
+    let found = uniform_cost(task, budget, u64::MAX, &mut |id, cost| {
         goal = Some((id, cost));
         None
     })?;
@@ -108,10 +101,9 @@ pub fn search(
 pub fn solve(
     task: &StateTask,
     model: &GroundModel,
-    max_states: usize,
-    cancel: Option<&AtomicBool>,
+    budget: Budget,
 ) -> Result<Option<Solution>, Interrupt> {
-    search(task, model, max_states, cancel).map(|s| s.solution)
+    search(task, model, budget).map(|s| s.solution)
 }
 
 /// Action indices from the root (state 0) to `id`.
@@ -135,14 +127,10 @@ pub fn ground_task(domain: &Domain, problem: &Problem) -> Result<Grounding, Diag
 }
 
 /// Search a grounded task (model 0) from its own initial state.
-pub fn search_grounding(
-    g: &Grounding,
-    max_states: usize,
-    cancel: Option<&AtomicBool>,
-) -> Result<Search, Interrupt> {
+pub fn search_grounding(g: &Grounding, budget: Budget) -> Result<Search, Interrupt> {
     let model = g.model(Side::Robot);
     let task = StateTask::new(&g.table, model, &model.init);
-    search(&task, model, max_states, cancel)
+    search(&task, model, budget)
 }
 
 /// Parse, ground and solve a task given as PDDL text. `names` are the paths shown in
@@ -151,29 +139,26 @@ pub fn solve_text(
     domain: &str,
     problem: &str,
     names: (&Path, &Path),
-    max_states: usize,
-    cancel: Option<&AtomicBool>,
+    budget: Budget,
 ) -> Result<Search, PlanError> {
     solve_sources(
         Source::new(names.0, domain),
         Source::new(names.1, problem),
-        max_states,
-        cancel,
+        budget,
     )
 }
 
 /// Read, parse, ground and solve a task from two PDDL files.
-pub fn solve_files(domain: &Path, problem: &Path, max_states: usize) -> Result<Search, PlanError> {
+pub fn solve_files(domain: &Path, problem: &Path, budget: Budget) -> Result<Search, PlanError> {
     let d = Source::read(domain).map_err(Diagnostics::from)?;
     let p = Source::read(problem).map_err(Diagnostics::from)?;
-    solve_sources(d, p, max_states, None)
+    solve_sources(d, p, budget)
 }
 
 fn solve_sources(
     domain: Arc<Source>,
     problem: Arc<Source>,
-    max_states: usize,
-    cancel: Option<&AtomicBool>,
+    budget: Budget,
 ) -> Result<Search, PlanError> {
     let (d, p) = match (pddl::parse_domain(&domain), pddl::parse_problem(&problem)) {
         (Ok(d), Ok(p)) => (d, p),
@@ -200,5 +185,5 @@ fn solve_sources(
         .into());
     }
     let g = ground_task(&d, &p)?;
-    Ok(search_grounding(&g, max_states, cancel)?)
+    Ok(search_grounding(&g, budget)?)
 }

@@ -68,6 +68,7 @@ pub struct App {
     pub(crate) quit: bool,
     pub(crate) clock: Clock,
     pub(crate) max_states: usize,
+    pub(crate) memory: crate::limits::MemoryLimit,
     pub(crate) cancel: Arc<AtomicBool>,
     /// The text of every file at the last load attempt.
     pub(crate) seen: Snapshot,
@@ -109,7 +110,7 @@ impl App {
         let mut app = App {
             source,
             info: PairInfo::of(&pair),
-            engine: engine_for(&pair, opts.max_states, &cancel, opts.plans),
+            engine: engine_for(&pair, (opts.max_states, opts.memory), &cancel, opts.plans),
             pair,
             epoch: 0,
             extras: Vec::new(),
@@ -139,6 +140,7 @@ impl App {
             quit: false,
             clock: opts.clock,
             max_states: opts.max_states,
+            memory: opts.memory,
             cancel,
             seen,
             reloading: false,
@@ -485,7 +487,12 @@ impl App {
     pub(crate) fn install(&mut self, pair: Pair, changed: bool) {
         let pair = Arc::new(pair);
         self.info = PairInfo::of(&pair);
-        self.engine = engine_for(&pair, self.max_states, &self.cancel, self.plans());
+        self.engine = engine_for(
+            &pair,
+            (self.max_states, self.memory),
+            &self.cancel,
+            self.plans(),
+        );
         self.pair = pair;
         self.sel_mod = self
             .sel_mod
@@ -553,7 +560,12 @@ impl App {
             Some(i) => CYCLE[(i + 1) % CYCLE.len()],
             None => PlanSet::All,
         };
-        self.engine = engine_for(&self.pair, self.max_states, &self.cancel, plans);
+        self.engine = engine_for(
+            &self.pair,
+            (self.max_states, self.memory),
+            &self.cancel,
+            plans,
+        );
         self.epoch += 1;
         self.search = SearchState::Idle;
         if self.focus == Pane::Suggestions {
@@ -570,10 +582,11 @@ impl App {
     }
 }
 
-/// The explorer's engine over `pair`: its state cap, the worker's cancel flag, a plan set.
+/// The explorer's engine over `pair`: its state cap and memory limit, the worker's cancel
+/// flag, a plan set.
 fn engine_for(
     pair: &Arc<Pair>,
-    max_states: usize,
+    (max_states, memory): (usize, crate::limits::MemoryLimit),
     cancel: &Arc<AtomicBool>,
     plans: PlanSet,
 ) -> Arc<ExplicitEngine> {
@@ -581,6 +594,7 @@ fn engine_for(
         pair.clone(),
         Limits {
             max_states,
+            memory,
             cancel: Some(cancel.clone()),
             plans,
             ..Default::default()

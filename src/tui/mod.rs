@@ -38,11 +38,8 @@ pub use worker::Clock;
 
 use crate::diag::Diagnostics;
 use crate::pair::Pair;
-use crossterm::event::KeyCode;
-use ratatui::Terminal;
-use ratatui::backend::TestBackend;
 use std::path::PathBuf;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// Why the explorer could not run.
 #[derive(Debug)]
@@ -81,8 +78,8 @@ fn themes(theme: Option<&str>) -> Result<Vec<Theme>, TuiError> {
 
 /// Open the explorer on a pair manifest (or a folder with `pair.toml`); `None` opens the
 /// bundled greenhouse sample. `theme` is a bundled name (dark, light, high-contrast) or a
-/// TOML file. Returns when the user quits.
-pub fn run(pair: Option<PathBuf>, theme: Option<String>) -> Result<(), TuiError> {
+/// TOML file; `opts` carries the search limits. Returns when the user quits.
+pub fn run(pair: Option<PathBuf>, theme: Option<String>, opts: Options) -> Result<(), TuiError> {
     let themes = themes(theme.as_deref())?;
     let source = match pair {
         None => PairSource::Embedded,
@@ -90,16 +87,16 @@ pub fn run(pair: Option<PathBuf>, theme: Option<String>) -> Result<(), TuiError>
     };
     let (loaded, seen) = source.load();
     let pair = loaded.map_err(TuiError::Load)?;
-    run_app(source, pair, seen, themes)
+    run_app(source, pair, seen, themes, opts)
 }
 
 /// Open the explorer on a pair already loaded (e.g. from four files, with a candidate set
 /// chosen by the CLI); it is reloaded from the same files when they change.
-pub fn run_pair(pair: Pair, theme: Option<String>) -> Result<(), TuiError> {
+pub fn run_pair(pair: Pair, theme: Option<String>, opts: Options) -> Result<(), TuiError> {
     let themes = themes(theme.as_deref())?;
     let source = PairSource::of(&pair);
     let seen = source.load().1;
-    run_app(source, pair, seen, themes)
+    run_app(source, pair, seen, themes, opts)
 }
 
 fn run_app(
@@ -107,6 +104,7 @@ fn run_app(
     pair: Pair,
     seen: source::Snapshot,
     themes: Vec<Theme>,
+    opts: Options,
 ) -> Result<(), TuiError> {
     let mut session = terminal::Session::enter()?;
     let size = session.terminal.size()?;
@@ -117,7 +115,7 @@ fn run_app(
         themes,
         Options {
             size: (size.width, size.height),
-            ..Options::default()
+            ..opts
         },
     );
     let _input = terminal::Input::spawn(app.sender());
@@ -133,45 +131,5 @@ fn run_app(
             Duration::from_millis(500)
         };
         app.pump(wait);
-    }
-}
-
-/// Benchmark: the time from a toggle of the pair's first modification to its bounds drawn
-/// on a 120×40 screen (recomputation on the worker, the event round trip, and the redraw
-/// into a `TestBackend`), as a user's first toggle after start-up sees it. The start-up
-/// computation itself is not timed.
-pub fn bench_toggle(pair: &Pair) -> Result<Duration, String> {
-    const LIMIT: Duration = Duration::from_secs(3600);
-    if pair.modifications.is_empty() {
-        return Err("the pair has no modification to toggle".into());
-    }
-    let mut app = App::new(
-        PairSource::of(pair),
-        pair.clone(),
-        source::Snapshot::new(),
-        vec![Theme::default_theme()],
-        Options {
-            watch: false,
-            size: (120, 40),
-            ..Options::default()
-        },
-    );
-    let mut term = Terminal::new(TestBackend::new(120, 40)).map_err(|e| e.to_string())?;
-    if !app.settle(LIMIT) {
-        return Err("the start-up computation did not finish".into());
-    }
-    let start = Instant::now();
-    app.key(KeyCode::Char('1'));
-    if !app.wait_until(LIMIT, |a| {
-        !a.is_computing_bounds() && a.computed().is_some_and(|c| &c.design == a.design())
-    }) {
-        return Err("the recomputation did not finish".into());
-    }
-    term.draw(|f| ui::draw(f, &app))
-        .map_err(|e| e.to_string())?;
-    let took = start.elapsed();
-    match app.computed().map(|c| &c.result) {
-        Some(Err(e)) => Err(e.to_string()),
-        _ => Ok(took),
     }
 }

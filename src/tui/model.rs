@@ -17,6 +17,8 @@ pub struct Options {
     /// The terminal size before the first resize event (for mouse hit-testing).
     pub size: (u16, u16),
     pub max_states: usize,
+    /// The engine's memory limit.
+    pub memory: crate::limits::MemoryLimit,
     /// Which plans' final states count at start-up (`p` cycles).
     pub plans: PlanSet,
 }
@@ -28,6 +30,7 @@ impl Default for Options {
             clock: Clock::System,
             size: (80, 24),
             max_states: crate::engine::DEFAULT_MAX_STATES,
+            memory: crate::limits::MemoryLimit::machine_default(),
             plans: PlanSet::All,
         }
     }
