@@ -1,0 +1,216 @@
+//! Issue 8, item 3 and the CLI structure: every limit is a resource limit (exit 3, with the
+//! figure reached and the flag that raises it), flags are parsed into typed values, and a
+//! closed stdout is an ordinary end.
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+use std::path::Path;
+
+fn gsd() -> Command {
+    Command::cargo_bin("gsd").expect("the gsd binary")
+}
+
+/// `n` independent switches: 2^n reachable states. The goal (every switch on) is reached
+/// only at depth `n`, so both the engine's search and the planner's store nearly all of
+/// them first.
+fn switches(dir: &Path, n: usize) {
+    let objects: Vec<String> = (0..n).map(|i| format!("s{i}")).collect();
+    let goal: Vec<String> = objects.iter().map(|o| format!("(on {o})")).collect();
+    std::fs::write(
+        dir.join("domain.pddl"),
+        "(define (domain switches)
+  (:requirements :strips :negative-preconditions)
+  (:predicates (on ?x))
+  (:action switch-on :parameters (?x) :precondition (not (on ?x)) :effect (on ?x))
+  (:action switch-off :parameters (?x) :precondition (on ?x) :effect (not (on ?x))))
+",
+    )
+    .expect("write");
+    std::fs::write(
+        dir.join("problem.pddl"),
+        format!(
+            "(define (problem all-on) (:domain switches) (:objects {}) (:init) (:goal (and {})))\n",
+            objects.join(" "),
+            goal.join(" ")
+        ),
+    )
+    .expect("write");
+}
+
+fn direct_files(dir: &Path) -> Vec<String> {
+    let p = |f: &str| dir.join(f).display().to_string();
+    vec![
+        "--robot-domain".into(),
+        p("domain.pddl"),
+        "--robot-problem".into(),
+        p("problem.pddl"),
+        "--human-problem".into(),
+        p("problem.pddl"),
+    ]
+}
+
+#[test]
+fn a_huge_state_space_stops_at_the_memory_limit() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    // 2^28 states of one word each: about 6 GiB in the engine's store, far over 32 MiB.
+    switches(dir.path(), 28);
+    gsd()
+        .arg("bounds")
+        .args(direct_files(dir.path()))
+        .args(["--max-memory", "32M"])
+        .timeout(std::time::Duration::from_secs(120))
+        .assert()
+        .code(3)
+        .stderr(predicate::str::contains("memory limit reached"))
+        .stderr(predicate::str::contains("states stored"))
+        .stderr(predicate::str::contains("--max-memory 32.0 MiB"));
+}
+
+#[test]
+fn the_planner_stops_at_the_memory_limit() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    switches(dir.path(), 28);
+    gsd()
+        .arg("plan")
+        .arg(dir.path().join("domain.pddl"))
+        .arg(dir.path().join("problem.pddl"))
+        .args(["--max-memory", "32M"])
+        .timeout(std::time::Duration::from_secs(120))
+        .assert()
+        .code(3)
+        .stderr(predicate::str::contains("memory limit reached"))
+        .stderr(predicate::str::contains("by the planner"))
+        .stderr(predicate::str::contains("--max-memory 32.0 MiB"));
+}
+
+#[test]
+fn max_states_still_caps_the_states_stored() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    // 2^10 = 1024 states: more than 100.
+    switches(dir.path(), 10);
+    gsd()
+        .arg("bounds")
+        .args(direct_files(dir.path()))
+        .args(["--max-states", "100"])
+        .assert()
+        .code(3)
+        .stderr(predicate::str::contains("more than 100 states stored"))
+        .stderr(predicate::str::contains("--max-states 100"));
+    // Without the cap, the same pair finishes: both models are the same task, so both
+    // bounds are 0.
+    gsd()
+        .arg("bounds")
+        .args(direct_files(dir.path()))
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("MnGD (lower) 0   MxGD (upper) 0"));
+}
+
+/// A robot that knows something the human does not and no action can change, with `n`
+/// candidates that change nothing that matters: no design qualifies (MnGD is 1 whatever is
+/// applied), so the walk checks all 2^n designs.
+fn hopeless_pair(dir: &Path, n: usize) {
+    let objects: Vec<String> = (0..n).map(|i| format!("o{i}")).collect();
+    std::fs::write(
+        dir.join("domain.pddl"),
+        "(define (domain marks)
+  (:requirements :strips)
+  (:predicates (mark ?x) (secret) (done))
+  (:action finish :parameters () :precondition () :effect (done)))
+",
+    )
+    .expect("write");
+    for (file, init) in [("robot.pddl", "(secret)"), ("human.pddl", "")] {
+        std::fs::write(
+            dir.join(file),
+            format!(
+                "(define (problem p) (:domain marks) (:objects {}) (:init {init}) (:goal (done)))\n",
+                objects.join(" ")
+            ),
+        )
+        .expect("write");
+    }
+    let mut manifest = String::from(
+        "name = \"hopeless\"\n[robot]\ndomain = \"domain.pddl\"\nproblem = \"robot.pddl\"\n[human]\nproblem = \"human.pddl\"\n",
+    );
+    for o in &objects {
+        manifest += &format!(
+            "[[modification]]\nname = \"mark-{o}\"\ncost = 1\nadd = [\"(mark {o})\"]\nremove = []\ntarget = \"both\"\n"
+        );
+    }
+    std::fs::write(dir.join("pair.toml"), manifest).expect("write");
+}
+
+#[test]
+fn the_design_walk_stops_at_max_designs() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    hopeless_pair(dir.path(), 8);
+    gsd()
+        .arg("design")
+        .arg(dir.path())
+        .args(["--max-designs", "5"])
+        .assert()
+        .code(3)
+        .stderr(predicate::str::contains(
+            "designs limit reached: 5 designs checked",
+        ))
+        .stderr(predicate::str::contains("--max-designs 5"));
+    // Without it the walk finishes: every one of the 2^8 = 256 subsets is checked.
+    gsd()
+        .arg("design")
+        .arg(dir.path())
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("no design"))
+        .stdout(predicate::str::contains("256 designs checked"));
+}
+
+#[test]
+fn a_negative_limit_says_what_is_accepted() {
+    for flag in ["--max-lower", "--max-upper"] {
+        gsd()
+            .args(["design", "samples/greenhouse", flag, "-1"])
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(
+                "expected a whole number ≥ 0 (such as 0 or 3) or `any`",
+            ));
+    }
+    gsd()
+        .args([
+            "design",
+            "samples/greenhouse",
+            "--max-upper",
+            "99999999999999999999",
+        ])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("is too large"));
+}
+
+#[test]
+fn a_bad_size_says_what_is_accepted() {
+    gsd()
+        .args(["bounds", "samples/greenhouse", "--max-memory", "lots"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("such as 4G"));
+}
+
+#[test]
+fn a_closed_stdout_ends_quietly() {
+    // A pipe whose reading end is already closed: every write fails with BrokenPipe, as
+    // with `gsd bounds … | head -c1` once head has exited.
+    let (reader, writer) = std::io::pipe().expect("pipe");
+    drop(reader);
+    let out = std::process::Command::new(assert_cmd::cargo::cargo_bin("gsd"))
+        .args(["bounds", "samples/greenhouse"])
+        .stdout(writer)
+        .stderr(std::process::Stdio::piped())
+        .output()
+        .expect("runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(stderr.is_empty(), "{stderr}");
+}
