@@ -187,7 +187,7 @@ fn the_state_cap_is_a_resource_limit() {
         .arg(dir.path())
         .assert()
         .code(3)
-        .stderr(predicate::str::contains("more than 1 reachable states"));
+        .stderr(predicate::str::contains("more than 1 states stored"));
 }
 
 #[test]
