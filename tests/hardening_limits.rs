@@ -214,3 +214,40 @@ fn a_closed_stdout_ends_quietly() {
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert!(stderr.is_empty(), "{stderr}");
 }
+
+#[test]
+fn many_atoms_and_actions_stop_at_the_memory_limit_before_the_masks_are_built() {
+    // A 4-ary predicate over 12 objects: 12^4 = 20,736 atoms and as many actions that set
+    // one each; dense masks over 20,736 variables take about 300 MiB, over 64 MiB.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let objects: Vec<String> = (0..12).map(|i| format!("o{i}")).collect();
+    std::fs::write(
+        dir.path().join("domain.pddl"),
+        "(define (domain quad)
+  (:requirements :strips :negative-preconditions)
+  (:predicates (p ?a ?b ?c ?d) (done))
+  (:action set :parameters (?a ?b ?c ?d) :precondition (not (p ?a ?b ?c ?d)) :effect (p ?a ?b ?c ?d))
+  (:action finish :parameters (?a) :precondition (p ?a ?a ?a ?a) :effect (done)))
+",
+    )
+    .expect("write");
+    std::fs::write(
+        dir.path().join("problem.pddl"),
+        format!(
+            "(define (problem q) (:domain quad) (:objects {}) (:init) (:goal (done)))\n",
+            objects.join(" ")
+        ),
+    )
+    .expect("write");
+    gsd()
+        .arg("bounds")
+        .args(direct_files(dir.path()))
+        .args(["--max-memory", "64M"])
+        .timeout(std::time::Duration::from_secs(120))
+        .assert()
+        .code(3)
+        .stderr(predicate::str::contains("memory limit reached"))
+        .stderr(predicate::str::contains("20,748 ground actions"))
+        .stderr(predicate::str::contains("bit masks"))
+        .stderr(predicate::str::contains("--max-memory 64.0 MiB"));
+}

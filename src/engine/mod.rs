@@ -391,9 +391,21 @@ impl ExplicitEngine {
     ) -> Result<Option<FinalStates>, EngineError> {
         let g = &self.pair.grounding;
         let model = g.model(side);
+        let what = format!("of the {}'s model", side.name());
+        let masks = StateTask::mask_bytes(&g.table, model);
+        if !self.limits.memory.allows(masks) {
+            return Err(EngineError::Limit(memory_hit(
+                crate::limits::live_bytes() as u64,
+                &format!(
+                    "{} ground actions {what} still to be laid out as bit masks ({} more)",
+                    thousands(model.actions.len() as u64),
+                    human_bytes(masks as u64)
+                ),
+                self.limits.memory,
+            )));
+        }
         let task =
             StateTask::new(&g.table, model, &key.1).without_actions(g.table.num_vars(), &key.2);
-        let what = format!("of the {}'s model", side.name());
         let interrupt = |e| interrupt_error(&what, e);
         let max = self.limits.max_states;
         let budget = Budget {

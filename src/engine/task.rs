@@ -39,6 +39,26 @@ pub struct StateTask {
 }
 
 impl StateTask {
+    /// The bytes [`StateTask::new`] allocates for `model`'s actions at most: per action,
+    /// four masks of `words` words, two more in the successor generator's copy of the
+    /// preconditions, and four per conditional effect; per variable, the generator's list.
+    /// Dense masks are what makes a model with many atoms and many actions large (160,000
+    /// atoms and 320,000 actions take 38 GB), so a caller checks this against the memory
+    /// limit first.
+    pub fn mask_bytes(table: &FluentTable, model: &GroundModel) -> usize {
+        let mask = words_for(table.num_vars()) * std::mem::size_of::<u64>();
+        let per_var = table.num_vars() * std::mem::size_of::<Vec<u32>>();
+        model
+            .actions
+            .iter()
+            .map(|a| {
+                std::mem::size_of::<MaskAction>()
+                    + 6 * mask
+                    + a.cond.len() * (std::mem::size_of::<MaskEffect>() + 4 * mask)
+            })
+            .fold(per_var, usize::saturating_add)
+    }
+
     pub fn new(table: &FluentTable, model: &GroundModel, init: &[AtomId]) -> StateTask {
         let words = words_for(table.num_vars());
         let in_init = {

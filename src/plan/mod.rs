@@ -129,6 +129,7 @@ pub fn ground_task(domain: &Domain, problem: &Problem) -> Result<Grounding, Diag
 /// Search a grounded task (model 0) from its own initial state.
 pub fn search_grounding(g: &Grounding, budget: Budget) -> Result<Search, Interrupt> {
     let model = g.model(Side::Robot);
+    budget.reserve(StateTask::mask_bytes(&g.table, model), 0)?;
     let task = StateTask::new(&g.table, model, &model.init);
     search(&task, model, budget)
 }
