@@ -41,6 +41,7 @@ impl App {
             max_upper: limits.1,
             all: true,
             cancel: Some(self.cancel.clone()),
+            memory: self.memory,
             ..SearchConfig::default()
         };
         let generation = self.worker.submit(Job::Search {
