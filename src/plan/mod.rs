@@ -188,3 +188,45 @@ fn solve_sources(
     let g = ground_task(&d, &p)?;
     Ok(search_grounding(&g, budget)?)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::limits::MemoryLimit;
+
+    const DOMAIN: &str = "(define (domain d) (:requirements :strips)
+  (:predicates (on ?x))
+  (:action set :parameters (?x) :precondition () :effect (on ?x)))";
+    const PROBLEM: &str = "(define (problem p) (:domain d) (:objects a b c) (:init) (:goal (and (on a) (on b) (on c))))";
+
+    fn solve_within(memory: MemoryLimit) -> Result<Search, PlanError> {
+        let budget = Budget {
+            max_states: usize::MAX,
+            memory,
+            cancel: None,
+        };
+        solve_text(
+            DOMAIN,
+            PROBLEM,
+            (Path::new("d.pddl"), Path::new("p.pddl")),
+            budget,
+        )
+    }
+
+    /// Without the counting allocator the live heap reads 0, so a limit below the search's
+    /// first growth stops it all the same: the check is made before the growth.
+    #[test]
+    fn the_planner_stops_before_a_growth_past_the_memory_limit() {
+        let stopped = solve_within(MemoryLimit { bytes: 64 });
+        assert!(
+            matches!(
+                stopped,
+                Err(PlanError::Interrupted(Interrupt::MemoryLimit { .. }))
+            ),
+            "{stopped:?}"
+        );
+        // With room, the same task solves: three `set` actions, cost 3.
+        let solved = solve_within(MemoryLimit::UNLIMITED).map(|s| s.solution.map(|s| s.cost));
+        assert!(matches!(solved, Ok(Some(3))), "{solved:?}");
+    }
+}
