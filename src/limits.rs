@@ -10,11 +10,13 @@
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::fmt;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 
 static LIVE: AtomicUsize = AtomicUsize::new(0);
 static PEAK: AtomicUsize = AtomicUsize::new(0);
 static INSTALLED: AtomicBool = AtomicBool::new(false);
+/// The process's memory limit as set by the program (`--max-memory`); 0 while unset.
+static PROCESS_LIMIT: AtomicU64 = AtomicU64::new(0);
 
 /// The system allocator, counting live bytes.
 pub struct CountingAlloc;
@@ -110,6 +112,22 @@ impl MemoryLimit {
         MemoryLimit {
             bytes: total.map_or(4 << 30, |t| t / 4 * 3),
         }
+    }
+
+    /// The limit every search, grounding and design walk uses unless told otherwise: the one
+    /// set with [`MemoryLimit::set_process_default`] (the CLI's `--max-memory`), else
+    /// [`MemoryLimit::machine_default`]. The heap it caps is the whole process's, so one
+    /// setting for the process is what a user means by the flag.
+    pub fn process_default() -> MemoryLimit {
+        match PROCESS_LIMIT.load(Ordering::Relaxed) {
+            0 => MemoryLimit::machine_default(),
+            bytes => MemoryLimit { bytes },
+        }
+    }
+
+    /// Make `self` the [`MemoryLimit::process_default`].
+    pub fn set_process_default(self) {
+        PROCESS_LIMIT.store(self.bytes.max(1), Ordering::Relaxed);
     }
 
     /// Whether `extra` more bytes on top of the live heap stay within the cap.

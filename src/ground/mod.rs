@@ -135,15 +135,15 @@ fn lift_schemas<'a>(
     out
 }
 
-/// Ground both models within the default memory limit (three quarters of the machine's
-/// memory, see [`MemoryLimit::machine_default`]). `extra` are atoms that a modification may
-/// add: they seed the reachability like initial atoms.
+/// Ground both models within the process's memory limit (`--max-memory`, else three
+/// quarters of the machine's memory: [`MemoryLimit::process_default`]). `extra` are atoms
+/// that a modification may add: they seed the reachability like initial atoms.
 pub fn ground(
     universe: Universe,
     models: [(&Domain, &Problem); 2],
     extra: &[GroundAtom],
 ) -> Result<Grounding, Diagnostics> {
-    ground_within(universe, models, extra, MemoryLimit::machine_default())
+    ground_within(universe, models, extra, MemoryLimit::process_default())
 }
 
 /// How many new bindings or ground actions between two looks at the live heap.

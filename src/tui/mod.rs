@@ -47,8 +47,6 @@ use crate::diag::Diagnostics;
 use crate::pair::Pair;
 use crossterm::event::KeyCode;
 use event::Event;
-use ratatui::Terminal;
-use ratatui::backend::TestBackend;
 use std::path::PathBuf;
 use std::sync::mpsc::{Receiver, Sender, channel};
 use std::time::{Duration, Instant};
@@ -93,9 +91,9 @@ fn themes(theme: Option<&str>) -> Result<Vec<Theme>, TuiError> {
 
 /// Open the explorer on a pair manifest (or a folder with `pair.toml`); `None` opens the
 /// bundled greenhouse sample. `theme` is a bundled name (dark, light, high-contrast) or a
-/// TOML file. Returns when the user quits; a signal ends the process with 128 + its number
-/// once the work is saved and the terminal restored.
-pub fn run(pair: Option<PathBuf>, theme: Option<String>) -> Result<(), TuiError> {
+/// TOML file; `opts` carries the search limits. Returns when the user quits; a signal ends
+/// the process with 128 + its number once the work is saved and the terminal restored.
+pub fn run(pair: Option<PathBuf>, theme: Option<String>, opts: Options) -> Result<(), TuiError> {
     let themes = themes(theme.as_deref())?;
     let source = match pair {
         None => PairSource::Embedded,
@@ -128,7 +126,7 @@ pub fn run(pair: Option<PathBuf>, theme: Option<String>) -> Result<(), TuiError>
         }
     };
     let pair = pair.map_err(TuiError::Load)?;
-    run_app(ui, source, pair, seen, themes)
+    run_app(ui, source, pair, seen, themes, opts)
 }
 
 /// q, Esc and Ctrl-C on the loading screen: nothing is loaded, nothing to lose.
@@ -140,11 +138,11 @@ fn quits_loading(k: crossterm::event::KeyEvent) -> bool {
 
 /// Open the explorer on a pair already loaded (e.g. from four files, with a candidate set
 /// chosen by the CLI); it is reloaded from the same files when they change.
-pub fn run_pair(pair: Pair, theme: Option<String>) -> Result<(), TuiError> {
+pub fn run_pair(pair: Pair, theme: Option<String>, opts: Options) -> Result<(), TuiError> {
     let themes = themes(theme.as_deref())?;
     let source = PairSource::of(&pair);
     let seen = source.load().1;
-    run_app(Ui::enter()?, source, pair, seen, themes)
+    run_app(Ui::enter()?, source, pair, seen, themes, opts)
 }
 
 /// The terminal in explorer mode, with the event queue its input and signal threads feed.
@@ -177,6 +175,7 @@ fn run_app(
     pair: Pair,
     seen: source::Snapshot,
     themes: Vec<Theme>,
+    opts: Options,
 ) -> Result<(), TuiError> {
     let Ui {
         events,
@@ -193,7 +192,7 @@ fn run_app(
         themes,
         Options {
             size: (size.width, size.height),
-            ..Options::default()
+            ..opts
         },
     );
     app.set_recovery_file(recovery::path_for(&app.source));
@@ -292,46 +291,6 @@ fn event_loop(session: &mut terminal::Session, app: &mut App) -> Result<(), TuiE
             Duration::from_millis(500)
         };
         app.pump(wait);
-    }
-}
-
-/// Benchmark: the time from a toggle of the pair's first modification to its bounds drawn
-/// on a 120×40 screen (recomputation on the worker, the event round trip, and the redraw
-/// into a `TestBackend`), as a user's first toggle after start-up sees it. The start-up
-/// computation itself is not timed.
-pub fn bench_toggle(pair: &Pair) -> Result<Duration, String> {
-    const LIMIT: Duration = Duration::from_secs(3600);
-    if pair.modifications.is_empty() {
-        return Err("the pair has no modification to toggle".into());
-    }
-    let mut app = App::new(
-        PairSource::of(pair),
-        pair.clone(),
-        source::Snapshot::new(),
-        vec![Theme::default_theme()],
-        Options {
-            watch: false,
-            size: (120, 40),
-            ..Options::default()
-        },
-    );
-    let mut term = Terminal::new(TestBackend::new(120, 40)).map_err(|e| e.to_string())?;
-    if !app.settle(LIMIT) {
-        return Err("the start-up computation did not finish".into());
-    }
-    let start = Instant::now();
-    app.key(KeyCode::Char('1'));
-    if !app.wait_until(LIMIT, |a| {
-        !a.is_computing_bounds() && a.computed().is_some_and(|c| &c.design == a.design())
-    }) {
-        return Err("the recomputation did not finish".into());
-    }
-    term.draw(|f| ui::draw(f, &app))
-        .map_err(|e| e.to_string())?;
-    let took = start.elapsed();
-    match app.computed().map(|c| &c.result) {
-        Some(Err(e)) => Err(e.to_string()),
-        _ => Ok(took),
     }
 }
 

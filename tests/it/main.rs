@@ -5,6 +5,10 @@
 //! `cargo test` lists them as ignored instead of reporting a skipped test as passed;
 //! `.ci/run` runs them with `cargo test -- --ignored`.
 
+// Test helpers may unwrap and panic: a failing test is meant to stop (clippy.toml allows it
+// in `#[test]` functions only).
+#![allow(clippy::unwrap_used, clippy::panic)]
+
 // The binary's allocator, so that tests of the memory limit see the bytes they allocate.
 #[global_allocator]
 static ALLOC: gsd::limits::CountingAlloc = gsd::limits::CountingAlloc;
@@ -18,9 +22,13 @@ mod differential;
 mod errors;
 mod generators;
 mod hardening_input;
+mod hardening_limits;
+#[cfg(feature = "tui")]
 mod hardening_manifest;
+#[cfg(feature = "tui")]
 mod hardening_tui;
 mod parser_fuzz;
 mod plan_subsets;
 mod samples;
+#[cfg(feature = "tui")]
 mod tui;
