@@ -251,3 +251,39 @@ fn many_atoms_and_actions_stop_at_the_memory_limit_before_the_masks_are_built() 
         .stderr(predicate::str::contains("bit masks"))
         .stderr(predicate::str::contains("--max-memory 64.0 MiB"));
 }
+
+/// Grounding honours `--max-memory` too (it once stopped only at a count of 2 M ground actions,
+/// with exit 2): a 4-ary predicate over 20 objects has 20^4 = 160,000 ground actions, far more
+/// than 8 MiB of heap holds, so `gsd check` stops while grounding, with exit 3.
+#[test]
+fn grounding_stops_at_the_memory_limit_with_exit_3() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let objects: Vec<String> = (0..20).map(|i| format!("o{i}")).collect();
+    std::fs::write(
+        dir.path().join("domain.pddl"),
+        "(define (domain quad)
+  (:requirements :strips :negative-preconditions)
+  (:predicates (p ?a ?b ?c ?d) (done))
+  (:action set :parameters (?a ?b ?c ?d) :precondition (not (p ?a ?b ?c ?d)) :effect (p ?a ?b ?c ?d))
+  (:action finish :parameters (?a) :precondition (p ?a ?a ?a ?a) :effect (done)))
+",
+    )
+    .expect("write");
+    std::fs::write(
+        dir.path().join("problem.pddl"),
+        format!(
+            "(define (problem q) (:domain quad) (:objects {}) (:init) (:goal (done)))\n",
+            objects.join(" ")
+        ),
+    )
+    .expect("write");
+    gsd()
+        .arg("check")
+        .args(direct_files(dir.path()))
+        .args(["--max-memory", "8M"])
+        .timeout(std::time::Duration::from_secs(120))
+        .assert()
+        .code(3)
+        .stderr(predicate::str::contains("while grounding"))
+        .stderr(predicate::str::contains("--max-memory"));
+}
