@@ -14,7 +14,6 @@ use super::source::PairSource;
 use super::watch::absolute;
 use crate::pair::Target;
 use serde::{Deserialize, Serialize};
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::{SystemTime, UNIX_EPOCH};
 
@@ -148,19 +147,9 @@ pub fn save(path: &Path, r: &Recovered) -> std::io::Result<()> {
          # The next `gsd` on the pair offers to restore it.\n{body}",
         utc_label(r.saved_at)
     );
-    let dir = path.parent().unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir)?;
-    let tmp = path.with_extension(format!("tmp{}", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(text.as_bytes())?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+    // The state folder is the explorer's own: making it asks the user nothing.
+    std::fs::create_dir_all(path.parent().unwrap_or(Path::new(".")))?;
+    super::manifest::write_atomic(path, &text)
 }
 
 /// Read the recovery file at `path`: `Ok(None)` when there is none.

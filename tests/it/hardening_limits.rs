@@ -219,26 +219,7 @@ fn a_closed_stdout_ends_quietly() {
 fn many_atoms_and_actions_stop_at_the_memory_limit_before_the_masks_are_built() {
     // A 4-ary predicate over 12 objects: 12^4 = 20,736 atoms and as many actions that set
     // one each; dense masks over 20,736 variables take about 300 MiB, over 64 MiB.
-    let dir = tempfile::tempdir().expect("tempdir");
-    let objects: Vec<String> = (0..12).map(|i| format!("o{i}")).collect();
-    std::fs::write(
-        dir.path().join("domain.pddl"),
-        "(define (domain quad)
-  (:requirements :strips :negative-preconditions)
-  (:predicates (p ?a ?b ?c ?d) (done))
-  (:action set :parameters (?a ?b ?c ?d) :precondition (not (p ?a ?b ?c ?d)) :effect (p ?a ?b ?c ?d))
-  (:action finish :parameters (?a) :precondition (p ?a ?a ?a ?a) :effect (done)))
-",
-    )
-    .expect("write");
-    std::fs::write(
-        dir.path().join("problem.pddl"),
-        format!(
-            "(define (problem q) (:domain quad) (:objects {}) (:init) (:goal (done)))\n",
-            objects.join(" ")
-        ),
-    )
-    .expect("write");
+    let dir = quad_pair(12);
     gsd()
         .arg("bounds")
         .args(direct_files(dir.path()))
@@ -257,8 +238,23 @@ fn many_atoms_and_actions_stop_at_the_memory_limit_before_the_masks_are_built() 
 /// than 8 MiB of heap holds, so `gsd check` stops while grounding, with exit 3.
 #[test]
 fn grounding_stops_at_the_memory_limit_with_exit_3() {
+    let dir = quad_pair(20);
+    gsd()
+        .arg("check")
+        .args(direct_files(dir.path()))
+        .args(["--max-memory", "8M"])
+        .timeout(std::time::Duration::from_secs(120))
+        .assert()
+        .code(3)
+        .stderr(predicate::str::contains("while grounding"))
+        .stderr(predicate::str::contains("--max-memory"));
+}
+
+/// A pair of one model (robot and human alike) with a 4-ary predicate over `objects` objects:
+/// `objects`^4 atoms and as many ground actions that set one each, plus `objects` that finish.
+fn quad_pair(objects: usize) -> tempfile::TempDir {
     let dir = tempfile::tempdir().expect("tempdir");
-    let objects: Vec<String> = (0..20).map(|i| format!("o{i}")).collect();
+    let objects: Vec<String> = (0..objects).map(|i| format!("o{i}")).collect();
     std::fs::write(
         dir.path().join("domain.pddl"),
         "(define (domain quad)
@@ -277,13 +273,5 @@ fn grounding_stops_at_the_memory_limit_with_exit_3() {
         ),
     )
     .expect("write");
-    gsd()
-        .arg("check")
-        .args(direct_files(dir.path()))
-        .args(["--max-memory", "8M"])
-        .timeout(std::time::Duration::from_secs(120))
-        .assert()
-        .code(3)
-        .stderr(predicate::str::contains("while grounding"))
-        .stderr(predicate::str::contains("--max-memory"));
+    dir
 }

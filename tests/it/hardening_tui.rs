@@ -203,19 +203,30 @@ fn a_signal_saves_the_unwritten_work_and_the_next_start_offers_it_back() {
     assert!(!rec.exists(), "a successful w deletes the recovery file");
 }
 
+/// An explorer on `manifest` whose design is {cover-lamps}, stopped with that design saved
+/// to the recovery file `rec`.
+fn save_cover_lamps(manifest: &Path, rec: &Path) {
+    let mut app = open(manifest);
+    app.set_recovery_file(Some(rec.to_path_buf()));
+    app.key(KeyCode::Char('2'));
+    assert!(app.settle(WAIT));
+    assert!(app.save_recovery().expect("saved").is_some());
+}
+
+/// The next explorer on `manifest`, with `rec` as its recovery file, after its offer.
+fn reopen(manifest: &Path, rec: &Path) -> App {
+    let mut next = open(manifest);
+    next.set_recovery_file(Some(rec.to_path_buf()));
+    next.offer_recovery();
+    next
+}
+
 #[test]
 fn discarding_the_offer_deletes_the_recovery_file() {
     let (dir, manifest) = common::sample_copy("greenhouse", "");
     let rec = dir.path().join("recovery.toml");
-    let mut app = open(&manifest);
-    app.set_recovery_file(Some(rec.clone()));
-    app.key(KeyCode::Char('2'));
-    assert!(app.settle(WAIT));
-    assert!(app.save_recovery().expect("saved").is_some());
-    drop(app);
-    let mut next = open(&manifest);
-    next.set_recovery_file(Some(rec.clone()));
-    next.offer_recovery();
+    save_cover_lamps(&manifest, &rec);
+    let mut next = reopen(&manifest, &rec);
     assert!(matches!(next.overlay(), Some(Overlay::Restore(_))));
     next.key(KeyCode::Char('n'));
     assert!(next.overlay().is_none());
@@ -228,14 +239,8 @@ fn a_recovery_file_of_another_pair_is_not_offered() {
     let (dir, manifest) = common::sample_copy("greenhouse", "");
     let (_other_dir, other) = common::sample_copy("greenhouse", "");
     let rec = dir.path().join("recovery.toml");
-    let mut app = open(&manifest);
-    app.set_recovery_file(Some(rec.clone()));
-    app.key(KeyCode::Char('2'));
-    assert!(app.settle(WAIT));
-    assert!(app.save_recovery().expect("saved").is_some());
-    let mut next = open(&other);
-    next.set_recovery_file(Some(rec.clone()));
-    next.offer_recovery();
+    save_cover_lamps(&manifest, &rec);
+    let next = reopen(&other, &rec);
     assert!(
         next.overlay().is_none(),
         "another pair's work is not offered"
@@ -609,15 +614,8 @@ fn sigint_restores_the_terminal_too() {
 fn ctrl_c_on_the_restore_offer_quits_and_keeps_the_recovery_file() {
     let (dir, manifest) = common::sample_copy("greenhouse", "");
     let rec = dir.path().join("recovery.toml");
-    let mut app = open(&manifest);
-    app.set_recovery_file(Some(rec.clone()));
-    app.key(KeyCode::Char('2'));
-    assert!(app.settle(WAIT));
-    assert!(app.save_recovery().expect("saved").is_some());
-    drop(app);
-    let mut next = open(&manifest);
-    next.set_recovery_file(Some(rec.clone()));
-    next.offer_recovery();
+    save_cover_lamps(&manifest, &rec);
+    let mut next = reopen(&manifest, &rec);
     next.key_with(KeyCode::Char('c'), KeyModifiers::CONTROL);
     assert!(next.should_quit());
     assert!(
