@@ -60,7 +60,59 @@ struct Row {
     name: String,
     /// Per method, then the three bound columns.
     times: Vec<Cell>,
+    /// The reachability searches of both models without a design.
+    reach: Option<ReachRate>,
     note: String,
+}
+
+/// The two explicit searches (human, robot; fresh engine each) under the empty design: states
+/// stored, seconds searching, and the bytes their state stores hold.
+#[derive(Clone, Copy, Default)]
+struct ReachRate {
+    states: usize,
+    secs: f64,
+    bytes: usize,
+}
+
+impl ReachRate {
+    fn add(self, o: ReachRate) -> ReachRate {
+        ReachRate {
+            states: self.states + o.states,
+            secs: self.secs + o.secs,
+            bytes: self.bytes + o.bytes,
+        }
+    }
+    /// `states/s` and `bytes/state`.
+    fn cells(self) -> [String; 2] {
+        if self.states == 0 {
+            return ["–".into(), "–".into()];
+        }
+        let rate = if self.secs > 0.0 {
+            format!("{:.0}", self.states as f64 / self.secs)
+        } else {
+            "–".into()
+        };
+        [
+            rate,
+            format!("{:.1}", self.bytes as f64 / self.states as f64),
+        ]
+    }
+}
+
+fn reach_rate(pair: &Arc<Pair>) -> Option<ReachRate> {
+    [Side::Human, Side::Robot]
+        .into_iter()
+        .map(|side| {
+            let e = fresh(pair);
+            let (f, t) = time(|| e.final_states(side, &Design::empty()));
+            let f = f.ok()?;
+            Some(ReachRate {
+                states: f.explored(),
+                secs: t.as_secs_f64(),
+                bytes: f.store_bytes()?,
+            })
+        })
+        .try_fold(ReachRate::default(), |acc, r| Some(acc.add(r?)))
 }
 
 fn time<T>(f: impl FnOnce() -> T) -> (T, Duration) {
@@ -181,6 +233,7 @@ fn measure(
         group: group.into(),
         name: name.into(),
         times,
+        reach: reach_rate(&pair),
         note: std::iter::once(outcome)
             .chain(failures)
             .filter(|s| !s.is_empty())
@@ -251,12 +304,17 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, limits: &SearchLimits) -> Resu
     let mut header: Vec<String> = methods.iter().map(|m| m.name().to_string()).collect();
     header.extend(COLUMNS.iter().map(|s| s.to_string()));
     if args.instances {
-        writeln!(out, "| group | instance | {} | note |", header.join(" | "))?;
-        writeln!(out, "|---|---|{}---|", "---:|".repeat(header.len()))?;
+        writeln!(
+            out,
+            "| group | instance | {} | states | states/s | bytes/state | note |",
+            header.join(" | ")
+        )?;
+        writeln!(out, "|---|---|{}---|", "---:|".repeat(header.len() + 3))?;
         for r in &rows {
+            let [rate, bytes] = r.reach.unwrap_or_default().cells();
             writeln!(
                 out,
-                "| {} | {} | {} | {} |",
+                "| {} | {} | {} | {} | {rate} | {bytes} | {} |",
                 r.group,
                 r.name,
                 r.times
@@ -264,6 +322,7 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, limits: &SearchLimits) -> Resu
                     .map(|t| cell(*t, limit))
                     .collect::<Vec<_>>()
                     .join(" | "),
+                r.reach.map_or("–".into(), |x| x.states.to_string()),
                 r.note
             )?;
         }
@@ -274,8 +333,12 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, limits: &SearchLimits) -> Resu
         "Milliseconds per instance, median / max over each group (fresh engine per measurement)."
     )?;
     writeln!(out)?;
-    writeln!(out, "| group | n | {} |", header.join(" | "))?;
-    writeln!(out, "|---|---:|{}", "---:|".repeat(header.len()))?;
+    writeln!(
+        out,
+        "| group | n | {} | states/s | bytes/state |",
+        header.join(" | ")
+    )?;
+    writeln!(out, "|---|---:|{}", "---:|".repeat(header.len() + 2))?;
     let mut groups: Vec<&str> = rows.iter().map(|r| r.group.as_str()).collect();
     groups.dedup();
     for g in groups {
@@ -314,7 +377,18 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, limits: &SearchLimits) -> Resu
                 text
             })
             .collect();
-        writeln!(out, "| {g} | {} | {} |", rs.len(), cells.join(" | "))?;
+        // Over the group: all states stored over all seconds, all bytes over all states.
+        let [rate, bytes] = rs
+            .iter()
+            .filter_map(|r| r.reach)
+            .fold(ReachRate::default(), ReachRate::add)
+            .cells();
+        writeln!(
+            out,
+            "| {g} | {} | {} | {rate} | {bytes} |",
+            rs.len(),
+            cells.join(" | ")
+        )?;
     }
     if gsd::limits::counting() {
         writeln!(out)?;

@@ -362,6 +362,7 @@ pub fn bounds_json(pair: &Pair, b: &Bounds, applied: &[String]) -> Value {
         "fluents": b.fluents,
         "human_final_states": b.human_final_states,
         "robot_final_states": b.robot_final_states,
+        "states": {"human": b.human_states, "robot": b.robot_states},
         "applied": applied,
         "lower_witness": b.lower.as_ref().map(|w| witness_json(pair, w)),
         "upper_witness": b.upper.as_ref().map(|w| witness_json(pair, w)),
@@ -404,19 +405,10 @@ fn bounds(
             applied.join(", ")
         }
     )?;
-    let explored = |side| {
-        eng.final_states(side, &design)
-            .map(|f| f.explored())
-            .unwrap_or(0)
-    };
     writeln!(
         out,
         "fluents {}  final states: human {}, robot {}  (states explored: human {}, robot {})",
-        b.fluents,
-        b.human_final_states,
-        b.robot_final_states,
-        explored(Side::Human),
-        explored(Side::Robot)
+        b.fluents, b.human_final_states, b.robot_final_states, b.human_states, b.robot_states
     )?;
     match (&b.lower, &b.upper) {
         (Some(lo), Some(hi)) => {

@@ -125,6 +125,9 @@ pub struct Bounds {
     pub fluents: usize,
     pub human_final_states: usize,
     pub robot_final_states: usize,
+    /// States each model's search stored for this design ([`FinalStates::explored`]).
+    pub human_states: usize,
+    pub robot_states: usize,
     pub lower: Option<Witness>,
     pub upper: Option<Witness>,
 }
@@ -162,11 +165,24 @@ impl FinalStates {
     pub fn atoms(&self, i: usize) -> Vec<AtomId> {
         bits::ones(self.set.get(i)).map(|a| a as AtomId).collect()
     }
-    /// Number of states the search visited for this model (reachable states).
+    /// The states the search stored for this model: every state reachable from the
+    /// design's initial state, except that (1) a model whose goal is unreachable even with
+    /// deletes ignored stores its initial state only (1), and (2) with a plan subset
+    /// ([`PlanSet`] not `All`) the cost-bounded search stores only the states it generated
+    /// within its cost bound. The explicit search counts its state store; the symbolic search
+    /// counts the states of its BDD layers exactly (saturating at `usize::MAX`).
     pub fn explored(&self) -> usize {
         match &self.search {
             Search::Explicit(r) => r.store.len(),
-            Search::Symbolic(s, _) => s.count_reached() as usize,
+            Search::Symbolic(s, _) => s.count_reached(),
+        }
+    }
+    /// The bytes the explicit search's state store holds (arena, hash table, parent links);
+    /// `None` for the symbolic search.
+    pub fn store_bytes(&self) -> Option<usize> {
+        match &self.search {
+            Search::Explicit(r) => Some(r.bytes()),
+            Search::Symbolic(..) => None,
         }
     }
     /// Whether the symbolic engine found these states.
@@ -223,6 +239,8 @@ pub trait Engine: Send + Sync {
             fluents,
             human_final_states: h.len(),
             robot_final_states: r.len(),
+            human_states: h.explored(),
+            robot_states: r.explored(),
             lower: None,
             upper: None,
         };

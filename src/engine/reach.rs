@@ -131,6 +131,19 @@ impl StateStore {
         };
         vec_growth(&self.arena, self.words) + table
     }
+    /// The bytes the store holds: the arena's buffer and the hash table's buckets (a `u32`
+    /// and a control byte each, plus hashbrown's trailing group of control bytes).
+    pub fn bytes(&self) -> usize {
+        let cap = self.table.capacity();
+        // hashbrown keeps 7/8 of its buckets usable, all but one below 8 buckets.
+        let buckets = match cap {
+            0 => 0,
+            c if c < 8 => c + 1,
+            c => c / 7 * 8,
+        };
+        let table = if buckets == 0 { 0 } else { buckets * 5 + 16 };
+        self.arena.capacity() * std::mem::size_of::<u64>() + table
+    }
     pub fn find(&self, state: &[u64]) -> Option<u32> {
         let h = self.hasher.hash_one(state);
         self.table.find(h, |&id| self.get(id) == state).copied()
@@ -254,6 +267,11 @@ impl Reach {
             parent: found.parent,
             goals,
         })
+    }
+
+    /// The bytes held: the state store and the parent links.
+    pub fn bytes(&self) -> usize {
+        self.store.bytes() + self.parent.capacity() * std::mem::size_of::<(u32, u32)>()
     }
 
     /// Actions (indices into the ground model) of a shortest path from the root to `id`.

@@ -99,6 +99,11 @@ impl SymReach {
         let mut reached = init.clone();
         let mut frontier = init.clone();
         let mut layers = vec![init];
+        // As in the explicit search: a goal unreachable with deletes ignored proves there is
+        // no plan, and the search stops at the initial state (one state stored).
+        if !task.goal_relaxed_reachable() {
+            frontier = vars.mk_false();
+        }
         while !frontier.is_false() {
             if budget.cancelled() {
                 return Err(Interrupt::Cancelled);
@@ -146,8 +151,14 @@ impl SymReach {
         })
     }
 
-    pub fn count_reached(&self) -> f64 {
-        self.layers.iter().map(Bdd::cardinality).sum()
+    /// The states reached, exactly: the layers are disjoint, and every layer fixes the spare
+    /// variable to false, so a layer's satisfying assignments over all `nvars + 1` BDD
+    /// variables are its states over the `nvars` state variables. Saturates at `usize::MAX`.
+    pub fn count_reached(&self) -> usize {
+        self.layers
+            .iter()
+            .map(|l| usize::try_from(&l.exact_cardinality()).unwrap_or(usize::MAX))
+            .fold(0, usize::saturating_add)
     }
 
     pub fn count_goal_states(&self) -> f64 {

@@ -128,32 +128,79 @@ fn header(frame: &mut Frame, app: &App, area: Rect) {
     {
         l1.push(Span::styled(format!("  — {d}"), st.muted));
     }
-    let g = &pair.grounding;
-    let mut l2 = vec![
+    frame.render_widget(
+        Paragraph::new(vec![
+            Line::from(l1),
+            Line::from(counts_line(app, area.width)),
+        ]),
+        area,
+    );
+}
+
+/// The header's second line: |F|, ground actions, final states and states stored per model.
+/// Where it would not fit, the states stored go first, then the action counts.
+fn counts_line(app: &App, width: u16) -> Vec<Span<'static>> {
+    let th = app.theme();
+    let (st, sy) = (&th.styles, &th.symbols);
+    let per_model = |label: &str, r: String, h: String| {
+        vec![
+            Span::styled(format!(" · {label} "), st.muted),
+            Span::styled(format!("{} ", sy.robot), st.robot),
+            Span::raw(format!("{r} ")),
+            Span::styled(format!("{} ", sy.human), st.human),
+            Span::raw(h),
+        ]
+    };
+    let atoms = vec![
         Span::styled(" |F| ", st.muted),
-        Span::raw(format!("{} atoms", g.table.len())),
-        Span::styled(" · actions ", st.muted),
-        Span::styled(format!("{} ", sy.robot), st.robot),
-        Span::raw(format!("{} ", app.info.actions[0])),
-        Span::styled(format!("{} ", sy.human), st.human),
-        Span::raw(format!("{}", app.info.actions[1])),
-        Span::styled(" · final states ", st.muted),
+        Span::raw(format!("{} atoms", app.pair().grounding.table.len())),
     ];
-    match app.computed().and_then(|c| c.result.as_ref().ok()) {
+    let actions = per_model(
+        "actions",
+        app.info.actions[0].to_string(),
+        app.info.actions[1].to_string(),
+    );
+    let (finals, states) = match app.computed().and_then(|c| c.result.as_ref().ok()) {
         Some(b) => {
-            l2.extend([
-                Span::styled(format!("{} ", sy.robot), st.robot),
-                Span::raw(format!("{} ", b.robot_final_states)),
-                Span::styled(format!("{} ", sy.human), st.human),
-                Span::raw(format!("{}", b.human_final_states)),
-            ]);
+            let mut finals = per_model(
+                "final states",
+                b.robot_final_states.to_string(),
+                b.human_final_states.to_string(),
+            );
             if b.status != Status::Ok {
-                l2.push(Span::styled(format!(" · {}", b.status.name()), st.error));
+                finals.push(Span::styled(format!(" · {}", b.status.name()), st.error));
             }
+            let states = per_model(
+                "states",
+                b.robot_states.to_string(),
+                b.human_states.to_string(),
+            );
+            (finals, states)
         }
-        None => l2.push(Span::styled("…", st.busy)),
-    }
-    frame.render_widget(Paragraph::new(vec![Line::from(l1), Line::from(l2)]), area);
+        None => (
+            vec![
+                Span::styled(" · final states ", st.muted),
+                Span::styled("…", st.busy),
+            ],
+            Vec::new(),
+        ),
+    };
+    let fits = |parts: &[&Vec<Span<'static>>]| {
+        parts
+            .iter()
+            .flat_map(|p| p.iter())
+            .map(Span::width)
+            .sum::<usize>()
+            <= width as usize
+    };
+    let chosen: Vec<&Vec<Span<'static>>> = if fits(&[&atoms, &actions, &finals, &states]) {
+        vec![&atoms, &actions, &finals, &states]
+    } else if fits(&[&atoms, &actions, &finals]) {
+        vec![&atoms, &actions, &finals]
+    } else {
+        vec![&atoms, &finals]
+    };
+    chosen.into_iter().flatten().cloned().collect()
 }
 
 fn status(frame: &mut Frame, app: &App, area: Rect) {
