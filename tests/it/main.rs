@@ -30,5 +30,6 @@ mod hardening_tui;
 mod parser_fuzz;
 mod plan_subsets;
 mod samples;
+mod states;
 #[cfg(feature = "tui")]
 mod tui;
