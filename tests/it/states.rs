@@ -285,3 +285,49 @@ fn states_stored_equal_a_naive_count_on_random_pairs() {
     assert!(stopped_with_more >= 20, "{stopped_with_more}");
     assert!(symbolic_searches >= 200, "{symbolic_searches}");
 }
+
+/// The explorer's header shows the states stored, R then H, and recomputes them with the
+/// design; at the narrowest screen it drops them rather than overflow.
+#[cfg(feature = "tui")]
+#[test]
+fn the_explorer_header_shows_the_states_stored() {
+    use crossterm::event::KeyCode;
+    use gsd::tui::app::{App, Options};
+    use gsd::tui::{Clock, PairSource, Theme};
+    use ratatui::{Terminal, backend::TestBackend};
+    use std::time::{Duration, Instant};
+    let wait = Duration::from_secs(60);
+    let header = |app: &App, w: u16| -> String {
+        let mut t = Terminal::new(TestBackend::new(w, 24)).expect("terminal");
+        t.draw(|f| gsd::tui::ui::draw(f, app)).expect("draw");
+        let buf = t.backend().buffer();
+        (0..w).map(|x| buf[(x, 1)].symbol()).collect::<String>()
+    };
+    let themes = Theme::cycle_from(Theme::bundled("dark").expect("bundled theme"));
+    let options = Options {
+        watch: false,
+        clock: Clock::Frozen(Instant::now()),
+        size: (80, 24),
+        ..Options::default()
+    };
+    let mut app = App::open(PairSource::Embedded, themes, options).expect("greenhouse");
+    assert!(app.settle(wait));
+    let line = header(&app, 80);
+    assert!(
+        line.contains("final states R 3 H 1 · states R 5 H 2"),
+        "{line:?}"
+    );
+    // 60 columns (the smallest screen drawn): the 71 columns do not fit, the states go.
+    let line = header(&app, 60);
+    assert!(line.contains("final states R 3 H 1"), "{line:?}");
+    assert!(!line.contains("· states"), "{line:?}");
+    let id = app.pair().modification_id("move-pail").expect("move-pail") as usize;
+    app.key(KeyCode::Char(char::from(b'1' + id as u8)));
+    assert!(app.settle(wait));
+    assert_eq!(app.design_names(), ["move-pail"]);
+    let line = header(&app, 80);
+    assert!(
+        line.contains("final states R 2 H 1 · states R 3 H 2"),
+        "{line:?}"
+    );
+}
