@@ -18,11 +18,11 @@ pub use universe::Universe;
 use crate::diag::{Diagnostic, Diagnostics, Source};
 use crate::limits::{LimitHit, MemoryLimit, human_bytes, live_bytes, thousands};
 use crate::pddl::{Domain, Problem};
-use effect::{EffectCtx, ground_atom, ground_effect};
+use effect::{EffLit, EffectCtx, ground_atom, ground_effect};
 use formula::{Converter, LTerm, Lit, Scope, dnf};
-use join::{Facts, Variant, bind, enumerate};
+use join::{FactIndex, Trigger, Variant, bind, enumerate, fire, triggers};
 use raw::RawAction;
-use std::collections::{HashMap, HashSet};
+use std::collections::{HashMap, HashSet, VecDeque};
 use std::sync::Arc;
 
 /// Which model of the pair.
@@ -232,20 +232,6 @@ pub fn ground_within(
         return Err(goal_mismatch(u, &goals, models).into());
     }
 
-    // Fixpoint of the delete relaxation.
-    let mut reached: HashSet<GroundAtom> = HashSet::new();
-    let mut facts: Facts = HashMap::new();
-    let add_fact = |a: GroundAtom, reached: &mut HashSet<GroundAtom>, facts: &mut Facts| -> bool {
-        if reached.insert(a.clone()) {
-            facts.entry(a.predicate).or_default().push(a.args);
-            true
-        } else {
-            false
-        }
-    };
-    for a in inits.iter().flatten().chain(extra) {
-        add_fact(a.clone(), &mut reached, &mut facts);
-    }
     let cost_values: [HashMap<(String, Vec<u32>), i64>; 2] = [0, 1].map(|i| {
         let p = models[i].1;
         p.init_functions
@@ -262,75 +248,86 @@ pub fn ground_within(
             .collect()
     });
     let nobj = u.num_objects();
-    let mut raw: [Vec<RawAction>; 2];
-    loop {
-        let mut changed = false;
-        raw = Default::default();
-        for s in &schemas {
+    let convs: Vec<Converter> = schemas
+        .iter()
+        .map(|s| Converter::new(u, s.source.clone()))
+        .collect();
+    let ctxs: Vec<EffectCtx> = schemas
+        .iter()
+        .zip(&convs)
+        .map(|(s, conv)| {
             let side = s.side.index();
-            let conv = Converter::new(u, s.source.clone());
-            let cx = EffectCtx {
-                conv: &conv,
+            EffectCtx {
+                conv,
                 cost_values: &cost_values[side],
                 use_costs: models[side].1.metric_minimize_total_cost,
                 memory,
-            };
-            for v in &s.variants {
-                let mut bindings: Vec<Vec<Option<u32>>> = Vec::new();
-                let mut over = false;
-                enumerate(v, &facts, nobj, &mut |b| {
-                    bindings.push(b.to_vec());
-                    over = bindings.len().is_multiple_of(MEMORY_CHECK_EVERY) && !memory.allows(0);
-                    !over
-                });
-                if over {
-                    errs.push(memory_hit(memory, actions_built(&raw)));
-                    return Err(errs);
-                }
-                for b in bindings {
-                    let mut scope = Scope::new(&[], u, false);
-                    for (i, p) in s.action.params.iter().enumerate() {
-                        scope
-                            .names
-                            .push((p.name.name.clone(), LTerm::Obj(b[i].unwrap_or(0))));
-                    }
-                    let mut effs = Vec::new();
-                    let mut cost = if cx.use_costs { 0 } else { 1 };
-                    if let Some(e) = &s.action.effect
-                        && let Err(d) = ground_effect(&cx, e, &mut scope, &[], &mut effs, &mut cost)
-                    {
+            }
+        })
+        .collect();
+
+    // Fixpoint of the delete relaxation.
+    let mut facts = FactIndex::default();
+    let reached = match reach(
+        &schemas,
+        &ctxs,
+        u,
+        inits.iter().flatten().chain(extra),
+        &mut facts,
+        nobj,
+        memory,
+    ) {
+        Ok(r) => r,
+        Err(d) => {
+            errs.push(d);
+            return Err(errs);
+        }
+    };
+    // Every action over the reached atoms, in the order of a scan of each predicate's facts
+    // in the order reached.
+    let mut raw: [Vec<RawAction>; 2] = Default::default();
+    for (s, cx) in schemas.iter().zip(&ctxs) {
+        let side = s.side.index();
+        for v in &s.variants {
+            let mut bindings: Vec<Vec<Option<u32>>> = Vec::new();
+            let mut over = false;
+            enumerate(v, &mut facts, nobj, &mut |b| {
+                bindings.push(b.to_vec());
+                over = bindings.len().is_multiple_of(MEMORY_CHECK_EVERY) && !memory.allows(0);
+                !over
+            });
+            if over {
+                errs.push(memory_hit(memory, actions_built(&raw)));
+                return Err(errs);
+            }
+            for b in bindings {
+                let (effs, cost) = match instantiate(s, cx, u, &b) {
+                    Ok(r) => r,
+                    Err(d) => {
                         errs.push(d);
                         return Err(errs);
                     }
-                    let mut name = format!("({}", s.action.name.name);
-                    for o in b.iter().take(s.action.params.len()) {
-                        name.push(' ');
-                        name.push_str(&u.symbols.objects[o.unwrap_or(0) as usize]);
-                    }
-                    name.push(')');
-                    for e in &effs {
-                        if e.add && e.cond.iter().all(|(a, p)| !p || reached.contains(a)) {
-                            changed |= add_fact(e.atom.clone(), &mut reached, &mut facts);
-                        }
-                    }
-                    let pre_pos = v.pos.iter().map(|a| ground_atom(a, &b)).collect();
-                    let pre_neg = v.neg.iter().map(|a| ground_atom(a, &b)).collect();
-                    if raw[side].len().is_multiple_of(MEMORY_CHECK_EVERY) && !memory.allows(0) {
-                        errs.push(memory_hit(memory, actions_built(&raw)));
-                        return Err(errs);
-                    }
-                    raw[side].push(RawAction {
-                        name,
-                        cost,
-                        pre_pos,
-                        pre_neg,
-                        effs,
-                    });
+                };
+                let mut name = format!("({}", s.action.name.name);
+                for o in b.iter().take(s.action.params.len()) {
+                    name.push(' ');
+                    name.push_str(&u.symbols.objects[o.unwrap_or(0) as usize]);
                 }
+                name.push(')');
+                let pre_pos = v.pos.iter().map(|a| ground_atom(a, &b)).collect();
+                let pre_neg = v.neg.iter().map(|a| ground_atom(a, &b)).collect();
+                if raw[side].len().is_multiple_of(MEMORY_CHECK_EVERY) && !memory.allows(0) {
+                    errs.push(memory_hit(memory, actions_built(&raw)));
+                    return Err(errs);
+                }
+                raw[side].push(RawAction {
+                    name,
+                    cost,
+                    pre_pos,
+                    pre_neg,
+                    effs,
+                });
             }
-        }
-        if !changed {
-            break;
         }
     }
     // The table: every reached atom and every goal atom.
@@ -388,6 +385,201 @@ pub fn ground_within(
         table,
         models: models_out,
     })
+}
+
+/// A schema's effect under one binding of its variables, and its cost.
+fn instantiate(
+    s: &Schema,
+    cx: &EffectCtx,
+    u: &Universe,
+    b: &[Option<u32>],
+) -> Result<(Vec<EffLit>, u64), Diagnostic> {
+    let mut scope = Scope::new(&[], u, false);
+    for (i, p) in s.action.params.iter().enumerate() {
+        scope.names.push((
+            p.name.name.clone(),
+            LTerm::Obj(b.get(i).copied().flatten().unwrap_or(0)),
+        ));
+    }
+    let mut effs = Vec::new();
+    let mut cost = if cx.use_costs { 0 } else { 1 };
+    if let Some(e) = &s.action.effect {
+        ground_effect(cx, e, &mut scope, &[], &mut effs, &mut cost)?;
+    }
+    Ok((effs, cost))
+}
+
+/// A variant with more distinct positive atoms than this, or more variables, is not joined
+/// incrementally (one trigger per atom) but joined whole again whenever one of its
+/// predicates has new facts.
+const MAX_TRIGGER_ATOMS: usize = 32;
+const MAX_TRIGGER_VARS: usize = 64;
+
+/// The reached atoms and the work still waiting on them.
+#[derive(Default)]
+struct Reach {
+    reached: HashSet<GroundAtom>,
+    /// Reached, not yet joined against the rules (first in, first out).
+    queue: VecDeque<GroundAtom>,
+    /// Add effects waiting on an unreached atom of their condition: the atom added, and the
+    /// condition's positive atoms.
+    pending: HashMap<GroundAtom, Vec<(GroundAtom, Vec<GroundAtom>)>>,
+    /// Bindings found, for the memory checks.
+    bindings: usize,
+}
+
+impl Reach {
+    fn add(&mut self, a: GroundAtom) {
+        if !self.reached.contains(&a) {
+            self.reached.insert(a.clone());
+            self.queue.push_back(a);
+        }
+    }
+
+    /// An add effect whose condition's positive atoms `cond` all hold adds its atom now;
+    /// otherwise it waits on the first that does not hold yet.
+    fn add_when(&mut self, atom: GroundAtom, cond: Vec<GroundAtom>) {
+        if self.reached.contains(&atom) {
+            return;
+        }
+        match cond.iter().find(|c| !self.reached.contains(*c)) {
+            None => self.add(atom),
+            Some(c) => {
+                let c = c.clone();
+                self.pending.entry(c).or_default().push((atom, cond));
+            }
+        }
+    }
+
+    fn effects(&mut self, effs: Vec<EffLit>) {
+        for e in effs {
+            if e.add {
+                let cond = e.cond.into_iter().filter(|l| l.1).map(|l| l.0).collect();
+                self.add_when(e.atom, cond);
+            }
+        }
+    }
+}
+
+/// The least set of atoms closed under the relaxed actions, as Fast Downward's translator
+/// computes it: a queue of newly reached atoms, each joined only against the rules whose
+/// atoms it can match, with the atoms taken from the queue so far indexed by predicate and
+/// bound arguments. On return every reached atom is in `facts`, in the order reached.
+fn reach<'g>(
+    schemas: &[Schema],
+    ctxs: &[EffectCtx],
+    u: &Universe,
+    seeds: impl Iterator<Item = &'g GroundAtom>,
+    facts: &mut FactIndex,
+    nobj: usize,
+    memory: MemoryLimit,
+) -> Result<HashSet<GroundAtom>, Diagnostic> {
+    struct Rule {
+        schema: usize,
+        variant: usize,
+        trigger: Trigger,
+    }
+    let mut r = Reach::default();
+    for a in seeds {
+        r.add(a.clone());
+    }
+    let progress = |r: &Reach| {
+        format!(
+            "after {} bindings ({} atoms reached)",
+            thousands(r.bindings as u64),
+            thousands(r.reached.len() as u64)
+        )
+    };
+    // Rules by the predicate of their trigger atom; the variants joined whole.
+    let mut rules: Vec<Rule> = Vec::new();
+    let mut by_predicate: HashMap<u32, Vec<usize>> = HashMap::new();
+    let mut allowed: HashMap<(usize, usize), Vec<Vec<bool>>> = HashMap::new();
+    let mut whole: Vec<(usize, usize, Option<Vec<usize>>)> = Vec::new();
+    for (si, s) in schemas.iter().enumerate() {
+        for (vi, v) in s.variants.iter().enumerate() {
+            let distinct: HashSet<_> = v.pos.iter().collect();
+            if v.pos.is_empty()
+                || distinct.len() > MAX_TRIGGER_ATOMS
+                || v.var_objects.len() > MAX_TRIGGER_VARS
+            {
+                whole.push((si, vi, None));
+                continue;
+            }
+            allowed.insert((si, vi), join::allowed(v, nobj));
+            for t in triggers(v, facts) {
+                by_predicate
+                    .entry(v.pos[t.atom].predicate)
+                    .or_default()
+                    .push(rules.len());
+                rules.push(Rule {
+                    schema: si,
+                    variant: vi,
+                    trigger: t,
+                });
+            }
+        }
+    }
+    let mut bindings: Vec<Vec<Option<u32>>> = Vec::new();
+    loop {
+        while let Some(a) = r.queue.pop_front() {
+            facts.push(a.predicate, a.args.clone());
+            if let Some(waiting) = r.pending.remove(&a) {
+                for (atom, cond) in waiting {
+                    r.add_when(atom, cond);
+                }
+            }
+            for &ri in by_predicate.get(&a.predicate).into_iter().flatten() {
+                let rule = &rules[ri];
+                let s = &schemas[rule.schema];
+                let v = &s.variants[rule.variant];
+                let Some(allowed) = allowed.get(&(rule.schema, rule.variant)) else {
+                    continue;
+                };
+                let mut over = false;
+                let count = &mut r.bindings;
+                fire(v, &rule.trigger, &a.args, facts, allowed, &mut |b| {
+                    bindings.push(b.to_vec());
+                    *count += 1;
+                    over = count.is_multiple_of(MEMORY_CHECK_EVERY) && !memory.allows(0);
+                    !over
+                });
+                if over {
+                    return Err(memory_hit(memory, progress(&r)));
+                }
+                for b in bindings.drain(..) {
+                    r.effects(instantiate(s, &ctxs[rule.schema], u, &b)?.0);
+                }
+            }
+        }
+        // The variants joined whole, against every atom reached: again only when one of
+        // their predicates has new facts.
+        for (si, vi, seen) in &mut whole {
+            let s = &schemas[*si];
+            let v = &s.variants[*vi];
+            let lens: Vec<usize> = v.pos.iter().map(|a| facts.len(a.predicate)).collect();
+            if seen.as_ref() == Some(&lens) {
+                continue;
+            }
+            *seen = Some(lens);
+            let mut over = false;
+            let count = &mut r.bindings;
+            enumerate(v, facts, nobj, &mut |b| {
+                bindings.push(b.to_vec());
+                *count += 1;
+                over = count.is_multiple_of(MEMORY_CHECK_EVERY) && !memory.allows(0);
+                !over
+            });
+            if over {
+                return Err(memory_hit(memory, progress(&r)));
+            }
+            for b in bindings.drain(..) {
+                r.effects(instantiate(s, &ctxs[*si], u, &b)?.0);
+            }
+        }
+        if r.queue.is_empty() {
+            return Ok(r.reached);
+        }
+    }
 }
 
 fn goal_mismatch(
