@@ -390,3 +390,56 @@ mod shapes {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------
+// Grounding's fixpoint is incremental: an atom reached late still triggers every rule it
+// can, including conditional effects that waited on it, and an action without a positive
+// precondition (joined whole, after the queue of new atoms runs dry) starts the chain.
+
+#[test]
+fn an_atom_reached_after_forty_rounds_still_triggers_every_rule() {
+    // `start` adds `(at o0)`; `step` walks a chain o0 → o1 → … → o40 listed backwards (a
+    // pass over the actions in turn reaches one `at` per pass) and carries `lit` along in a
+    // conditional effect. Each `mark` is instantiated from the start (its `next` holds
+    // initially) but its effect waits on a `lit` reached later; `finish` waits on the last
+    // `marked` and `at`.
+    let domain = "(define (domain chain) (:requirements :strips :conditional-effects)
+  (:constants o0 o40)
+  (:predicates (at ?x) (next ?x ?y) (lit ?x) (marked ?x) (done))
+  (:action start :parameters () :precondition (and) :effect (at o0))
+  (:action step :parameters (?x ?y) :precondition (and (at ?x) (next ?x ?y))
+    :effect (and (at ?y) (when (lit ?x) (lit ?y))))
+  (:action mark :parameters (?x ?y) :precondition (next ?x ?y)
+    :effect (when (lit ?x) (marked ?y)))
+  (:action finish :parameters () :precondition (and)
+    :effect (when (and (marked o40) (at o40)) (done))))";
+    let objects: Vec<String> = (1..40).map(|i| format!("o{i}")).collect();
+    let next: Vec<String> = (0..40)
+        .rev()
+        .map(|i| format!("(next o{i} o{})", i + 1))
+        .collect();
+    let problem = format!(
+        "(define (problem c) (:domain chain) (:objects {}) (:init (lit o0) {}) (:goal (done)))",
+        objects.join(" "),
+        next.join(" ")
+    );
+    let d = gsd::pddl::parse_domain(&Source::new("d.pddl", domain)).expect("parses");
+    let p = gsd::pddl::parse_problem(&Source::new("p.pddl", problem)).expect("parses");
+    let models = [(&d, &p), (&d, &p)];
+    let universe = gsd::ground::Universe::build(models).expect("universe");
+    let g = gsd::ground::ground(universe, models, &[]).expect("grounds");
+    // 41 `at`, 41 `lit`, 40 `next`, `marked` o1 … o40, `done`; static: the 40 `next` and
+    // `(lit o0)`, which no action adds.
+    assert_eq!(g.table.len(), 41 + 41 + 40 + 40 + 1);
+    assert_eq!(g.table.num_static(), 41);
+    assert_eq!(g.table.num_vars(), 122);
+    for m in &g.models {
+        // Sorted by name: `finish`, 40 `mark`, `start`, 40 `step`.
+        assert_eq!(m.actions.len(), 82);
+        assert_eq!(m.actions[0].name, "(finish)");
+        assert_eq!(m.actions[40].name, "(mark o9 o10)");
+        assert_eq!(m.actions[41].name, "(start)");
+        assert_eq!(m.actions[81].name, "(step o9 o10)");
+        assert_eq!(m.init.len(), 41);
+    }
+}
