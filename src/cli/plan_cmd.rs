@@ -2,7 +2,7 @@
 
 use super::args::SearchLimits;
 use super::commands::Failure;
-use clap::Args;
+use clap::{Args, ValueEnum};
 use gsd::engine::reach::Budget;
 use gsd::plan::{self, PlanError};
 use serde_json::json;
@@ -15,9 +15,45 @@ pub struct PlanArgs {
     pub domain: PathBuf,
     /// The problem file.
     pub problem: PathBuf,
-    /// Print `{"status": "solved"|"no-plan", "cost", "plan", "expanded", "states"}`.
+    /// Print `{"status": "solved"|"no-plan", "cost", "plan", "expanded", "states", "heuristic"}`.
     #[arg(long)]
     pub json: bool,
+    /// The search: `blind` (uniform-cost), or A* with `hmax` or `lmcut` (admissible; a state
+    /// whose goal is unreachable in the delete relaxation is pruned). Every choice is optimal.
+    #[arg(long, value_enum, default_value_t = HeuristicArg::DEFAULT)]
+    pub heuristic: HeuristicArg,
+}
+
+/// `--heuristic`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum HeuristicArg {
+    Blind,
+    Hmax,
+    Lmcut,
+}
+
+impl HeuristicArg {
+    pub const DEFAULT: HeuristicArg = match plan::DEFAULT_HEURISTIC {
+        plan::Heuristic::Blind => HeuristicArg::Blind,
+        plan::Heuristic::Hmax => HeuristicArg::Hmax,
+        plan::Heuristic::Lmcut => HeuristicArg::Lmcut,
+    };
+
+    fn heuristic(self) -> plan::Heuristic {
+        match self {
+            HeuristicArg::Blind => plan::Heuristic::Blind,
+            HeuristicArg::Hmax => plan::Heuristic::Hmax,
+            HeuristicArg::Lmcut => plan::Heuristic::Lmcut,
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            HeuristicArg::Blind => "blind",
+            HeuristicArg::Hmax => "hmax",
+            HeuristicArg::Lmcut => "lmcut",
+        }
+    }
 }
 
 pub fn run(out: &mut dyn Write, args: &PlanArgs, limits: &SearchLimits) -> Result<(), Failure> {
@@ -26,7 +62,12 @@ pub fn run(out: &mut dyn Write, args: &PlanArgs, limits: &SearchLimits) -> Resul
         memory: limits.memory(),
         cancel: None,
     };
-    let s = match plan::solve_files(&args.domain, &args.problem, budget) {
+    let s = match plan::solve_files(
+        &args.domain,
+        &args.problem,
+        budget,
+        args.heuristic.heuristic(),
+    ) {
         Ok(s) => s,
         Err(PlanError::Input(d)) => return Err(Failure::Input(d)),
         Err(PlanError::Interrupted(i)) => {
@@ -41,8 +82,14 @@ pub fn run(out: &mut dyn Write, args: &PlanArgs, limits: &SearchLimits) -> Resul
                 "plan": sol.plan,
                 "expanded": s.expanded,
                 "states": s.states,
+                "heuristic": args.heuristic.name(),
             }),
-            None => json!({"status": "no-plan", "expanded": s.expanded, "states": s.states}),
+            None => json!({
+                "status": "no-plan",
+                "expanded": s.expanded,
+                "states": s.states,
+                "heuristic": args.heuristic.name(),
+            }),
         };
         writeln!(out, "{v}")?;
         return Ok(());

@@ -1,17 +1,23 @@
-//! A built-in optimal planner: uniform-cost search (Dijkstra) over a ground task with
+//! A built-in optimal planner: A* with an admissible delete-relaxation heuristic (h^max or
+//! LM-cut, [`heuristic`]), or uniform-cost search (Dijkstra, "blind"), over a ground task with
 //! non-negative action costs.
 //!
 //! It closes the loop on the compilations of SPEC §4 ([`crate::compile`]): their optimal plan
 //! cost is a bound, so the planner must be exact, and their model actions cost 0, so it must
 //! handle zero-cost actions (it does: the goal test happens when a state is expanded, never
-//! when it is generated). No heuristic: on the compiled tasks every admissible delete-relaxation
-//! heuristic is 0 (the counted checks are reachable at no cost once negative preconditions are
-//! relaxed), so A* would only add overhead.
+//! when it is generated; the heuristics treat zero-cost actions as zero-cost edges).
 //!
-//! The search is the engine's ([`uniform_cost`], over [`StateTask`]'s successor generator and
-//! packed-state table). Ties between equally cheap states go to the newest one, which makes
-//! the search depth-first on zero-cost plateaus: a task whose every plan costs 0 (the design
-//! compilation) is answered as soon as one goal state is reached.
+//! Blind search is the engine's ([`uniform_cost`], over [`StateTask`]'s successor generator
+//! and packed-state table). Ties between equally cheap states go to the newest one, which
+//! makes the search depth-first on zero-cost plateaus: a task whose every plan costs 0 (the
+//! design compilation) is answered as soon as one goal state is reached. A* ([`astar`]) uses
+//! the same store and memory accounting, breaks ties on f by least h and then newest, and
+//! prunes states whose goal is unreachable in the delete relaxation (h = ∞).
+
+pub mod astar;
+pub mod heuristic;
+
+pub use heuristic::Heuristic;
 
 use crate::diag::{Diagnostic, Diagnostics, Source};
 use crate::engine::cheapest::uniform_cost;
@@ -74,26 +80,46 @@ impl std::fmt::Display for PlanError {
     }
 }
 
-/// Uniform-cost search from `task.init` to its first goal state. `model` is the ground model
-/// `task` was built from (it names the actions of the plan). Stops with an [`Interrupt`] at
-/// the budget's state cap or memory limit, or soon after its cancel flag is set.
+/// The heuristic `gsd plan` and Algorithm 1 (`main`, `main-fl`) use unless told otherwise.
+pub const DEFAULT_HEURISTIC: Heuristic = Heuristic::Blind;
+
+/// [`search_with`] the [`DEFAULT_HEURISTIC`].
 pub fn search(task: &StateTask, model: &GroundModel, budget: Budget) -> Result<Search, Interrupt> {
-    let mut goal = None;
-    let found = uniform_cost(task, budget, u64::MAX, &mut |id, cost| {
-        goal = Some((id, cost));
-        None
-    })?;
+    search_with(task, model, budget, DEFAULT_HEURISTIC)
+}
+
+/// An optimal search from `task.init` to its first goal state: uniform-cost for
+/// [`Heuristic::Blind`], A* otherwise. `model` is the ground model `task` was built from (it
+/// names the actions of the plan). Stops with an [`Interrupt`] at the budget's state cap or
+/// memory limit, or soon after its cancel flag is set.
+pub fn search_with(
+    task: &StateTask,
+    model: &GroundModel,
+    budget: Budget,
+    heuristic: Heuristic,
+) -> Result<Search, Interrupt> {
+    let (goal, parent, expanded, states) = if heuristic == Heuristic::Blind {
+        let mut goal = None;
+        let found = uniform_cost(task, budget, u64::MAX, &mut |id, cost| {
+            goal = Some((id, cost));
+            None
+        })?;
+        (goal, found.parent, found.expanded, found.store.len())
+    } else {
+        let found = astar::astar(task, budget, heuristic)?;
+        (found.goal, found.parent, found.expanded, found.store.len())
+    };
     let solution = goal.map(|(id, cost)| Solution {
         cost,
-        plan: path_to(&found.parent, id)
+        plan: path_to(&parent, id)
             .into_iter()
             .map(|a| model.actions[a as usize].name.clone())
             .collect(),
     });
     Ok(Search {
         solution,
-        expanded: found.expanded,
-        states: found.store.len(),
+        expanded,
+        states,
     })
 }
 
@@ -126,40 +152,68 @@ pub fn ground_task(domain: &Domain, problem: &Problem) -> Result<Grounding, Diag
     ground::ground(universe, models, &[])
 }
 
-/// Search a grounded task (model 0) from its own initial state.
+/// Search a grounded task (model 0) from its own initial state with the
+/// [`DEFAULT_HEURISTIC`].
 pub fn search_grounding(g: &Grounding, budget: Budget) -> Result<Search, Interrupt> {
+    search_grounding_with(g, budget, DEFAULT_HEURISTIC)
+}
+
+/// Search a grounded task (model 0) from its own initial state.
+pub fn search_grounding_with(
+    g: &Grounding,
+    budget: Budget,
+    heuristic: Heuristic,
+) -> Result<Search, Interrupt> {
     let model = g.model(Side::Robot);
     budget.reserve(StateTask::mask_bytes(&g.table, model), 0)?;
     let task = StateTask::new(&g.table, model, &model.init);
-    search(&task, model, budget)
+    search_with(&task, model, budget, heuristic)
 }
 
-/// Parse, ground and solve a task given as PDDL text. `names` are the paths shown in
-/// diagnostics.
+/// Parse, ground and solve a task given as PDDL text with the [`DEFAULT_HEURISTIC`]. `names`
+/// are the paths shown in diagnostics.
 pub fn solve_text(
     domain: &str,
     problem: &str,
     names: (&Path, &Path),
     budget: Budget,
 ) -> Result<Search, PlanError> {
+    solve_text_with(domain, problem, names, budget, DEFAULT_HEURISTIC)
+}
+
+/// [`solve_text`] with a chosen heuristic.
+pub fn solve_text_with(
+    domain: &str,
+    problem: &str,
+    names: (&Path, &Path),
+    budget: Budget,
+    heuristic: Heuristic,
+) -> Result<Search, PlanError> {
     solve_sources(
         Source::new(names.0, domain),
         Source::new(names.1, problem),
         budget,
+        heuristic,
     )
 }
 
 /// Read, parse, ground and solve a task from two PDDL files.
-pub fn solve_files(domain: &Path, problem: &Path, budget: Budget) -> Result<Search, PlanError> {
+pub fn solve_files(
+    domain: &Path,
+    problem: &Path,
+    budget: Budget,
+    heuristic: Heuristic,
+) -> Result<Search, PlanError> {
     let d = Source::read(domain).map_err(Diagnostics::from)?;
     let p = Source::read(problem).map_err(Diagnostics::from)?;
-    solve_sources(d, p, budget)
+    solve_sources(d, p, budget, heuristic)
 }
 
 fn solve_sources(
     domain: Arc<Source>,
     problem: Arc<Source>,
     budget: Budget,
+    heuristic: Heuristic,
 ) -> Result<Search, PlanError> {
     let (d, p) = match (pddl::parse_domain(&domain), pddl::parse_problem(&problem)) {
         (Ok(d), Ok(p)) => (d, p),
@@ -186,7 +240,7 @@ fn solve_sources(
         .into());
     }
     let g = ground_task(&d, &p)?;
-    Ok(search_grounding(&g, budget)?)
+    Ok(search_grounding_with(&g, budget, heuristic)?)
 }
 
 #[cfg(test)]

@@ -1,0 +1,128 @@
+//! A* over packed states with an admissible heuristic, built like the engine's uniform-cost
+//! search ([`crate::engine::cheapest::uniform_cost`]): the same state store, the same memory
+//! accounting before every growth, the same goal test at expansion (exact with zero-cost
+//! actions).
+//!
+//! LM-cut is admissible but not consistent, so a closed state reached again more cheaply is
+//! reopened; with that, the first goal state expanded is optimal for any admissible heuristic.
+//! A state whose heuristic value is ∞ (its goal is unreachable in the delete relaxation) is
+//! stored, so that it is recognised when met again, and never expanded.
+
+use super::heuristic::{Heuristic, INF, Relaxed};
+use crate::engine::reach::{Budget, Interrupt, StateStore, vec_growth};
+use crate::engine::task::StateTask;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+/// What an A* search stored and found.
+pub struct Found {
+    pub store: StateStore,
+    /// `(parent state, action index in the ground model)`; the root's parent is itself.
+    pub parent: Vec<(u32, u32)>,
+    /// States expanded (goal-tested and their successors generated); a reopened state counts
+    /// each time.
+    pub expanded: usize,
+    /// The first goal state expanded and its cost.
+    pub goal: Option<(u32, u64)>,
+}
+
+/// Open-list entry: least f first, then least h, then newest (depth-first on plateaus).
+type Entry = (Reverse<u64>, Reverse<u64>, u32);
+
+pub fn astar(task: &StateTask, budget: Budget, which: Heuristic) -> Result<Found, Interrupt> {
+    let mut relaxed = if which == Heuristic::Blind {
+        None
+    } else {
+        budget.reserve(Relaxed::estimate_bytes(task), 0)?;
+        Some(Relaxed::new(task))
+    };
+    let mut eval = |s: &[u64]| match relaxed.as_mut() {
+        Some(r) => r.eval(which, s),
+        None => 0,
+    };
+    let mut store = StateStore::new(task.words);
+    store.insert(&task.init);
+    let mut parent = vec![(0u32, u32::MAX)];
+    let mut cost = vec![0u64];
+    let h0 = eval(&task.init);
+    let mut hval = vec![h0];
+    let mut closed = vec![false];
+    let mut open: BinaryHeap<Entry> = BinaryHeap::new();
+    if h0 != INF {
+        open.push((Reverse(h0), Reverse(h0), 0));
+    }
+    let (mut cur, mut next) = (vec![0u64; task.words], vec![0u64; task.words]);
+    let mut applicable = Vec::new();
+    let mut expanded = 0usize;
+    let mut goal = None;
+    while let Some((_, _, id)) = open.pop() {
+        let i = id as usize;
+        if closed[i] {
+            continue; // a stale entry: expanded since at this cost or less
+        }
+        let g = cost[i];
+        closed[i] = true;
+        if expanded.is_multiple_of(4096) {
+            if budget.cancelled() {
+                return Err(Interrupt::Cancelled);
+            }
+            budget.reserve(0, store.len())?;
+        }
+        expanded += 1;
+        cur.copy_from_slice(store.get(id));
+        if task.is_goal(&cur) {
+            goal = Some((id, g));
+            break;
+        }
+        task.applicable_actions(&cur, &mut applicable);
+        for &ai in &applicable {
+            let a = &task.actions[ai as usize];
+            StateTask::apply(a, &cur, &mut next);
+            let ng = g.saturating_add(a.cost);
+            // Per new state: the store, four parallel vectors, and an open-list entry.
+            let growth = store.growth_bytes()
+                + vec_growth(&parent, 1)
+                + vec_growth(&cost, 1)
+                + vec_growth(&hval, 1)
+                + vec_growth(&closed, 1)
+                + if open.len() == open.capacity() {
+                    open.capacity().max(4) * 2 * std::mem::size_of::<Entry>()
+                } else {
+                    0
+                };
+            if growth > 0 {
+                budget.reserve(growth, store.len())?;
+            }
+            let (nid, new) = store.insert(&next);
+            let n = nid as usize;
+            let h = if new {
+                if store.len() > budget.max_states {
+                    return Err(Interrupt::StateLimit(budget.max_states));
+                }
+                let h = eval(&next);
+                cost.push(ng);
+                parent.push((id, a.index));
+                hval.push(h);
+                closed.push(false);
+                h
+            } else if ng >= cost[n] {
+                continue;
+            } else {
+                cost[n] = ng;
+                parent[n] = (id, a.index);
+                closed[n] = false; // reopened (only an inconsistent heuristic needs it)
+                hval[n]
+            };
+            if h == INF {
+                continue; // a relaxed dead end
+            }
+            open.push((Reverse(ng.saturating_add(h)), Reverse(h), nid));
+        }
+    }
+    Ok(Found {
+        store,
+        parent,
+        expanded,
+        goal,
+    })
+}

@@ -1,0 +1,332 @@
+//! Admissible delete-relaxation heuristics over a [`StateTask`]: h^max and LM-cut
+//! (Helmert & Domshlak 2009).
+//!
+//! The relaxation drops delete effects and negative preconditions and negative goal literals
+//! (dropping conditions only adds relaxed plans, so the heuristics stay admissible). Each
+//! action becomes one relaxed operator for its unconditional adds (precondition: the action's
+//! positive precondition) and one per conditional effect (precondition: the action's positive
+//! precondition ∪ the effect's positive condition). A fresh fact `TRUE` (in every state) is a
+//! precondition of every operator, so none has an empty precondition; a fresh fact `GOAL` is
+//! added by one zero-cost operator per goal disjunct.
+//!
+//! The operators of one action share one cost slot. In LM-cut a cut's cost is subtracted once
+//! per *action* in the cut, never once per operator: the actions of a cut are a disjunctive
+//! action landmark of the real relaxed task (a relaxed plan of the real task becomes one of
+//! the split task by applying the operators of each action's firing effects), so the
+//! per-action costs form a cost partitioning and the sum stays admissible even when several
+//! conditional effects of one action land in the same cut. (Charging each operator its full
+//! cost would not be admissible: an action with two conditional effects that the goal needs
+//! would be counted twice.)
+//!
+//! Zero-cost actions are zero-cost edges. LM-cut stops as soon as h^max of the goal is 0; each
+//! round subtracts a cut's least positive cost, which sets at least one action's remaining
+//! cost to 0, so there are at most as many rounds as actions of positive cost.
+
+use crate::engine::task::StateTask;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+/// A cost that cannot be reached.
+pub const INF: u64 = u64::MAX;
+
+/// Which heuristic guides the search.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Heuristic {
+    /// None: uniform-cost search (h = 0), with no dead-end test.
+    #[default]
+    Blind,
+    /// h^max; a state with h^max = ∞ is a relaxed dead end and is pruned.
+    Hmax,
+    /// LM-cut, which dominates h^max; relaxed dead ends are pruned the same way.
+    Lmcut,
+}
+
+struct Op {
+    pre: Vec<u32>,
+    add: Vec<u32>,
+    /// Cost slot: the index of the action in the task, or the goal slot (cost 0).
+    slot: u32,
+}
+
+/// The delete relaxation of one task, with scratch space for evaluating it.
+pub struct Relaxed {
+    /// State variables (`words * 64`); fact `vars` is `TRUE`, `vars + 1` is `GOAL`.
+    vars: usize,
+    ops: Vec<Op>,
+    base_cost: Vec<u64>,
+    pre_of: Vec<Vec<u32>>,
+    add_of: Vec<Vec<u32>>,
+    // Scratch, reused between evaluations.
+    fact_cost: Vec<u64>,
+    done: Vec<bool>,
+    unsat: Vec<u32>,
+    /// The precondition choice function: the precondition reached last (an argmax of h^max).
+    pcf: Vec<u32>,
+    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    cost: Vec<u64>,
+    goal_zone: Vec<bool>,
+    before_goal: Vec<bool>,
+    stack: Vec<u32>,
+    cut_slots: Vec<u32>,
+    slot_in_cut: Vec<bool>,
+}
+
+fn bits_of(mask: &[u64]) -> impl Iterator<Item = u32> + '_ {
+    mask.iter().enumerate().flat_map(|(w, &word)| {
+        let mut x = word;
+        std::iter::from_fn(move || {
+            if x == 0 {
+                return None;
+            }
+            let b = x.trailing_zeros();
+            x &= x - 1;
+            Some(w as u32 * 64 + b)
+        })
+    })
+}
+
+impl Relaxed {
+    /// The bytes [`Relaxed::new`] allocates for `task`, roughly (an upper estimate).
+    pub fn estimate_bytes(task: &StateTask) -> usize {
+        let vars = task.words * 64 + 2;
+        let ops: usize =
+            task.actions.iter().map(|a| 1 + a.cond.len()).sum::<usize>() + task.goal.len();
+        // Per op: the struct, at most `vars` precondition and add entries (4 bytes each,
+        // counted as the bits set, which is at most `vars`), and scratch; per fact: scratch.
+        let bits: usize = task
+            .actions
+            .iter()
+            .map(|a| {
+                let n = |m: &[u64]| m.iter().map(|w| w.count_ones() as usize).sum::<usize>();
+                (1 + a.cond.len()) * n(&a.pre_pos)
+                    + n(&a.add)
+                    + a.cond.iter().map(|c| n(&c.pos) + n(&c.add)).sum::<usize>()
+            })
+            .sum();
+        ops * (std::mem::size_of::<Op>() + 4 * 8 + 16)
+            + bits * 4 * 3
+            + vars * (8 + 2 + 2 * std::mem::size_of::<Vec<u32>>() + 8)
+    }
+
+    pub fn new(task: &StateTask) -> Relaxed {
+        let vars = task.words * 64;
+        let (truth, goal) = (vars as u32, vars as u32 + 1);
+        let n_actions = task.actions.len();
+        let goal_slot = n_actions as u32;
+        let mut ops = Vec::new();
+        let mut base_cost: Vec<u64> = task.actions.iter().map(|a| a.cost).collect();
+        base_cost.push(0);
+        for (i, a) in task.actions.iter().enumerate() {
+            let pre: Vec<u32> = std::iter::once(truth).chain(bits_of(&a.pre_pos)).collect();
+            let add: Vec<u32> = bits_of(&a.add).collect();
+            if !add.is_empty() {
+                ops.push(Op {
+                    pre: pre.clone(),
+                    add,
+                    slot: i as u32,
+                });
+            }
+            for c in &a.cond {
+                let add: Vec<u32> = bits_of(&c.add).collect();
+                if add.is_empty() {
+                    continue;
+                }
+                let both: Vec<u64> = a.pre_pos.iter().zip(&c.pos).map(|(p, q)| p | q).collect();
+                ops.push(Op {
+                    pre: std::iter::once(truth).chain(bits_of(&both)).collect(),
+                    add,
+                    slot: i as u32,
+                });
+            }
+        }
+        for (pos, _) in &task.goal {
+            ops.push(Op {
+                pre: std::iter::once(truth).chain(bits_of(pos)).collect(),
+                add: vec![goal],
+                slot: goal_slot,
+            });
+        }
+        let facts = vars + 2;
+        let mut pre_of = vec![Vec::new(); facts];
+        let mut add_of = vec![Vec::new(); facts];
+        for (o, op) in ops.iter().enumerate() {
+            for &p in &op.pre {
+                pre_of[p as usize].push(o as u32);
+            }
+            for &e in &op.add {
+                add_of[e as usize].push(o as u32);
+            }
+        }
+        let n_ops = ops.len();
+        Relaxed {
+            vars,
+            base_cost,
+            pre_of,
+            add_of,
+            fact_cost: vec![INF; facts],
+            done: vec![false; facts],
+            unsat: vec![0; n_ops],
+            pcf: vec![u32::MAX; n_ops],
+            heap: BinaryHeap::new(),
+            cost: Vec::new(),
+            goal_zone: vec![false; facts],
+            before_goal: vec![false; facts],
+            stack: Vec::new(),
+            cut_slots: Vec::new(),
+            slot_in_cut: vec![false; n_actions + 1],
+            ops,
+        }
+    }
+
+    fn goal(&self) -> usize {
+        self.vars + 1
+    }
+
+    /// h^max of every fact from `state` under `self.cost` (per slot); fills `fact_cost` and
+    /// `pcf` (`u32::MAX` for an operator never reached). Returns h^max of `GOAL`.
+    fn hmax_pass(&mut self, state: &[u64]) -> u64 {
+        self.fact_cost.fill(INF);
+        self.done.fill(false);
+        self.pcf.fill(u32::MAX);
+        for (u, op) in self.unsat.iter_mut().zip(&self.ops) {
+            *u = op.pre.len() as u32;
+        }
+        self.heap.clear();
+        let truth = self.vars as u32;
+        for f in bits_of(state).chain(std::iter::once(truth)) {
+            self.fact_cost[f as usize] = 0;
+            self.heap.push(Reverse((0, f)));
+        }
+        let goal = self.goal();
+        while let Some(Reverse((c, f))) = self.heap.pop() {
+            let fi = f as usize;
+            if self.done[fi] {
+                continue;
+            }
+            self.done[fi] = true;
+            if fi == goal {
+                break; // nothing depends on GOAL
+            }
+            for &o in &self.pre_of[fi] {
+                let oi = o as usize;
+                self.unsat[oi] -= 1;
+                if self.unsat[oi] != 0 {
+                    continue;
+                }
+                // Facts leave the heap in order of cost: `f` is a costliest precondition.
+                self.pcf[oi] = f;
+                let op = &self.ops[oi];
+                let nc = c.saturating_add(self.cost[op.slot as usize]);
+                for &e in &op.add {
+                    let ei = e as usize;
+                    if nc < self.fact_cost[ei] {
+                        self.fact_cost[ei] = nc;
+                        self.heap.push(Reverse((nc, e)));
+                    }
+                }
+            }
+        }
+        self.fact_cost[goal]
+    }
+
+    /// h^max of `state` (`INF` for a relaxed dead end).
+    pub fn hmax(&mut self, state: &[u64]) -> u64 {
+        self.cost.clone_from(&self.base_cost);
+        self.hmax_pass(state)
+    }
+
+    /// LM-cut of `state` (`INF` for a relaxed dead end).
+    pub fn lmcut(&mut self, state: &[u64]) -> u64 {
+        self.cost.clone_from(&self.base_cost);
+        let first = self.hmax_pass(state);
+        if first == INF {
+            return INF;
+        }
+        let mut h = 0u64;
+        let mut hg = first;
+        let goal = self.goal();
+        while hg != 0 {
+            // Goal zone: facts from which GOAL is reached along zero-cost edges of the
+            // justification graph (pcf(o) → each add of o).
+            self.goal_zone.fill(false);
+            self.goal_zone[goal] = true;
+            self.stack.clear();
+            self.stack.push(goal as u32);
+            while let Some(f) = self.stack.pop() {
+                for &o in &self.add_of[f as usize] {
+                    let oi = o as usize;
+                    let p = self.pcf[oi];
+                    if p == u32::MAX || self.cost[self.ops[oi].slot as usize] != 0 {
+                        continue;
+                    }
+                    if !self.goal_zone[p as usize] {
+                        self.goal_zone[p as usize] = true;
+                        self.stack.push(p);
+                    }
+                }
+            }
+            // Facts reached from the state without entering the goal zone, and the cut.
+            self.before_goal.fill(false);
+            self.stack.clear();
+            let truth = self.vars as u32;
+            for f in bits_of(state).chain(std::iter::once(truth)) {
+                if !self.goal_zone[f as usize] && !self.before_goal[f as usize] {
+                    self.before_goal[f as usize] = true;
+                    self.stack.push(f);
+                }
+            }
+            self.cut_slots.clear();
+            let mut least = INF;
+            while let Some(f) = self.stack.pop() {
+                for &o in &self.pre_of[f as usize] {
+                    let oi = o as usize;
+                    if self.pcf[oi] != f {
+                        continue;
+                    }
+                    let op = &self.ops[oi];
+                    let mut in_cut = false;
+                    for &e in &op.add {
+                        let ei = e as usize;
+                        if self.goal_zone[ei] {
+                            in_cut = true;
+                        } else if !self.before_goal[ei] {
+                            self.before_goal[ei] = true;
+                            self.stack.push(e);
+                        }
+                    }
+                    if in_cut {
+                        let s = op.slot as usize;
+                        least = least.min(self.cost[s]);
+                        if !self.slot_in_cut[s] {
+                            self.slot_in_cut[s] = true;
+                            self.cut_slots.push(op.slot);
+                        }
+                    }
+                }
+            }
+            for &s in &self.cut_slots {
+                self.slot_in_cut[s as usize] = false;
+            }
+            if least == 0 || least == INF {
+                // Cannot happen (a cut's operators have positive cost, and the cut is not
+                // empty while h^max > 0); stop rather than loop.
+                break;
+            }
+            h = h.saturating_add(least);
+            for &s in &self.cut_slots {
+                self.cost[s as usize] -= least;
+            }
+            hg = self.hmax_pass(state);
+        }
+        h
+    }
+
+    /// The heuristic value of `state` (0 for [`Heuristic::Blind`]).
+    pub fn eval(&mut self, which: Heuristic, state: &[u64]) -> u64 {
+        match which {
+            Heuristic::Blind => 0,
+            Heuristic::Hmax => self.hmax(state),
+            Heuristic::Lmcut => self.lmcut(state),
+        }
+    }
+}
