@@ -18,6 +18,10 @@
 //! cost would not be admissible: an action with two conditional effects that the goal needs
 //! would be counted twice.)
 //!
+//! That sharing can make the sum of the cuts fall below h^max (one cut's cost, charged to
+//! an action, also makes the action's later effects free); the LM-cut value returned is the
+//! larger of the two, so LM-cut still dominates h^max.
+//!
 //! Zero-cost actions are zero-cost edges. LM-cut stops as soon as h^max of the goal is 0; each
 //! round subtracts a cut's least positive cost, which sets at least one action's remaining
 //! cost to 0, so there are at most as many rounds as actions of positive cost.
@@ -318,7 +322,11 @@ impl Relaxed {
             }
             hg = self.hmax_pass(state);
         }
-        h
+        // Without conditional effects the cuts sum to at least h^max. With them, a cut's cost
+        // also comes off the action's other effects, which can leave less than h^max (an
+        // action whose second application fires an effect the first enabled); both values
+        // are admissible, so their maximum is.
+        h.max(first)
     }
 
     /// The heuristic value of `state` (0 for [`Heuristic::Blind`]).

@@ -29,6 +29,7 @@ mod hardening_manifest;
 mod hardening_tui;
 mod parser_fuzz;
 mod plan_subsets;
+mod planner;
 mod samples;
 #[cfg(feature = "tui")]
 mod tui;

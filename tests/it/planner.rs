@@ -1,0 +1,481 @@
+//! The built-in planner's A* (h^max, LM-cut) against its blind uniform-cost search and
+//! against an independent cost-to-go: on random costed tasks with zero-cost actions,
+//! conditional effects, negative preconditions and sometimes disjunctive goals, every
+//! heuristic gives the blind optimum and a valid plan, and on every reachable state
+//! h^max ≤ LM-cut ≤ h* (h* by a backwards Dijkstra over the whole reachable graph, explored
+//! here without the planner). The compiled tasks of the samples solve to the same cost with
+//! each heuristic.
+
+use crate::common::{self, Rng, Shape};
+use gsd::compile::{self, Bound, Compiled, Costs};
+use gsd::diag::Source;
+use gsd::engine::reach::{Budget, Interrupt, StateStore};
+use gsd::engine::task::StateTask;
+use gsd::ground::GroundModel;
+use gsd::pair::{self, Design, Disk};
+use gsd::plan::heuristic::{INF, Relaxed};
+use gsd::plan::{self, Heuristic, PlanError, Search};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+use std::path::{Path, PathBuf};
+
+const MAX_STATES: usize = 2_000_000;
+const ALL: [Heuristic; 3] = [Heuristic::Blind, Heuristic::Hmax, Heuristic::Lmcut];
+
+/// A random task: costs 0–3 (0 half the time), conditional effects often, a goal of one to
+/// four atoms, sometimes negated or a disjunction.
+fn random_task(rng: &mut Rng) -> (String, String) {
+    let shape = Shape {
+        nullary: 3 + rng.below(4),
+        unary: rng.below(2),
+    };
+    let actions: Vec<String> = (0..3 + rng.below(6))
+        .map(|i| {
+            let mut a = shape.action(rng, &format!("a{i}"));
+            let cost = if rng.chance(50) { 0 } else { 1 + rng.below(3) };
+            let body = a.trim_end().strip_suffix("))").expect("action text");
+            let extra = if rng.chance(40) {
+                // A second conditional effect, so one action can serve two goals at once.
+                let c = shape.lifted(rng, false);
+                let e = shape.lifted(rng, false);
+                format!(" (when {c} {e})")
+            } else {
+                String::new()
+            };
+            a = format!("{body}{extra} (increase (total-cost) {cost})))\n");
+            a
+        })
+        .collect();
+    let domain = shape.domain(&actions, true);
+    let atoms = shape.ground_atoms();
+    let init: Vec<String> = atoms.iter().filter(|_| rng.chance(35)).cloned().collect();
+    let pick = |rng: &mut Rng| {
+        let a = atoms[rng.below(atoms.len())].clone();
+        if rng.chance(10) {
+            format!("(not {a})")
+        } else {
+            a
+        }
+    };
+    let conj = |rng: &mut Rng| {
+        let v: Vec<String> = (0..1 + rng.below(4)).map(|_| pick(rng)).collect();
+        format!("(and {})", v.join(" "))
+    };
+    let goal = if rng.chance(15) {
+        format!("(or {} {})", conj(rng), conj(rng))
+    } else {
+        conj(rng)
+    };
+    let problem = format!(
+        "(define (problem rnd-p) (:domain rnd) (:objects o1 o2)\n  (:init {} (= (total-cost) 0))\n  (:goal {goal})\n  (:metric minimize (total-cost)))\n",
+        init.join(" ")
+    );
+    (domain, problem)
+}
+
+/// Every reachable state, with its outgoing edges `(target, cost)`, by breadth-first search.
+struct Graph {
+    store: StateStore,
+    edges: Vec<Vec<(u32, u64)>>,
+    goal: Vec<bool>,
+}
+
+fn explore(task: &StateTask) -> Graph {
+    let mut store = StateStore::new(task.words);
+    store.insert(&task.init);
+    let (mut edges, mut goal) = (Vec::new(), Vec::new());
+    let mut next = vec![0u64; task.words];
+    let mut i = 0;
+    while i < store.len() {
+        let cur = store.get(i as u32).to_vec();
+        goal.push(task.is_goal(&cur));
+        let mut out = Vec::new();
+        for a in &task.actions {
+            if StateTask::applicable(a, &cur) {
+                StateTask::apply(a, &cur, &mut next);
+                out.push((store.insert(&next).0, a.cost));
+            }
+        }
+        edges.push(out);
+        i += 1;
+    }
+    Graph { store, edges, goal }
+}
+
+/// The true cost-to-go of every state: Dijkstra backwards from the goal states.
+fn cost_to_go(g: &Graph) -> Vec<u64> {
+    let n = g.edges.len();
+    let mut rev: Vec<Vec<(u32, u64)>> = vec![Vec::new(); n];
+    for (s, out) in g.edges.iter().enumerate() {
+        for &(t, c) in out {
+            rev[t as usize].push((s as u32, c));
+        }
+    }
+    let mut dist = vec![INF; n];
+    let mut heap = BinaryHeap::new();
+    for s in 0..n {
+        if g.goal[s] {
+            dist[s] = 0;
+            heap.push(Reverse((0u64, s as u32)));
+        }
+    }
+    while let Some(Reverse((d, s))) = heap.pop() {
+        if d > dist[s as usize] {
+            continue;
+        }
+        for &(p, c) in &rev[s as usize] {
+            let nd = d + c;
+            if nd < dist[p as usize] {
+                dist[p as usize] = nd;
+                heap.push(Reverse((nd, p)));
+            }
+        }
+    }
+    dist
+}
+
+/// Replays `plan` from the initial state: every step applicable, the goal reached, the costs
+/// summing to `cost`.
+fn replay(task: &StateTask, model: &GroundModel, plan: &[String], cost: u64, what: &str) {
+    let mut state = task.init.clone();
+    let mut total = 0;
+    for step in plan {
+        let a = task
+            .actions
+            .iter()
+            .find(|a| {
+                &model.actions[a.index as usize].name == step && StateTask::applicable(a, &state)
+            })
+            .unwrap_or_else(|| panic!("{what}: {step} is not applicable"));
+        StateTask::apply(a, &state.clone(), &mut state);
+        total += a.cost;
+    }
+    assert!(task.is_goal(&state), "{what}: the plan misses the goal");
+    assert_eq!(total, cost, "{what}: the plan's cost");
+}
+
+fn budget() -> Budget<'static> {
+    Budget::states(MAX_STATES, None)
+}
+
+#[test]
+fn astar_is_optimal_and_heuristics_admissible_on_random_tasks() {
+    let mut seen = Counts::default();
+    let mut seed = 0;
+    common::for_random_cases(400, |rng| {
+        seed += 1;
+        let (dt, pt) = random_task(rng);
+        let what = format!("case {seed}\n{dt}\n{pt}");
+        let d = gsd::pddl::parse_domain(&Source::new("d.pddl", dt.clone()))
+            .unwrap_or_else(|e| panic!("{e}\n{what}"));
+        let p = gsd::pddl::parse_problem(&Source::new("p.pddl", pt.clone()))
+            .unwrap_or_else(|e| panic!("{e}\n{what}"));
+        let g = plan::ground_task(&d, &p).expect("grounds");
+        let model = &g.models[0];
+        let task = StateTask::new(&g.table, model, &model.init);
+        seen.zero_cost += usize::from(task.actions.iter().any(|a| a.cost == 0));
+        seen.conditional += usize::from(task.actions.iter().any(|a| !a.cond.is_empty()));
+        seen.disjunctive += usize::from(task.goal.len() > 1);
+
+        // h* of every reachable state, independently.
+        let graph = explore(&task);
+        let hstar = cost_to_go(&graph);
+        let mut relaxed = Relaxed::new(&task);
+        for (s, &star) in hstar.iter().enumerate() {
+            let state = graph.store.get(s as u32);
+            let hm = relaxed.hmax(state);
+            let lm = relaxed.lmcut(state);
+            assert!(hm <= lm, "{what}: state {s}: h^max {hm} > LM-cut {lm}");
+            assert!(
+                lm <= star,
+                "{what}: state {s}: LM-cut {lm} > h* {star} (h^max {hm})"
+            );
+            if star == INF {
+                seen.dead += 1;
+                seen.dead_found += usize::from(hm == INF);
+            }
+            if graph.goal[s] {
+                assert_eq!(lm, 0, "{what}: a goal state's LM-cut");
+            }
+            seen.states += 1;
+            seen.hmax_positive += usize::from(hm > 0 && hm != INF);
+            seen.lmcut_above += usize::from(lm > hm);
+            seen.lmcut_exact += usize::from(lm == star && star > 0 && star != INF);
+        }
+
+        let best = hstar[0];
+        let blind = plan::search_with(&task, model, budget(), Heuristic::Blind).expect("blind");
+        let want = (best != INF).then_some(best);
+        assert_eq!(
+            blind.solution.as_ref().map(|s| s.cost),
+            want,
+            "{what}: blind"
+        );
+        for h in ALL {
+            let s = plan::search_with(&task, model, budget(), h).expect("search");
+            assert_eq!(
+                s.solution.as_ref().map(|s| s.cost),
+                want,
+                "{what}: {h:?} against blind"
+            );
+            if let Some(sol) = &s.solution {
+                replay(&task, model, &sol.plan, sol.cost, &format!("{what}: {h:?}"));
+            }
+            if h == Heuristic::Lmcut {
+                seen.expanded_blind += blind.expanded;
+                seen.expanded_lmcut += s.expanded;
+            }
+        }
+        seen.solved += usize::from(want.is_some());
+        seen.positive += usize::from(want.is_some_and(|c| c > 0));
+    });
+    eprintln!("{seen:?}");
+    // The generator must exercise what the test is about.
+    assert!(seen.solved >= 150 && seen.positive >= 80, "{seen:?}");
+    assert!(
+        seen.zero_cost >= 200 && seen.conditional >= 150 && seen.disjunctive >= 20,
+        "{seen:?}"
+    );
+    assert!(
+        seen.hmax_positive >= 300 && seen.lmcut_above >= 10 && seen.dead >= 100,
+        "{seen:?}"
+    );
+    assert!(seen.dead_found > 0, "{seen:?}");
+}
+
+#[derive(Debug, Default)]
+struct Counts {
+    solved: usize,
+    positive: usize,
+    zero_cost: usize,
+    conditional: usize,
+    disjunctive: usize,
+    states: usize,
+    hmax_positive: usize,
+    lmcut_above: usize,
+    lmcut_exact: usize,
+    dead: usize,
+    dead_found: usize,
+    expanded_blind: usize,
+    expanded_lmcut: usize,
+}
+
+fn task_of(domain: &str, problem: &str) -> (gsd::ground::Grounding, StateTask) {
+    let d = gsd::pddl::parse_domain(&Source::new("d.pddl", domain.to_string())).expect("parses");
+    let p = gsd::pddl::parse_problem(&Source::new("p.pddl", problem.to_string())).expect("parses");
+    let g = plan::ground_task(&d, &p).expect("grounds");
+    let model = &g.models[0];
+    let task = StateTask::new(&g.table, model, &model.init);
+    (g, task)
+}
+
+/// One action of cost 1 whose two conditional effects give both goal atoms: LM-cut must
+/// charge the action once (h = 1 = h*), not once per effect (2).
+#[test]
+fn lmcut_charges_an_action_once_for_two_conditional_effects() {
+    let domain = "(define (domain d) (:requirements :strips :conditional-effects :action-costs)
+  (:predicates (p) (q) (r))
+  (:functions (total-cost) - number)
+  (:action a :parameters () :precondition ()
+    :effect (and (when (p) (q)) (when (p) (r)) (increase (total-cost) 1))))";
+    let problem = "(define (problem x) (:domain d) (:init (p) (= (total-cost) 0))
+  (:goal (and (q) (r))) (:metric minimize (total-cost)))";
+    let (g, task) = task_of(domain, problem);
+    let mut r = Relaxed::new(&task);
+    assert_eq!(r.hmax(&task.init), 1);
+    assert_eq!(r.lmcut(&task.init), 1);
+    let s = plan::search_with(&task, &g.models[0], budget(), Heuristic::Lmcut).expect("search");
+    assert_eq!(s.solution.map(|s| s.cost), Some(1));
+}
+
+/// Zero-cost actions around the costly ones: LM-cut finds the two unit landmarks (h = 2 > h^max
+/// = 1), and a goal reachable only through zero-cost actions has h = 0.
+#[test]
+fn lmcut_with_zero_cost_actions() {
+    let domain = "(define (domain d) (:requirements :strips :action-costs)
+  (:predicates (s) (a) (b) (g1) (g2) (free))
+  (:functions (total-cost) - number)
+  (:action start :parameters () :precondition (s) :effect (and (a) (b) (increase (total-cost) 0)))
+  (:action x :parameters () :precondition (a) :effect (and (g1) (increase (total-cost) 1)))
+  (:action y :parameters () :precondition (b) :effect (and (g2) (increase (total-cost) 1)))
+  (:action z :parameters () :precondition (s) :effect (and (free) (increase (total-cost) 0))))";
+    let problem = |goal: &str| {
+        format!(
+            "(define (problem x) (:domain d) (:init (s) (= (total-cost) 0)) (:goal {goal}) (:metric minimize (total-cost)))"
+        )
+    };
+    let (g, task) = task_of(domain, &problem("(and (g1) (g2))"));
+    let mut r = Relaxed::new(&task);
+    assert_eq!(r.hmax(&task.init), 1);
+    assert_eq!(r.lmcut(&task.init), 2);
+    for h in ALL {
+        let s = plan::search_with(&task, &g.models[0], budget(), h).expect("search");
+        assert_eq!(s.solution.map(|s| s.cost), Some(2), "{h:?}");
+    }
+    let (_, task) = task_of(domain, &problem("(free)"));
+    let mut r = Relaxed::new(&task);
+    assert_eq!((r.hmax(&task.init), r.lmcut(&task.init)), (0, 0));
+    // Unreachable in the relaxation: ∞ for both, and no plan.
+    let (g, task) = task_of(
+        &domain.replace("(s) (a)", "(s) (a) (never)"),
+        &problem("(never)"),
+    );
+    let mut r = Relaxed::new(&task);
+    assert_eq!((r.hmax(&task.init), r.lmcut(&task.init)), (INF, INF));
+    let s = plan::search_with(&task, &g.models[0], budget(), Heuristic::Lmcut).expect("search");
+    assert_eq!((s.solution, s.expanded), (None, 0));
+}
+
+#[test]
+fn astar_stops_at_the_memory_limit() {
+    let domain = "(define (domain d) (:requirements :strips)
+  (:predicates (on ?x))
+  (:action set :parameters (?x) :precondition () :effect (on ?x)))";
+    let problem = "(define (problem p) (:domain d) (:objects a b c) (:init) (:goal (and (on a) (on b) (on c))))";
+    for h in [Heuristic::Hmax, Heuristic::Lmcut] {
+        let budget = Budget {
+            max_states: usize::MAX,
+            memory: gsd::limits::MemoryLimit { bytes: 64 },
+            cancel: None,
+        };
+        let r = plan::solve_text_with(
+            domain,
+            problem,
+            (Path::new("d.pddl"), Path::new("p.pddl")),
+            budget,
+            h,
+        );
+        assert!(
+            matches!(
+                r,
+                Err(PlanError::Interrupted(Interrupt::MemoryLimit { .. }))
+            ),
+            "{h:?}: {r:?}"
+        );
+        let r = plan::solve_text_with(
+            domain,
+            problem,
+            (Path::new("d.pddl"), Path::new("p.pddl")),
+            Budget::states(MAX_STATES, None),
+            h,
+        )
+        .map(|s| s.solution.map(|s| s.cost));
+        assert!(matches!(r, Ok(Some(3))), "{h:?}: {r:?}");
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// The compiled tasks of the samples.
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn solve(c: &Compiled, h: Heuristic) -> Search {
+    plan::solve_text_with(
+        &c.domain,
+        &c.problem,
+        (Path::new("domain.pddl"), Path::new("problem.pddl")),
+        budget(),
+        h,
+    )
+    .unwrap_or_else(|e| panic!("the compiled task does not solve: {e}"))
+}
+
+/// The plan of `s` replayed on the compiled task's own grounding.
+fn replay_compiled(c: &Compiled, s: &Search, what: &str) {
+    let Some(sol) = &s.solution else { return };
+    let (g, task) = task_of(&c.domain, &c.problem);
+    replay(&task, &g.models[0], &sol.plan, sol.cost, what);
+}
+
+#[test]
+fn compiled_samples_solve_to_the_same_cost_with_each_heuristic() {
+    let mut names: Vec<PathBuf> = std::fs::read_dir(root().join("samples"))
+        .expect("samples")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.join("pair.toml").exists())
+        .collect();
+    names.sort();
+    assert!(names.len() >= 5);
+    let mut tasks = 0;
+    for path in names {
+        let pair = pair::load_manifest(&path, &Disk).expect("loads");
+        let n = pair.modifications.len() as u32;
+        let mut compiled = Vec::new();
+        for design in [Design::empty(), Design::new((0..n).collect())] {
+            for flat in [false, true] {
+                for bound in [Bound::Lower, Bound::Upper] {
+                    let c = compile::bound_task(&pair, &design, bound, flat, Costs::Exact)
+                        .expect("compiles");
+                    compiled.push((format!("{bound:?} flat={flat} {design:?}"), c));
+                }
+            }
+        }
+        for tau in 0..=2 {
+            for flat in [false, true] {
+                let c = compile::design_task(&pair, tau, &[], flat).expect("compiles");
+                compiled.push((format!("design {tau} flat={flat}"), c));
+            }
+        }
+        for (what, c) in &compiled {
+            let what = format!("{}: {what}", pair.name);
+            let blind = solve(c, Heuristic::Blind);
+            for h in [Heuristic::Hmax, Heuristic::Lmcut] {
+                let s = solve(c, h);
+                assert_eq!(
+                    s.solution.as_ref().map(|s| s.cost),
+                    blind.solution.as_ref().map(|s| s.cost),
+                    "{what}: {h:?}"
+                );
+                replay_compiled(c, &s, &format!("{what}: {h:?}"));
+            }
+            tasks += 1;
+        }
+    }
+    assert!(tasks >= 70, "{tasks} compiled tasks");
+}
+
+#[test]
+fn cli_plan_heuristic_flag() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    assert_cmd::Command::cargo_bin("gsd")
+        .expect("binary")
+        .current_dir(root())
+        .args(["compile", "samples/greenhouse", "--bound", "upper", "-o"])
+        .arg(tmp.path())
+        .assert()
+        .success();
+    let (d, p) = (
+        tmp.path().join("domain.pddl"),
+        tmp.path().join("problem.pddl"),
+    );
+    let mut costs = Vec::new();
+    for h in ["blind", "hmax", "lmcut"] {
+        let out = assert_cmd::Command::cargo_bin("gsd")
+            .expect("binary")
+            .arg("plan")
+            .arg(&d)
+            .arg(&p)
+            .args(["--json", "--heuristic", h])
+            .assert()
+            .success()
+            .get_output()
+            .stdout
+            .clone();
+        let v: serde_json::Value = serde_json::from_slice(&out).expect("json");
+        assert_eq!(v["status"], "solved", "{v}");
+        assert_eq!(v["heuristic"], h, "{v}");
+        assert!(v["expanded"].as_u64().is_some_and(|e| e > 0), "{v}");
+        costs.push(v["cost"].as_u64().expect("cost"));
+    }
+    assert!(costs.windows(2).all(|w| w[0] == w[1]), "{costs:?}");
+    assert_cmd::Command::cargo_bin("gsd")
+        .expect("binary")
+        .arg("plan")
+        .arg(&d)
+        .arg(&p)
+        .args(["--heuristic", "ff"])
+        .assert()
+        .code(2);
+}
