@@ -113,9 +113,9 @@ fn cost_to_go(g: &Graph) -> Vec<u64> {
     }
     let mut dist = vec![INF; n];
     let mut heap = BinaryHeap::new();
-    for s in 0..n {
+    for (s, d) in dist.iter_mut().enumerate() {
         if g.goal[s] {
-            dist[s] = 0;
+            *d = 0;
             heap.push(Reverse((0u64, s as u32)));
         }
     }
