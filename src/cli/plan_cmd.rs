@@ -18,8 +18,13 @@ pub struct PlanArgs {
     /// Print `{"status": "solved"|"no-plan", "cost", "plan", "expanded", "states", "heuristic"}`.
     #[arg(long)]
     pub json: bool,
-    /// The search: `blind` (uniform-cost), or A* with `hmax` or `lmcut` (admissible; a state
-    /// whose goal is unreachable in the delete relaxation is pruned). Every choice is optimal.
+    /// The search: `blind` (uniform-cost; tests only the initial state for a relaxed dead end),
+    /// or A* with `hmax` or `lmcut` (admissible; every state whose goal is unreachable in the
+    /// delete relaxation is pruned). Every choice is optimal. The default is `blind`: on the
+    /// compiled tasks of `gsd compile` both heuristics are 0 on every state that can still
+    /// reach the goal (the checks' negative preconditions are relaxed away), so A* expands the
+    /// same states 10-20x slower, and the dead ends they prune are found as fast by blind
+    /// search with its initial-state test.
     #[arg(long, value_enum, default_value_t = HeuristicArg::DEFAULT)]
     pub heuristic: HeuristicArg,
 }

@@ -36,7 +36,8 @@ pub const INF: u64 = u64::MAX;
 /// Which heuristic guides the search.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Heuristic {
-    /// None: uniform-cost search (h = 0), with no dead-end test.
+    /// None: uniform-cost search (h = 0); only the initial state is tested for a relaxed
+    /// dead end.
     #[default]
     Blind,
     /// h^max; a state with h^max = ∞ is a relaxed dead end and is pruned.

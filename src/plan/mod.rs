@@ -89,7 +89,8 @@ pub fn search(task: &StateTask, model: &GroundModel, budget: Budget) -> Result<S
 }
 
 /// An optimal search from `task.init` to its first goal state: uniform-cost for
-/// [`Heuristic::Blind`], A* otherwise. `model` is the ground model `task` was built from (it
+/// [`Heuristic::Blind`] (after a relaxed-reachability test of the initial state only), A*
+/// otherwise (which tests every state it generates). `model` is the ground model `task` was built from (it
 /// names the actions of the plan). Stops with an [`Interrupt`] at the budget's state cap or
 /// memory limit, or soon after its cancel flag is set.
 pub fn search_with(
@@ -99,6 +100,16 @@ pub fn search_with(
     heuristic: Heuristic,
 ) -> Result<Search, Interrupt> {
     let (goal, parent, expanded, states) = if heuristic == Heuristic::Blind {
+        // The one relaxed dead-end test blind search makes: at the root, where it is cheap
+        // (one fixpoint) and where the compiled tasks' dead ends mostly are (a model whose
+        // goal needs an atom it lacks).
+        if !task.goal_relaxed_reachable() {
+            return Ok(Search {
+                solution: None,
+                expanded: 0,
+                states: 1,
+            });
+        }
         let mut goal = None;
         let found = uniform_cost(task, budget, u64::MAX, &mut |id, cost| {
             goal = Some((id, cost));
