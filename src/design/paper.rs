@@ -30,7 +30,13 @@ fn solve(c: &Compiled, cfg: &SearchConfig) -> Result<Option<plan::Solution>, Sea
         Path::new("compiled/domain.pddl"),
         Path::new("compiled/problem.pddl"),
     );
-    match plan::solve_text(&c.domain, &c.problem, names, budget) {
+    match plan::solve_text_with(
+        &c.domain,
+        &c.problem,
+        names,
+        budget,
+        plan::DEFAULT_HEURISTIC,
+    ) {
         Ok(s) => Ok(s.solution),
         Err(PlanError::Interrupted(Interrupt::Cancelled)) => Err(EngineError::Cancelled.into()),
         Err(PlanError::Interrupted(i)) => Err(SearchError::Engine(interrupt_error(
