@@ -20,11 +20,12 @@ pub struct PlanArgs {
     pub json: bool,
     /// The search: `blind` (uniform-cost; tests only the initial state for a relaxed dead end),
     /// or A* with `hmax` or `lmcut` (admissible; every state whose goal is unreachable in the
-    /// delete relaxation is pruned). Every choice is optimal. The default is `blind`: on the
-    /// compiled tasks of `gsd compile` both heuristics are 0 on every state that can still
-    /// reach the goal (the checks' negative preconditions are relaxed away), so A* expands the
-    /// same states 10-20x slower, and the dead ends they prune are found as fast by blind
-    /// search with its initial-state test.
+    /// delete relaxation is pruned). Every choice is optimal. The default is `blind`, measured
+    /// fastest on the compiled tasks of `gsd compile`: there the heuristics are weak (the
+    /// checks' negative preconditions are relaxed away), so A* expands up to 3x fewer states
+    /// on the samples and as many on larger paper pairs, at 10-20x the time per state; the
+    /// common dead end (a model whose goal needs an atom it lacks) is found by blind search's
+    /// initial-state test.
     #[arg(long, value_enum, default_value_t = HeuristicArg::DEFAULT)]
     pub heuristic: HeuristicArg,
 }
