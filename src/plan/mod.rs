@@ -103,6 +103,9 @@ pub fn search_with(
         // The one relaxed dead-end test blind search makes: at the root, where it is cheap
         // (one fixpoint) and where the compiled tasks' dead ends mostly are (a model whose
         // goal needs an atom it lacks).
+        if budget.cancelled() {
+            return Err(Interrupt::Cancelled);
+        }
         if !task.goal_relaxed_reachable() {
             return Ok(Search {
                 solution: None,
