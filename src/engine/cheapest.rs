@@ -1,7 +1,7 @@
 //! Uniform-cost search (Dijkstra) over packed states with non-negative action costs: the
 //! built-in planner's search and the engine's search for final states of cheap plans.
 
-use super::reach::{Budget, Interrupt, StateStore, vec_growth};
+use super::reach::{Budget, Interrupt, StateStore, heap_growth, vec_growth};
 use super::task::StateTask;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -50,12 +50,7 @@ pub fn uniform_cost(
             break;
         }
         closed[i] = true;
-        if expanded.is_multiple_of(4096) {
-            if budget.cancelled() {
-                return Err(Interrupt::Cancelled);
-            }
-            budget.reserve(0, store.len())?;
-        }
+        budget.checkpoint(expanded, store.len())?;
         expanded += 1;
         cur.copy_from_slice(store.get(id));
         if task.is_goal(&cur) {
@@ -77,11 +72,7 @@ pub fn uniform_cost(
                 + vec_growth(&parent, 1)
                 + vec_growth(&cost, 1)
                 + vec_growth(&closed, 1)
-                + if open.len() == open.capacity() {
-                    open.capacity().max(4) * 2 * std::mem::size_of::<Entry>()
-                } else {
-                    0
-                };
+                + heap_growth(&open);
             if growth > 0 {
                 budget.reserve(growth, store.len())?;
             }

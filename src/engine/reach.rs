@@ -48,6 +48,19 @@ impl<'a> Budget<'a> {
         self.cancel.is_some_and(|c| c.load(Ordering::Relaxed))
     }
 
+    /// The check a search makes every 4,096 states it expands: the cancel flag, and the live
+    /// heap against the limit (for what grows besides the tables checked at each insert).
+    /// `states` is the figure reported.
+    pub fn checkpoint(&self, expanded: usize, states: usize) -> Result<(), Interrupt> {
+        if !expanded.is_multiple_of(4096) {
+            return Ok(());
+        }
+        if self.cancelled() {
+            return Err(Interrupt::Cancelled);
+        }
+        self.reserve(0, states)
+    }
+
     /// `Err` unless `extra` more bytes stay within the memory limit; `states` is the figure
     /// reported.
     pub fn reserve(&self, extra: usize, states: usize) -> Result<(), Interrupt> {
@@ -70,6 +83,16 @@ pub fn vec_growth<T>(v: &Vec<T>, extra: usize) -> usize {
         0
     } else {
         (v.capacity() * 2).max(v.len() + extra).max(4) * std::mem::size_of::<T>()
+    }
+}
+
+/// The bytes a binary heap allocates when its next push makes it grow (0 if it has room): its
+/// buffer doubles, and the old one is live while the new one is filled.
+pub fn heap_growth<T: Ord>(h: &std::collections::BinaryHeap<T>) -> usize {
+    if h.len() < h.capacity() {
+        0
+    } else {
+        h.capacity().max(4) * 2 * std::mem::size_of::<T>()
     }
 }
 
@@ -190,13 +213,8 @@ impl Reach {
         let mut applicable = Vec::new();
         let mut i = 0usize;
         while i < store.len() {
-            if i.is_multiple_of(4096) {
-                if budget.cancelled() {
-                    return Err(Interrupt::Cancelled);
-                }
-                // What else grows (goals, successor lists) is checked here.
-                budget.reserve(0, store.len())?;
-            }
+            // What else grows (goals, successor lists) is checked here.
+            budget.checkpoint(i, store.len())?;
             cur.copy_from_slice(store.get(i as u32));
             if task.is_goal(&cur) {
                 goals.push(i as u32);

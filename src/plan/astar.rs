@@ -9,7 +9,7 @@
 //! stored, so that it is recognised when met again, and never expanded.
 
 use super::heuristic::{Heuristic, INF, Relaxed};
-use crate::engine::reach::{Budget, Interrupt, StateStore, vec_growth};
+use crate::engine::reach::{Budget, Interrupt, StateStore, heap_growth, vec_growth};
 use crate::engine::task::StateTask;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -62,12 +62,7 @@ pub fn astar(task: &StateTask, budget: Budget, which: Heuristic) -> Result<Found
         }
         let g = cost[i];
         closed[i] = true;
-        if expanded.is_multiple_of(4096) {
-            if budget.cancelled() {
-                return Err(Interrupt::Cancelled);
-            }
-            budget.reserve(0, store.len())?;
-        }
+        budget.checkpoint(expanded, store.len())?;
         expanded += 1;
         cur.copy_from_slice(store.get(id));
         if task.is_goal(&cur) {
@@ -85,11 +80,7 @@ pub fn astar(task: &StateTask, budget: Budget, which: Heuristic) -> Result<Found
                 + vec_growth(&cost, 1)
                 + vec_growth(&hval, 1)
                 + vec_growth(&closed, 1)
-                + if open.len() == open.capacity() {
-                    open.capacity().max(4) * 2 * std::mem::size_of::<Entry>()
-                } else {
-                    0
-                };
+                + heap_growth(&open);
             if growth > 0 {
                 budget.reserve(growth, store.len())?;
             }
