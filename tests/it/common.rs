@@ -4,7 +4,7 @@
 #![allow(dead_code)]
 
 use gsd::diag::{Diagnostic, Source};
-use gsd::ground::{AtomId, GroundModel};
+use gsd::ground::{AtomId, GroundAction, GroundModel};
 use gsd::pair::{self, FileSource, Pair};
 use std::collections::{BTreeSet, BinaryHeap, HashMap};
 use std::path::{Path, PathBuf};
@@ -268,11 +268,33 @@ pub fn say_skipped(why: &str) {
     let _ = writeln!(std::io::stderr(), "skipped: {why}");
 }
 
+/// Whether the literals `pos` hold in `s` and `neg` do not.
+pub fn holds(s: &BTreeSet<AtomId>, pos: &[AtomId], neg: &[AtomId]) -> bool {
+    pos.iter().all(|a| s.contains(a)) && neg.iter().all(|a| !s.contains(a))
+}
+
+/// The state ground action `a` leads to from `s`, if it applies, written here from SPEC §1
+/// with the library's ground actions: conditional effects evaluated in `s`, adds win over
+/// deletes.
+pub fn naive_successor(a: &GroundAction, s: &BTreeSet<AtomId>) -> Option<BTreeSet<AtomId>> {
+    if !holds(s, &a.pre_pos, &a.pre_neg) {
+        return None;
+    }
+    let (mut add, mut del) = (a.add.clone(), a.del.clone());
+    for c in a.cond.iter().filter(|c| holds(s, &c.pos, &c.neg)) {
+        add.extend(&c.add);
+        del.extend(&c.del);
+    }
+    let mut t = s.clone();
+    for d in &del {
+        t.remove(d);
+    }
+    t.extend(add);
+    Some(t)
+}
+
 /// Every goal state with the cost of its cheapest plan: plain Dijkstra over atom sets.
 pub fn naive_costed_finals(model: &GroundModel, init: &[AtomId]) -> Vec<(BTreeSet<AtomId>, u64)> {
-    let holds = |s: &BTreeSet<AtomId>, pos: &[AtomId], neg: &[AtomId]| {
-        pos.iter().all(|a| s.contains(a)) && neg.iter().all(|a| !s.contains(a))
-    };
     let start: BTreeSet<AtomId> = init.iter().copied().collect();
     let mut best: HashMap<BTreeSet<AtomId>, u64> = HashMap::from([(start.clone(), 0)]);
     let mut open = BinaryHeap::from([std::cmp::Reverse((0u64, start))]);
@@ -282,19 +304,9 @@ pub fn naive_costed_finals(model: &GroundModel, init: &[AtomId]) -> Vec<(BTreeSe
             continue;
         }
         for a in &model.actions {
-            if !holds(&s, &a.pre_pos, &a.pre_neg) {
+            let Some(t) = naive_successor(a, &s) else {
                 continue;
-            }
-            let (mut add, mut del) = (a.add.clone(), a.del.clone());
-            for c in a.cond.iter().filter(|c| holds(&s, &c.pos, &c.neg)) {
-                add.extend(&c.add);
-                del.extend(&c.del);
-            }
-            let mut t = s.clone();
-            for d in &del {
-                t.remove(d);
-            }
-            t.extend(add);
+            };
             let ng = g + a.cost;
             if best.get(&t).is_none_or(|&old| ng < old) {
                 best.insert(t.clone(), ng);

@@ -2,7 +2,7 @@
 //! `"states"`): hand-counted on two samples, and on random pairs equal between the explicit
 //! and the symbolic engine and to a naive breadth-first search over sets of atom ids.
 
-use crate::common::{self, Rng, for_random_cases, load_random, random_pair};
+use crate::common::{self, Rng, for_random_cases, holds, load_random, random_pair};
 use gsd::engine::{Bounds, Engine, ExplicitEngine, Limits, Reachability};
 use gsd::ground::{AtomId, GroundModel, Side};
 use gsd::pair::{Design, Disk, Pair, load_manifest};
@@ -126,10 +126,6 @@ fn bounds_json_reports_the_states_after_the_final_state_counts() {
     assert_eq!(v["states"], serde_json::json!({"human": 2, "robot": 3}));
 }
 
-fn holds(s: &BTreeSet<AtomId>, pos: &[AtomId], neg: &[AtomId]) -> bool {
-    pos.iter().all(|a| s.contains(a)) && neg.iter().all(|a| !s.contains(a))
-}
-
 /// States reachable from `init` with the model's actions except `disabled` (sorted indices),
 /// by breadth-first search over sets of atom ids, and whether one satisfies the goal; effects
 /// as SPEC §3 has them (conditional effects evaluated in the state, adds win over deletes).
@@ -139,19 +135,12 @@ fn naive_reachable_count(model: &GroundModel, init: &[AtomId], disabled: &[u32])
     let mut queue = VecDeque::from([start]);
     while let Some(s) = queue.pop_front() {
         for (i, a) in model.actions.iter().enumerate() {
-            if disabled.binary_search(&(i as u32)).is_ok() || !holds(&s, &a.pre_pos, &a.pre_neg) {
+            if disabled.binary_search(&(i as u32)).is_ok() {
                 continue;
             }
-            let (mut add, mut del) = (a.add.clone(), a.del.clone());
-            for c in a.cond.iter().filter(|c| holds(&s, &c.pos, &c.neg)) {
-                add.extend(&c.add);
-                del.extend(&c.del);
-            }
-            let mut t = s.clone();
-            for d in &del {
-                t.remove(d);
-            }
-            t.extend(add);
+            let Some(t) = common::naive_successor(a, &s) else {
+                continue;
+            };
             if seen.insert(t.clone()) {
                 queue.push_back(t);
             }
