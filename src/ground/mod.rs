@@ -149,6 +149,25 @@ pub fn ground(
 /// How many new bindings or ground actions between two looks at the live heap.
 const MEMORY_CHECK_EVERY: usize = 4096;
 
+/// Run a join (`join` gets the output sink) keeping each binding in `into` and counting it in
+/// `count`; every [`MEMORY_CHECK_EVERY`] bindings counted, a look at the live heap stops the
+/// join once it is past `memory`. Whether it stopped so.
+fn collect_within(
+    memory: MemoryLimit,
+    into: &mut Vec<Vec<Option<u32>>>,
+    count: &mut usize,
+    join: impl FnOnce(&mut dyn FnMut(&[Option<u32>]) -> bool),
+) -> bool {
+    let mut over = false;
+    join(&mut |b| {
+        into.push(b.to_vec());
+        *count += 1;
+        over = count.is_multiple_of(MEMORY_CHECK_EVERY) && !memory.allows(0);
+        !over
+    });
+    over
+}
+
 /// The limit met while grounding (exit 3): the live heap, and how far grounding got.
 fn memory_hit(memory: MemoryLimit, progress: String) -> Diagnostic {
     Diagnostic::limit(LimitHit {
@@ -290,11 +309,9 @@ pub fn ground_within(
         let side = s.side.index();
         for v in &s.variants {
             let mut bindings: Vec<Vec<Option<u32>>> = Vec::new();
-            let mut over = false;
-            enumerate(v, &mut facts, nobj, &mut |b| {
-                bindings.push(b.to_vec());
-                over = bindings.len().is_multiple_of(MEMORY_CHECK_EVERY) && !memory.allows(0);
-                !over
+            let mut count = 0;
+            let over = collect_within(memory, &mut bindings, &mut count, |out| {
+                enumerate(v, &mut facts, nobj, out)
             });
             if over {
                 errs.push(memory_hit(memory, actions_built(&raw)));
@@ -535,13 +552,8 @@ fn reach<'g>(
                 let Some(allowed) = allowed.get(&(rule.schema, rule.variant)) else {
                     continue;
                 };
-                let mut over = false;
-                let count = &mut r.bindings;
-                fire(v, &rule.trigger, &a.args, facts, allowed, &mut |b| {
-                    bindings.push(b.to_vec());
-                    *count += 1;
-                    over = count.is_multiple_of(MEMORY_CHECK_EVERY) && !memory.allows(0);
-                    !over
+                let over = collect_within(memory, &mut bindings, &mut r.bindings, |out| {
+                    fire(v, &rule.trigger, &a.args, facts, allowed, out)
                 });
                 if over {
                     return Err(memory_hit(memory, progress(&r)));
@@ -561,13 +573,8 @@ fn reach<'g>(
                 continue;
             }
             *seen = Some(lens);
-            let mut over = false;
-            let count = &mut r.bindings;
-            enumerate(v, facts, nobj, &mut |b| {
-                bindings.push(b.to_vec());
-                *count += 1;
-                over = count.is_multiple_of(MEMORY_CHECK_EVERY) && !memory.allows(0);
-                !over
+            let over = collect_within(memory, &mut bindings, &mut r.bindings, |out| {
+                enumerate(v, facts, nobj, out)
             });
             if over {
                 return Err(memory_hit(memory, progress(&r)));
