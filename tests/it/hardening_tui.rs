@@ -12,7 +12,7 @@ use gsd::tui::event::Event;
 use gsd::tui::{Clock, PairSource, Stop, Theme};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 /// Generous: only a hung explorer takes this long.
@@ -391,15 +391,25 @@ impl Drop for Tmux {
     }
 }
 
-#[test]
-fn sigterm_restores_the_terminal_and_the_next_start_offers_the_design_back() {
+/// The explorer on a fresh copy of the greenhouse in a tmux session named after `tag`: the
+/// copy's folder (kept while it lives), its manifest, the explorer's state folder and the
+/// session; `None`, saying why, where tmux is not installed.
+fn greenhouse_in_tmux(tag: &str) -> Option<(tempfile::TempDir, PathBuf, PathBuf, Tmux)> {
     if !Tmux::available() {
         common::say_skipped("tmux is not installed: the signal test needs a real terminal");
-        return;
+        return None;
     }
     let (dir, manifest) = common::sample_copy("greenhouse", "");
     let state = dir.path().join("state");
-    let t = Tmux::start("term", dir.path(), &manifest, &state);
+    let t = Tmux::start(tag, dir.path(), &manifest, &state);
+    Some((dir, manifest, state, t))
+}
+
+#[test]
+fn sigterm_restores_the_terminal_and_the_next_start_offers_the_design_back() {
+    let Some((dir, manifest, state, t)) = greenhouse_in_tmux("term") else {
+        return;
+    };
     let s = t.wait_for("move-pail");
     assert!(s.contains("Modifications"), "{s}");
     assert_eq!(
@@ -446,13 +456,9 @@ fn sigterm_restores_the_terminal_and_the_next_start_offers_the_design_back() {
 
 #[test]
 fn sighup_saves_the_unwritten_design() {
-    if !Tmux::available() {
-        common::say_skipped("tmux is not installed: the signal test needs a real terminal");
+    let Some((_dir, _manifest, state, t)) = greenhouse_in_tmux("hup") else {
         return;
-    }
-    let (dir, manifest) = common::sample_copy("greenhouse", "");
-    let state = dir.path().join("state");
-    let t = Tmux::start("hup", dir.path(), &manifest, &state);
+    };
     t.wait_for("move-pail");
     t.keys("2");
     t.wait_for("[x] cover-lamps");
@@ -596,12 +602,9 @@ fn a_panicking_input_thread_stops_the_explorer_so_the_work_is_saved() {
 
 #[test]
 fn sigint_restores_the_terminal_too() {
-    if !Tmux::available() {
-        common::say_skipped("tmux is not installed: the signal test needs a real terminal");
+    let Some((_dir, _manifest, _state, t)) = greenhouse_in_tmux("int") else {
         return;
-    }
-    let (dir, manifest) = common::sample_copy("greenhouse", "");
-    let t = Tmux::start("int", dir.path(), &manifest, &dir.path().join("state"));
+    };
     t.wait_for("move-pail");
     t.kill("INT");
     let s = t.wait_for("EXIT=");
@@ -626,13 +629,9 @@ fn ctrl_c_on_the_restore_offer_quits_and_keeps_the_recovery_file() {
 
 #[test]
 fn closing_the_terminal_saves_the_design_and_ends_the_process() {
-    if !Tmux::available() {
-        common::say_skipped("tmux is not installed: the signal test needs a real terminal");
+    let Some((_dir, _manifest, state, t)) = greenhouse_in_tmux("close") else {
         return;
-    }
-    let (dir, manifest) = common::sample_copy("greenhouse", "");
-    let state = dir.path().join("state");
-    let t = Tmux::start("close", dir.path(), &manifest, &state);
+    };
     t.wait_for("move-pail");
     t.keys("1");
     t.wait_for("[x] remove-hose");
