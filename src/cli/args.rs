@@ -1,7 +1,7 @@
 //! The command line's flags, parsed once by clap into typed values.
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use gsd::engine::{PlanSet, Reachability};
+use gsd::engine::{Encoding, PlanSet, Reachability};
 use gsd::limits::MemoryLimit;
 use gsd::pair::Limit;
 use std::path::PathBuf;
@@ -137,6 +137,31 @@ pub struct PairArgs {
     /// Reachability search.
     #[arg(long, value_enum, default_value_t = EngineArg::Explicit)]
     pub engine: EngineArg,
+    /// How the explicit search stores states (never what the bounds count).
+    #[arg(long, value_enum, default_value_t = EncodingArg::Fdr)]
+    pub encoding: EncodingArg,
+}
+
+/// `--encoding`: how the explicit search stores states.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EncodingArg {
+    /// A finite-domain variable per mutex group where that saves a word per state, no parent
+    /// links (the default).
+    Fdr,
+    /// The same, packed even where that saves nothing.
+    FdrPacked,
+    /// One bit per atom and a parent link per state (the reference).
+    Atoms,
+}
+
+impl From<EncodingArg> for Encoding {
+    fn from(e: EncodingArg) -> Self {
+        match e {
+            EncodingArg::Fdr => Encoding::FiniteDomain,
+            EncodingArg::FdrPacked => Encoding::Packed,
+            EncodingArg::Atoms => Encoding::Atoms,
+        }
+    }
 }
 
 /// `--plans`: which plans' final states count (SPEC §6).
@@ -154,6 +179,9 @@ pub enum Command {
     Check {
         #[command(flatten)]
         pair: PairArgs,
+        /// Print JSON (the shapes are in docs/formats.md).
+        #[arg(long)]
+        json: bool,
     },
     /// The initial-state differences, and the atoms on which final states can disagree.
     Diff {

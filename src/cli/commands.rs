@@ -61,7 +61,7 @@ pub fn run(cli: Cli) -> ExitCode {
     // Grounding and every default limit read the process's limit: set it once, here.
     limits.memory().set_process_default();
     let result = match cli.command {
-        Some(Command::Check { pair }) => check(&mut out, &pair),
+        Some(Command::Check { pair, json }) => check(&mut out, &pair, json),
         Some(Command::Diff { pair, json }) => diff(&mut out, &pair, &limits, json),
         Some(Command::Bounds {
             pair,
@@ -225,13 +225,50 @@ pub fn engine_limits(args: &PairArgs, limits: &SearchLimits, plans: PlanSet) -> 
         memory: limits.memory(),
         cancel: None,
         reachability: args.engine.into(),
+        encoding: args.encoding.into(),
         plans,
     }
 }
 
-fn check(out: &mut dyn Write, args: &PairArgs) -> Result<(), Failure> {
+fn check(out: &mut dyn Write, args: &PairArgs, as_json: bool) -> Result<(), Failure> {
     let pair = load(args)?;
     let g = &pair.grounding;
+    let origin = match (pair.default_modifications, args.candidates) {
+        (true, CandidateSet::RestoreHuman) => {
+            " (the paper's: restore to the human each atom it lacks)"
+        }
+        (true, _) => " (defaults: add or remove each differing atom)",
+        _ => "",
+    };
+    let fdr = finite_domain_report(&pair);
+    if as_json {
+        let models: serde_json::Map<String, serde_json::Value> = Side::BOTH
+            .iter()
+            .map(|&side| {
+                let m = g.model(side);
+                (
+                    side.name().to_string(),
+                    json!({"ground_actions": m.actions.len(), "initial_atoms": m.init.len()}),
+                )
+            })
+            .collect();
+        let v = json!({
+            "pair": pair.name,
+            "objects": g.universe.num_objects(),
+            "atoms": g.table.len(),
+            "static_atoms": g.table.num_static(),
+            "state_variables": g.table.num_vars(),
+            "models": models,
+            "modifications": pair.modifications.len(),
+            "finite_domain": fdr.json,
+        });
+        writeln!(
+            out,
+            "{}",
+            serde_json::to_string_pretty(&v).unwrap_or_default()
+        )?;
+        return Ok(());
+    }
     writeln!(out, "pair {}", pair.name)?;
     writeln!(out, "objects {}", g.universe.num_objects())?;
     writeln!(
@@ -251,15 +288,78 @@ fn check(out: &mut dyn Write, args: &PairArgs) -> Result<(), Failure> {
             m.init.len()
         )?;
     }
-    let origin = match (pair.default_modifications, args.candidates) {
-        (true, CandidateSet::RestoreHuman) => {
-            " (the paper's: restore to the human each atom it lacks)"
-        }
-        (true, _) => " (defaults: add or remove each differing atom)",
-        _ => "",
-    };
     writeln!(out, "modifications {}{origin}", pair.modifications.len())?;
+    for line in fdr.lines {
+        writeln!(out, "{line}")?;
+    }
     Ok(())
+}
+
+struct FiniteDomainReport {
+    lines: Vec<String>,
+    json: serde_json::Value,
+}
+
+/// The mutex groups found and the finite-domain variables each model's initial state keeps
+/// (SPEC §8: a group a candidate can break is dropped for the designs that break it).
+fn finite_domain_report(pair: &Pair) -> FiniteDomainReport {
+    use gsd::engine::codec::Codec;
+    use gsd::ground::mutex::MutexGroups;
+    let g = &pair.grounding;
+    let t = &g.table;
+    let groups = MutexGroups::find(t, &g.models);
+    let mut lines = vec![format!(
+        "mutex groups {} (balanced in both models, the largest {} atoms)",
+        groups.groups.len(),
+        groups.groups.first().map_or(0, Vec::len)
+    )];
+    let mut per_side = serde_json::Map::new();
+    for side in Side::BOTH {
+        let init = pair.model_init(side);
+        let adds: Vec<u32> = pair
+            .modifications
+            .iter()
+            .filter(|m| m.target.applies_to(side))
+            .flat_map(|m| m.add.iter().copied())
+            .collect();
+        let vars = groups.partition(init);
+        let codec = Codec::finite_domain(t, &groups, init);
+        let covered: usize = vars.iter().map(Vec::len).sum();
+        let all_designs = vars
+            .iter()
+            .filter(|v| {
+                groups.groups.iter().any(|gr| {
+                    v.iter().all(|a| gr.binary_search(a).is_ok())
+                        && MutexGroups::holds_for_all(gr, init, &adds)
+                })
+            })
+            .count();
+        lines.push(format!(
+            "{} finite-domain variables {} over {} of {} state variables ({} hold under every design); a state packs into {} bits ({} words) instead of {}",
+            side.name(),
+            vars.len(),
+            covered,
+            t.num_vars(),
+            all_designs,
+            codec.packed_bits,
+            codec.packed_words,
+            t.num_vars()
+        ));
+        per_side.insert(
+            side.name().to_string(),
+            json!({
+                "variables": vars.iter().map(|v| v.iter().map(|&a| t.name(a)).collect::<Vec<_>>()).collect::<Vec<_>>(),
+                "variables_for_every_design": all_designs,
+                "packed_bits": codec.packed_bits,
+                "packed_words": codec.packed_words,
+                "state_variables": t.num_vars(),
+            }),
+        );
+    }
+    FiniteDomainReport {
+        lines,
+        json: json!({"mutex_groups": groups.groups.len(), "models": per_side}),
+    }
 }
 
 /// Atoms whose value can differ between some state of one model and some state of the other:

@@ -32,7 +32,7 @@ pub fn uniform_cost(
     mut bound: u64,
     at_goal: &mut dyn FnMut(u32, u64) -> Option<u64>,
 ) -> Result<Cheapest, Interrupt> {
-    let mut store = StateStore::new(task.words);
+    let mut store = StateStore::new(task.codec.clone());
     store.insert(&task.init);
     let mut parent = vec![(0u32, u32::MAX)];
     let mut cost = vec![0u64];
@@ -52,7 +52,7 @@ pub fn uniform_cost(
         closed[i] = true;
         budget.checkpoint(expanded, store.len())?;
         expanded += 1;
-        cur.copy_from_slice(store.get(id));
+        store.get_into(id, &mut cur);
         if task.is_goal(&cur) {
             match at_goal(id, g) {
                 Some(b) => bound = b,

@@ -6,15 +6,19 @@
 
 pub mod bits;
 pub mod cheapest;
+pub mod codec;
 pub mod divergence;
 pub mod reach;
+pub mod store;
 pub mod successors;
 pub mod symbolic;
 pub mod task;
 
+use crate::ground::mutex::MutexGroups;
 use crate::ground::{AtomId, Side};
 use crate::limits::{LimitHit, MemoryLimit, human_bytes, thousands};
 use crate::pair::{Design, Pair};
+use codec::Codec;
 use divergence::StateSet;
 use reach::{Budget, Interrupt, Reach};
 use std::collections::HashMap;
@@ -143,7 +147,8 @@ impl Bounds {
 
 /// How final states were found, and so how plans to them are rebuilt.
 enum Search {
-    Explicit(Reach),
+    /// With the task searched, from which plans are rebuilt.
+    Explicit(Reach, Arc<StateTask>),
     /// With each final state's packed words over the state variables.
     Symbolic(SymReach, Vec<Vec<u64>>),
 }
@@ -173,7 +178,7 @@ impl FinalStates {
     /// counts the states of its BDD layers exactly (saturating at `usize::MAX`).
     pub fn explored(&self) -> usize {
         match &self.search {
-            Search::Explicit(r) => r.store.len(),
+            Search::Explicit(r, _) => r.store.len(),
             Search::Symbolic(s, _) => s.count_reached(),
         }
     }
@@ -181,7 +186,7 @@ impl FinalStates {
     /// `None` for the symbolic search.
     pub fn store_bytes(&self) -> Option<usize> {
         match &self.search {
-            Search::Explicit(r) => Some(r.bytes()),
+            Search::Explicit(r, _) => Some(r.bytes()),
             Search::Symbolic(..) => None,
         }
     }
@@ -192,7 +197,7 @@ impl FinalStates {
     /// Ground action indices of a shortest plan to final state `i`.
     pub fn plan(&self, i: usize) -> Vec<u32> {
         match &self.search {
-            Search::Explicit(r) => r.path_to(r.goals[i]),
+            Search::Explicit(r, task) => r.path_to(task, r.goals[i]),
             Search::Symbolic(s, goals) => s.plan_to(&goals[i]),
         }
     }
@@ -228,10 +233,20 @@ pub trait Engine: Send + Sync {
         let f = self.final_states(side, design)?;
         Ok(divergence::all_within(&f.set, other, max_upper).then_some(f))
     }
+    /// `(final_states(Human, design), final_states(Robot, design))`; an engine may compute
+    /// the two at once.
+    fn final_states_both(
+        &self,
+        design: &Design,
+    ) -> Result<(Arc<FinalStates>, Arc<FinalStates>), EngineError> {
+        Ok((
+            self.final_states(Side::Human, design)?,
+            self.final_states(Side::Robot, design)?,
+        ))
+    }
     /// Both bounds with witnesses.
     fn bounds(&self, design: &Design) -> Result<Bounds, EngineError> {
-        let h = self.final_states(Side::Human, design)?;
-        let r = self.final_states(Side::Robot, design)?;
+        let (h, r) = self.final_states_both(design)?;
         let fluents = self.pair().grounding.table.len();
         let status = Status::of(!h.is_empty(), !r.is_empty());
         let mut out = Bounds {
@@ -296,6 +311,32 @@ pub enum Reachability {
     Symbolic,
 }
 
+/// How the explicit search stores states (SPEC §8: never what the bounds count).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Encoding {
+    /// A finite-domain variable per mutex group that holds from the design's initial state
+    /// ([`crate::ground::mutex`]), one bit per other atom, where that saves a word per state
+    /// (else a plain copy, which is faster); no parent links (plans are rebuilt from the
+    /// breadth-first layers).
+    #[default]
+    FiniteDomain,
+    /// The same, packed even where that saves nothing: what the tests compare on small tasks.
+    Packed,
+    /// One bit per atom and a parent link per state: the reference the tests check the
+    /// finite-domain encoding against.
+    Atoms,
+}
+
+impl Encoding {
+    pub fn name(self) -> &'static str {
+        match self {
+            Encoding::FiniteDomain => "fdr",
+            Encoding::Packed => "fdr-packed",
+            Encoding::Atoms => "atoms",
+        }
+    }
+}
+
 /// Which plans' final states the bounds range over (SPEC §6). The paper's, and the
 /// default, is every plan; the others keep a final state by the cost of its cheapest plan
 /// from the model's initial state (action costs from `:action-costs`, else 1 per action).
@@ -353,6 +394,8 @@ pub struct Limits {
     pub memory: MemoryLimit,
     pub cancel: Option<Arc<AtomicBool>>,
     pub reachability: Reachability,
+    /// How the explicit search stores states.
+    pub encoding: Encoding,
     /// Not strictly a limit: which plans count. Not `All` means explicit search.
     pub plans: PlanSet,
 }
@@ -364,6 +407,7 @@ impl Default for Limits {
             memory: MemoryLimit::process_default(),
             cancel: None,
             reachability: Reachability::Explicit,
+            encoding: Encoding::FiniteDomain,
             plans: PlanSet::All,
         }
     }
@@ -381,6 +425,8 @@ pub struct ExplicitEngine {
     /// Both sides have the same ground actions and goal (the same domain, as in the paper's
     /// benchmarks): one search then serves both sides for equal initial states.
     same_model: bool,
+    /// The pair's mutex groups, found on first use.
+    groups: std::sync::OnceLock<MutexGroups>,
 }
 
 /// Cached final-state sets are dropped once their explored states pass this many.
@@ -395,6 +441,7 @@ impl ExplicitEngine {
             limits,
             cache: Mutex::new(HashMap::new()),
             same_model,
+            groups: std::sync::OnceLock::new(),
         }
     }
 
@@ -422,8 +469,19 @@ impl ExplicitEngine {
                 self.limits.memory,
             )));
         }
-        let task =
+        let mut task =
             StateTask::new(&g.table, model, &key.1).without_actions(g.table.num_vars(), &key.2);
+        let keep_parents = self.limits.encoding == Encoding::Atoms;
+        if !keep_parents {
+            let groups = self
+                .groups
+                .get_or_init(|| MutexGroups::find(&g.table, &g.models));
+            task = task.with_codec(match self.limits.encoding {
+                Encoding::Packed => Codec::finite_domain(&g.table, groups, &key.1),
+                _ => Codec::for_init(&g.table, groups, &key.1),
+            });
+        }
+        let task = Arc::new(task);
         let interrupt = |e| interrupt_error(&what, e);
         let max = self.limits.max_states;
         let budget = Budget {
@@ -445,8 +503,8 @@ impl ExplicitEngine {
             && symbolic::supports(&g.table, model);
         let (search, goal_words): (Search, Vec<Vec<u64>>) = if self.limits.plans != PlanSet::All {
             let r = Reach::explore_cheapest(&task, self.limits.plans, budget).map_err(interrupt)?;
-            let goals = r.goals.iter().map(|&id| r.store.get(id).to_vec()).collect();
-            (Search::Explicit(r), goals)
+            let goals = r.goals.iter().map(|&id| r.store.get(id)).collect();
+            (Search::Explicit(r, task.clone()), goals)
         } else if symbolic {
             let s = SymReach::explore(&g.table, &task, budget).map_err(interrupt)?;
             let goals = s.count_goal_states();
@@ -468,13 +526,13 @@ impl ExplicitEngine {
                     divergence::within(&full, other, k)
                 })
             };
-            let Some(r) =
-                Reach::explore_until(&task, budget, &mut keep_going).map_err(interrupt)?
+            let Some(r) = Reach::explore_until(&task, budget, keep_parents, &mut keep_going)
+                .map_err(interrupt)?
             else {
                 return Ok(None);
             };
-            let goals = r.goals.iter().map(|&id| r.store.get(id).to_vec()).collect();
-            (Search::Explicit(r), goals)
+            let goals = r.goals.iter().map(|&id| r.store.get(id)).collect();
+            (Search::Explicit(r, task.clone()), goals)
         };
         let mut set = StateSet::new(fw);
         let mut full = base.clone();
@@ -534,6 +592,38 @@ impl Engine for ExplicitEngine {
             // A search without `within` runs to the end or stops with an error.
             None => Err(EngineError::Cancelled),
         }
+    }
+    /// The two models' searches run on two threads when neither is cached and they differ
+    /// (one model per core: on two cores, the bounds of a new design take the longer search's
+    /// time instead of the sum).
+    fn final_states_both(
+        &self,
+        design: &Design,
+    ) -> Result<(Arc<FinalStates>, Arc<FinalStates>), EngineError> {
+        let (hk, rk) = (self.key(Side::Human, design), self.key(Side::Robot, design));
+        let parallel = hk != rk
+            && self.cached(&hk)?.is_none()
+            && self.cached(&rk)?.is_none()
+            && std::thread::available_parallelism().is_ok_and(|n| n.get() > 1);
+        if !parallel {
+            return Ok((
+                self.final_states(Side::Human, design)?,
+                self.final_states(Side::Robot, design)?,
+            ));
+        }
+        let (h, r) = std::thread::scope(|scope| {
+            let robot = std::thread::Builder::new()
+                .name("gsd-robot-search".into())
+                .stack_size(16 << 20)
+                .spawn_scoped(scope, || self.final_states(Side::Robot, design));
+            let h = self.final_states(Side::Human, design);
+            let r = match robot {
+                Ok(t) => t.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
+                Err(_) => self.final_states(Side::Robot, design),
+            };
+            (h, r)
+        });
+        Ok((h?, r?))
     }
     fn final_states_within(
         &self,

@@ -1,12 +1,15 @@
-//! Breadth-first reachability over packed states: one flat arena of words, a hash table of
-//! state ids into it, and a parent link per state for shortest plans.
+//! Breadth-first reachability over packed states ([`StateStore`]). States are stored in
+//! breadth-first order, so the layer boundaries give each state's depth; a shortest plan to
+//! a state is rebuilt backwards from them (regression through each action, a scan of the
+//! layer above for conditional effects) instead of a parent link per state. The per-atom
+//! reference encoding keeps the parent links, and the tests check that both give the same
+//! plans.
 
 use super::PlanSet;
 use super::cheapest::uniform_cost;
+pub use super::store::StateStore;
 use super::task::StateTask;
 use crate::limits::MemoryLimit;
-use hashbrown::HashTable;
-use std::hash::BuildHasher;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Why a search stopped before it finished.
@@ -96,126 +99,67 @@ pub fn heap_growth<T: Ord>(h: &std::collections::BinaryHeap<T>) -> usize {
     }
 }
 
-/// Packed states, deduplicated.
-pub struct StateStore {
-    pub words: usize,
-    arena: Vec<u64>,
-    table: HashTable<u32>,
-    hasher: hashbrown::DefaultHashBuilder,
-}
-
-impl StateStore {
-    pub fn new(words: usize) -> Self {
-        StateStore {
-            words,
-            arena: Vec::new(),
-            table: HashTable::new(),
-            hasher: Default::default(),
-        }
-    }
-    pub fn len(&self) -> usize {
-        self.arena.len() / self.words
-    }
-    pub fn is_empty(&self) -> bool {
-        self.arena.is_empty()
-    }
-    pub fn get(&self, id: u32) -> &[u64] {
-        let s = id as usize * self.words;
-        &self.arena[s..s + self.words]
-    }
-    /// The id of `state`, and whether it is new.
-    pub fn insert(&mut self, state: &[u64]) -> (u32, bool) {
-        let h = self.hasher.hash_one(state);
-        let (arena, words) = (&self.arena, self.words);
-        // States are a word or two: an inline loop beats a call to memcmp.
-        let same = |id: u32| {
-            let base = id as usize * words;
-            (0..words).all(|i| arena[base + i] == state[i])
-        };
-        if let Some(&id) = self.table.find(h, |&id| same(id)) {
-            return (id, false);
-        }
-        let id = (self.arena.len() / self.words) as u32;
-        self.arena.extend_from_slice(state);
-        let (arena, hasher) = (&self.arena, &self.hasher);
-        self.table.insert_unique(h, id, |&i| {
-            hasher.hash_one(&arena[i as usize * words..(i as usize + 1) * words])
-        });
-        (id, true)
-    }
-    /// The bytes the next insert of a new state allocates (0 when arena and table have room).
-    pub fn growth_bytes(&self) -> usize {
-        let table = if self.table.len() < self.table.capacity() {
-            0
-        } else {
-            // hashbrown doubles its buckets (8/7 of the items, rounded up to a power of two)
-            // and holds a u32 and a control byte per bucket.
-            ((self.table.capacity() + 1) * 2 * 8 / 7).next_power_of_two() * 5
-        };
-        vec_growth(&self.arena, self.words) + table
-    }
-    /// The bytes the store holds: the arena's buffer and the hash table's buckets (a `u32`
-    /// and a control byte each, plus hashbrown's trailing group of control bytes).
-    pub fn bytes(&self) -> usize {
-        let cap = self.table.capacity();
-        // hashbrown keeps 7/8 of its buckets usable, all but one below 8 buckets.
-        let buckets = match cap {
-            0 => 0,
-            c if c < 8 => c + 1,
-            c => c / 7 * 8,
-        };
-        let table = if buckets == 0 { 0 } else { buckets * 5 + 16 };
-        self.arena.capacity() * std::mem::size_of::<u64>() + table
-    }
-    pub fn find(&self, state: &[u64]) -> Option<u32> {
-        let h = self.hasher.hash_one(state);
-        self.table.find(h, |&id| self.get(id) == state).copied()
-    }
-}
-
 /// Every state reachable from a task's initial state.
 pub struct Reach {
     pub store: StateStore,
-    /// `(parent state, action index in the ground model)`; the root's parent is itself.
-    pub parent: Vec<(u32, u32)>,
-    /// Ids of the states that satisfy the goal, in breadth-first order.
+    /// `(parent state, action index in the ground model)` per state, the root's parent
+    /// itself; kept only when asked for.
+    parent: Option<Vec<(u32, u32)>>,
+    /// The first state id of each breadth-first layer (layer 0 is the root), then the
+    /// number of states. Empty for a cost-ordered search, which keeps its parent links.
+    layers: Vec<u32>,
+    /// Ids of the states that satisfy the goal, in the order they were expanded.
     pub goals: Vec<u32>,
 }
 
+/// Free bits a regression enumerates per action before it scans the layer instead.
+const MAX_REGRESSION_BITS: u32 = 12;
+
 impl Reach {
     pub fn explore(task: &StateTask, budget: Budget) -> Result<Reach, Interrupt> {
-        let finished = Self::explore_until(task, budget, &mut |_| true)?;
+        let finished = Self::explore_until(task, budget, false, &mut |_| true)?;
         // `keep_going` never says stop, so the search ran to the end.
         finished.ok_or(Interrupt::Cancelled)
     }
 
     /// As [`Reach::explore`], but each goal state is shown to `keep_going` as soon as it is
-    /// found; when that returns false the search stops and returns `None`.
+    /// found; when that returns false the search stops and returns `None`. With
+    /// `keep_parents`, a parent link per state (8 bytes) is stored.
     pub fn explore_until(
         task: &StateTask,
         budget: Budget,
+        keep_parents: bool,
         keep_going: &mut dyn FnMut(&[u64]) -> bool,
     ) -> Result<Option<Reach>, Interrupt> {
-        let mut store = StateStore::new(task.words);
-        let mut parent = Vec::new();
+        let mut store = StateStore::new(task.codec.clone());
+        let mut parent = keep_parents.then(Vec::new);
         let mut goals = Vec::new();
         store.insert(&task.init);
-        parent.push((0u32, u32::MAX));
+        if let Some(p) = &mut parent {
+            p.push((0u32, u32::MAX));
+        }
+        let mut layers = vec![0u32, 1];
         if !task.goal_relaxed_reachable() {
             return Ok(Some(Reach {
                 store,
                 parent,
+                layers,
                 goals,
             }));
         }
-        let mut next = vec![0u64; task.words];
         let mut cur = vec![0u64; task.words];
+        let mut succ: Vec<u64> = Vec::new();
+        let mut ids = Vec::new();
         let mut applicable = Vec::new();
         let mut i = 0usize;
         while i < store.len() {
             // What else grows (goals, successor lists) is checked here.
             budget.checkpoint(i, store.len())?;
-            cur.copy_from_slice(store.get(i as u32));
+            if i > 0 && i as u32 == layers[layers.len() - 1] {
+                // Layer d is complete when its first state is expanded.
+                layers.push(store.len() as u32);
+            }
+            store.get_into(i as u32, &mut cur);
             if task.is_goal(&cur) {
                 goals.push(i as u32);
                 if !keep_going(&cur) {
@@ -223,26 +167,38 @@ impl Reach {
                 }
             }
             task.applicable_actions(&cur, &mut applicable);
-            for &ai in &applicable {
+            succ.resize(applicable.len() * task.words, 0);
+            for (k, &ai) in applicable.iter().enumerate() {
                 let a = &task.actions[ai as usize];
-                StateTask::apply(a, &cur, &mut next);
-                let growth = store.growth_bytes() + vec_growth(&parent, 1);
-                if growth > 0 {
-                    budget.reserve(growth, store.len())?;
-                }
-                let (_, new) = store.insert(&next);
-                if new {
-                    parent.push((i as u32, a.index));
-                    if store.len() > budget.max_states {
-                        return Err(Interrupt::StateLimit(budget.max_states));
-                    }
+                let next = &mut succ[k * task.words..(k + 1) * task.words];
+                StateTask::apply(a, &cur, next);
+                debug_assert!(task.codec.respects(next), "a mutex group broken");
+            }
+            let growth = store.growth_bytes_for(applicable.len())
+                + parent
+                    .as_ref()
+                    .map_or(0, |p| vec_growth(p, applicable.len()));
+            if growth > 0 {
+                budget.reserve(growth, store.len())?;
+            }
+            store.insert_batch(&succ, &mut ids);
+            for (&ai, &(_, new)) in applicable.iter().zip(&ids) {
+                if new && let Some(p) = &mut parent {
+                    p.push((i as u32, task.actions[ai as usize].index));
                 }
             }
+            if store.len() > budget.max_states {
+                return Err(Interrupt::StateLimit(budget.max_states));
+            }
             i += 1;
+        }
+        if layers[layers.len() - 1] as usize != store.len() {
+            layers.push(store.len() as u32);
         }
         Ok(Some(Reach {
             store,
             parent,
+            layers,
             goals,
         }))
     }
@@ -261,11 +217,12 @@ impl Reach {
             _ => u64::MAX,
         };
         if !task.goal_relaxed_reachable() {
-            let mut store = StateStore::new(task.words);
+            let mut store = StateStore::new(task.codec.clone());
             store.insert(&task.init);
             return Ok(Reach {
                 store,
-                parent: vec![(0, u32::MAX)],
+                parent: Some(vec![(0, u32::MAX)]),
+                layers: Vec::new(),
                 goals,
             });
         }
@@ -282,25 +239,131 @@ impl Reach {
         })?;
         Ok(Reach {
             store: found.store,
-            parent: found.parent,
+            parent: Some(found.parent),
+            layers: Vec::new(),
             goals,
         })
     }
 
     /// The bytes held: the state store and the parent links.
     pub fn bytes(&self) -> usize {
-        self.store.bytes() + self.parent.capacity() * std::mem::size_of::<(u32, u32)>()
+        self.store.bytes()
+            + self
+                .parent
+                .as_ref()
+                .map_or(0, |p| p.capacity() * std::mem::size_of::<(u32, u32)>())
+            + self.layers.capacity() * 4
     }
 
-    /// Actions (indices into the ground model) of a shortest path from the root to `id`.
-    pub fn path_to(&self, mut id: u32) -> Vec<u32> {
+    /// Actions (indices into the ground model) of a shortest path from the root to `id`
+    /// (cheapest, for a cost-ordered search). `task` is the task searched.
+    pub fn path_to(&self, task: &StateTask, mut id: u32) -> Vec<u32> {
         let mut out = Vec::new();
         while id != 0 {
-            let (p, a) = self.parent[id as usize];
+            let (p, a) = match &self.parent {
+                Some(parent) => parent[id as usize],
+                None => self.parent_of(task, id),
+            };
             out.push(a);
             id = p;
         }
         out.reverse();
         out
+    }
+
+    /// The parent a breadth-first search with parent links records for `id` (depth ≥ 1):
+    /// the first state of the layer above with `id` as a successor, and the first of its
+    /// applicable actions that leads there.
+    fn parent_of(&self, task: &StateTask, id: u32) -> (u32, u32) {
+        let d = self.layers.partition_point(|&s| s <= id) - 1;
+        let (lo, hi) = (self.layers[d - 1], self.layers[d]);
+        let target = self.store.get(id);
+        let first = if task.actions.iter().all(|a| a.cond.is_empty()) {
+            self.regress(task, &target, lo..hi)
+        } else {
+            None
+        };
+        let mut cur = vec![0u64; task.words];
+        let mut next = vec![0u64; task.words];
+        let mut applicable = Vec::new();
+        // The regression names the parent; a scan finds it where regression does not apply.
+        let scan = match first {
+            Some(p) => p..p + 1,
+            None => lo..hi,
+        };
+        for p in scan {
+            self.store.get_into(p, &mut cur);
+            task.applicable_actions(&cur, &mut applicable);
+            for &ai in &applicable {
+                let a = &task.actions[ai as usize];
+                StateTask::apply(a, &cur, &mut next);
+                if next == target {
+                    return (p, a.index);
+                }
+            }
+        }
+        // Unreachable for a state of layer d; the root keeps the walk finite.
+        (0, u32::MAX)
+    }
+
+    /// The smallest id in `layer` of a state some action (without conditional effects) leads
+    /// from to `target`, or `None` if there is none or an action leaves too much unknown.
+    fn regress(
+        &self,
+        task: &StateTask,
+        target: &[u64],
+        layer: std::ops::Range<u32>,
+    ) -> Option<u32> {
+        let mut best: Option<u32> = None;
+        let mut s = vec![0u64; task.words];
+        let mut free: Vec<(usize, u32)> = Vec::new();
+        for a in &task.actions {
+            let w = target.len();
+            // The target must hold the adds and lack the deletes not re-added; the atoms the
+            // action leaves alone must already satisfy its precondition.
+            let fits = (0..w).all(|k| {
+                let touched = a.add[k] | a.del[k];
+                target[k] & a.add[k] == a.add[k]
+                    && target[k] & a.del[k] & !a.add[k] == 0
+                    && a.pre_pos[k] & !touched & !target[k] == 0
+                    && a.pre_neg[k] & !touched & target[k] == 0
+            });
+            if !fits {
+                continue;
+            }
+            free.clear();
+            for k in 0..w {
+                let mut f = (a.add[k] | a.del[k]) & !(a.pre_pos[k] | a.pre_neg[k]);
+                while f != 0 {
+                    free.push((k, f.trailing_zeros()));
+                    f &= f - 1;
+                }
+            }
+            if free.len() as u32 > MAX_REGRESSION_BITS {
+                return None;
+            }
+            for k in 0..w {
+                s[k] = (target[k] & !(a.add[k] | a.del[k])) | a.pre_pos[k];
+            }
+            let base = s.clone();
+            for m in 0u32..1 << free.len() {
+                s.copy_from_slice(&base);
+                for (j, &(k, b)) in free.iter().enumerate() {
+                    if m >> j & 1 == 1 {
+                        s[k] |= 1 << b;
+                    }
+                }
+                if !task.codec.respects(&s) {
+                    continue;
+                }
+                if let Some(p) = self.store.find(&s)
+                    && layer.contains(&p)
+                    && best.is_none_or(|b| p < b)
+                {
+                    best = Some(p);
+                }
+            }
+        }
+        best
     }
 }

@@ -2,8 +2,10 @@
 //! bit masks over the state variables. This is the successor generator's input.
 
 use super::bits::{self, words_for};
+use super::codec::Codec;
 use super::successors::SuccessorGenerator;
 use crate::ground::{AtomId, FluentTable, GroundModel};
+use std::sync::Arc;
 
 #[derive(Clone, Debug)]
 pub struct MaskEffect {
@@ -36,6 +38,9 @@ pub struct StateTask {
     /// The static atoms true in this initial state (the same in every reachable state).
     pub static_true: Vec<AtomId>,
     pub successors: SuccessorGenerator,
+    /// How searches store this task's states (one bit per variable unless
+    /// [`StateTask::with_codec`] says otherwise).
+    pub codec: Arc<Codec>,
 }
 
 impl StateTask {
@@ -143,7 +148,15 @@ impl StateTask {
             actions,
             goal,
             static_true,
+            codec: Arc::new(Codec::identity(table.num_vars())),
         }
+    }
+
+    /// The same task, its states stored through `codec` (which must keep every state
+    /// reachable from `init` intact: built from mutex groups that hold there).
+    pub fn with_codec(mut self, codec: Codec) -> StateTask {
+        self.codec = Arc::new(codec);
+        self
     }
 
     /// The same task without the ground actions in `disabled` (sorted indices into the

@@ -8,6 +8,7 @@
 mod effect;
 mod formula;
 mod join;
+pub mod mutex;
 mod raw;
 pub mod task;
 pub mod universe;

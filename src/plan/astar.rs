@@ -40,7 +40,7 @@ pub fn astar(task: &StateTask, budget: Budget, which: Heuristic) -> Result<Found
         Some(r) => r.eval(which, s),
         None => 0,
     };
-    let mut store = StateStore::new(task.words);
+    let mut store = StateStore::new(task.codec.clone());
     store.insert(&task.init);
     let mut parent = vec![(0u32, u32::MAX)];
     let mut cost = vec![0u64];
@@ -64,7 +64,7 @@ pub fn astar(task: &StateTask, budget: Budget, which: Heuristic) -> Result<Found
         closed[i] = true;
         budget.checkpoint(expanded, store.len())?;
         expanded += 1;
-        cur.copy_from_slice(store.get(id));
+        store.get_into(id, &mut cur);
         if task.is_goal(&cur) {
             goal = Some((id, g));
             break;

@@ -180,7 +180,9 @@ pub fn search_grounding_with(
 ) -> Result<Search, Interrupt> {
     let model = g.model(Side::Robot);
     budget.reserve(StateTask::mask_bytes(&g.table, model), 0)?;
-    let task = StateTask::new(&g.table, model, &model.init);
+    let groups = crate::ground::mutex::MutexGroups::find(&g.table, &g.models);
+    let codec = crate::engine::codec::Codec::for_init(&g.table, &groups, &model.init);
+    let task = StateTask::new(&g.table, model, &model.init).with_codec(codec);
     search_with(&task, model, budget, heuristic)
 }
 

@@ -306,7 +306,7 @@ struct Explored {
 
 fn explore_all(task: &gsd::engine::task::StateTask) -> Explored {
     use gsd::engine::task::StateTask;
-    let mut store = gsd::engine::reach::StateStore::new(task.words);
+    let mut store = gsd::engine::reach::StateStore::new(task.codec.clone());
     store.insert(&task.init);
     let (mut goals, mut next, mut i) = (Vec::new(), vec![0u64; task.words], 0);
     while i < store.len() {

@@ -19,6 +19,7 @@ mod common;
 mod compile_loop;
 mod design_methods;
 mod differential;
+mod encodings;
 mod errors;
 mod generators;
 mod hardening_input;

@@ -81,7 +81,7 @@ struct Graph {
 }
 
 fn explore(task: &StateTask) -> Graph {
-    let mut store = StateStore::new(task.words);
+    let mut store = StateStore::new(task.codec.clone());
     store.insert(&task.init);
     let (mut edges, mut goal) = (Vec::new(), Vec::new());
     let mut next = vec![0u64; task.words];
@@ -183,8 +183,8 @@ fn astar_is_optimal_and_heuristics_admissible_on_random_tasks() {
         let mut relaxed = Relaxed::new(&task);
         for (s, &star) in hstar.iter().enumerate() {
             let state = graph.store.get(s as u32);
-            let hm = relaxed.hmax(state);
-            let lm = relaxed.lmcut(state);
+            let hm = relaxed.hmax(&state);
+            let lm = relaxed.lmcut(&state);
             assert!(hm <= lm, "{what}: state {s}: h^max {hm} > LM-cut {lm}");
             assert!(
                 lm <= star,

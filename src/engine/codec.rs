@@ -1,0 +1,316 @@
+//! Packing states for storage: a finite-domain variable per mutex group.
+//!
+//! Searches work on states as bitsets over the task's variables (one bit per atom), which is
+//! what successor generation and the goal test want. What they store is packed: the atoms of
+//! a mutex group (at most one true) become one field of `⌈log₂(n + 1)⌉` bits holding 0 for
+//! "none" or 1 + the index of the true atom; atoms in no group keep one bit each. A
+//! Logistics package's 14 `at`/`in` atoms take 4 bits instead of 14.
+//!
+//! Packing is a bijection on the states that respect the groups, so states compare equal
+//! packed exactly when they do unpacked, and the search visits the same states in the same
+//! order whatever the encoding.
+
+use super::bits;
+use crate::ground::mutex::MutexGroups;
+use crate::ground::{AtomId, FluentTable};
+
+/// Binary variables copied as one shifted run: `len` bits from `src_word` at `src_shift`
+/// to `dst_word` at `dst_shift`. Runs never cross a word on either side.
+#[derive(Clone, Debug)]
+struct Run {
+    src_word: usize,
+    src_shift: u32,
+    dst_word: usize,
+    dst_shift: u32,
+    mask: u64,
+}
+
+/// One group's field.
+#[derive(Clone, Debug)]
+struct Field {
+    /// The words of the unpacked state holding the group's atoms, with their masks.
+    segments: Vec<(usize, u64)>,
+    /// Bit position in the packed state, and width.
+    pos: usize,
+    width: u32,
+    /// The group's variables, ascending: value `k` is `vars[k - 1]`.
+    vars: Vec<u32>,
+}
+
+/// How one task's states are packed.
+#[derive(Clone, Debug)]
+pub struct Codec {
+    /// Words of an unpacked state (one bit per variable).
+    pub words: usize,
+    /// Words of a packed state.
+    pub packed_words: usize,
+    /// Bits of a packed state.
+    pub packed_bits: usize,
+    runs: Vec<Run>,
+    fields: Vec<Field>,
+}
+
+/// The widest group a field takes; larger groups are split (any subset of a mutex group is
+/// one).
+const MAX_GROUP: usize = 1 << 12;
+
+impl Codec {
+    /// One bit per variable: packing is a copy.
+    pub fn identity(num_vars: usize) -> Codec {
+        Codec::identity_of(num_vars)
+    }
+
+    fn identity_of(num_vars: usize) -> Codec {
+        let words = bits::words_for(num_vars);
+        Codec {
+            words,
+            packed_words: words,
+            packed_bits: num_vars,
+            runs: Vec::new(),
+            fields: Vec::new(),
+        }
+    }
+
+    /// `groups` are disjoint sets of variable indices, each of which no state reachable in
+    /// the task has two of; groups of fewer than two variables are ignored.
+    pub fn new(num_vars: usize, groups: &[Vec<u32>]) -> Codec {
+        let words = bits::words_for(num_vars);
+        let mut in_group = vec![false; num_vars];
+        let mut chunks: Vec<Vec<u32>> = Vec::new();
+        for g in groups.iter().filter(|g| g.len() >= 2) {
+            // Values follow the variables' order, word by word: what `pack` counts.
+            let mut g = g.clone();
+            g.sort_unstable();
+            for c in g.chunks(MAX_GROUP - 1) {
+                if c.len() >= 2 {
+                    chunks.push(c.to_vec());
+                }
+            }
+        }
+        for c in &chunks {
+            for &v in c {
+                in_group[v as usize] = true;
+            }
+        }
+        // Binary variables first, in order, as runs.
+        let mut runs: Vec<Run> = Vec::new();
+        let mut dst = 0usize;
+        for (v, _) in in_group.iter().enumerate().filter(|(_, g)| !**g) {
+            let (sw, ss) = (v / 64, (v % 64) as u32);
+            let (dw, ds) = (dst / 64, (dst % 64) as u32);
+            match runs.last_mut() {
+                Some(r)
+                    if r.src_word == sw
+                        && r.dst_word == dw
+                        && r.src_shift + r.mask.count_ones() == ss
+                        && r.dst_shift + r.mask.count_ones() == ds =>
+                {
+                    r.mask = (r.mask << 1) | 1;
+                }
+                _ => runs.push(Run {
+                    src_word: sw,
+                    src_shift: ss,
+                    dst_word: dw,
+                    dst_shift: ds,
+                    mask: 1,
+                }),
+            }
+            dst += 1;
+        }
+        let mut fields = Vec::new();
+        for c in chunks {
+            let width = usize::BITS - c.len().leading_zeros();
+            let mut segments: Vec<(usize, u64)> = Vec::new();
+            for &v in &c {
+                let (w, b) = (v as usize / 64, v % 64);
+                match segments.iter_mut().find(|s| s.0 == w) {
+                    Some(s) => s.1 |= 1 << b,
+                    None => segments.push((w, 1 << b)),
+                }
+            }
+            fields.push(Field {
+                segments,
+                pos: dst,
+                width,
+                vars: c,
+            });
+            dst += width as usize;
+        }
+        Codec {
+            words,
+            packed_words: bits::words_for(dst),
+            packed_bits: dst,
+            runs,
+            fields,
+        }
+    }
+
+    /// The packing a search from `init` (sorted atom ids) uses: the groups of `groups` that
+    /// hold there ([`MutexGroups::partition`]), over the table's variables; a plain copy when
+    /// packing would not save a word (a copy is faster and stores as much).
+    pub fn for_init(table: &FluentTable, groups: &MutexGroups, init: &[AtomId]) -> Codec {
+        let c = Codec::finite_domain(table, groups, init);
+        if c.packed_words == c.words {
+            Codec::identity(table.num_vars())
+        } else {
+            c
+        }
+    }
+
+    /// The finite-domain packing from `init`, whether or not it saves a word.
+    pub fn finite_domain(table: &FluentTable, groups: &MutexGroups, init: &[AtomId]) -> Codec {
+        let vars: Vec<Vec<u32>> = groups
+            .partition(init)
+            .into_iter()
+            .map(|g| {
+                g.into_iter()
+                    .filter_map(|a| table.var_of[a as usize])
+                    .collect()
+            })
+            .collect();
+        Codec::new(table.num_vars(), &vars)
+    }
+
+    /// Whether packing is a plain copy.
+    pub fn is_identity(&self) -> bool {
+        self.fields.is_empty()
+    }
+
+    /// Finite-domain variables (groups) in the packing.
+    pub fn groups(&self) -> usize {
+        self.fields.len()
+    }
+
+    pub fn pack(&self, state: &[u64], out: &mut [u64]) {
+        if self.is_identity() {
+            out.copy_from_slice(state);
+            return;
+        }
+        out.fill(0);
+        for r in &self.runs {
+            out[r.dst_word] |= ((state[r.src_word] >> r.src_shift) & r.mask) << r.dst_shift;
+        }
+        for f in &self.fields {
+            // Value = 1 + the rank of the group's true atom among the group's bits.
+            let mut value = 0u64;
+            let mut below = 0u32;
+            for &(w, m) in &f.segments {
+                let x = state[w] & m;
+                if x != 0 {
+                    let low = x & x.wrapping_neg();
+                    value = (below + (m & (low - 1)).count_ones() + 1) as u64;
+                    break;
+                }
+                below += m.count_ones();
+            }
+            write_bits(out, f.pos, f.width, value);
+        }
+    }
+
+    pub fn unpack(&self, packed: &[u64], out: &mut [u64]) {
+        if self.is_identity() {
+            out.copy_from_slice(packed);
+            return;
+        }
+        out.fill(0);
+        for r in &self.runs {
+            out[r.src_word] |= ((packed[r.dst_word] >> r.dst_shift) & r.mask) << r.src_shift;
+        }
+        for f in &self.fields {
+            let value = read_bits(packed, f.pos, f.width) as usize;
+            if value > 0 {
+                bits::set(out, f.vars[value - 1] as usize);
+            }
+        }
+    }
+
+    /// Whether `state` has at most one atom of each group: the states [`Codec::pack`]
+    /// keeps intact.
+    pub fn respects(&self, state: &[u64]) -> bool {
+        self.fields.iter().all(|f| {
+            f.segments
+                .iter()
+                .map(|&(w, m)| (state[w] & m).count_ones())
+                .sum::<u32>()
+                <= 1
+        })
+    }
+}
+
+fn write_bits(out: &mut [u64], pos: usize, width: u32, value: u64) {
+    let (w, b) = (pos / 64, (pos % 64) as u32);
+    out[w] |= value << b;
+    if b + width > 64 {
+        out[w + 1] |= value >> (64 - b);
+    }
+}
+
+fn read_bits(packed: &[u64], pos: usize, width: u32) -> u64 {
+    let (w, b) = (pos / 64, (pos % 64) as u32);
+    let mask = (1u64 << width) - 1;
+    let mut v = packed[w] >> b;
+    if b + width > 64 {
+        v |= packed[w + 1] << (64 - b);
+    }
+    v & mask
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Packing then unpacking gives back every state that respects the groups, over layouts
+    /// where groups and runs cross word boundaries on both sides; the packed width is what
+    /// the groups need.
+    #[test]
+    fn unpack_inverts_pack() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        for vars in [3usize, 64, 65, 130, 300] {
+            // Random disjoint groups of 2..40 variables.
+            let mut order: Vec<u32> = (0..vars as u32).collect();
+            for i in (1..order.len()).rev() {
+                order.swap(i, (next() % (i as u64 + 1)) as usize);
+            }
+            let mut groups = Vec::new();
+            let mut rest = &order[..];
+            while rest.len() > 2 && next() % 3 != 0 {
+                let n = 2 + (next() % 39) as usize;
+                let (g, r) = rest.split_at(n.min(rest.len()));
+                groups.push(g.to_vec());
+                rest = r;
+            }
+            let codec = Codec::new(vars, &groups);
+            let binary = vars - groups.iter().map(Vec::len).sum::<usize>();
+            let need: usize = groups
+                .iter()
+                .map(|g| (usize::BITS - g.len().leading_zeros()) as usize)
+                .sum();
+            assert_eq!(codec.packed_bits, binary + need);
+            let (mut packed, mut back) = (vec![0; codec.packed_words], vec![0; codec.words]);
+            for _ in 0..500 {
+                let mut s = vec![0u64; codec.words];
+                for g in &groups {
+                    let k = next() as usize % (g.len() + 1);
+                    if k < g.len() {
+                        bits::set(&mut s, g[k] as usize);
+                    }
+                }
+                for &v in rest {
+                    if next() % 2 == 0 {
+                        bits::set(&mut s, v as usize);
+                    }
+                }
+                assert!(codec.respects(&s));
+                codec.pack(&s, &mut packed);
+                codec.unpack(&packed, &mut back);
+                assert_eq!(back, s, "{vars} variables, groups {groups:?}");
+            }
+        }
+    }
+}

@@ -1,0 +1,404 @@
+//! The state store: packed states kept once each, in insertion order.
+//!
+//! States live in an arena of fixed-size chunks (no doubling, so no buffer twice the size
+//! it needs and no copy of the old one while the new one fills), and an open-addressing
+//! table finds them: linear probing over a 32-bit id and a one-byte tag (7 bits of the hash the
+//! home slot does not use)
+//! per slot, so that a probe reads the arena only when the tags match. The table grows by
+//! half at 7/8 load. A state of one packed word then costs 8 bytes in the arena and 5.7 to
+//! 8.6 in the table.
+
+use super::codec::Codec;
+use std::sync::Arc;
+
+/// States per arena chunk once chunks stop doubling (the first is 1,024 states).
+const CHUNK_STATES_LOG: u32 = 16;
+const FIRST_CHUNK_LOG: u32 = 10;
+/// The table grows when more than 3/4 of its slots hold states.
+const MAX_LOAD: (usize, usize) = (3, 4);
+const LANES: usize = 12;
+
+/// Twelve slots in one cache line: a tag per slot (0 if empty, else `0x80 |` the hash's low
+/// 7 bits; the home slot comes from its high bits), then the ids.
+#[derive(Clone, Copy)]
+#[repr(C, align(64))]
+struct Group {
+    tags: [u8; LANES],
+    ids: [u32; LANES],
+}
+
+const EMPTY_GROUP: Group = Group {
+    tags: [0; LANES],
+    ids: [0; LANES],
+};
+
+pub struct StateStore {
+    codec: Arc<Codec>,
+    /// Words per packed state.
+    words: usize,
+    chunks: Vec<Vec<u64>>,
+    len: usize,
+    table: Vec<Group>,
+    /// Slots in the table (12 per group).
+    slots: usize,
+    /// Scratch for packing the state being inserted, and a batch's packed states and hashes.
+    scratch: Vec<u64>,
+    batch: Vec<u64>,
+    hashes: Vec<u64>,
+}
+
+/// Asks the CPU to start loading `group`'s cache line (a hint: no effect on what runs).
+#[inline]
+fn prefetch(group: &Group) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        // SAFETY: a prefetch never faults and reads nothing the program sees; the pointer
+        // comes from a reference.
+        unsafe { _mm_prefetch((group as *const Group).cast::<i8>(), _MM_HINT_T0) };
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = group;
+}
+
+impl StateStore {
+    pub fn new(codec: Arc<Codec>) -> Self {
+        let words = codec.packed_words;
+        StateStore {
+            codec,
+            words,
+            chunks: Vec::new(),
+            len: 0,
+            table: Vec::new(),
+            slots: 0,
+            scratch: vec![0; words],
+            batch: Vec::new(),
+            hashes: Vec::new(),
+        }
+    }
+
+    pub fn codec(&self) -> &Codec {
+        &self.codec
+    }
+
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// `(chunk, first state id in it, its capacity in states)` for chunk `c`: chunks double
+    /// from 1,024 states up to 65,536, then stay at that size.
+    fn chunk_span(c: usize) -> (usize, usize) {
+        let doubling = (CHUNK_STATES_LOG - FIRST_CHUNK_LOG + 1) as usize;
+        if c < doubling {
+            let start = ((1usize << c) - 1) << FIRST_CHUNK_LOG;
+            (start, 1 << (FIRST_CHUNK_LOG as usize + c))
+        } else {
+            let first_fixed = ((1usize << doubling) - 1) << FIRST_CHUNK_LOG;
+            (
+                first_fixed + ((c - doubling) << CHUNK_STATES_LOG),
+                1 << CHUNK_STATES_LOG,
+            )
+        }
+    }
+
+    /// The chunk holding state `id`, and the state's index in it.
+    #[inline]
+    fn locate(id: usize) -> (usize, usize) {
+        let doubling = (CHUNK_STATES_LOG - FIRST_CHUNK_LOG + 1) as usize;
+        let first_fixed = ((1usize << doubling) - 1) << FIRST_CHUNK_LOG;
+        if id < first_fixed {
+            let c = ((id >> FIRST_CHUNK_LOG) + 1).ilog2() as usize;
+            (c, id - Self::chunk_span(c).0)
+        } else {
+            let rest = id - first_fixed;
+            (
+                doubling + (rest >> CHUNK_STATES_LOG),
+                rest & ((1 << CHUNK_STATES_LOG) - 1),
+            )
+        }
+    }
+
+    /// The packed words of state `id`.
+    #[inline]
+    pub fn packed(&self, id: u32) -> &[u64] {
+        let (c, i) = Self::locate(id as usize);
+        &self.chunks[c][i * self.words..(i + 1) * self.words]
+    }
+
+    /// State `id`, unpacked into `out` (one bit per variable).
+    #[inline]
+    pub fn get_into(&self, id: u32, out: &mut [u64]) {
+        self.codec.unpack(self.packed(id), out);
+    }
+
+    /// State `id`, unpacked.
+    pub fn get(&self, id: u32) -> Vec<u64> {
+        let mut out = vec![0; self.codec.words];
+        self.get_into(id, &mut out);
+        out
+    }
+
+    #[inline]
+    fn hash(words: &[u64]) -> u64 {
+        let mut h = 0x243f_6a88_85a3_08d3u64;
+        for &w in words {
+            h = (h ^ w).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+            h ^= h >> 29;
+        }
+        h ^= h >> 32;
+        h = h.wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        h ^ (h >> 31)
+    }
+
+    /// The slot where a probe for hash `h` starts, in a table of `slots` slots.
+    #[inline]
+    fn home(h: u64, slots: usize) -> usize {
+        ((h as u128 * slots as u128) >> 64) as usize
+    }
+
+    #[inline]
+    fn tag(h: u64) -> u8 {
+        0x80 | (h & 0x7f) as u8
+    }
+
+    /// Whether state `id` is `packed`. States are a word or two: an inline loop beats a call
+    /// to `memcmp`.
+    #[inline]
+    fn is(&self, id: u32, packed: &[u64]) -> bool {
+        let stored = self.packed(id);
+        (0..self.words).all(|i| stored[i] == packed[i])
+    }
+
+    /// The slot holding `packed`, or the empty slot where it would go.
+    #[inline]
+    fn probe(&self, packed: &[u64], h: u64) -> (usize, bool) {
+        let tag = Self::tag(h);
+        let start = Self::home(h, self.slots);
+        let (mut g, mut lane) = (start / LANES, start % LANES);
+        loop {
+            let group = &self.table[g];
+            while lane < LANES {
+                let t = group.tags[lane];
+                if t == 0 {
+                    return (g * LANES + lane, false);
+                }
+                if t == tag && self.is(group.ids[lane], packed) {
+                    return (g * LANES + lane, true);
+                }
+                lane += 1;
+            }
+            lane = 0;
+            g += 1;
+            if g == self.table.len() {
+                g = 0;
+            }
+        }
+    }
+
+    fn table_full(&self) -> bool {
+        (self.len + 1) * MAX_LOAD.1 > self.slots * MAX_LOAD.0
+    }
+
+    /// Groups of the next table.
+    fn next_groups(&self) -> usize {
+        (self.table.len() + self.table.len() / 2).max(8)
+    }
+
+    fn grow_table(&mut self) {
+        let groups = self.next_groups();
+        let slots = groups * LANES;
+        let mut table = vec![EMPTY_GROUP; groups];
+        for id in 0..self.len as u32 {
+            let h = Self::hash(self.packed(id));
+            let mut i = Self::home(h, slots);
+            while table[i / LANES].tags[i % LANES] != 0 {
+                i = if i + 1 == slots { 0 } else { i + 1 };
+            }
+            table[i / LANES].tags[i % LANES] = Self::tag(h);
+            table[i / LANES].ids[i % LANES] = id;
+        }
+        self.table = table;
+        self.slots = slots;
+    }
+
+    /// The id of `state` (unpacked), and whether it is new.
+    pub fn insert(&mut self, state: &[u64]) -> (u32, bool) {
+        let mut scratch = std::mem::take(&mut self.scratch);
+        self.codec.pack(state, &mut scratch);
+        let out = self.insert_packed(&scratch);
+        self.scratch = scratch;
+        out
+    }
+
+    fn insert_packed(&mut self, packed: &[u64]) -> (u32, bool) {
+        if self.table_full() {
+            self.grow_table();
+        }
+        self.insert_hashed(packed, Self::hash(packed))
+    }
+
+    /// [`StateStore::insert_packed`] with the hash known and the table known to have room.
+    fn insert_hashed(&mut self, packed: &[u64], h: u64) -> (u32, bool) {
+        let (slot, found) = self.probe(packed, h);
+        if found {
+            return (self.table[slot / LANES].ids[slot % LANES], false);
+        }
+        let id = self.len;
+        let (c, _) = Self::locate(id);
+        if c == self.chunks.len() {
+            let (_, cap) = Self::chunk_span(c);
+            self.chunks.push(Vec::with_capacity(cap * self.words));
+        }
+        self.chunks[c].extend_from_slice(packed);
+        self.table[slot / LANES].tags[slot % LANES] = Self::tag(h);
+        self.table[slot / LANES].ids[slot % LANES] = id as u32;
+        self.len += 1;
+        (id as u32, true)
+    }
+
+    /// Inserts the `n` unpacked states laid end to end in `states`, in order, writing each
+    /// one's id and whether it is new to `out`: the same as `n` calls of
+    /// [`StateStore::insert`], but every state is packed and hashed first and its table slot
+    /// prefetched, so that the cache misses of the probes overlap.
+    pub fn insert_batch(&mut self, states: &[u64], out: &mut Vec<(u32, bool)>) {
+        let uw = self.codec.words;
+        let n = states.len() / uw.max(1);
+        out.clear();
+        while (self.len + n + 1) * MAX_LOAD.1 > self.slots * MAX_LOAD.0 {
+            self.grow_table();
+        }
+        let mut packed = std::mem::take(&mut self.batch);
+        packed.resize(n * self.words, 0);
+        let mut hashes = std::mem::take(&mut self.hashes);
+        hashes.clear();
+        for (i, st) in states.chunks_exact(uw).enumerate() {
+            let p = &mut packed[i * self.words..(i + 1) * self.words];
+            self.codec.pack(st, p);
+            let h = Self::hash(p);
+            hashes.push(h);
+            prefetch(&self.table[Self::home(h, self.slots) / LANES]);
+        }
+        for (i, &h) in hashes.iter().enumerate() {
+            out.push(self.insert_hashed(&packed[i * self.words..(i + 1) * self.words], h));
+        }
+        self.batch = packed;
+        self.hashes = hashes;
+    }
+
+    /// The id of `state` (unpacked), if stored.
+    pub fn find(&self, state: &[u64]) -> Option<u32> {
+        if self.table.is_empty() {
+            return None;
+        }
+        let mut packed = vec![0; self.words];
+        self.codec.pack(state, &mut packed);
+        let (slot, found) = self.probe(&packed, Self::hash(&packed));
+        found.then(|| self.table[slot / LANES].ids[slot % LANES])
+    }
+
+    /// The bytes the next insert of a new state allocates (0 when chunk and table have
+    /// room). While the table grows, the old one is live too.
+    pub fn growth_bytes(&self) -> usize {
+        let (c, _) = Self::locate(self.len);
+        let chunk = if c == self.chunks.len() {
+            Self::chunk_span(c).1 * self.words * 8
+        } else {
+            0
+        };
+        let table = if self.table_full() {
+            self.next_groups() * std::mem::size_of::<Group>()
+        } else {
+            0
+        };
+        chunk + table
+    }
+
+    /// The bytes inserting `n` new states allocates at most: the arena's next chunks and the
+    /// table's growth (the old table is live while the new one fills).
+    pub fn growth_bytes_for(&self, n: usize) -> usize {
+        let (last, _) = Self::locate(self.len + n);
+        let chunks: usize = (self.chunks.len()..=last)
+            .map(|c| Self::chunk_span(c).1 * self.words * 8)
+            .sum();
+        let mut groups = self.table.len();
+        let mut table = 0;
+        while (self.len + n + 1) * MAX_LOAD.1 > groups * LANES * MAX_LOAD.0 {
+            groups = (groups + groups / 2).max(8);
+            table = table.max(groups * std::mem::size_of::<Group>());
+        }
+        chunks + table
+    }
+
+    /// The bytes the store holds: the arena's chunks and the table's slots and tags.
+    pub fn bytes(&self) -> usize {
+        let arena: usize = self.chunks.iter().map(|c| c.capacity() * 8).sum();
+        arena + self.table.capacity() * std::mem::size_of::<Group>()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Chunks tile the ids without gaps or overlaps, through the doubling ones and past them.
+    #[test]
+    fn chunks_tile_the_ids() {
+        let mut expect = (0usize, 0usize);
+        for id in 0..600_000usize {
+            let (c, i) = StateStore::locate(id);
+            let (start, cap) = StateStore::chunk_span(c);
+            assert_eq!(start + i, id);
+            assert!(i < cap);
+            if i == 0 && id > 0 {
+                assert_eq!(c, expect.0 + 1, "id {id}");
+            }
+            expect = (c, i);
+        }
+    }
+
+    /// Inserting random states in two encodings: ids are handed out in first-insertion order,
+    /// duplicates are found, and `find` and `get` agree with a plain map.
+    #[test]
+    fn insert_and_find_match_a_map() {
+        let mut seed = 0x1234_5678_9abc_def1u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        let groups = vec![vec![0u32, 1, 2, 3, 4], vec![70, 71, 72]];
+        for codec in [Codec::identity(100), Codec::new(100, &groups)] {
+            let codec = Arc::new(codec);
+            let mut store = StateStore::new(codec.clone());
+            let mut seen: std::collections::HashMap<Vec<u64>, u32> = Default::default();
+            for _ in 0..20_000 {
+                let mut s = vec![0u64; 2];
+                for g in &groups {
+                    let k = next() as usize % (g.len() + 1);
+                    if k < g.len() {
+                        crate::engine::bits::set(&mut s, g[k] as usize);
+                    }
+                }
+                // A few free bits, so that states repeat.
+                for v in [10usize, 20, 64, 90] {
+                    if next() % 2 == 0 {
+                        crate::engine::bits::set(&mut s, v);
+                    }
+                }
+                let fresh = seen.len() as u32;
+                let want = *seen.entry(s.clone()).or_insert(fresh);
+                let (id, new) = store.insert(&s);
+                assert_eq!((id, new), (want, want == fresh));
+                assert_eq!(store.find(&s), Some(id));
+                assert_eq!(store.get(id), s);
+            }
+            assert_eq!(store.len(), seen.len());
+            assert_eq!(store.find(&[1 << 50, 0]), None);
+        }
+    }
+}

@@ -1,0 +1,240 @@
+//! Mutex groups of the grounded pair: sets of atoms of which no reachable state holds two.
+//!
+//! A group is found in two halves, because designs change initial states but not actions:
+//!
+//! 1. *Balance*, checked here once for the pair: every action of either model that may add
+//!    an atom of the group adds at most one, and only when it requires an atom of the group
+//!    that it deletes (or the one it adds). From a state with at most one atom of the group,
+//!    no action then reaches a state with two. Taking actions away (a design may) keeps this.
+//! 2. *The initial state*: it holds at most one atom of the group. Checked per initial state
+//!    ([`MutexGroups::partition`]), so a candidate that adds `(at pkg pos2)` while
+//!    `(at pkg pos1)` stays true loses that group for that design only (SPEC §8).
+//!
+//! Candidates come from the atoms' structure, as the lifted invariants of Fast Downward's
+//! translator do (Helmert 2009): the atoms of one predicate that agree on every argument but
+//! one (`(at truck1 ?l)`), extended by an atom an unbalanced action requires and deletes, or
+//! by a base group holding it (`(in pkg1 ?t)` joins `(at pkg1 ?l)` because `unload` adds the
+//! one and deletes the other; `(holding b1)` joins `(on b1 ?x)` because `stack` does). The
+//! check, not the guess, is what makes a group valid.
+
+use super::{AtomId, FluentTable, GroundAction, GroundModel};
+use std::collections::{BTreeSet, HashMap};
+
+/// Balanced groups of the pair's state variables (atoms some action changes).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct MutexGroups {
+    /// Each group's atoms, sorted; groups sorted largest first, then by their atoms. Groups
+    /// overlap: an atom may be in several.
+    pub groups: Vec<Vec<AtomId>>,
+}
+
+/// How many extensions a candidate may go through, and how many candidate checks in all: a
+/// bound on the synthesis's time on tasks with many atoms.
+const MAX_EXTENSIONS: usize = 3;
+const MAX_CHECKS: usize = 200_000;
+
+/// One way an action may add an atom: the atoms it surely holds first (its precondition,
+/// plus the condition of a conditional effect) and those it deletes along with the add.
+struct Adder<'a> {
+    sure: Vec<&'a [AtomId]>,
+    dels: Vec<&'a [AtomId]>,
+}
+
+impl MutexGroups {
+    /// The balanced groups of both models' actions.
+    pub fn find(table: &FluentTable, models: &[GroundModel; 2]) -> MutexGroups {
+        let actions: Vec<&GroundAction> = models.iter().flat_map(|m| &m.actions).collect();
+        let mut adders: HashMap<AtomId, Vec<usize>> = HashMap::new();
+        for (i, a) in actions.iter().enumerate() {
+            let added = a.add.iter().chain(a.cond.iter().flat_map(|c| &c.add));
+            for &g in added.collect::<BTreeSet<_>>() {
+                adders.entry(g).or_default().push(i);
+            }
+        }
+        // Base candidates: a predicate's atoms with every argument but one fixed.
+        let mut base: HashMap<(u32, usize, Vec<u32>), Vec<AtomId>> = HashMap::new();
+        for &atom in &table.atom_of_var {
+            let ga = &table.atoms[atom as usize];
+            for c in 0..ga.args.len() {
+                let mut key = ga.args.clone();
+                key.remove(c);
+                base.entry((ga.predicate, c, key)).or_default().push(atom);
+            }
+        }
+        let mut of_atom: HashMap<AtomId, Vec<usize>> = HashMap::new();
+        let mut bases: Vec<Vec<AtomId>> = base.into_values().filter(|g| g.len() > 1).collect();
+        for g in &mut bases {
+            g.sort_unstable();
+        }
+        bases.sort();
+        for (i, g) in bases.iter().enumerate() {
+            for &a in g {
+                of_atom.entry(a).or_default().push(i);
+            }
+        }
+        let mut checks = 0usize;
+        let mut found: BTreeSet<Vec<AtomId>> = BTreeSet::new();
+        let mut tried: BTreeSet<Vec<AtomId>> = BTreeSet::new();
+        let mut queue: Vec<(Vec<AtomId>, usize)> = bases.iter().map(|g| (g.clone(), 0)).collect();
+        queue.reverse();
+        while let Some((g, depth)) = queue.pop() {
+            if checks >= MAX_CHECKS || !tried.insert(g.clone()) {
+                continue;
+            }
+            checks += 1;
+            match check(&g, &actions, &adders) {
+                Verdict::Balanced => {
+                    found.insert(g);
+                }
+                Verdict::Broken => {}
+                Verdict::Unbalanced(a) if depth < MAX_EXTENSIONS => {
+                    // Try each group of an atom the action requires and deletes.
+                    let act = actions[a];
+                    // Try the atom itself, and each base group holding it.
+                    for d in act.pre_pos.iter().filter(|d| act.del.contains(d)) {
+                        if table.var_of[*d as usize].is_none() {
+                            continue;
+                        }
+                        let with = std::iter::once(std::slice::from_ref(d)).chain(
+                            of_atom
+                                .get(d)
+                                .into_iter()
+                                .flatten()
+                                .map(|&b| bases[b].as_slice()),
+                        );
+                        for extra in with {
+                            let mut ext: Vec<AtomId> = g.iter().chain(extra).copied().collect();
+                            ext.sort_unstable();
+                            ext.dedup();
+                            queue.push((ext, depth + 1));
+                        }
+                    }
+                }
+                Verdict::Unbalanced(_) => {}
+            }
+        }
+        // A group inside a larger one adds nothing.
+        let mut groups: Vec<Vec<AtomId>> = found.into_iter().collect();
+        groups.sort_by(|a, b| b.len().cmp(&a.len()).then_with(|| a.cmp(b)));
+        let mut kept: Vec<Vec<AtomId>> = Vec::new();
+        for g in groups {
+            if !kept.iter().any(|k| is_subset(&g, k)) {
+                kept.push(g);
+            }
+        }
+        MutexGroups { groups: kept }
+    }
+
+    /// A partition of some state variables into groups that hold from `init` (sorted atom
+    /// ids): largest groups first, each keeping the atoms no earlier group took, as Fast
+    /// Downward's translator covers the atoms. Groups left with fewer than two atoms are
+    /// dropped; their atoms stay binary.
+    pub fn partition(&self, init: &[AtomId]) -> Vec<Vec<AtomId>> {
+        let valid: Vec<&Vec<AtomId>> = self
+            .groups
+            .iter()
+            .filter(|g| g.iter().filter(|a| init.binary_search(a).is_ok()).count() <= 1)
+            .collect();
+        // Lazy greedy: a group's count of free atoms only falls, so a popped entry whose
+        // count is still right is the largest.
+        let mut heap: std::collections::BinaryHeap<(usize, std::cmp::Reverse<usize>)> = valid
+            .iter()
+            .enumerate()
+            .map(|(i, g)| (g.len(), std::cmp::Reverse(i)))
+            .collect();
+        let mut taken = BTreeSet::new();
+        let mut out = Vec::new();
+        while let Some((count, std::cmp::Reverse(i))) = heap.pop() {
+            let free: Vec<AtomId> = valid[i]
+                .iter()
+                .copied()
+                .filter(|a| !taken.contains(a))
+                .collect();
+            if free.len() < 2 {
+                continue;
+            }
+            if free.len() < count {
+                heap.push((free.len(), std::cmp::Reverse(i)));
+                continue;
+            }
+            taken.extend(free.iter().copied());
+            out.push(free);
+        }
+        out
+    }
+
+    /// Whether `group` holds in every initial state a design can produce: the most atoms of
+    /// it a design can make true is the original atoms plus every candidate's adds (adds win
+    /// over removes), so at most one of those means the group holds for all designs.
+    pub fn holds_for_all(group: &[AtomId], init: &[AtomId], adds: &[AtomId]) -> bool {
+        group
+            .iter()
+            .filter(|a| init.binary_search(a).is_ok() || adds.contains(a))
+            .count()
+            <= 1
+    }
+}
+
+fn is_subset(small: &[AtomId], big: &[AtomId]) -> bool {
+    small.iter().all(|a| big.binary_search(a).is_ok())
+}
+
+enum Verdict {
+    Balanced,
+    /// An action adds two atoms of the group: no extension repairs that.
+    Broken,
+    /// This action (an index) may add an atom of the group without deleting one it requires.
+    Unbalanced(usize),
+}
+
+fn check(g: &[AtomId], actions: &[&GroundAction], adders: &HashMap<AtomId, Vec<usize>>) -> Verdict {
+    let mut seen = BTreeSet::new();
+    for a in g {
+        for &i in adders.get(a).into_iter().flatten() {
+            if !seen.insert(i) {
+                continue;
+            }
+            let act = actions[i];
+            let in_g = |x: &AtomId| g.binary_search(x).is_ok();
+            let mut added: Vec<AtomId> = act
+                .add
+                .iter()
+                .chain(act.cond.iter().flat_map(|c| &c.add))
+                .copied()
+                .filter(in_g)
+                .collect();
+            added.sort_unstable();
+            added.dedup();
+            if added.len() > 1 {
+                return Verdict::Broken;
+            }
+            let Some(&added) = added.first() else {
+                continue;
+            };
+            // Every way the action adds it must be balanced on its own.
+            let mut ways = Vec::new();
+            if act.add.contains(&added) {
+                ways.push(Adder {
+                    sure: vec![&act.pre_pos],
+                    dels: vec![&act.del],
+                });
+            }
+            for c in act.cond.iter().filter(|c| c.add.contains(&added)) {
+                ways.push(Adder {
+                    sure: vec![&act.pre_pos, &c.pos],
+                    dels: vec![&act.del, &c.del],
+                });
+            }
+            let balanced = |w: &Adder| {
+                w.sure
+                    .iter()
+                    .flat_map(|s| s.iter())
+                    .any(|x| *x == added || (in_g(x) && w.dels.iter().any(|d| d.contains(x))))
+            };
+            if !ways.iter().all(balanced) {
+                return Verdict::Unbalanced(i);
+            }
+        }
+    }
+    Verdict::Balanced
+}

@@ -1,0 +1,247 @@
+//! The finite-domain encoding against the per-atom reference (SPEC §8): same bounds,
+//! witnesses (states and plans), final-state and stored-state counts, and cheapest designs, on
+//! random pairs built to have mutex groups and candidates that break them, and on the samples.
+
+use crate::common::{self, Mem, Rng};
+use gsd::design::{self, SearchConfig};
+use gsd::engine::{Encoding, Engine, ExplicitEngine, Limits};
+use gsd::ground::Side;
+use gsd::ground::mutex::MutexGroups;
+use gsd::pair::{Design, Pair};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// A robot that walks between locations, picks up and drops objects (one at a time), and may
+/// push an object along (moving itself when `(p0)` holds, a conditional effect); groups:
+/// each object's place (`at`/`held`), the robot's place, the hand. Variants break them: a
+/// `spawn` action that adds an `at` without deleting, a human `pick` that ignores the hand.
+/// Candidates add a second place, remove the only one, fill or free the hand.
+fn mover_pair(rng: &mut Rng) -> Mem {
+    let objs: Vec<String> = (1..=1 + rng.below(2)).map(|i| format!("o{i}")).collect();
+    let locs: Vec<String> = (1..=2 + rng.below(2)).map(|i| format!("l{i}")).collect();
+    let pick = |hand: bool| {
+        format!(
+            "(:action pick :parameters (?o - obj ?l - loc) :precondition (and (at ?o ?l) (robot-at ?l){}) :effect (and (not (at ?o ?l)) (held ?o) (not (handfree))))",
+            if hand { " (handfree)" } else { "" }
+        )
+    };
+    let mut robot = vec![
+        "(:action go :parameters (?a ?b - loc) :precondition (robot-at ?a) :effect (and (not (robot-at ?a)) (robot-at ?b)))".to_string(),
+        pick(true),
+        "(:action drop :parameters (?o - obj ?l - loc) :precondition (and (held ?o) (robot-at ?l)) :effect (and (at ?o ?l) (not (held ?o)) (handfree)))".to_string(),
+    ];
+    if rng.chance(50) {
+        robot.push(format!(
+            "(:action push :parameters (?o - obj ?a ?b - loc) :precondition (and (at ?o ?a) (robot-at ?a){}) :effect (and (not (at ?o ?a)) (at ?o ?b) (when (p0) (and (not (robot-at ?a)) (robot-at ?b)))))",
+            if rng.chance(50) { " (not (at ?o ?b))" } else { "" }
+        ));
+    }
+    if rng.chance(40) {
+        robot.push("(:action flip :parameters () :precondition (not (p0)) :effect (p0))".into());
+    }
+    if rng.chance(15) {
+        robot.push(
+            "(:action spawn :parameters (?o - obj ?l - loc) :precondition (p1) :effect (at ?o ?l))"
+                .into(),
+        );
+    }
+    let human: Option<Vec<String>> = rng.chance(50).then(|| {
+        let mut h = robot.clone();
+        match rng.below(3) {
+            0 => h[1] = pick(false),
+            1 => {
+                h.remove(2);
+            }
+            _ => h.push(
+                "(:action unflip :parameters () :precondition (p0) :effect (not (p0)))".into(),
+            ),
+        }
+        h
+    });
+    let domain = |acts: &[String]| {
+        format!(
+            "(define (domain mover) (:requirements :strips :typing :negative-preconditions :conditional-effects)\n(:types obj loc)\n(:predicates (at ?o - obj ?l - loc) (held ?o - obj) (handfree) (robot-at ?l - loc) (p0) (p1))\n{})\n",
+            acts.join("\n")
+        )
+    };
+    let pick_one = |rng: &mut Rng, v: &[String]| v[rng.below(v.len())].clone();
+    let init = |rng: &mut Rng| {
+        let mut s = vec![format!("(robot-at {})", pick_one(rng, &locs))];
+        if rng.chance(10) {
+            s.push(format!("(robot-at {})", pick_one(rng, &locs)));
+        }
+        let mut hand = true;
+        for o in &objs {
+            if hand && rng.chance(20) {
+                s.push(format!("(held {o})"));
+                hand = false;
+            } else {
+                s.push(format!("(at {o} {})", pick_one(rng, &locs)));
+            }
+        }
+        if hand {
+            s.push("(handfree)".into());
+        }
+        if rng.chance(30) {
+            s.push("(p0)".into());
+        }
+        if rng.chance(30) {
+            s.push("(p1)".into());
+        }
+        s.sort();
+        s.dedup();
+        s
+    };
+    let r_init = init(rng);
+    let h_init = if rng.chance(40) {
+        r_init.clone()
+    } else {
+        init(rng)
+    };
+    let goal_atoms: Vec<String> = (0..1 + rng.below(2))
+        .map(|_| match rng.below(4) {
+            0 => format!("(robot-at {})", pick_one(rng, &locs)),
+            1 => format!("(held {})", pick_one(rng, &objs)),
+            2 => "(not (handfree))".to_string(),
+            _ => format!("(at {} {})", pick_one(rng, &objs), pick_one(rng, &locs)),
+        })
+        .collect();
+    let goal = format!("(and {})", goal_atoms.join(" "));
+    let mut manifest = String::from(
+        "name = \"mover\"\n[robot]\ndomain = \"d.pddl\"\nproblem = \"r.pddl\"\n[human]\nproblem = \"h.pddl\"\n",
+    );
+    if human.is_some() {
+        manifest.push_str("domain = \"hd.pddl\"\n");
+    }
+    for m in 0..1 + rng.below(4) {
+        let o = pick_one(rng, &objs);
+        let l = pick_one(rng, &locs);
+        let (add, remove) = match rng.below(6) {
+            0 => (format!("\"(at {o} {l})\""), String::new()),
+            1 => (String::new(), format!("\"(at {o} {l})\"")),
+            2 => (format!("\"(robot-at {l})\""), String::new()),
+            3 => (String::new(), format!("\"(robot-at {l})\"")),
+            4 => (format!("\"(held {o})\""), String::new()),
+            _ => (String::new(), "\"(handfree)\"".to_string()),
+        };
+        let target = ["both", "robot", "human"][rng.below(3)];
+        let cost = [0, 1, 1, 2][rng.below(4)];
+        manifest.push_str(&format!(
+            "[[modification]]\nname = \"m{m}\"\ncost = {cost}\nadd = [{add}]\nremove = [{remove}]\ntarget = \"{target}\"\n"
+        ));
+    }
+    let problem = |init: &[String]| {
+        format!(
+            "(define (problem p) (:domain mover)\n(:objects {} - obj {} - loc)\n(:init {})\n(:goal {goal}))\n",
+            objs.join(" "),
+            locs.join(" "),
+            init.join(" ")
+        )
+    };
+    let dir = PathBuf::from("/mem/random");
+    let mut files = HashMap::new();
+    files.insert(dir.join("pair.toml"), manifest);
+    files.insert(dir.join("d.pddl"), domain(&robot));
+    if let Some(h) = &human {
+        files.insert(dir.join("hd.pddl"), domain(h));
+    }
+    files.insert(dir.join("r.pddl"), problem(&r_init));
+    files.insert(dir.join("h.pddl"), problem(&h_init));
+    Mem(files)
+}
+
+fn engine(pair: &Arc<Pair>, encoding: Encoding) -> ExplicitEngine {
+    ExplicitEngine::new(
+        pair.clone(),
+        Limits {
+            encoding,
+            ..Limits::default()
+        },
+    )
+}
+
+/// Every subset of the candidates.
+fn all_designs(pair: &Pair) -> Vec<Design> {
+    let n = pair.modifications.len() as u32;
+    (0..1u32 << n)
+        .map(|m| Design::new((0..n).filter(|i| m >> i & 1 == 1).collect()))
+        .collect()
+}
+
+/// What the three encodings must agree on, for every design of `pair`: the whole of
+/// `bounds` (values, witness states and plans, final-state and stored-state counts) and the
+/// cheapest designs. Returns (designs whose search packed at least one group, designs whose
+/// initial state breaks a group that holds from the model's own).
+fn compare(pair: Pair, what: &str) -> (usize, usize) {
+    let pair = Arc::new(pair);
+    let atoms = engine(&pair, Encoding::Atoms);
+    let packed = engine(&pair, Encoding::Packed);
+    let fdr = engine(&pair, Encoding::FiniteDomain);
+    let g = &pair.grounding;
+    let groups = MutexGroups::find(&g.table, &g.models);
+    let (mut used, mut broken) = (0, 0);
+    for d in all_designs(&pair) {
+        let want = atoms.bounds(&d).expect("small");
+        assert_eq!(
+            packed.bounds(&d).expect("small"),
+            want,
+            "{what}, design {d:?}"
+        );
+        assert_eq!(fdr.bounds(&d).expect("small"), want, "{what}, design {d:?}");
+        for side in Side::BOTH {
+            let init = pair.initial_state(side, &d);
+            used += usize::from(!groups.partition(&init).is_empty());
+            let own = pair.model_init(side);
+            broken += usize::from(groups.groups.iter().any(|gr| {
+                let count = |s: &[u32]| gr.iter().filter(|a| s.binary_search(a).is_ok()).count();
+                count(own) <= 1 && count(&init) >= 2
+            }));
+        }
+    }
+    let cfg = SearchConfig::default();
+    let want = design::search(&atoms, &cfg, &mut |_| {}).map(|r| r.outcome);
+    let got = design::search(&packed, &cfg, &mut |_| {}).map(|r| r.outcome);
+    assert_eq!(got, want, "{what}: cheapest designs");
+    (used, broken)
+}
+
+#[test]
+fn finite_domain_states_give_the_per_atom_answers_on_random_pairs_that_break_groups() {
+    let (mut cases, mut used, mut broken) = (0, 0, 0);
+    common::for_random_cases(500, |rng| {
+        let mem = mover_pair(rng);
+        let pair = common::load_random(&mem);
+        let (u, b) = compare(pair, &format!("{:?}", mem.0));
+        cases += 1;
+        used += usize::from(u > 0);
+        broken += usize::from(b > 0);
+    });
+    println!("{cases} pairs; groups packed in {used}; a candidate broke a group in {broken}");
+    // The generator is built for both; a change that lost them would make this test weak.
+    assert!(
+        used * 10 >= cases * 8,
+        "groups packed in only {used} of {cases}"
+    );
+    assert!(
+        broken * 10 >= cases * 3,
+        "groups broken in only {broken} of {cases}"
+    );
+}
+
+#[test]
+fn finite_domain_states_give_the_per_atom_answers_on_every_sample() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("samples");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).expect("samples") {
+        let path = entry.expect("entry").path();
+        if !path.join("pair.toml").is_file() {
+            continue;
+        }
+        let pair = gsd::pair::load_manifest(&path.join("pair.toml"), &gsd::pair::Disk)
+            .expect("sample loads");
+        compare(pair, &path.display().to_string());
+        n += 1;
+    }
+    assert!(n >= 5, "{n} samples");
+}
