@@ -11,6 +11,7 @@
 //! order whatever the encoding.
 
 use super::bits;
+use super::task::MaskAction;
 use crate::ground::mutex::MutexGroups;
 use crate::ground::{AtomId, FluentTable};
 
@@ -37,6 +38,17 @@ struct Field {
     vars: Vec<u32>,
 }
 
+/// One word's share of a field, for packing: the group's bits in word `src_word` of the
+/// unpacked state, and the value of its lowest bit (`base`; the others follow in order).
+#[derive(Clone, Copy, Debug)]
+struct Segment {
+    src_word: u32,
+    dst_word: u32,
+    dst_shift: u32,
+    base: u32,
+    mask: u64,
+}
+
 /// How one task's states are packed.
 #[derive(Clone, Debug)]
 pub struct Codec {
@@ -48,6 +60,39 @@ pub struct Codec {
     pub packed_bits: usize,
     runs: Vec<Run>,
     fields: Vec<Field>,
+    /// The fields' segments, flat: what `pack` walks.
+    segments: Vec<Segment>,
+    /// Where each variable lives in a packed state.
+    place: Vec<Place>,
+}
+
+/// A variable's place in a packed state.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Place {
+    /// One bit, at this position.
+    Bit(u32),
+    /// This value of this field.
+    Field(u32, u32),
+}
+
+/// Actions applied to packed states directly: `(s & !clear) | set` per packed word, for each
+/// action whose effect on every field is known from its precondition (no conditional
+/// effects; a deleted atom of a group is the group's value by the precondition, or the action
+/// adds another). The other actions are applied unpacked and packed again.
+#[derive(Clone, Debug, Default)]
+pub struct PackedActions {
+    words: usize,
+    /// Per action, `clear` then `set`, `words` each; empty for an action not applied packed.
+    masks: Vec<Vec<u64>>,
+}
+
+impl PackedActions {
+    /// `clear` and `set` of action `i`, if it is applied packed.
+    #[inline]
+    pub fn get(&self, i: usize) -> Option<(&[u64], &[u64])> {
+        let m = &self.masks[i];
+        (!m.is_empty()).then(|| m.split_at(self.words))
+    }
 }
 
 /// The widest group a field takes; larger groups are split (any subset of a mutex group is
@@ -68,6 +113,8 @@ impl Codec {
             packed_bits: num_vars,
             runs: Vec::new(),
             fields: Vec::new(),
+            segments: Vec::new(),
+            place: (0..num_vars as u32).map(Place::Bit).collect(),
         }
     }
 
@@ -94,8 +141,10 @@ impl Codec {
         }
         // Binary variables first, in order, as runs.
         let mut runs: Vec<Run> = Vec::new();
+        let mut place = vec![Place::Bit(0); num_vars];
         let mut dst = 0usize;
         for (v, _) in in_group.iter().enumerate().filter(|(_, g)| !**g) {
+            place[v] = Place::Bit(dst as u32);
             let (sw, ss) = (v / 64, (v % 64) as u32);
             let (dw, ds) = (dst / 64, (dst % 64) as u32);
             match runs.last_mut() {
@@ -118,8 +167,13 @@ impl Codec {
             dst += 1;
         }
         let mut fields = Vec::new();
+        let mut flat = Vec::new();
         for c in chunks {
             let width = usize::BITS - c.len().leading_zeros();
+            // A field never crosses a word of the packed state: one shift writes it.
+            if dst % 64 + width as usize > 64 {
+                dst = dst.next_multiple_of(64);
+            }
             let mut segments: Vec<(usize, u64)> = Vec::new();
             for &v in &c {
                 let (w, b) = (v as usize / 64, v % 64);
@@ -127,6 +181,20 @@ impl Codec {
                     Some(s) => s.1 |= 1 << b,
                     None => segments.push((w, 1 << b)),
                 }
+            }
+            let mut base = 1;
+            for &(w, m) in &segments {
+                flat.push(Segment {
+                    src_word: w as u32,
+                    dst_word: (dst / 64) as u32,
+                    dst_shift: (dst % 64) as u32,
+                    base,
+                    mask: m,
+                });
+                base += m.count_ones();
+            }
+            for (k, &v) in c.iter().enumerate() {
+                place[v as usize] = Place::Field(fields.len() as u32, k as u32 + 1);
             }
             fields.push(Field {
                 segments,
@@ -142,7 +210,72 @@ impl Codec {
             packed_bits: dst,
             runs,
             fields,
+            segments: flat,
+            place,
         }
+    }
+
+    /// The packed form of `actions` ([`PackedActions`]).
+    pub fn packed_actions(&self, actions: &[MaskAction]) -> PackedActions {
+        PackedActions {
+            words: self.packed_words,
+            masks: actions.iter().map(|a| self.packed_masks(a)).collect(),
+        }
+    }
+
+    fn packed_masks(&self, a: &MaskAction) -> Vec<u64> {
+        if !a.cond.is_empty() {
+            return Vec::new();
+        }
+        let w = self.packed_words;
+        let (mut clear, mut set) = (vec![0u64; w], vec![0u64; w]);
+        let field_mask = |f: &Field| ((1u64 << f.width) - 1) << (f.pos % 64);
+        // Per field: the value the precondition fixes, the value added, whether one deleted.
+        let n = self.fields.len();
+        let (mut known, mut added, mut deleted) = (vec![0u32; n], vec![0u32; n], vec![false; n]);
+        for v in bits::ones(&a.pre_pos) {
+            if let Place::Field(f, k) = self.place[v] {
+                known[f as usize] = k;
+            }
+        }
+        for v in bits::ones(&a.del) {
+            match self.place[v] {
+                Place::Bit(b) => bits::set(&mut clear, b as usize),
+                Place::Field(f, k) => {
+                    let f = f as usize;
+                    if known[f] == 0 {
+                        // Deleting what may or may not be the value: not a mask.
+                        deleted[f] = true;
+                    } else if known[f] == k {
+                        deleted[f] = true;
+                        known[f] = u32::MAX;
+                    }
+                }
+            }
+        }
+        for v in bits::ones(&a.add) {
+            match self.place[v] {
+                Place::Bit(b) => {
+                    bits::set(&mut clear, b as usize);
+                    bits::set(&mut set, b as usize);
+                }
+                Place::Field(f, k) => added[f as usize] = k,
+            }
+        }
+        for (i, f) in self.fields.iter().enumerate() {
+            let word = f.pos / 64;
+            if added[i] != 0 {
+                clear[word] |= field_mask(f);
+                set[word] |= (added[i] as u64) << (f.pos % 64);
+            } else if deleted[i] {
+                if known[i] != u32::MAX {
+                    return Vec::new();
+                }
+                clear[word] |= field_mask(f);
+            }
+        }
+        clear.extend_from_slice(&set);
+        clear
     }
 
     /// The packing a search from `init` (sorted atom ids) uses: the groups of `groups` that
@@ -190,20 +323,14 @@ impl Codec {
         for r in &self.runs {
             out[r.dst_word] |= ((state[r.src_word] >> r.src_shift) & r.mask) << r.dst_shift;
         }
-        for f in &self.fields {
-            // Value = 1 + the rank of the group's true atom among the group's bits.
-            let mut value = 0u64;
-            let mut below = 0u32;
-            for &(w, m) in &f.segments {
-                let x = state[w] & m;
-                if x != 0 {
-                    let low = x & x.wrapping_neg();
-                    value = (below + (m & (low - 1)).count_ones() + 1) as u64;
-                    break;
-                }
-                below += m.count_ones();
-            }
-            write_bits(out, f.pos, f.width, value);
+        // A group's value is 1 + the rank of its true atom among its bits; each segment
+        // adds its share (at most one is not 0), without a branch.
+        for g in &self.segments {
+            let x = state[g.src_word as usize] & g.mask;
+            let low = x & x.wrapping_neg();
+            let rank = (g.mask & low.wrapping_sub(1)).count_ones() + g.base;
+            let value = if x == 0 { 0 } else { rank as u64 };
+            out[g.dst_word as usize] |= value << g.dst_shift;
         }
     }
 
@@ -237,22 +364,9 @@ impl Codec {
     }
 }
 
-fn write_bits(out: &mut [u64], pos: usize, width: u32, value: u64) {
-    let (w, b) = (pos / 64, (pos % 64) as u32);
-    out[w] |= value << b;
-    if b + width > 64 {
-        out[w + 1] |= value >> (64 - b);
-    }
-}
-
+/// The `width` bits at `pos` (never across a word: see [`Codec::new`]).
 fn read_bits(packed: &[u64], pos: usize, width: u32) -> u64 {
-    let (w, b) = (pos / 64, (pos % 64) as u32);
-    let mask = (1u64 << width) - 1;
-    let mut v = packed[w] >> b;
-    if b + width > 64 {
-        v |= packed[w + 1] << (64 - b);
-    }
-    v & mask
+    (packed[pos / 64] >> (pos % 64)) & ((1u64 << width) - 1)
 }
 
 #[cfg(test)]
@@ -291,7 +405,9 @@ mod tests {
                 .iter()
                 .map(|g| (usize::BITS - g.len().leading_zeros()) as usize)
                 .sum();
-            assert_eq!(codec.packed_bits, binary + need);
+            // Fields do not cross words, which may leave a few bits of each word unused.
+            assert!(codec.packed_bits >= binary + need);
+            assert!(codec.packed_bits <= binary + need + 12 * codec.packed_words);
             let (mut packed, mut back) = (vec![0; codec.packed_words], vec![0; codec.words]);
             for _ in 0..500 {
                 let mut s = vec![0u64; codec.words];

@@ -148,6 +148,8 @@ impl Reach {
             }));
         }
         let mut cur = vec![0u64; task.words];
+        let mut next = vec![0u64; task.words];
+        let mut packed_cur = vec![0u64; task.codec.packed_words];
         let mut succ: Vec<u64> = Vec::new();
         let mut ids = Vec::new();
         let mut applicable = Vec::new();
@@ -167,12 +169,32 @@ impl Reach {
                 }
             }
             task.applicable_actions(&cur, &mut applicable);
-            succ.resize(applicable.len() * task.words, 0);
+            // Successors packed: from the packed state by masks where the action allows,
+            // else applied unpacked and packed.
+            let pw = task.codec.packed_words;
+            packed_cur.copy_from_slice(store.packed(i as u32));
+            succ.resize(applicable.len() * pw, 0);
             for (k, &ai) in applicable.iter().enumerate() {
-                let a = &task.actions[ai as usize];
-                let next = &mut succ[k * task.words..(k + 1) * task.words];
-                StateTask::apply(a, &cur, next);
-                debug_assert!(task.codec.respects(next), "a mutex group broken");
+                let out = &mut succ[k * pw..(k + 1) * pw];
+                match task.packed.get(ai as usize) {
+                    Some((clear, set)) => {
+                        for j in 0..pw {
+                            out[j] = (packed_cur[j] & !clear[j]) | set[j];
+                        }
+                    }
+                    None => {
+                        StateTask::apply(&task.actions[ai as usize], &cur, &mut next);
+                        debug_assert!(task.codec.respects(&next), "a mutex group broken");
+                        task.codec.pack(&next, out);
+                    }
+                }
+                #[cfg(debug_assertions)]
+                {
+                    StateTask::apply(&task.actions[ai as usize], &cur, &mut next);
+                    let mut check = vec![0u64; pw];
+                    task.codec.pack(&next, &mut check);
+                    debug_assert_eq!(out, &check[..], "packed successor");
+                }
             }
             let growth = store.growth_bytes_for(applicable.len())
                 + parent
@@ -181,7 +203,7 @@ impl Reach {
             if growth > 0 {
                 budget.reserve(growth, store.len())?;
             }
-            store.insert_batch(&succ, &mut ids);
+            store.insert_packed_batch(&succ, &mut ids);
             for (&ai, &(_, new)) in applicable.iter().zip(&ids) {
                 if new && let Some(p) = &mut parent {
                     p.push((i as u32, task.actions[ai as usize].index));

@@ -41,9 +41,8 @@ pub struct StateStore {
     table: Vec<Group>,
     /// Slots in the table (12 per group).
     slots: usize,
-    /// Scratch for packing the state being inserted, and a batch's packed states and hashes.
+    /// Scratch for packing the state being inserted, and a batch's hashes.
     scratch: Vec<u64>,
-    batch: Vec<u64>,
     hashes: Vec<u64>,
 }
 
@@ -72,7 +71,6 @@ impl StateStore {
             table: Vec::new(),
             slots: 0,
             scratch: vec![0; words],
-            batch: Vec::new(),
             hashes: Vec::new(),
         }
     }
@@ -260,32 +258,26 @@ impl StateStore {
         (id as u32, true)
     }
 
-    /// Inserts the `n` unpacked states laid end to end in `states`, in order, writing each
-    /// one's id and whether it is new to `out`: the same as `n` calls of
-    /// [`StateStore::insert`], but every state is packed and hashed first and its table slot
-    /// prefetched, so that the cache misses of the probes overlap.
-    pub fn insert_batch(&mut self, states: &[u64], out: &mut Vec<(u32, bool)>) {
-        let uw = self.codec.words;
-        let n = states.len() / uw.max(1);
+    /// Inserts the `n` packed states laid end to end in `packed`, in order, writing each
+    /// one's id and whether it is new to `out`: the same as inserting them one by one, but
+    /// every state is hashed first and its table slot prefetched, so that the cache misses of
+    /// the probes overlap.
+    pub fn insert_packed_batch(&mut self, packed: &[u64], out: &mut Vec<(u32, bool)>) {
+        let n = packed.len() / self.words;
         out.clear();
         while (self.len + n + 1) * MAX_LOAD.1 > self.slots * MAX_LOAD.0 {
             self.grow_table();
         }
-        let mut packed = std::mem::take(&mut self.batch);
-        packed.resize(n * self.words, 0);
         let mut hashes = std::mem::take(&mut self.hashes);
         hashes.clear();
-        for (i, st) in states.chunks_exact(uw).enumerate() {
-            let p = &mut packed[i * self.words..(i + 1) * self.words];
-            self.codec.pack(st, p);
+        for p in packed.chunks_exact(self.words) {
             let h = Self::hash(p);
             hashes.push(h);
             prefetch(&self.table[Self::home(h, self.slots) / LANES]);
         }
-        for (i, &h) in hashes.iter().enumerate() {
-            out.push(self.insert_hashed(&packed[i * self.words..(i + 1) * self.words], h));
+        for (p, &h) in packed.chunks_exact(self.words).zip(&hashes) {
+            out.push(self.insert_hashed(p, h));
         }
-        self.batch = packed;
         self.hashes = hashes;
     }
 

@@ -2,7 +2,7 @@
 //! bit masks over the state variables. This is the successor generator's input.
 
 use super::bits::{self, words_for};
-use super::codec::Codec;
+use super::codec::{Codec, PackedActions};
 use super::successors::SuccessorGenerator;
 use crate::ground::{AtomId, FluentTable, GroundModel};
 use std::sync::Arc;
@@ -41,6 +41,8 @@ pub struct StateTask {
     /// How searches store this task's states (one bit per variable unless
     /// [`StateTask::with_codec`] says otherwise).
     pub codec: Arc<Codec>,
+    /// The actions over packed states, where they can be applied there.
+    pub packed: PackedActions,
 }
 
 impl StateTask {
@@ -141,20 +143,23 @@ impl StateTask {
             .copied()
             .filter(|&a| table.is_static[a as usize])
             .collect();
+        let codec = Codec::identity(table.num_vars());
         StateTask {
             words,
             init: init_mask,
             successors: SuccessorGenerator::new(table.num_vars(), &actions),
+            packed: codec.packed_actions(&actions),
             actions,
             goal,
             static_true,
-            codec: Arc::new(Codec::identity(table.num_vars())),
+            codec: Arc::new(codec),
         }
     }
 
     /// The same task, its states stored through `codec` (which must keep every state
     /// reachable from `init` intact: built from mutex groups that hold there).
     pub fn with_codec(mut self, codec: Codec) -> StateTask {
+        self.packed = codec.packed_actions(&self.actions);
         self.codec = Arc::new(codec);
         self
     }
@@ -166,6 +171,7 @@ impl StateTask {
             self.actions
                 .retain(|a| disabled.binary_search(&a.index).is_err());
             self.successors = SuccessorGenerator::new(num_vars, &self.actions);
+            self.packed = self.codec.packed_actions(&self.actions);
         }
         self
     }
