@@ -331,6 +331,12 @@ pub fn paper_check_cost(n: usize) -> Result<u64, Diagnostic> {
 
 /// The compilations need one conjunctive goal (the flips check it as a precondition).
 fn check_goal(pair: &Pair) -> Result<(), Diagnostic> {
+    if pair.grounding.models.iter().any(|m| !m.axioms.is_empty()) {
+        return Err(Diagnostic::plain(
+            "the compilations are written without derived predicates, and this pair has `:derived` rules",
+        )
+        .help("`gsd bounds` and `gsd design --method auto` (or naive) handle them"));
+    }
     let goal = &pair.grounding.model(crate::ground::Side::Robot).goal;
     let p = &pair.problems[0];
     match goal.disjuncts.len() {

@@ -62,7 +62,7 @@ pub fn uniform_cost(
         task.applicable_actions(&cur, &mut applicable);
         for &ai in &applicable {
             let a = &task.actions[ai as usize];
-            StateTask::apply(a, &cur, &mut next);
+            task.successor(a, &cur, &mut next);
             let ng = g.saturating_add(a.cost);
             if ng > bound {
                 continue;

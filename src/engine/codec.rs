@@ -87,6 +87,14 @@ pub struct PackedActions {
 }
 
 impl PackedActions {
+    /// No action applied packed.
+    pub fn none(actions: usize, words: usize) -> PackedActions {
+        PackedActions {
+            words,
+            masks: vec![Vec::new(); actions],
+        }
+    }
+
     /// `clear` and `set` of action `i`, if it is applied packed.
     #[inline]
     pub fn get(&self, i: usize) -> Option<(&[u64], &[u64])> {

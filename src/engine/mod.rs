@@ -435,7 +435,7 @@ const CACHE_STATE_BUDGET: usize = 20_000_000;
 impl ExplicitEngine {
     pub fn new(pair: Arc<Pair>, limits: Limits) -> Self {
         let [r, h] = &pair.grounding.models;
-        let same_model = r.actions == h.actions && r.goal == h.goal;
+        let same_model = r.actions == h.actions && r.axioms == h.axioms && r.goal == h.goal;
         ExplicitEngine {
             pair,
             limits,

@@ -183,14 +183,14 @@ impl Reach {
                         }
                     }
                     None => {
-                        StateTask::apply(&task.actions[ai as usize], &cur, &mut next);
+                        task.successor(&task.actions[ai as usize], &cur, &mut next);
                         debug_assert!(task.codec.respects(&next), "a mutex group broken");
                         task.codec.pack(&next, out);
                     }
                 }
                 #[cfg(debug_assertions)]
                 {
-                    StateTask::apply(&task.actions[ai as usize], &cur, &mut next);
+                    task.successor(&task.actions[ai as usize], &cur, &mut next);
                     let mut check = vec![0u64; pw];
                     task.codec.pack(&next, &mut check);
                     debug_assert_eq!(out, &check[..], "packed successor");
@@ -300,7 +300,7 @@ impl Reach {
         let d = self.layers.partition_point(|&s| s <= id) - 1;
         let (lo, hi) = (self.layers[d - 1], self.layers[d]);
         let target = self.store.get(id);
-        let first = if task.actions.iter().all(|a| a.cond.is_empty()) {
+        let first = if task.axioms.is_empty() && task.actions.iter().all(|a| a.cond.is_empty()) {
             self.regress(task, &target, lo..hi)
         } else {
             None
@@ -318,7 +318,7 @@ impl Reach {
             task.applicable_actions(&cur, &mut applicable);
             for &ai in &applicable {
                 let a = &task.actions[ai as usize];
-                StateTask::apply(a, &cur, &mut next);
+                task.successor(a, &cur, &mut next);
                 if next == target {
                     return (p, a.index);
                 }

@@ -36,7 +36,9 @@ pub const BDD_NODE_BYTES: usize = 24;
 /// Whether every action of the model is plain STRIPS (no conditional effects) and the
 /// variables fit the BDD library's 16-bit variable ids.
 pub fn supports(table: &FluentTable, model: &GroundModel) -> bool {
-    table.num_vars() < u16::MAX as usize && model.actions.iter().all(|a| a.cond.is_empty())
+    table.num_vars() < u16::MAX as usize
+        && model.axioms.is_empty()
+        && model.actions.iter().all(|a| a.cond.is_empty())
 }
 
 fn bits_of(words: &[u64], nvars: usize) -> impl Iterator<Item = (usize, bool)> + '_ {

@@ -27,6 +27,15 @@ pub struct MaskAction {
     pub cond: Vec<MaskEffect>,
 }
 
+/// A derived-predicate rule over the state variables: `head` holds where `pos` hold and
+/// `neg` do not.
+#[derive(Clone, Debug)]
+pub struct MaskAxiom {
+    pub head: u32,
+    pub pos: Vec<u64>,
+    pub neg: Vec<u64>,
+}
+
 /// One model from one initial state, over the state variables (the non-static atoms).
 #[derive(Clone, Debug)]
 pub struct StateTask {
@@ -43,6 +52,12 @@ pub struct StateTask {
     pub codec: Arc<Codec>,
     /// The actions over packed states, where they can be applied there.
     pub packed: PackedActions,
+    /// Derived-predicate rules, by stratum ([`StateTask::close`]); empty for most tasks.
+    pub axioms: Vec<MaskAxiom>,
+    /// Where each stratum's rules start in `axioms`, then `axioms.len()`.
+    pub strata: Vec<usize>,
+    /// The derived atoms' bits.
+    pub derived: Vec<u64>,
 }
 
 impl StateTask {
@@ -131,24 +146,58 @@ impl StateTask {
                 cond,
             });
         }
+        let mut axioms: Vec<(u32, MaskAxiom)> = model
+            .axioms
+            .iter()
+            .filter_map(|x| {
+                let head = table.var_of[x.head as usize]?;
+                let (pos, neg) = split(&x.pos, &x.neg)?;
+                Some((x.stratum, MaskAxiom { head, pos, neg }))
+            })
+            .collect();
+        axioms.sort_by_key(|(s, _)| *s);
+        let mut strata = Vec::new();
+        for (i, (s, _)) in axioms.iter().enumerate() {
+            if i == 0 || axioms[i - 1].0 != *s {
+                strata.push(i);
+            }
+        }
+        strata.push(axioms.len());
+        let axioms: Vec<MaskAxiom> = axioms.into_iter().map(|(_, a)| a).collect();
+        let derived = bits::from_indices(
+            words,
+            model
+                .axioms
+                .iter()
+                .filter_map(|x| table.var_of[x.head as usize].map(|v| v as usize)),
+        );
         let goal = model
             .goal
             .disjuncts
             .iter()
             .filter_map(|(p, n)| split(p, n))
             .collect();
-        let init_mask = mask(init);
+        let mut init_mask = mask(init);
         let static_true = init
             .iter()
             .copied()
             .filter(|&a| table.is_static[a as usize])
             .collect();
         let codec = Codec::identity(table.num_vars());
+        close(&axioms, &strata, &derived, &mut init_mask);
+        let packed = if axioms.is_empty() {
+            codec.packed_actions(&actions)
+        } else {
+            PackedActions::none(actions.len(), codec.packed_words)
+        };
         StateTask {
             words,
             init: init_mask,
             successors: SuccessorGenerator::new(table.num_vars(), &actions),
-            packed: codec.packed_actions(&actions),
+            packed,
+            axioms,
+            strata,
+            derived,
             actions,
             goal,
             static_true,
@@ -159,7 +208,7 @@ impl StateTask {
     /// The same task, its states stored through `codec` (which must keep every state
     /// reachable from `init` intact: built from mutex groups that hold there).
     pub fn with_codec(mut self, codec: Codec) -> StateTask {
-        self.packed = codec.packed_actions(&self.actions);
+        self.packed = self.packed_actions(&codec);
         self.codec = Arc::new(codec);
         self
     }
@@ -171,9 +220,29 @@ impl StateTask {
             self.actions
                 .retain(|a| disabled.binary_search(&a.index).is_err());
             self.successors = SuccessorGenerator::new(num_vars, &self.actions);
-            self.packed = self.codec.packed_actions(&self.actions);
+            self.packed = self.packed_actions(&self.codec.clone());
         }
         self
+    }
+
+    /// Successors computed on packed states need the action to say everything that changes:
+    /// derived atoms change through their rules, so a task with rules packs nothing.
+    fn packed_actions(&self, codec: &Codec) -> PackedActions {
+        if self.axioms.is_empty() {
+            codec.packed_actions(&self.actions)
+        } else {
+            PackedActions::none(self.actions.len(), codec.packed_words)
+        }
+    }
+
+    /// The state `a` leads to from `s`: [`StateTask::apply`], then the derived atoms
+    /// recomputed from the others.
+    #[inline]
+    pub fn successor(&self, a: &MaskAction, s: &[u64], out: &mut [u64]) {
+        StateTask::apply(a, s, out);
+        if !self.axioms.is_empty() {
+            close(&self.axioms, &self.strata, &self.derived, out);
+        }
     }
 
     /// Indices into `self.actions` of the actions applicable in `s`, ascending.
@@ -239,6 +308,9 @@ impl StateTask {
                     }
                 }
             }
+            for x in self.axioms.iter().filter(|x| covers(&before, &x.pos)) {
+                bits::set(&mut have, x.head as usize);
+            }
             if have == before {
                 break;
             }
@@ -253,5 +325,36 @@ impl StateTask {
                 .zip(n)
                 .all(|((w, p), n)| w & p == *p && w & n == 0)
         })
+    }
+}
+
+/// Set `s`'s derived atoms from its other atoms: every derived atom false, then each stratum's
+/// rules applied until none adds an atom (negated derived atoms are of lower strata, already
+/// final).
+pub fn close(axioms: &[MaskAxiom], strata: &[usize], derived: &[u64], s: &mut [u64]) {
+    if axioms.is_empty() {
+        return;
+    }
+    for (w, d) in s.iter_mut().zip(derived) {
+        *w &= !d;
+    }
+    for k in strata.windows(2) {
+        loop {
+            let mut changed = false;
+            for x in &axioms[k[0]..k[1]] {
+                if !bits::get(s, x.head as usize)
+                    && s.iter()
+                        .zip(&x.pos)
+                        .zip(&x.neg)
+                        .all(|((w, p), n)| w & p == *p && w & n == 0)
+                {
+                    bits::set(s, x.head as usize);
+                    changed = true;
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
     }
 }

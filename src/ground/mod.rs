@@ -66,17 +66,37 @@ struct Schema<'a> {
     variants: Vec<Variant>,
     action: &'a crate::pddl::Action,
     source: Arc<Source>,
+    /// A `:derived` rule, grounded as an action that adds its head.
+    axiom: bool,
+}
+
+/// A `:derived` rule as the action the grounder instantiates: its parameters, its body as
+/// the precondition, its head as the one effect.
+fn rule_action(r: &crate::pddl::Derived) -> crate::pddl::Action {
+    use crate::pddl::{Action, AtomExpr, Effect, Term};
+    Action {
+        name: r.predicate.clone(),
+        params: r.params.clone(),
+        precondition: Some(r.body.clone()),
+        effect: Some(Effect::Add(AtomExpr {
+            predicate: r.predicate.clone(),
+            args: r.params.iter().map(|p| Term::Var(p.name.clone())).collect(),
+            span: r.span,
+        })),
+        span: r.span,
+    }
 }
 
 fn lift_schemas<'a>(
     u: &Universe,
     side: Side,
-    d: &'a Domain,
+    d: &Domain,
+    actions: impl Iterator<Item = (&'a crate::pddl::Action, bool)>,
     errs: &mut Diagnostics,
 ) -> Vec<Schema<'a>> {
     let conv = Converter::new(u, d.source.clone());
     let mut out = Vec::new();
-    for a in &d.actions {
+    for (a, axiom) in actions {
         let mut scope = Scope::new(&a.params, u, true);
         let disjuncts = match &a.precondition {
             None => Some(vec![Vec::new()]),
@@ -131,6 +151,7 @@ fn lift_schemas<'a>(
             variants,
             action: a,
             source: d.source.clone(),
+            axiom,
         });
     }
     out
@@ -207,9 +228,40 @@ pub fn ground_within(
             }
         }
     }
+    for (d, p) in &models {
+        let derived: HashSet<&str> = d
+            .derived
+            .iter()
+            .map(|r| r.predicate.name.as_str())
+            .collect();
+        for a in p
+            .init
+            .iter()
+            .filter(|a| derived.contains(a.predicate.name.as_str()))
+        {
+            errs.push(
+                Diagnostic::at(
+                    &p.source,
+                    a.span,
+                    format!(
+                        "the initial state sets `{}`, a derived predicate",
+                        a.predicate.name
+                    ),
+                )
+                .label("derived atoms follow from their rules"),
+            );
+        }
+    }
+    let rules: [Vec<crate::pddl::Action>; 2] =
+        models.map(|(d, _)| d.derived.iter().map(rule_action).collect());
     let mut schemas = Vec::new();
-    for (side, (d, _)) in Side::BOTH.iter().zip(models.iter()) {
-        schemas.extend(lift_schemas(u, *side, d, &mut errs));
+    for ((side, (d, _)), rules) in Side::BOTH.iter().zip(models.iter()).zip(&rules) {
+        let actions = d
+            .actions
+            .iter()
+            .map(|a| (a, false))
+            .chain(rules.iter().map(|a| (a, true)));
+        schemas.extend(lift_schemas(u, *side, d, actions, &mut errs));
     }
     // Goals, each in DNF over ground atoms.
     let mut goals: [Vec<Vec<(GroundAtom, bool)>>; 2] = Default::default();
@@ -344,6 +396,7 @@ pub fn ground_within(
                     pre_pos,
                     pre_neg,
                     effs,
+                    axiom: s.axiom,
                 });
             }
         }
@@ -368,14 +421,32 @@ pub fn ground_within(
     for side in 0..2 {
         let mut seen = HashSet::new();
         let mut acts = Vec::new();
+        let mut axioms = Vec::new();
         for r in std::mem::take(&mut raw[side]) {
-            if let Some(a) = r.into_action(&reached, &id)
-                && seen.insert(a.clone())
-            {
+            let axiom = r.axiom;
+            let Some(a) = r.into_action(&reached, &id) else {
+                continue;
+            };
+            if axiom {
+                if let Some(&head) = a.add.first() {
+                    axioms.push(GroundAxiom {
+                        head,
+                        pos: a.pre_pos,
+                        neg: a.pre_neg,
+                        stratum: 0,
+                    });
+                }
+            } else if seen.insert(a.clone()) {
                 acts.push(a);
             }
         }
         acts.sort_by(|a, b| a.name.cmp(&b.name));
+        axioms.sort_by(|a, b| (a.head, &a.pos, &a.neg).cmp(&(b.head, &b.pos, &b.neg)));
+        axioms.dedup();
+        if let Err(d) = stratify(&mut axioms, &table, models[side].0) {
+            errs.push(d);
+            return Err(errs);
+        }
         let mut init: Vec<AtomId> = inits[side].iter().map(&id).collect();
         init.sort_unstable();
         init.dedup();
@@ -393,6 +464,7 @@ pub fn ground_within(
         models_out[side] = GroundModel {
             init,
             actions: acts,
+            axioms,
             goal,
             objects: d.constants.len() + p.objects.len(),
             uses_costs: p.metric_minimize_total_cost,
@@ -630,4 +702,52 @@ fn goal_mismatch(
         show(&r, &h),
         show(&h, &r)
     ))
+}
+
+/// Give each ground axiom its stratum: a derived predicate is evaluated after every derived
+/// predicate its rules use negated (strictly lower stratum) and no earlier than those they use
+/// positively. A cycle through a negation has no stratification: refused, as Fast Downward's
+/// translator refuses it.
+fn stratify(axioms: &mut [GroundAxiom], table: &FluentTable, d: &Domain) -> Result<(), Diagnostic> {
+    let pred = |a: AtomId| table.atoms[a as usize].predicate;
+    let derived: HashSet<u32> = axioms.iter().map(|x| pred(x.head)).collect();
+    let mut stratum: HashMap<u32, usize> = derived.iter().map(|&p| (p, 0)).collect();
+    let rounds = derived.len() + 1;
+    for round in 0..=rounds {
+        let mut changed = false;
+        for x in axioms.iter() {
+            let h = pred(x.head);
+            let mut need = stratum[&h];
+            for &a in &x.pos {
+                if let Some(&s) = stratum.get(&pred(a)) {
+                    need = need.max(s);
+                }
+            }
+            for &a in &x.neg {
+                if let Some(&s) = stratum.get(&pred(a)) {
+                    need = need.max(s + 1);
+                }
+            }
+            if need > stratum[&h] {
+                stratum.insert(h, need);
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+        if round == rounds {
+            let span = d.derived.first().map_or(d.name.span, |r| r.span);
+            return Err(Diagnostic::at(
+                &d.source,
+                span,
+                "the derived predicates depend on each other through a negation: they cannot be stratified",
+            )
+            .label("a rule's body negates a predicate that depends on its head"));
+        }
+    }
+    for x in axioms.iter_mut() {
+        x.stratum = stratum[&pred(x.head)] as u32;
+    }
+    Ok(())
 }

@@ -53,7 +53,12 @@ impl MutexGroups {
         }
         // Base candidates: a predicate's atoms with every argument but one fixed.
         let mut base: HashMap<(u32, usize, Vec<u32>), Vec<AtomId>> = HashMap::new();
-        for &atom in &table.atom_of_var {
+        // Derived atoms change through their rules, which the balance check does not see.
+        let derived: BTreeSet<AtomId> = models
+            .iter()
+            .flat_map(|m| m.axioms.iter().map(|x| x.head))
+            .collect();
+        for &atom in table.atom_of_var.iter().filter(|a| !derived.contains(a)) {
             let ga = &table.atoms[atom as usize];
             for c in 0..ga.args.len() {
                 let mut key = ga.args.clone();
@@ -92,7 +97,7 @@ impl MutexGroups {
                     let act = actions[a];
                     // Try the atom itself, and each base group holding it.
                     for d in act.pre_pos.iter().filter(|d| act.del.contains(d)) {
-                        if table.var_of[*d as usize].is_none() {
+                        if table.var_of[*d as usize].is_none() || derived.contains(d) {
                             continue;
                         }
                         let with = std::iter::once(std::slice::from_ref(d)).chain(

@@ -11,6 +11,8 @@ pub(super) struct RawAction {
     pub pre_pos: Vec<GroundAtom>,
     pub pre_neg: Vec<GroundAtom>,
     pub effs: Vec<EffLit>,
+    /// From a `:derived` rule: its one effect is the head.
+    pub axiom: bool,
 }
 
 impl RawAction {

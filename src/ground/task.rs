@@ -142,6 +142,17 @@ pub struct GroundAction {
     pub cond: Vec<CondEffect>,
 }
 
+/// A ground derived-predicate rule: `head` holds where `pos` hold and `neg` do not (one
+/// disjunct of the rule's body). Rules are evaluated stratum by stratum after every action
+/// (and on the initial state), each stratum to its least fixpoint.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct GroundAxiom {
+    pub head: AtomId,
+    pub pos: Vec<AtomId>,
+    pub neg: Vec<AtomId>,
+    pub stratum: u32,
+}
+
 /// A goal in disjunctive normal form; a plain conjunctive goal has one disjunct.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Goal {
@@ -154,6 +165,8 @@ pub struct GroundModel {
     /// Sorted atom ids of the initial state.
     pub init: Vec<AtomId>,
     pub actions: Vec<GroundAction>,
+    /// Derived-predicate rules, by head; their heads are atoms no action changes.
+    pub axioms: Vec<GroundAxiom>,
     pub goal: Goal,
     pub objects: usize,
     pub uses_costs: bool,

@@ -100,6 +100,18 @@ pub struct Domain {
     pub predicates: Vec<Predicate>,
     pub functions: Vec<Predicate>,
     pub actions: Vec<Action>,
+    /// `(:derived (p ?x ...) φ)` rules, in the order written.
+    pub derived: Vec<Derived>,
+}
+
+/// A derived predicate's rule: `(p ?x ...)` holds in a state where `body` does (stratified
+/// axioms, evaluated after every action as Fast Downward's axiom evaluator does).
+#[derive(Clone, Debug)]
+pub struct Derived {
+    pub predicate: Name,
+    pub params: Vec<Typed>,
+    pub body: Condition,
+    pub span: Span,
 }
 
 #[derive(Clone, Debug)]

@@ -140,6 +140,72 @@ pub(super) fn check_domain(src: &Arc<Source>, d: &Domain, errors: &mut Vec<Diagn
             check_effect(p, e, &preds, &consts, &mut scope);
         }
     }
+    check_derived(p, d, &preds, &consts);
+}
+
+/// A derived predicate is declared, its rule's head has its arity, and no action changes it
+/// (its value follows from the other atoms).
+fn check_derived(
+    p: &mut Checker,
+    d: &Domain,
+    preds: &HashMap<&str, usize>,
+    consts: &HashSet<&str>,
+) {
+    let derived: HashSet<&str> = d
+        .derived
+        .iter()
+        .map(|r| r.predicate.name.as_str())
+        .collect();
+    for r in &d.derived {
+        duplicates(p, "parameter", r.params.iter().map(|t| &t.name));
+        match preds.get(r.predicate.name.as_str()) {
+            None => p.err(
+                r.predicate.span,
+                format!("derived predicate `{}` is not declared", r.predicate.name),
+                "declare it in `:predicates`",
+            ),
+            Some(&n) if n != r.params.len() => p.err(
+                r.predicate.span,
+                format!(
+                    "`{}` takes {n} argument(s), the rule's head has {}",
+                    r.predicate.name,
+                    r.params.len()
+                ),
+                "wrong number of arguments",
+            ),
+            _ => {}
+        }
+        let mut scope: Vec<&str> = r.params.iter().map(|t| t.name.name.as_str()).collect();
+        check_condition(p, &r.body, preds, consts, &mut scope);
+    }
+    for a in &d.actions {
+        let mut changed = Vec::new();
+        if let Some(e) = &a.effect {
+            effect_atoms(e, &mut changed);
+        }
+        for at in changed
+            .into_iter()
+            .filter(|at| derived.contains(at.predicate.name.as_str()))
+        {
+            p.err(
+                at.span,
+                format!(
+                    "`{}` is a derived predicate: no action may change it",
+                    at.predicate.name
+                ),
+                "its value follows from its `:derived` rules",
+            );
+        }
+    }
+}
+
+fn effect_atoms<'d>(e: &'d Effect, out: &mut Vec<&'d AtomExpr>) {
+    match e {
+        Effect::Add(a) | Effect::Delete(a) => out.push(a),
+        Effect::And(es, _) => es.iter().for_each(|e| effect_atoms(e, out)),
+        Effect::Forall(_, e, _) | Effect::When(_, e, _) => effect_atoms(e, out),
+        Effect::IncreaseCost(..) => {}
+    }
 }
 
 fn check_atom(

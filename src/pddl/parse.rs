@@ -18,6 +18,7 @@ pub const SUPPORTED_REQUIREMENTS: &[&str] = &[
     ":conditional-effects",
     ":action-costs",
     ":adl",
+    ":derived-predicates",
 ];
 
 struct Parser<'a> {
@@ -401,6 +402,38 @@ impl<'a> Parser<'a> {
         out
     }
 
+    /// `(:derived (p ?x - t ...) φ)`.
+    fn derived(&mut self, items: &[Sexp], span: Span) -> Option<Derived> {
+        let (Some(head), Some(body)) = (items.get(1), items.get(2)) else {
+            self.err(span, "expected `(:derived (p ?x ...) condition)`", "here");
+            return None;
+        };
+        if let Some(extra) = items.get(3) {
+            self.err(
+                extra.span(),
+                "a `:derived` rule has one head and one condition",
+                "unexpected",
+            );
+        }
+        let Some(l) = head.as_list().filter(|l| !l.is_empty()) else {
+            self.err(
+                head.span(),
+                "expected the derived atom `(p ?x ...)`",
+                "here",
+            );
+            return None;
+        };
+        let predicate = self.name(&l[0], "a predicate name")?;
+        let params = self.typed_list(&l[1..], true);
+        let body = self.condition(body)?;
+        Some(Derived {
+            predicate,
+            params,
+            body,
+            span,
+        })
+    }
+
     fn action(&mut self, items: &[Sexp], span: Span) -> Option<Action> {
         let name = self.name(items.get(1)?, "an action name")?;
         let mut action = Action {
@@ -533,6 +566,7 @@ pub fn parse_domain(src: &Arc<Source>) -> Result<Domain, Diagnostics> {
             predicates: Vec::new(),
             functions: Vec::new(),
             actions: Vec::new(),
+            derived: Vec::new(),
         };
         for sec in &items[2..] {
             let Sexp::List(l, span) = sec else {
@@ -566,7 +600,12 @@ pub fn parse_domain(src: &Arc<Source>) -> Result<Domain, Diagnostics> {
                         d.actions.push(a);
                     }
                 }
-                Some(k @ (":durative-action" | ":derived" | ":process" | ":event")) => {
+                Some(":derived") => {
+                    if let Some(r) = p.derived(l, *span) {
+                        d.derived.push(r);
+                    }
+                }
+                Some(k @ (":durative-action" | ":process" | ":event")) => {
                     let k = k.to_string();
                     p.err(
                         *span,
@@ -576,7 +615,7 @@ pub fn parse_domain(src: &Arc<Source>) -> Result<Domain, Diagnostics> {
                 }
                 Some(other) => {
                     let other = other.to_string();
-                    p.err(*span, format!("unknown domain section `{other}`"), "expected :requirements, :types, :constants, :predicates, :functions or :action");
+                    p.err(*span, format!("unknown domain section `{other}`"), "expected :requirements, :types, :constants, :predicates, :functions, :action or :derived");
                 }
                 None => p.err(*span, "expected a section like `(:predicates ...)`", "here"),
             }

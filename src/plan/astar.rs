@@ -30,7 +30,8 @@ pub struct Found {
 type Entry = (Reverse<u64>, Reverse<u64>, u32);
 
 pub fn astar(task: &StateTask, budget: Budget, which: Heuristic) -> Result<Found, Interrupt> {
-    let mut relaxed = if which == Heuristic::Blind {
+    // The relaxation knows actions, not derived-predicate rules: with rules, A* runs blind.
+    let mut relaxed = if which == Heuristic::Blind || !task.axioms.is_empty() {
         None
     } else {
         budget.reserve(Relaxed::estimate_bytes(task), 0)?;
@@ -72,7 +73,7 @@ pub fn astar(task: &StateTask, budget: Budget, which: Heuristic) -> Result<Found
         task.applicable_actions(&cur, &mut applicable);
         for &ai in &applicable {
             let a = &task.actions[ai as usize];
-            StateTask::apply(a, &cur, &mut next);
+            task.successor(a, &cur, &mut next);
             let ng = g.saturating_add(a.cost);
             // Per new state: the store, four parallel vectors, and an open-list entry.
             let growth = store.growth_bytes()

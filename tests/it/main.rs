@@ -17,6 +17,7 @@ mod action_designs;
 mod benchmarks;
 mod common;
 mod compile_loop;
+mod derived;
 mod design_methods;
 mod differential;
 mod encodings;

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# The IPC collection table of docs/benchmarks.md: for every folder of ../shared/ipc-all, the
+# same problem on both sides, under default limits and a wall-clock limit per command:
+#   scripts/ipc-all.sh [--timeout SECONDS] [BINARY]
+# `read`: `gsd check` exit code (0 read, 2 refused with the reason's first line, 124 timeout).
+# `bounds`: `gsd bounds --json` outcome (answered, limit: which, timeout), states per model
+# (stored, or reached when a limit stopped it), seconds and peak resident MB (GNU time).
+set -euo pipefail
+limit=20
+if [[ ${1:-} == --timeout ]]; then limit=$2; shift 2; fi
+bin=${1:-target/release/gsd}
+all=$(cd "$(dirname "$0")/../../shared/ipc-all" 2>/dev/null && pwd) || { echo "../shared/ipc-all not found" >&2; exit 2; }
+echo "| folder | read | bounds | states | s | peak MB |"
+echo "|---|---|---|---:|---:|---:|"
+for dir in "$all"/*/; do
+  name=$(basename "$dir")
+  prob=$(ls "$dir" | grep -v -e '^domain.pddl$' -e README | head -1)
+  args=(--robot-domain "$dir/domain.pddl" --robot-problem "$dir/$prob" --human-problem "$dir/$prob")
+  err=$(mktemp); out=$(mktemp); tm=$(mktemp)
+  set +e
+  timeout "$limit" "$bin" check "${args[@]}" >/dev/null 2>"$err"
+  code=$?
+  set -e
+  case $code in
+    0) read=ok ;;
+    124) read="timeout (${limit} s)" ;;
+    *) read="refused: $(grep -m1 -o 'error[^:]*: .*' "$err" | cut -c1-90 | tr '|' '/')" ;;
+  esac
+  bounds="–"; states="–"; secs="–"; mb="–"
+  if [[ $code == 0 ]]; then
+    set +e
+    /usr/bin/time -f "%e %M" -o "$tm" timeout "$limit" "$bin" bounds --json "${args[@]}" >"$out" 2>"$err"
+    code=$?
+    set -e
+    read -r secs kb < <(tail -1 "$tm")
+    mb=$((kb / 1024))
+    case $code in
+      0) bounds=answered
+         states=$(python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print(max(d["states"]["human"], d["states"]["robot"]))' "$out") ;;
+      3) bounds="limit: $(grep -m1 -o '[a-z]* limit reached' "$err")"
+         states=$(grep -o '[0-9,]* states stored' "$err" | head -1 | tr -d , | cut -d' ' -f1) ;;
+      124) bounds="timeout (${limit} s)" ;;
+      *) bounds="exit $code: $(head -c 80 "$err" | tr '\n|' ' /')" ;;
+    esac
+  fi
+  printf '| %s | %s | %s | %s | %s | %s |\n' "$name" "$read" "$bounds" "${states:-–}" "$secs" "$mb"
+  rm -f "$err" "$out" "$tm"
+done
