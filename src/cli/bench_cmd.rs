@@ -138,7 +138,7 @@ fn lower_only(pair: &Arc<Pair>, d: &Design) -> Option<Duration> {
 
 fn upper_only(pair: &Arc<Pair>, d: &Design) -> Option<Duration> {
     let e = fresh(pair);
-    let f = pair.grounding.table.len() as u32;
+    let f = pair.grounding.table.num_visible() as u32;
     let (r, t) = time(|| -> Option<()> {
         let h = e.final_states(Side::Human, d).ok()?;
         let r = e.final_states(Side::Robot, d).ok()?;

@@ -258,6 +258,7 @@ fn check(out: &mut dyn Write, args: &PairArgs, as_json: bool) -> Result<(), Fail
             "atoms": g.table.len(),
             "static_atoms": g.table.num_static(),
             "state_variables": g.table.num_vars(),
+            "auxiliary_atoms": g.table.len() - g.table.num_visible(),
             "models": models,
             "modifications": pair.modifications.len(),
             "finite_domain": fdr.json,
@@ -289,6 +290,13 @@ fn check(out: &mut dyn Write, args: &PairArgs, as_json: bool) -> Result<(), Fail
         )?;
     }
     writeln!(out, "modifications {}{origin}", pair.modifications.len())?;
+    let aux = g.table.len() - g.table.num_visible();
+    if aux > 0 {
+        writeln!(
+            out,
+            "auxiliary atoms {aux} (derived atoms for universal conditions, counted above; not atoms of F, never reported)"
+        )?;
+    }
     for line in fdr.lines {
         writeln!(out, "{line}")?;
     }

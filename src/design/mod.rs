@@ -309,7 +309,7 @@ fn qualifies(
         if !cfg.max_lower.allows(lo) {
             return Ok(None);
         }
-        let f = engine.pair().grounding.table.len() as u32;
+        let f = engine.pair().grounding.table.num_visible() as u32;
         let hi = crate::engine::divergence::max_divergence(&h.set, &r.set, f)
             .map_or(0, |e| e.2 as usize);
         return Ok(cfg.max_upper.allows(hi).then_some((lo, hi)));

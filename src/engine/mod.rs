@@ -247,7 +247,7 @@ pub trait Engine: Send + Sync {
     /// Both bounds with witnesses.
     fn bounds(&self, design: &Design) -> Result<Bounds, EngineError> {
         let (h, r) = self.final_states_both(design)?;
-        let fluents = self.pair().grounding.table.len();
+        let fluents = self.pair().grounding.table.num_visible();
         let status = Status::of(!h.is_empty(), !r.is_empty());
         let mut out = Bounds {
             status,
@@ -495,7 +495,11 @@ impl ExplicitEngine {
         let to_full = |w: &[u64], full: &mut Vec<u64>| {
             full.copy_from_slice(&base);
             for v in bits::ones(w) {
-                bits::set(full, g.table.atom_of_var[v] as usize);
+                let atom = g.table.atom_of_var[v] as usize;
+                // The grounder's auxiliary atoms are not atoms of F.
+                if !g.table.hidden[atom] {
+                    bits::set(full, atom);
+                }
             }
         };
         // A plan subset is searched explicitly (the first branch below), whatever the engine.

@@ -5,6 +5,7 @@
 //! delete relaxation, as Fast Downward's translator does). One grounding then serves every
 //! design: a modification only changes initial states.
 
+pub mod axiomatize;
 mod effect;
 mod formula;
 mod join;
@@ -217,6 +218,25 @@ pub fn ground_within(
     extra: &[GroundAtom],
     memory: MemoryLimit,
 ) -> Result<Grounding, Diagnostics> {
+    ground_with(universe, models, extra, memory, false)
+}
+
+/// [`ground`] with every condition compiled by [`axiomatize`], not only those too large in
+/// normal form: what the tests compare against the plain grounding.
+pub fn ground_axiomatizing_all(
+    universe: Universe,
+    models: [(&Domain, &Problem); 2],
+) -> Result<Grounding, Diagnostics> {
+    ground_with(universe, models, &[], MemoryLimit::process_default(), true)
+}
+
+fn ground_with(
+    universe: Universe,
+    models: [(&Domain, &Problem); 2],
+    extra: &[GroundAtom],
+    memory: MemoryLimit,
+    axiomatize_all: bool,
+) -> Result<Grounding, Diagnostics> {
     let u = &universe;
     let mut errs = Diagnostics::default();
     let mut inits: [Vec<GroundAtom>; 2] = Default::default();
@@ -252,6 +272,15 @@ pub fn ground_within(
             );
         }
     }
+    // Conditions too large in normal form get their universal quantifiers compiled to
+    // auxiliary derived predicates ([`axiomatize`]).
+    let mut universe = universe;
+    let mut aux = axiomatize::AuxRules::default();
+    let rewritten: [Option<Domain>; 2] =
+        [0, 1].map(|i| axiomatize_domain(models[i].0, &mut universe, &mut aux, axiomatize_all));
+    let u = &universe;
+    let models: [(&Domain, &Problem); 2] =
+        [0, 1].map(|i| (rewritten[i].as_ref().unwrap_or(models[i].0), models[i].1));
     let rules: [Vec<crate::pddl::Action>; 2] =
         models.map(|(d, _)| d.derived.iter().map(rule_action).collect());
     let mut schemas = Vec::new();
@@ -750,4 +779,95 @@ fn stratify(axioms: &mut [GroundAxiom], table: &FluentTable, d: &Domain) -> Resu
         x.stratum = stratum[&pred(x.head)] as u32;
     }
     Ok(())
+}
+
+/// `d` with each precondition and rule body whose normal form has too many cases rewritten
+/// by [`axiomatize::rewrite`], and the auxiliary rules added; `None` if nothing needed it.
+/// The auxiliary predicates are declared in `u`.
+fn axiomatize_domain(
+    d: &Domain,
+    u: &mut Universe,
+    aux: &mut axiomatize::AuxRules,
+    all: bool,
+) -> Option<Domain> {
+    let too_large = |u: &Universe, params: &[crate::pddl::Typed], c: &crate::pddl::Condition| {
+        if all {
+            return true;
+        }
+        let conv = Converter::new(u, d.source.clone());
+        let mut scope = Scope::new(params, u, true);
+        matches!(conv.convert(c, true, &mut scope).map(|f| dnf(&f)), Ok(None))
+    };
+    let first_rule = aux.rules.len();
+    let mut out = d.clone();
+    let mut changed = false;
+    for a in &mut out.actions {
+        if let Some(c) = &a.precondition
+            && too_large(u, &a.params, c)
+        {
+            let mut scope = a.params.clone();
+            a.precondition = Some(axiomatize::rewrite(c, true, &mut scope, aux));
+            changed = true;
+        }
+    }
+    for a in &mut out.actions {
+        if let Some(e) = &mut a.effect {
+            let mut scope = a.params.clone();
+            changed |= axiomatize_effect(e, &mut scope, u, aux, &too_large);
+        }
+    }
+    for r in &mut out.derived {
+        if too_large(u, &r.params, &r.body) {
+            let mut scope = r.params.clone();
+            r.body = axiomatize::rewrite(&r.body, true, &mut scope, aux);
+            changed = true;
+        }
+    }
+    if !changed {
+        return None;
+    }
+    for p in &aux.predicates[first_rule..] {
+        u.add_predicate(
+            &p.name.name,
+            p.params.iter().map(|t| t.ty.clone()).collect(),
+        );
+    }
+    out.derived.extend(aux.rules[first_rule..].iter().cloned());
+    Some(out)
+}
+
+/// The `when` conditions of `e` too large in normal form, rewritten; whether any was.
+fn axiomatize_effect(
+    e: &mut crate::pddl::Effect,
+    scope: &mut Vec<crate::pddl::Typed>,
+    u: &Universe,
+    aux: &mut axiomatize::AuxRules,
+    too_large: &dyn Fn(&Universe, &[crate::pddl::Typed], &crate::pddl::Condition) -> bool,
+) -> bool {
+    use crate::pddl::Effect;
+    match e {
+        Effect::And(es, _) => {
+            let mut any = false;
+            for e in es {
+                any |= axiomatize_effect(e, scope, u, aux, too_large);
+            }
+            any
+        }
+        Effect::Forall(vars, body, _) => {
+            let n = scope.len();
+            scope.extend(vars.iter().cloned());
+            let any = axiomatize_effect(body, scope, u, aux, too_large);
+            scope.truncate(n);
+            any
+        }
+        Effect::When(c, body, _) => {
+            let mut any = axiomatize_effect(body, scope, u, aux, too_large);
+            if too_large(u, scope, c) {
+                *c = axiomatize::rewrite(c, true, &mut scope.clone(), aux);
+                any = true;
+            }
+            any
+        }
+        Effect::Add(_) | Effect::Delete(_) | Effect::IncreaseCost(..) => false,
+    }
 }

@@ -44,6 +44,9 @@ pub struct FluentTable {
     pub var_of: Vec<Option<u32>>,
     /// For each state bit, its atom.
     pub atom_of_var: Vec<AtomId>,
+    /// Atoms of the grounder's auxiliary predicates ([`super::axiomatize`]): stored in
+    /// states, but not atoms of F, so never reported or counted.
+    pub hidden: Vec<bool>,
 }
 
 impl FluentTable {
@@ -84,6 +87,10 @@ impl FluentTable {
                 atom_of_var.push(i as AtomId);
             }
         }
+        let hidden = atoms
+            .iter()
+            .map(|a| super::axiomatize::is_aux(&symbols.predicates[a.predicate as usize]))
+            .collect();
         FluentTable {
             atoms,
             names,
@@ -91,6 +98,7 @@ impl FluentTable {
             is_static,
             var_of,
             atom_of_var,
+            hidden,
         }
     }
     pub fn len(&self) -> usize {
@@ -113,6 +121,10 @@ impl FluentTable {
     }
     pub fn num_static(&self) -> usize {
         self.is_static.iter().filter(|s| **s).count()
+    }
+    /// The atoms of F: every atom but the auxiliary ones.
+    pub fn num_visible(&self) -> usize {
+        self.hidden.iter().filter(|h| !**h).count()
     }
     pub fn num_vars(&self) -> usize {
         self.atom_of_var.len()

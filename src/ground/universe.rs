@@ -23,6 +23,19 @@ impl Universe {
     pub fn predicate(&self, name: &str) -> Option<u32> {
         self.predicate_ids.get(name).copied()
     }
+    /// Declare a predicate the grounder introduces (an auxiliary one: see
+    /// [`super::axiomatize`]); its id.
+    pub fn add_predicate(&mut self, name: &str, params: Vec<TypeRef>) -> u32 {
+        if let Some(id) = self.predicate(name) {
+            return id;
+        }
+        let id = self.symbols.predicates.len() as u32;
+        self.predicate_ids.insert(name.to_string(), id);
+        self.symbols.predicates.push(name.to_string());
+        self.arity.push(params.len());
+        self.param_types.push(params);
+        id
+    }
     pub fn object(&self, name: &str) -> Option<u32> {
         self.object_ids.get(name).copied()
     }

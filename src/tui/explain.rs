@@ -9,7 +9,7 @@ use crate::engine::Status;
 /// Paragraphs: (heading, text). Drawn with wrapping.
 pub fn paragraphs(app: &App) -> Vec<(String, String)> {
     let pair = app.pair();
-    let f = pair.grounding.table.len();
+    let f = pair.grounding.table.num_visible();
     let files = &pair.files;
     let name = |p: &std::path::Path| super::source::short_path(p, files);
     let design = app.design_names();

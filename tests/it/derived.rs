@@ -301,3 +301,154 @@ fn a_negative_cycle_through_derived_predicates_is_refused() {
     assert!(err.contains("cannot be stratified"), "{err}");
     assert!(err.contains("d.pddl:3:1"), "{err}");
 }
+
+/// A random condition over `vars` (typed `obj`), with every connective and both quantifiers.
+fn formula(rng: &mut Rng, depth: usize, vars: &mut Vec<String>) -> String {
+    let atom = |rng: &mut Rng, vars: &[String]| -> String {
+        if vars.is_empty() || rng.chance(15) {
+            return ["(f)", "(g)"][rng.below(2)].to_string();
+        }
+        let v = |rng: &mut Rng| vars[rng.below(vars.len())].clone();
+        match rng.below(3) {
+            0 => format!("(p {})", v(rng)),
+            1 => format!("(q {})", v(rng)),
+            _ => format!("(r {} {})", v(rng), v(rng)),
+        }
+    };
+    if depth == 0 || rng.chance(25) {
+        return atom(rng, vars);
+    }
+    match rng.below(6) {
+        0 => format!("(not {})", formula(rng, depth - 1, vars)),
+        1 | 2 => {
+            let op = ["and", "or"][rng.below(2)];
+            let a = formula(rng, depth - 1, vars);
+            let b = formula(rng, depth - 1, vars);
+            format!("({op} {a} {b})")
+        }
+        3 => {
+            let a = formula(rng, depth - 1, vars);
+            let b = formula(rng, depth - 1, vars);
+            format!("(imply {a} {b})")
+        }
+        _ => {
+            let q = ["forall", "exists"][rng.below(2)];
+            let v = format!("?v{}", vars.len());
+            vars.push(v.clone());
+            let body = formula(rng, depth - 1, vars);
+            vars.pop();
+            format!("({q} ({v} - obj) {body})")
+        }
+    }
+}
+
+/// Every goal state reachable in model 0 of `g`, as the names of its atoms of F, and the
+/// number of states stored if the search went past the relaxed dead-end test (which sees
+/// the two groundings' conditions differently: it ignores negated atoms, and an auxiliary
+/// atom is used negated).
+fn goal_states(g: &gsd::ground::Grounding) -> (BTreeSet<Vec<String>>, Option<usize>) {
+    use gsd::engine::reach::{Budget, Reach};
+    use gsd::engine::task::StateTask;
+    let model = &g.models[0];
+    let task = StateTask::new(&g.table, model, &model.init);
+    let r = Reach::explore(&task, Budget::states(1 << 20, None)).expect("small");
+    let names = |id: u32| -> Vec<String> {
+        let w = r.store.get(id);
+        let mut v: Vec<String> = gsd::engine::bits::ones(&w)
+            .map(|i| g.table.atom_of_var[i])
+            .chain(task.static_true.iter().copied())
+            .filter(|&a| !g.table.hidden[a as usize])
+            .map(|a| g.table.name(a).to_string())
+            .collect();
+        v.sort();
+        v
+    };
+    let searched = task.goal_relaxed_reachable().then_some(r.store.len());
+    (r.goals.iter().map(|&id| names(id)).collect(), searched)
+}
+
+/// Compiling universal conditions to auxiliary derived predicates (what the grounder does
+/// where a condition's normal form is too large) changes no reachable state, goal state or
+/// state count, on random domains whose preconditions, `when` conditions and goals nest
+/// every connective and both quantifiers; and the auxiliary atoms stay out of the states.
+#[test]
+fn universal_conditions_compiled_to_axioms_keep_every_goal_state() {
+    let (mut cases, mut with_aux, mut searched) = (0, 0, 0);
+    common::for_random_cases(300, |rng| {
+        let n = 2 + rng.below(2);
+        let objs: Vec<String> = (1..=n).map(|i| format!("o{i}")).collect();
+        let mut actions = String::new();
+        for i in 0..2 + rng.below(3) {
+            let mut vars = vec!["?a".to_string()];
+            let pre = formula(rng, 3, &mut vars);
+            let mut eff = vec![
+                [
+                    "(p ?a)",
+                    "(not (p ?a))",
+                    "(q ?a)",
+                    "(not (q ?a))",
+                    "(f)",
+                    "(not (g))",
+                ][rng.below(6)]
+                .to_string(),
+            ];
+            if rng.chance(50) {
+                let c = formula(rng, 2, &mut vars);
+                let e = ["(g)", "(not (f))", "(r ?a ?a)", "(not (p ?a))"][rng.below(4)];
+                eff.push(format!("(when {c} {e})"));
+            }
+            actions.push_str(&format!(
+                "(:action a{i} :parameters (?a - obj) :precondition {pre} :effect (and {}))\n",
+                eff.join(" ")
+            ));
+        }
+        let domain = format!(
+            "(define (domain ax) (:requirements :adl)\n(:types obj)\n(:predicates (p ?x - obj) (q ?x - obj) (r ?x ?y - obj) (f) (g))\n{actions})"
+        );
+        let mut init = Vec::new();
+        for o in &objs {
+            for pr in ["p", "q"] {
+                if rng.chance(40) {
+                    init.push(format!("({pr} {o})"));
+                }
+            }
+        }
+        if rng.chance(30) {
+            init.push("(f)".into());
+        }
+        let goal = formula(rng, 2, &mut Vec::new());
+        let problem = format!(
+            "(define (problem q) (:domain ax) (:objects {} - obj) (:init {}) (:goal {goal}))",
+            objs.join(" "),
+            init.join(" ")
+        );
+        let parse = || {
+            let d = gsd::pddl::parse_domain(&gsd::diag::Source::new("d.pddl", domain.clone()))
+                .expect("domain parses");
+            let p = gsd::pddl::parse_problem(&gsd::diag::Source::new("p.pddl", problem.clone()))
+                .expect("problem parses");
+            (d, p)
+        };
+        let (d, p) = parse();
+        let models = [(&d, &p), (&d, &p)];
+        let universe = || gsd::ground::Universe::build(models).expect("universe");
+        let Ok(plain) = gsd::ground::ground(universe(), models, &[]) else {
+            return; // a goal with too many cases: not what this test is about
+        };
+        let compiled = gsd::ground::ground_axiomatizing_all(universe(), models).expect("grounds");
+        let want = goal_states(&plain);
+        let got = goal_states(&compiled);
+        assert_eq!(got.0, want.0, "\n{domain}\n{problem}");
+        if let (Some(a), Some(b)) = (got.1, want.1) {
+            assert_eq!(a, b, "states stored\n{domain}\n{problem}");
+            searched += 1;
+        }
+        cases += 1;
+        with_aux += usize::from(compiled.table.hidden.iter().any(|h| *h));
+    });
+    println!(
+        "{cases} domains, {with_aux} with auxiliary atoms, {searched} searched past the relaxed test"
+    );
+    assert!(with_aux * 2 >= cases, "{with_aux} of {cases}");
+    assert!(searched * 3 >= cases, "{searched} of {cases}");
+}
