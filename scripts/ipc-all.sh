@@ -2,7 +2,8 @@
 # The IPC collection table of docs/benchmarks.md: for every folder of ../shared/ipc-all, the
 # same problem on both sides, under default limits and a wall-clock limit per command:
 #   scripts/ipc-all.sh [--timeout SECONDS] [BINARY]
-# `read`: `gsd check` exit code (0 read, 2 refused with the reason's first line, 124 timeout).
+# `read`: `gsd check` exit code (0 read, 2 refused with the reason's first line, 124 timeout)
+# and its seconds (parsing and grounding both models).
 # `bounds`: `gsd bounds --json` outcome (answered, limit: which, timeout), states per model
 # (stored, or reached when a limit stopped it), seconds and peak resident MB (GNU time).
 set -euo pipefail
@@ -10,17 +11,18 @@ limit=20
 if [[ ${1:-} == --timeout ]]; then limit=$2; shift 2; fi
 bin=${1:-target/release/gsd}
 all=$(cd "$(dirname "$0")/../../shared/ipc-all" 2>/dev/null && pwd) || { echo "../shared/ipc-all not found" >&2; exit 2; }
-echo "| folder | read | bounds | states | s | peak MB |"
-echo "|---|---|---|---:|---:|---:|"
+echo "| folder | read | check s | bounds | states | s | peak MB |"
+echo "|---|---|---:|---|---:|---:|---:|"
 for dir in "$all"/*/; do
   name=$(basename "$dir")
   prob=$(ls "$dir" | grep -v -e '^domain.pddl$' -e README | head -1)
   args=(--robot-domain "$dir/domain.pddl" --robot-problem "$dir/$prob" --human-problem "$dir/$prob")
   err=$(mktemp); out=$(mktemp); tm=$(mktemp)
   set +e
-  timeout "$limit" "$bin" check "${args[@]}" >/dev/null 2>"$err"
+  /usr/bin/time -f "%e" -o "$tm" timeout "$limit" "$bin" check "${args[@]}" >/dev/null 2>"$err"
   code=$?
   set -e
+  csecs=$(tail -1 "$tm")
   case $code in
     0) read=ok ;;
     124) read="timeout (${limit} s)" ;;
@@ -43,6 +45,6 @@ for dir in "$all"/*/; do
       *) bounds="exit $code: $(head -c 80 "$err" | tr '\n|' ' /')" ;;
     esac
   fi
-  printf '| %s | %s | %s | %s | %s | %s |\n' "$name" "$read" "$bounds" "${states:-–}" "$secs" "$mb"
+  printf '| %s | %s | %s | %s | %s | %s | %s |\n' "$name" "$read" "$csecs" "$bounds" "${states:-–}" "$secs" "$mb"
   rm -f "$err" "$out" "$tm"
 done

@@ -1,16 +1,19 @@
 #!/usr/bin/env bash
 # The IPC scale table of docs/benchmarks.md: every problem of ../shared/ipc, the same problem on
 # both sides, `gsd bounds --json` with each binary given, run one after the other per problem.
-#   scripts/ipc-scale.sh [--max-memory SIZE] [--timeout SECONDS] NAME=BINARY...
+#   scripts/ipc-scale.sh [--max-memory SIZE] [--timeout SECONDS] [--only REGEX] NAME=BINARY...
+# (`--only` keeps the problems whose "domain problem" matches, e.g. 'depot p1|zenotravel').
 # Prints one markdown row per problem and binary: exit code, states per model (stored, or
 # reached when a limit stopped it), seconds, peak resident MB (GNU time), peak bytes per state.
 set -euo pipefail
 mem=1G
 limit=120
+only=.
 while [[ $# -gt 0 && $1 == --* ]]; do
   case $1 in
     --max-memory) mem=$2; shift 2 ;;
     --timeout) limit=$2; shift 2 ;;
+    --only) only=$2; shift 2 ;;
     *) echo "unknown flag $1" >&2; exit 2 ;;
   esac
 done
@@ -19,6 +22,7 @@ echo "| problem | binary | exit | states | s | peak MB | bytes/state |"
 echo "|---|---|---:|---:|---:|---:|---:|"
 for dom in blocksworld depot elevator logistics zenotravel; do
   for p in $(ls "$ipc/$dom" | grep -v -e '^domain.pddl$' -e README | sort -V); do
+    [[ "$dom ${p%.pddl}" =~ $only ]] || continue
     for nb in "$@"; do
       name=${nb%%=*}; bin=${nb#*=}
       out=$(mktemp); err=$(mktemp); tm=$(mktemp)

@@ -505,10 +505,23 @@ impl ExplicitEngine {
         // A plan subset is searched explicitly (the first branch below), whatever the engine.
         let symbolic = self.limits.reachability == Reachability::Symbolic
             && symbolic::supports(&g.table, model);
-        let (search, goal_words): (Search, Vec<Vec<u64>>) = if self.limits.plans != PlanSet::All {
+        let mut set = StateSet::new(fw);
+        let mut full = base.clone();
+        // The final states over F, straight from the store (no copy per state in between:
+        // a task can have millions of them).
+        let from_store = |r: &Reach, set: &mut StateSet| {
+            let mut w = vec![0u64; task.words];
+            let mut full = base.clone();
+            for &id in &r.goals {
+                r.store.get_into(id, &mut w);
+                to_full(&w, &mut full);
+                set.push(&full);
+            }
+        };
+        let search = if self.limits.plans != PlanSet::All {
             let r = Reach::explore_cheapest(&task, self.limits.plans, budget).map_err(interrupt)?;
-            let goals = r.goals.iter().map(|&id| r.store.get(id)).collect();
-            (Search::Explicit(r, task.clone()), goals)
+            from_store(&r, &mut set);
+            Search::Explicit(r, task.clone())
         } else if symbolic {
             let s = SymReach::explore(&g.table, &task, budget).map_err(interrupt)?;
             let goals = s.count_goal_states();
@@ -521,9 +534,12 @@ impl ExplicitEngine {
                 .reserve(bytes.min(usize::MAX as f64) as usize, goals as usize)
                 .map_err(interrupt)?;
             let goals = s.goal_states(task.words);
-            (Search::Symbolic(s, goals.clone()), goals)
+            for w in &goals {
+                to_full(w, &mut full);
+                set.push(&full);
+            }
+            Search::Symbolic(s, goals)
         } else {
-            let mut full = base.clone();
             let mut keep_going = |w: &[u64]| {
                 within.is_none_or(|(other, k)| {
                     to_full(w, &mut full);
@@ -535,15 +551,9 @@ impl ExplicitEngine {
             else {
                 return Ok(None);
             };
-            let goals = r.goals.iter().map(|&id| r.store.get(id)).collect();
-            (Search::Explicit(r, task.clone()), goals)
+            from_store(&r, &mut set);
+            Search::Explicit(r, task.clone())
         };
-        let mut set = StateSet::new(fw);
-        let mut full = base.clone();
-        for w in &goal_words {
-            to_full(w, &mut full);
-            set.push(&full);
-        }
         Ok(Some(FinalStates { set, search }))
     }
 

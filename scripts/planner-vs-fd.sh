@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# The planner table of docs/benchmarks.md: the paper's compiled tasks (`gsd compile --bound
+# lower|upper`) for some of the paper's pairs, solved by `gsd plan` with each heuristic and by
+# Fast Downward's astar(lmcut()), one after the other per task. Fast Downward runs from the
+# environment ../shared/tools/fd-check installs (run it once first), called directly so that
+# its log gives the expansions.
+#   scripts/planner-vs-fd.sh [BINARY]
+# Columns: task, then per planner: cost, expansions, wall seconds.
+set -euo pipefail
+bin=${1:-target/release/gsd}
+shared=$(cd "$(dirname "$0")/../../shared" 2>/dev/null && pwd) || { echo "../shared not found" >&2; exit 2; }
+work=$(mktemp -d)
+venv=${GSD_FD_VENV:-$HOME/.cache/gsd-fd-venv}
+driver=$(ls "$venv"/lib/python3*/site-packages/up_fast_downward/downward/fast-downward.py 2>/dev/null | head -n1)
+[[ -n $driver ]] || { echo "Fast Downward not installed: run ../shared/tools/fd-check once" >&2; exit 2; }
+echo "| task | blind cost | blind exp | blind s | lmcut cost | lmcut exp | lmcut s | FD cost | FD exp | FD s | lmcut/FD time |"
+echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+for spec in Blocksworld:2:1 Blocksworld:3:2 Logistics:1:1 Logistics:2:3 Depot:1:1 Elevator:2:1 Zenotravel:1:2; do
+  IFS=: read -r dom i k <<<"$spec"
+  d=$shared/paper-benchmarks/$dom
+  for bound in lower upper; do
+    out=$work/$dom-$i-$k-$bound
+    "$bin" compile --robot-domain "$d/dom.pddl" --robot-problem "$d/prob$i.pddl" \
+      --human-problem "$d/prob${i}_copy$k.pddl" --candidates restore-human --bound $bound -o "$out" >/dev/null
+    row="| $dom p$i c$k $bound"
+    for h in blind lmcut; do
+      start=$(date +%s.%N)
+      j=$(timeout 120 "$bin" plan "$out/domain.pddl" "$out/problem.pddl" --heuristic $h --json 2>/dev/null || echo '{}')
+      t=$(python3 -c "print(f'{$(date +%s.%N)-$start:.2f}')")
+      read -r c e < <(python3 -c 'import json,sys; d=json.loads(sys.argv[1] or "{}"); print(d.get("cost","–"), d.get("expanded","–"))' "$j")
+      row="$row | $c | $e | $t"
+      [[ $h == lmcut ]] && lt=$t
+    done
+    start=$(date +%s.%N)
+    fd=$(cd "$work" && timeout 120 "$venv/bin/python" "$driver" --plan-file "$work/plan" \
+      "$out/domain.pddl" "$out/problem.pddl" --search "astar(lmcut())" 2>&1 || true)
+    t=$(python3 -c "print(f'{$(date +%s.%N)-$start:.2f}')")
+    c=$(grep -m1 -o 'Plan cost: [0-9]*' <<<"$fd" | cut -d' ' -f3); c=${c:-–}
+    e=$(grep -o 'Expanded [0-9]* state' <<<"$fd" | tail -1 | cut -d' ' -f2); e=${e:-–}
+    ratio=$(python3 -c "print(f'{$lt/$t:.2f}')")
+    echo "$row | $c | $e | $t | $ratio |"
+  done
+done
+rm -rf "$work"
