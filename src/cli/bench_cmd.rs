@@ -43,6 +43,17 @@ pub struct BenchArgs {
     /// Stop a design method after this many seconds on one instance (reported as `>N s`).
     #[arg(long, default_value_t = 20.0)]
     pub limit_s: f64,
+    /// Instead of the samples and the paper's pairs: time `auto` and `main` side by side on
+    /// pairs generated from the IPC problems (depot p01–p03, logistics, zenotravel p01–p05;
+    /// see `gsd::pair::generate`), one table row per pair.
+    #[arg(long)]
+    pub ipc_pairs: bool,
+    /// The IPC folder `--ipc-pairs` reads (one subfolder per domain).
+    #[arg(long, default_value = "../shared/ipc")]
+    pub ipc: PathBuf,
+    /// `--ipc-pairs`: seeds 1..=N per problem.
+    #[arg(long, default_value_t = 2)]
+    pub seeds: u64,
 }
 
 const COLUMNS: [&str; 4] = ["MnGD", "MnGD+design", "MxGD", "toggle→redraw"];
@@ -148,6 +159,48 @@ fn upper_only(pair: &Arc<Pair>, d: &Design) -> Option<Duration> {
     r.map(|_| t)
 }
 
+/// One design search on a fresh engine, cancelled by a watchdog once `limit` passes (the
+/// search then ends with [`EngineError::Cancelled`]), with its wall time.
+pub(super) fn timed_search(
+    pair: &Arc<Pair>,
+    m: Method,
+    limit: Duration,
+    memory: MemoryLimit,
+) -> (Result<design::SearchResult, SearchError>, Duration) {
+    let cancel = Arc::new(AtomicBool::new(false));
+    let e = ExplicitEngine::new(
+        pair.clone(),
+        Limits {
+            cancel: Some(cancel.clone()),
+            memory,
+            ..Limits::default()
+        },
+    );
+    let cfg = SearchConfig {
+        method: m,
+        max_lower: pair.max_lower.unwrap_or(gsd::pair::Limit::AtMost(0)),
+        max_upper: pair.max_upper.unwrap_or(gsd::pair::Limit::AtMost(0)),
+        cancel: Some(cancel.clone()),
+        memory,
+        ..Default::default()
+    };
+    let done = Arc::new(AtomicBool::new(false));
+    let timer = {
+        let (cancel, done) = (cancel.clone(), done.clone());
+        std::thread::spawn(move || {
+            let start = Instant::now();
+            while !done.load(Ordering::Relaxed) && start.elapsed() < limit {
+                std::thread::sleep(Duration::from_millis(2));
+            }
+            cancel.store(true, Ordering::Relaxed);
+        })
+    };
+    let (r, t) = time(|| design::search(&e, &cfg, &mut |_| {}));
+    done.store(true, Ordering::Relaxed);
+    let _ = timer.join();
+    (r, t)
+}
+
 fn measure(
     group: &str,
     name: &str,
@@ -162,38 +215,7 @@ fn measure(
     let mut outcome = String::new();
     let mut failures: Vec<String> = Vec::new();
     for &m in methods {
-        let cancel = Arc::new(AtomicBool::new(false));
-        let e = ExplicitEngine::new(
-            pair.clone(),
-            Limits {
-                cancel: Some(cancel.clone()),
-                memory,
-                ..Limits::default()
-            },
-        );
-        let cfg = SearchConfig {
-            method: m,
-            max_lower: pair.max_lower.unwrap_or(gsd::pair::Limit::AtMost(0)),
-            max_upper: pair.max_upper.unwrap_or(gsd::pair::Limit::AtMost(0)),
-            cancel: Some(cancel.clone()),
-            memory,
-            ..Default::default()
-        };
-        // A watchdog sets the cancel flag once the limit passes.
-        let done = Arc::new(AtomicBool::new(false));
-        let timer = {
-            let (cancel, done) = (cancel.clone(), done.clone());
-            std::thread::spawn(move || {
-                let start = Instant::now();
-                while !done.load(Ordering::Relaxed) && start.elapsed() < limit {
-                    std::thread::sleep(Duration::from_millis(2));
-                }
-                cancel.store(true, Ordering::Relaxed);
-            })
-        };
-        let (r, t) = time(|| design::search(&e, &cfg, &mut |_| {}));
-        done.store(true, Ordering::Relaxed);
-        let _ = timer.join();
+        let (r, t) = timed_search(&pair, m, limit, memory);
         match r {
             Ok(res) => {
                 // The note tells the outcome of the first method that finished.
@@ -258,6 +280,9 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, limits: &SearchLimits) -> Resu
     let methods: Vec<Method> = args.methods.iter().map(|&m| m.into()).collect();
     let memory = limits.memory();
     let limit = Duration::from_secs_f64(args.limit_s.max(0.001));
+    if args.ipc_pairs {
+        return super::bench_ipc::run(out, args, limit, memory);
+    }
     let mut rows = Vec::new();
     let mut samples: Vec<PathBuf> = std::fs::read_dir(&args.samples)
         .map(|rd| {

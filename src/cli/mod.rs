@@ -2,6 +2,7 @@
 
 mod args;
 pub mod bench_cmd;
+mod bench_ipc;
 mod commands;
 pub mod compile_cmd;
 pub mod design_cmd;

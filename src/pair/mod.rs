@@ -3,6 +3,7 @@
 
 mod candidates;
 pub mod edit;
+pub mod generate;
 mod load;
 mod manifest;
 

@@ -1,0 +1,121 @@
+//! `gsd bench --ipc-pairs`: `auto` against `main` on pairs generated from IPC problems
+//! ([`gsd::pair::generate::ipc_pair`]), one row per pair, so that the paper's method can be
+//! compared with the explicit walk on state spaces larger than the paper's.
+
+use super::bench_cmd::{BenchArgs, timed_search};
+use super::commands::Failure;
+use gsd::design::{Method, Outcome, SearchError, SearchResult};
+use gsd::engine::EngineError;
+use gsd::limits::MemoryLimit;
+use gsd::pair::generate::{CANDIDATES, ipc_pair};
+use std::io::Write;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Duration;
+
+/// The problems timed: the small end of each domain, where `auto` answers in seconds.
+fn problems(ipc: &std::path::Path) -> Vec<(PathBuf, PathBuf)> {
+    let mut out = Vec::new();
+    let mut add = |dom: &str, names: Vec<String>| {
+        let d = ipc.join(dom);
+        for n in names {
+            out.push((d.join("domain.pddl"), d.join(n)));
+        }
+    };
+    add("depot", (1..=3).map(|i| format!("p{i:02}.pddl")).collect());
+    let mut logistics: Vec<String> = std::fs::read_dir(ipc.join("logistics"))
+        .map(|rd| {
+            rd.flatten()
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .filter(|n| n.starts_with("probLOGISTICS") && n.ends_with(".pddl"))
+                .collect()
+        })
+        .unwrap_or_default();
+    logistics.sort();
+    add("logistics", logistics);
+    add("zenotravel", (1..=5).map(|i| format!("p{i:02}.pddl")).collect());
+    out
+}
+
+/// How one run ended, as the table shows it.
+fn outcome(r: &Result<SearchResult, SearchError>) -> String {
+    match r {
+        Ok(res) => match &res.outcome {
+            Outcome::Found { cost, .. } => format!("cost {cost}"),
+            Outcome::None(reason) => format!("none ({})", reason.name()),
+        },
+        Err(SearchError::Engine(EngineError::Cancelled)) => "limit (time)".into(),
+        Err(SearchError::Limit(hit)) => format!("limit ({hit})"),
+        Err(SearchError::Engine(e)) => format!("limit ({e})"),
+        Err(e) => format!("failed ({e:?})"),
+    }
+}
+
+fn ms(d: Duration) -> String {
+    format!("{:.1}", d.as_secs_f64() * 1e3)
+}
+
+pub fn run(
+    out: &mut dyn Write,
+    args: &BenchArgs,
+    limit: Duration,
+    memory: MemoryLimit,
+) -> Result<(), Failure> {
+    if !args.ipc.is_dir() {
+        eprintln!("IPC problems not found at {}", args.ipc.display());
+        return Ok(());
+    }
+    writeln!(
+        out,
+        "Generated IPC pairs (`gsd::pair::generate`), milliseconds per run, limit {:.0} s per run; ratio = main / auto.",
+        limit.as_secs_f64()
+    )?;
+    writeln!(out)?;
+    writeln!(
+        out,
+        "| pair | candidates | auto ms | main ms | ratio | outcome |"
+    )?;
+    writeln!(out, "|---|---:|---:|---:|---:|---|")?;
+    let span = CANDIDATES.end() - CANDIDATES.start() + 1;
+    for (i, (domain, problem)) in problems(&args.ipc).iter().enumerate() {
+        if !problem.is_file() {
+            continue;
+        }
+        for seed in 1..=args.seeds {
+            let n = CANDIDATES.start() + (i + seed as usize) % span;
+            let pair = Arc::new(ipc_pair(domain, problem, seed, n)?);
+            let dom = domain
+                .parent()
+                .and_then(|d| d.file_name())
+                .map_or(String::new(), |d| d.to_string_lossy().into_owned());
+            let (a, ta) = timed_search(&pair, Method::Auto, limit, memory);
+            let (m, tm) = timed_search(&pair, Method::Main, limit, memory);
+            let cell = |r: &Result<SearchResult, SearchError>, t: Duration| match r {
+                Ok(_) => ms(t),
+                Err(_) => format!(">{}", ms(t)),
+            };
+            let ratio = match (&a, &m) {
+                (Ok(_), Ok(_)) if ta.as_secs_f64() > 0.0 => {
+                    format!("{:.1}", tm.as_secs_f64() / ta.as_secs_f64())
+                }
+                _ => "–".into(),
+            };
+            let (oa, om) = (outcome(&a), outcome(&m));
+            let said = if oa == om {
+                oa
+            } else {
+                format!("auto: {oa}; main: {om}")
+            };
+            writeln!(
+                out,
+                "| {dom}/{} | {} | {} | {} | {ratio} | {said} |",
+                pair.name,
+                pair.modifications.len(),
+                cell(&a, ta),
+                cell(&m, tm),
+            )?;
+            out.flush()?;
+        }
+    }
+    Ok(())
+}
