@@ -54,6 +54,9 @@ pub struct BenchArgs {
     /// `--ipc-pairs`: seeds 1..=N per problem.
     #[arg(long, default_value_t = 2)]
     pub seeds: u64,
+    /// `--ipc-pairs`: only the pairs whose name (e.g. `depot/p01/s1`) contains this.
+    #[arg(long, value_name = "TEXT")]
+    pub only: Option<String>,
 }
 
 const COLUMNS: [&str; 4] = ["MnGD", "MnGD+design", "MxGD", "toggle→redraw"];

@@ -33,7 +33,10 @@ fn problems(ipc: &std::path::Path) -> Vec<(PathBuf, PathBuf)> {
         .unwrap_or_default();
     logistics.sort();
     add("logistics", logistics);
-    add("zenotravel", (1..=5).map(|i| format!("p{i:02}.pddl")).collect());
+    add(
+        "zenotravel",
+        (1..=5).map(|i| format!("p{i:02}.pddl")).collect(),
+    );
     out
 }
 
@@ -81,13 +84,21 @@ pub fn run(
         if !problem.is_file() {
             continue;
         }
+        let dom = domain
+            .parent()
+            .and_then(|d| d.file_name())
+            .map_or(String::new(), |d| d.to_string_lossy().into_owned());
+        let stem = problem
+            .file_stem()
+            .map_or(String::new(), |n| n.to_string_lossy().into_owned());
         for seed in 1..=args.seeds {
+            if let Some(only) = &args.only
+                && !format!("{dom}/{stem}/s{seed}").contains(only.as_str())
+            {
+                continue;
+            }
             let n = CANDIDATES.start() + (i + seed as usize) % span;
             let pair = Arc::new(ipc_pair(domain, problem, seed, n)?);
-            let dom = domain
-                .parent()
-                .and_then(|d| d.file_name())
-                .map_or(String::new(), |d| d.to_string_lossy().into_owned());
             let (a, ta) = timed_search(&pair, Method::Auto, limit, memory);
             let (m, tm) = timed_search(&pair, Method::Main, limit, memory);
             let cell = |r: &Result<SearchResult, SearchError>, t: Duration| match r {

@@ -20,7 +20,19 @@ use crate::pair::{Design, Limit};
 use crate::plan::{self, PlanError};
 use std::path::Path;
 
-fn solve(c: &Compiled, cfg: &SearchConfig) -> Result<Option<plan::Solution>, SearchError> {
+/// The heuristic of the design tasks (`M^λ_U`). With l = 0 every action costs 0, so h^max is
+/// 0 or ∞: A* is then blind search that prunes relaxed dead ends, and the design tasks' dead
+/// ends are many (a design that leaves one model unable to reach a goal the other reaches).
+/// On the generated IPC pairs (`gsd bench --ipc-pairs`) this stores 10–20× fewer states
+/// (e.g. 37,017 instead of 770,950 on one depot p01 task) at about 6× the time per state;
+/// the upper-bound tasks have few such dead ends, and keep [`plan::DEFAULT_HEURISTIC`].
+const DESIGN_HEURISTIC: plan::Heuristic = plan::Heuristic::Hmax;
+
+fn solve(
+    c: &Compiled,
+    cfg: &SearchConfig,
+    heuristic: plan::Heuristic,
+) -> Result<Option<plan::Solution>, SearchError> {
     let budget = Budget {
         max_states: DEFAULT_MAX_STATES,
         memory: cfg.memory,
@@ -30,13 +42,7 @@ fn solve(c: &Compiled, cfg: &SearchConfig) -> Result<Option<plan::Solution>, Sea
         Path::new("compiled/domain.pddl"),
         Path::new("compiled/problem.pddl"),
     );
-    match plan::solve_text_with(
-        &c.domain,
-        &c.problem,
-        names,
-        budget,
-        plan::DEFAULT_HEURISTIC,
-    ) {
+    match plan::solve_text_with(&c.domain, &c.problem, names, budget, heuristic) {
         Ok(s) => Ok(s.solution),
         Err(PlanError::Interrupted(Interrupt::Cancelled)) => Err(EngineError::Cancelled.into()),
         Err(PlanError::Interrupted(i)) => Err(SearchError::Engine(interrupt_error(
@@ -87,7 +93,9 @@ pub(crate) fn main(
                 _ => compile::design_task_counting(pair, tau, &found, flat),
             }
             .map_err(compile_err)?;
-            let Some(sol) = solve(&task, cfg)? else { break };
+            let Some(sol) = solve(&task, cfg, DESIGN_HEURISTIC)? else {
+                break;
+            };
             let lower = match cfg.max_lower {
                 Limit::AtMost(0) => 0,
                 _ => sol.cost as usize,
@@ -101,7 +109,7 @@ pub(crate) fn main(
             found.push(design.clone());
             let up = compile::bound_task(pair, &design, Bound::Upper, flat, Costs::Exact)
                 .map_err(compile_err)?;
-            let Some(up_sol) = solve(&up, cfg)? else {
+            let Some(up_sol) = solve(&up, cfg, plan::DEFAULT_HEURISTIC)? else {
                 return Err(SearchError::Compile(format!(
                     "the upper-bound task has no plan for a design whose design task had one: {:?}",
                     pair.design_names(&design)

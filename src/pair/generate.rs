@@ -246,18 +246,30 @@ fn candidate_set(
         }
     };
     for &a in &diff.lacked {
-        push(&mut out, modification(pair, from, "add", a, Target::Human, 1));
+        push(
+            &mut out,
+            modification(pair, from, "add", a, Target::Human, 1),
+        );
     }
     for &a in &diff.gained {
-        push(&mut out, modification(pair, from, "remove", a, Target::Human, 1));
+        push(
+            &mut out,
+            modification(pair, from, "remove", a, Target::Human, 1),
+        );
     }
     // The world made to match the human: take the lacked atom from both, or give the robot
     // what the human gained.
     if let Some(a) = rng.pick(&diff.lacked) {
-        push(&mut out, modification(pair, from, "remove", a, Target::Both, 2));
+        push(
+            &mut out,
+            modification(pair, from, "remove", a, Target::Both, 2),
+        );
     }
     if let Some(a) = rng.pick(&diff.gained) {
-        push(&mut out, modification(pair, from, "add", a, Target::Robot, 2));
+        push(
+            &mut out,
+            modification(pair, from, "add", a, Target::Robot, 2),
+        );
     }
     // Decoys: other fluent atoms, any target, cost 1 or 2. Bounded tries: a tiny table may
     // not have enough distinct ones.

@@ -28,6 +28,7 @@ mod hardening_limits;
 mod hardening_manifest;
 #[cfg(feature = "tui")]
 mod hardening_tui;
+mod ipc_pairs;
 mod parser_fuzz;
 mod plan_subsets;
 mod planner;

@@ -1,0 +1,109 @@
+//! Pairs generated from IPC problems (`gsd::pair::generate`): the same seed gives the same
+//! pair, and on small generated pairs the paper's `main` gives `auto`'s answer.
+
+use crate::common;
+
+use gsd::design::{self, Method, NoneReason, Outcome, SearchConfig};
+use gsd::engine::{ExplicitEngine, Limits};
+use gsd::ground::Side;
+use gsd::pair::generate::{CANDIDATES, ipc_pair};
+use gsd::pair::{Design, Pair};
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// What a pair is, for comparing two: the human's initial state and every candidate.
+fn fingerprint(p: &Pair) -> (Vec<String>, Vec<String>) {
+    let t = &p.grounding.table;
+    let init = p
+        .model_init(Side::Human)
+        .iter()
+        .map(|&a| t.name(a).to_string())
+        .collect();
+    let mods = p
+        .modifications
+        .iter()
+        .map(|m| format!("{} {} {:?} {:?}", m.name, m.cost, m.add, m.remove))
+        .collect();
+    (init, mods)
+}
+
+#[test]
+fn the_same_seed_gives_the_same_pair() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("samples/locked-stockroom");
+    let (d, p) = (dir.join("domain.pddl"), dir.join("robot.pddl"));
+    let mut seen = BTreeSet::new();
+    for seed in 1..=5 {
+        let a = ipc_pair(&d, &p, seed, 7).unwrap();
+        let b = ipc_pair(&d, &p, seed, 7).unwrap();
+        assert_eq!(fingerprint(&a), fingerprint(&b), "seed {seed}");
+        assert!(CANDIDATES.contains(&a.modifications.len()) || a.modifications.len() < 5);
+        // The human's copy differs from the robot's initial state, both ways.
+        let (r, h) = (a.model_init(Side::Robot), a.model_init(Side::Human));
+        assert!(
+            r.iter().any(|x| !h.contains(x)),
+            "seed {seed}: nothing lacked"
+        );
+        assert!(
+            h.iter().any(|x| !r.contains(x)),
+            "seed {seed}: nothing gained"
+        );
+        seen.insert(fingerprint(&a));
+    }
+    assert!(seen.len() > 1, "five seeds gave one pair");
+}
+
+fn ipc() -> Option<PathBuf> {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/ipc");
+    if p.is_dir() {
+        Some(p)
+    } else {
+        common::say_skipped(&format!("{} not found", p.display()));
+        None
+    }
+}
+
+fn outcome_set(o: &Outcome) -> Result<(u64, BTreeSet<Design>), NoneReason> {
+    match o {
+        Outcome::Found { cost, designs } => {
+            Ok((*cost, designs.iter().map(|f| f.design.clone()).collect()))
+        }
+        Outcome::None(r) => Err(*r),
+    }
+}
+
+#[test]
+#[ignore = "needs ../shared"]
+fn main_agrees_with_auto_on_small_generated_ipc_pairs() {
+    let Some(ipc) = ipc() else { return };
+    for (dom, prob) in [
+        ("depot", "p01.pddl"),
+        ("zenotravel", "p01.pddl"),
+        ("logistics", "probLOGISTICS-4-0.pddl"),
+    ] {
+        let d = ipc.join(dom);
+        for seed in 1..=2 {
+            let pair = ipc_pair(
+                &d.join("domain.pddl"),
+                &d.join(prob),
+                seed,
+                5 + seed as usize,
+            )
+            .unwrap();
+            let pair = Arc::new(pair);
+            let mut got = Vec::new();
+            for method in [Method::Auto, Method::Main] {
+                let engine = ExplicitEngine::new(pair.clone(), Limits::default());
+                let cfg = SearchConfig {
+                    method,
+                    all: true,
+                    ..Default::default()
+                };
+                let r = design::search(&engine, &cfg, &mut |_| {})
+                    .unwrap_or_else(|e| panic!("{dom}/{prob} seed {seed} {}: {e}", method.name()));
+                got.push(outcome_set(&r.outcome));
+            }
+            assert_eq!(got[0], got[1], "{dom}/{prob} seed {seed}: auto, then main");
+        }
+    }
+}
