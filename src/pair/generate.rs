@@ -183,10 +183,10 @@ fn choose_difference(robot: &Pair, rng: &mut SplitMix) -> Result<Difference, Dia
         } else {
             fluent_out.clone()
         };
-        if let Some(b) = rng.pick(&pool) {
-            if !gained.contains(&b) {
-                gained.push(b);
-            }
+        if let Some(b) = rng.pick(&pool)
+            && !gained.contains(&b)
+        {
+            gained.push(b);
         }
     }
     Ok(Difference {

@@ -37,7 +37,7 @@ fn the_same_seed_gives_the_same_pair() {
         let a = ipc_pair(&d, &p, seed, 7).unwrap();
         let b = ipc_pair(&d, &p, seed, 7).unwrap();
         assert_eq!(fingerprint(&a), fingerprint(&b), "seed {seed}");
-        assert!(CANDIDATES.contains(&a.modifications.len()) || a.modifications.len() < 5);
+        assert!(a.modifications.len() <= *CANDIDATES.end());
         // The human's copy differs from the robot's initial state, both ways.
         let (r, h) = (a.model_init(Side::Robot), a.model_init(Side::Human));
         assert!(
@@ -76,11 +76,9 @@ fn outcome_set(o: &Outcome) -> Result<(u64, BTreeSet<Design>), NoneReason> {
 #[ignore = "needs ../shared"]
 fn main_agrees_with_auto_on_small_generated_ipc_pairs() {
     let Some(ipc) = ipc() else { return };
-    for (dom, prob) in [
-        ("depot", "p01.pddl"),
-        ("zenotravel", "p01.pddl"),
-        ("logistics", "probLOGISTICS-4-0.pddl"),
-    ] {
+    // Logistics 4-0 is left out: there `main` does not finish within 10 s in a release
+    // build (`gsd bench --ipc-pairs --only probLOGISTICS-4-0`), far too slow for a test.
+    for (dom, prob) in [("depot", "p01.pddl"), ("zenotravel", "p01.pddl")] {
         let d = ipc.join(dom);
         for seed in 1..=2 {
             let pair = ipc_pair(
