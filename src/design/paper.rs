@@ -20,13 +20,14 @@ use crate::pair::{Design, Limit};
 use crate::plan::{self, PlanError};
 use std::path::Path;
 
-/// The heuristic of the design tasks (`M^λ_U`). With l = 0 every action costs 0, so h^max is
-/// 0 or ∞: A* is then blind search that prunes relaxed dead ends, and the design tasks' dead
-/// ends are many (a design that leaves one model unable to reach a goal the other reaches).
-/// On the generated IPC pairs (`gsd bench --ipc-pairs`) this stores 10–20× fewer states
-/// (e.g. 37,017 instead of 770,950 on one depot p01 task) at about 6× the time per state;
-/// the upper-bound tasks have few such dead ends, and keep [`plan::DEFAULT_HEURISTIC`].
-const DESIGN_HEURISTIC: plan::Heuristic = plan::Heuristic::Hmax;
+/// The heuristic of the design tasks (`M^λ_U`): blind, as for the upper-bound tasks. h^max
+/// was measured here (with l = 0 every action costs 0, so h^max is 0 or ∞ and A* is blind
+/// search that prunes relaxed dead ends): on the generated IPC pairs it stores 10–20× fewer
+/// states on some design tasks (37,017 instead of 770,950 on one of depot p01 seed 1) at
+/// about 6× the time per state, so `main` went from 7.8 to 4.0 s on zenotravel p01 seed 1
+/// but from 7.0 to 7.9 s on depot p01 seed 1, and on the paper's pairs (three per domain)
+/// the median rose from 415 to 638 ms on Blocksworld and from 27 to 48 ms on Elevator.
+const DESIGN_HEURISTIC: plan::Heuristic = plan::Heuristic::Blind;
 
 fn solve(
     c: &Compiled,
