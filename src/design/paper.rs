@@ -20,7 +20,20 @@ use crate::pair::{Design, Limit};
 use crate::plan::{self, PlanError};
 use std::path::Path;
 
-fn solve(c: &Compiled, cfg: &SearchConfig) -> Result<Option<plan::Solution>, SearchError> {
+/// The heuristic of the design tasks (`M^λ_U`): blind, as for the upper-bound tasks. h^max
+/// was measured here (with l = 0 every action costs 0, so h^max is 0 or ∞ and A* is blind
+/// search that prunes relaxed dead ends): on the generated IPC pairs it stores 10–20× fewer
+/// states on some design tasks (37,017 instead of 770,950 on one of depot p01 seed 1) at
+/// about 6× the time per state, so `main` went from 7.8 to 4.0 s on zenotravel p01 seed 1
+/// but from 7.0 to 7.9 s on depot p01 seed 1, and on the paper's pairs (three per domain)
+/// the median rose from 415 to 638 ms on Blocksworld and from 27 to 48 ms on Elevator.
+const DESIGN_HEURISTIC: plan::Heuristic = plan::Heuristic::Blind;
+
+fn solve(
+    c: &Compiled,
+    cfg: &SearchConfig,
+    heuristic: plan::Heuristic,
+) -> Result<Option<plan::Solution>, SearchError> {
     let budget = Budget {
         max_states: DEFAULT_MAX_STATES,
         memory: cfg.memory,
@@ -30,13 +43,7 @@ fn solve(c: &Compiled, cfg: &SearchConfig) -> Result<Option<plan::Solution>, Sea
         Path::new("compiled/domain.pddl"),
         Path::new("compiled/problem.pddl"),
     );
-    match plan::solve_text_with(
-        &c.domain,
-        &c.problem,
-        names,
-        budget,
-        plan::DEFAULT_HEURISTIC,
-    ) {
+    match plan::solve_text_with(&c.domain, &c.problem, names, budget, heuristic) {
         Ok(s) => Ok(s.solution),
         Err(PlanError::Interrupted(Interrupt::Cancelled)) => Err(EngineError::Cancelled.into()),
         Err(PlanError::Interrupted(i)) => Err(SearchError::Engine(interrupt_error(
@@ -87,7 +94,9 @@ pub(crate) fn main(
                 _ => compile::design_task_counting(pair, tau, &found, flat),
             }
             .map_err(compile_err)?;
-            let Some(sol) = solve(&task, cfg)? else { break };
+            let Some(sol) = solve(&task, cfg, DESIGN_HEURISTIC)? else {
+                break;
+            };
             let lower = match cfg.max_lower {
                 Limit::AtMost(0) => 0,
                 _ => sol.cost as usize,
@@ -101,7 +110,7 @@ pub(crate) fn main(
             found.push(design.clone());
             let up = compile::bound_task(pair, &design, Bound::Upper, flat, Costs::Exact)
                 .map_err(compile_err)?;
-            let Some(up_sol) = solve(&up, cfg)? else {
+            let Some(up_sol) = solve(&up, cfg, plan::DEFAULT_HEURISTIC)? else {
                 return Err(SearchError::Compile(format!(
                     "the upper-bound task has no plan for a design whose design task had one: {:?}",
                     pair.design_names(&design)
