@@ -1,14 +1,12 @@
 //! The state store: packed states kept once each, in insertion order.
 //!
-//! States live in an arena of fixed-size chunks (no doubling, so no buffer twice the size it
-//! needs and no copy of the old one while the new one fills). An open-addressing table finds
-//! them: linear probing over a 32-bit id and a one-byte tag per slot (7 bits of the hash the
-//! home slot does not use), so that a probe reads the arena only when the tags match; slots
-//! come in groups of 12 that fill one cache line. The table is 64 shards, picked by the hash's
-//! top bits, each growing by half at 3/4 load on its own: a growth copies 1/64 of the table
-//! (not all of it, with the old and the new copy live at once), and the shards' loads stay
-//! spread between 1/2 and 3/4 instead of all dropping to 1/2 together. A state of one packed
-//! word then costs 8 bytes in the arena and about 8.5 in the table.
+//! States live in an arena of fixed-size chunks (no doubling, so no buffer twice the size
+//! it needs and no copy of the old one while the new one fills), and an open-addressing
+//! table finds them: linear probing over a 32-bit id and a one-byte tag (7 bits of the hash the
+//! home slot does not use)
+//! per slot, so that a probe reads the arena only when the tags match. The table grows by
+//! half at 7/8 load. A state of one packed word then costs 8 bytes in the arena and 5.7 to
+//! 8.6 in the table.
 
 use super::codec::Codec;
 use std::sync::Arc;
@@ -16,7 +14,7 @@ use std::sync::Arc;
 /// States per arena chunk once chunks stop doubling (the first is 1,024 states).
 const CHUNK_STATES_LOG: u32 = 16;
 const FIRST_CHUNK_LOG: u32 = 10;
-/// A shard grows when more than 3/4 of its slots hold states.
+/// The table grows when more than 3/4 of its slots hold states.
 const MAX_LOAD: (usize, usize) = (3, 4);
 const LANES: usize = 12;
 
@@ -34,36 +32,15 @@ const EMPTY_GROUP: Group = Group {
     ids: [0; LANES],
 };
 
-/// Shards of the table: the hash's top `SHARD_BITS` bits pick one.
-const SHARD_BITS: u32 = 6;
-
-/// One shard: groups of slots, and the states it holds.
-#[derive(Default)]
-struct Shard {
-    groups: Vec<Group>,
-    len: usize,
-}
-
-impl Shard {
-    fn slots(&self) -> usize {
-        self.groups.len() * LANES
-    }
-    /// Whether `extra` more states pass its load limit.
-    fn full(&self, extra: usize) -> bool {
-        (self.len + extra) * MAX_LOAD.1 > self.slots() * MAX_LOAD.0
-    }
-    fn next_groups(&self) -> usize {
-        (self.groups.len() + self.groups.len() / 2).max(self.groups.len() + 1)
-    }
-}
-
 pub struct StateStore {
     codec: Arc<Codec>,
     /// Words per packed state.
     words: usize,
     chunks: Vec<Vec<u64>>,
     len: usize,
-    shards: Vec<Shard>,
+    table: Vec<Group>,
+    /// Slots in the table (12 per group).
+    slots: usize,
     /// Scratch for packing the state being inserted, and a batch's hashes.
     scratch: Vec<u64>,
     hashes: Vec<u64>,
@@ -91,7 +68,8 @@ impl StateStore {
             words,
             chunks: Vec::new(),
             len: 0,
-            shards: (0..1 << SHARD_BITS).map(|_| Shard::default()).collect(),
+            table: Vec::new(),
+            slots: 0,
             scratch: vec![0; words],
             hashes: Vec::new(),
         }
@@ -174,16 +152,10 @@ impl StateStore {
         h ^ (h >> 31)
     }
 
-    #[inline]
-    fn shard_of(h: u64) -> usize {
-        (h >> (64 - SHARD_BITS)) as usize
-    }
-
-    /// The slot where a probe for hash `h` starts, in a shard of `slots` slots (from the
-    /// hash's bits below the shard's).
+    /// The slot where a probe for hash `h` starts, in a table of `slots` slots.
     #[inline]
     fn home(h: u64, slots: usize) -> usize {
-        (((h << SHARD_BITS) as u128 * slots as u128) >> 64) as usize
+        ((h as u128 * slots as u128) >> 64) as usize
     }
 
     #[inline]
@@ -199,15 +171,14 @@ impl StateStore {
         (0..self.words).all(|i| stored[i] == packed[i])
     }
 
-    /// The slot of shard `s` holding `packed`, or the empty slot where it would go.
+    /// The slot holding `packed`, or the empty slot where it would go.
     #[inline]
-    fn probe(&self, s: usize, packed: &[u64], h: u64) -> (usize, bool) {
-        let groups = &self.shards[s].groups;
+    fn probe(&self, packed: &[u64], h: u64) -> (usize, bool) {
         let tag = Self::tag(h);
-        let start = Self::home(h, groups.len() * LANES);
+        let start = Self::home(h, self.slots);
         let (mut g, mut lane) = (start / LANES, start % LANES);
         loop {
-            let group = &groups[g];
+            let group = &self.table[g];
             while lane < LANES {
                 let t = group.tags[lane];
                 if t == 0 {
@@ -220,33 +191,36 @@ impl StateStore {
             }
             lane = 0;
             g += 1;
-            if g == groups.len() {
+            if g == self.table.len() {
                 g = 0;
             }
         }
     }
 
-    /// Shard `s` rebuilt half as large again (its states rehashed from the arena).
-    fn grow_shard(&mut self, s: usize) {
-        let n = self.shards[s].next_groups();
-        let slots = n * LANES;
-        let mut groups = vec![EMPTY_GROUP; n];
-        for old in &self.shards[s].groups {
-            for lane in 0..LANES {
-                if old.tags[lane] == 0 {
-                    continue;
-                }
-                let id = old.ids[lane];
-                let h = Self::hash(self.packed(id));
-                let mut i = Self::home(h, slots);
-                while groups[i / LANES].tags[i % LANES] != 0 {
-                    i = if i + 1 == slots { 0 } else { i + 1 };
-                }
-                groups[i / LANES].tags[i % LANES] = Self::tag(h);
-                groups[i / LANES].ids[i % LANES] = id;
+    fn table_full(&self) -> bool {
+        (self.len + 1) * MAX_LOAD.1 > self.slots * MAX_LOAD.0
+    }
+
+    /// Groups of the next table.
+    fn next_groups(&self) -> usize {
+        (self.table.len() + self.table.len() / 2).max(8)
+    }
+
+    fn grow_table(&mut self) {
+        let groups = self.next_groups();
+        let slots = groups * LANES;
+        let mut table = vec![EMPTY_GROUP; groups];
+        for id in 0..self.len as u32 {
+            let h = Self::hash(self.packed(id));
+            let mut i = Self::home(h, slots);
+            while table[i / LANES].tags[i % LANES] != 0 {
+                i = if i + 1 == slots { 0 } else { i + 1 };
             }
+            table[i / LANES].tags[i % LANES] = Self::tag(h);
+            table[i / LANES].ids[i % LANES] = id;
         }
-        self.shards[s].groups = groups;
+        self.table = table;
+        self.slots = slots;
     }
 
     /// The id of `state` (unpacked), and whether it is new.
@@ -259,19 +233,17 @@ impl StateStore {
     }
 
     fn insert_packed(&mut self, packed: &[u64]) -> (u32, bool) {
+        if self.table_full() {
+            self.grow_table();
+        }
         self.insert_hashed(packed, Self::hash(packed))
     }
 
-    /// [`StateStore::insert_packed`] with the hash known.
+    /// [`StateStore::insert_packed`] with the hash known and the table known to have room.
     fn insert_hashed(&mut self, packed: &[u64], h: u64) -> (u32, bool) {
-        let s = Self::shard_of(h);
-        if self.shards[s].full(1) {
-            self.grow_shard(s);
-        }
-        let (slot, found) = self.probe(s, packed, h);
-        let (g, lane) = (slot / LANES, slot % LANES);
+        let (slot, found) = self.probe(packed, h);
         if found {
-            return (self.shards[s].groups[g].ids[lane], false);
+            return (self.table[slot / LANES].ids[slot % LANES], false);
         }
         let id = self.len;
         let (c, _) = Self::locate(id);
@@ -280,10 +252,8 @@ impl StateStore {
             self.chunks.push(Vec::with_capacity(cap * self.words));
         }
         self.chunks[c].extend_from_slice(packed);
-        let shard = &mut self.shards[s];
-        shard.groups[g].tags[lane] = Self::tag(h);
-        shard.groups[g].ids[lane] = id as u32;
-        shard.len += 1;
+        self.table[slot / LANES].tags[slot % LANES] = Self::tag(h);
+        self.table[slot / LANES].ids[slot % LANES] = id as u32;
         self.len += 1;
         (id as u32, true)
     }
@@ -293,16 +263,17 @@ impl StateStore {
     /// every state is hashed first and its table slot prefetched, so that the cache misses of
     /// the probes overlap.
     pub fn insert_packed_batch(&mut self, packed: &[u64], out: &mut Vec<(u32, bool)>) {
+        let n = packed.len() / self.words;
         out.clear();
+        while (self.len + n + 1) * MAX_LOAD.1 > self.slots * MAX_LOAD.0 {
+            self.grow_table();
+        }
         let mut hashes = std::mem::take(&mut self.hashes);
         hashes.clear();
         for p in packed.chunks_exact(self.words) {
             let h = Self::hash(p);
             hashes.push(h);
-            let shard = &self.shards[Self::shard_of(h)];
-            if !shard.groups.is_empty() {
-                prefetch(&shard.groups[Self::home(h, shard.slots()) / LANES]);
-            }
+            prefetch(&self.table[Self::home(h, self.slots) / LANES]);
         }
         for (p, &h) in packed.chunks_exact(self.words).zip(&hashes) {
             out.push(self.insert_hashed(p, h));
@@ -312,49 +283,52 @@ impl StateStore {
 
     /// The id of `state` (unpacked), if stored.
     pub fn find(&self, state: &[u64]) -> Option<u32> {
-        let mut packed = vec![0; self.words];
-        self.codec.pack(state, &mut packed);
-        let h = Self::hash(&packed);
-        let s = Self::shard_of(h);
-        if self.shards[s].groups.is_empty() {
+        if self.table.is_empty() {
             return None;
         }
-        let (slot, found) = self.probe(s, &packed, h);
-        found.then(|| self.shards[s].groups[slot / LANES].ids[slot % LANES])
+        let mut packed = vec![0; self.words];
+        self.codec.pack(state, &mut packed);
+        let (slot, found) = self.probe(&packed, Self::hash(&packed));
+        found.then(|| self.table[slot / LANES].ids[slot % LANES])
     }
 
-    /// The bytes the next insert of a new state allocates at most (0 when chunk and table
-    /// have room).
+    /// The bytes the next insert of a new state allocates (0 when chunk and table have
+    /// room). While the table grows, the old one is live too.
     pub fn growth_bytes(&self) -> usize {
-        self.growth_bytes_for(1)
+        let (c, _) = Self::locate(self.len);
+        let chunk = if c == self.chunks.len() {
+            Self::chunk_span(c).1 * self.words * 8
+        } else {
+            0
+        };
+        let table = if self.table_full() {
+            self.next_groups() * std::mem::size_of::<Group>()
+        } else {
+            0
+        };
+        chunk + table
     }
 
-    /// The bytes inserting `n` new states allocates at most: the arena's next chunks, and the
-    /// growth of every shard that `n` more states could fill (its new copy; the old one is
-    /// freed when it is built).
+    /// The bytes inserting `n` new states allocates at most: the arena's next chunks and the
+    /// table's growth (the old table is live while the new one fills).
     pub fn growth_bytes_for(&self, n: usize) -> usize {
         let (last, _) = Self::locate(self.len + n);
         let chunks: usize = (self.chunks.len()..=last)
             .map(|c| Self::chunk_span(c).1 * self.words * 8)
             .sum();
-        let table: usize = self
-            .shards
-            .iter()
-            .filter(|s| s.full(n))
-            .map(|s| s.next_groups() * std::mem::size_of::<Group>())
-            .sum();
+        let mut groups = self.table.len();
+        let mut table = 0;
+        while (self.len + n + 1) * MAX_LOAD.1 > groups * LANES * MAX_LOAD.0 {
+            groups = (groups + groups / 2).max(8);
+            table = table.max(groups * std::mem::size_of::<Group>());
+        }
         chunks + table
     }
 
-    /// The bytes the store holds: the arena's chunks and the table's shards.
+    /// The bytes the store holds: the arena's chunks and the table's slots and tags.
     pub fn bytes(&self) -> usize {
         let arena: usize = self.chunks.iter().map(|c| c.capacity() * 8).sum();
-        let table: usize = self
-            .shards
-            .iter()
-            .map(|s| s.groups.capacity() * std::mem::size_of::<Group>())
-            .sum();
-        arena + table
+        arena + self.table.capacity() * std::mem::size_of::<Group>()
     }
 }
 
