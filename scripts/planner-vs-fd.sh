@@ -25,14 +25,14 @@ for spec in Blocksworld:2:1 Blocksworld:3:2 Logistics:1:1 Logistics:2:3 Depot:1:
     row="| $dom p$i c$k $bound"
     for h in blind lmcut; do
       start=$(date +%s.%N)
-      j=$(timeout 120 "$bin" plan "$out/domain.pddl" "$out/problem.pddl" --heuristic $h --json 2>/dev/null || echo '{}')
+      j=$(timeout 60 "$bin" plan "$out/domain.pddl" "$out/problem.pddl" --heuristic $h --json 2>/dev/null || echo '{}')
       t=$(python3 -c "print(f'{$(date +%s.%N)-$start:.2f}')")
       read -r c e < <(python3 -c 'import json,sys; d=json.loads(sys.argv[1] or "{}"); print(d.get("cost","–"), d.get("expanded","–"))' "$j")
       row="$row | $c | $e | $t"
-      [[ $h == lmcut ]] && lt=$t
+      if [[ $h == lmcut ]]; then lt=$t; fi
     done
     start=$(date +%s.%N)
-    fd=$(cd "$work" && timeout 120 "$venv/bin/python" "$driver" --plan-file "$work/plan" \
+    fd=$(cd "$work" && timeout 60 "$venv/bin/python" "$driver" --plan-file "$work/plan" \
       "$out/domain.pddl" "$out/problem.pddl" --search "astar(lmcut())" 2>&1 || true)
     t=$(python3 -c "print(f'{$(date +%s.%N)-$start:.2f}')")
     c=$(grep -m1 -o 'Plan cost: [0-9]*' <<<"$fd" | cut -d' ' -f3); c=${c:-–}

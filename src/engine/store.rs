@@ -1,12 +1,12 @@
 //! The state store: packed states kept once each, in insertion order.
 //!
-//! States live in an arena of fixed-size chunks (no doubling, so no buffer twice the size
-//! it needs and no copy of the old one while the new one fills), and an open-addressing
-//! table finds them: linear probing over a 32-bit id and a one-byte tag (7 bits of the hash the
-//! home slot does not use)
-//! per slot, so that a probe reads the arena only when the tags match. The table grows by
-//! half at 7/8 load. A state of one packed word then costs 8 bytes in the arena and 5.7 to
-//! 8.6 in the table.
+//! States live in an arena of fixed-size chunks (no doubling, so no buffer twice the size it
+//! needs and no copy of the old one while the new one fills). An open-addressing table finds
+//! them: linear probing over a 32-bit id and a one-byte tag per slot (7 bits of the hash the
+//! home slot does not use), so that a probe reads the arena only when the tags match. Slots
+//! come in groups of 12 that fill one cache line (tags, then ids), so a probe that finds its
+//! state touches two lines: the group and the arena. The table grows by half at 3/4 load. A
+//! state of one packed word then costs 8 bytes in the arena and 7.1 to 10.7 in the table.
 
 use super::codec::Codec;
 use std::sync::Arc;

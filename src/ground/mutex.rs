@@ -45,11 +45,21 @@ impl MutexGroups {
     pub fn find(table: &FluentTable, models: &[GroundModel; 2]) -> MutexGroups {
         let actions: Vec<&GroundAction> = models.iter().flat_map(|m| &m.actions).collect();
         let mut adders: HashMap<AtomId, Vec<usize>> = HashMap::new();
+        // Per action, every atom it may add (unconditionally or not), sorted.
+        let mut all_adds: Vec<Vec<AtomId>> = Vec::with_capacity(actions.len());
         for (i, a) in actions.iter().enumerate() {
-            let added = a.add.iter().chain(a.cond.iter().flat_map(|c| &c.add));
-            for &g in added.collect::<BTreeSet<_>>() {
+            let mut added: Vec<AtomId> = a
+                .add
+                .iter()
+                .chain(a.cond.iter().flat_map(|c| &c.add))
+                .copied()
+                .collect();
+            added.sort_unstable();
+            added.dedup();
+            for &g in &added {
                 adders.entry(g).or_default().push(i);
             }
+            all_adds.push(added);
         }
         // Base candidates: a predicate's atoms with every argument but one fixed.
         let mut base: HashMap<(u32, usize, Vec<u32>), Vec<AtomId>> = HashMap::new();
@@ -81,13 +91,16 @@ impl MutexGroups {
         let mut found: BTreeSet<Vec<AtomId>> = BTreeSet::new();
         let mut tried: BTreeSet<Vec<AtomId>> = BTreeSet::new();
         let mut queue: Vec<(Vec<AtomId>, usize)> = bases.iter().map(|g| (g.clone(), 0)).collect();
+        // Which actions a check has looked at: the check's number, per action (no set to
+        // allocate and clear per candidate).
+        let mut seen = vec![0u32; actions.len()];
         queue.reverse();
         while let Some((g, depth)) = queue.pop() {
             if checks >= MAX_CHECKS || !tried.insert(g.clone()) {
                 continue;
             }
             checks += 1;
-            match check(&g, &actions, &adders) {
+            match check(&g, &actions, &all_adds, &adders, &mut seen, checks as u32) {
                 Verdict::Balanced => {
                     found.insert(g);
                 }
@@ -192,28 +205,43 @@ enum Verdict {
     Unbalanced(usize),
 }
 
-fn check(g: &[AtomId], actions: &[&GroundAction], adders: &HashMap<AtomId, Vec<usize>>) -> Verdict {
-    let mut seen = BTreeSet::new();
+fn check(
+    g: &[AtomId],
+    actions: &[&GroundAction],
+    all_adds: &[Vec<AtomId>],
+    adders: &HashMap<AtomId, Vec<usize>>,
+    seen: &mut [u32],
+    stamp: u32,
+) -> Verdict {
     for a in g {
         for &i in adders.get(a).into_iter().flatten() {
-            if !seen.insert(i) {
+            if seen[i] == stamp {
                 continue;
             }
+            seen[i] = stamp;
             let act = actions[i];
             let in_g = |x: &AtomId| g.binary_search(x).is_ok();
-            let mut added: Vec<AtomId> = act
-                .add
-                .iter()
-                .chain(act.cond.iter().flat_map(|c| &c.add))
-                .copied()
-                .filter(in_g)
-                .collect();
-            added.sort_unstable();
-            added.dedup();
-            if added.len() > 1 {
+            // The group's atoms the action may add: the smaller list searched in the larger.
+            let adds = &all_adds[i];
+            let mut added = None;
+            let mut two = false;
+            let mut note = |x: AtomId| match added {
+                None => added = Some(x),
+                Some(y) if y != x => two = true,
+                _ => {}
+            };
+            if adds.len() <= g.len() {
+                adds.iter().copied().filter(|x| in_g(x)).for_each(&mut note);
+            } else {
+                g.iter()
+                    .copied()
+                    .filter(|x| adds.binary_search(x).is_ok())
+                    .for_each(&mut note);
+            }
+            if two {
                 return Verdict::Broken;
             }
-            let Some(&added) = added.first() else {
+            let Some(added) = added else {
                 continue;
             };
             // Every way the action adds it must be balanced on its own.
