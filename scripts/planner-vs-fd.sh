@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The planner table of docs/benchmarks.md: the paper's compiled tasks (`gsd compile --bound
-# lower|upper`) for some of the paper's pairs, solved by `gsd plan` with each heuristic and by
+# lower|upper`) for some of the paper's problems against themselves (robot and human the same
+# problem; the paper's human copies make most compiled tasks trivially unsolvable), solved by `gsd plan` with each heuristic and by
 # Fast Downward's astar(lmcut()), one after the other per task. Fast Downward runs from the
 # environment ../shared/tools/fd-check installs (run it once first), called directly so that
 # its log gives the expansions.
@@ -15,14 +16,14 @@ driver=$(ls "$venv"/lib/python3*/site-packages/up_fast_downward/downward/fast-do
 [[ -n $driver ]] || { echo "Fast Downward not installed: run ../shared/tools/fd-check once" >&2; exit 2; }
 echo "| task | blind cost | blind exp | blind s | lmcut cost | lmcut exp | lmcut s | FD cost | FD exp | FD s | lmcut/FD time |"
 echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
-for spec in Blocksworld:2:1 Blocksworld:3:2 Logistics:1:1 Logistics:2:3 Depot:1:1 Elevator:2:1 Zenotravel:1:2; do
-  IFS=: read -r dom i k <<<"$spec"
+for spec in Blocksworld:1 Blocksworld:2 Depot:1 Depot:2 Elevator:3 Zenotravel:1 Zenotravel:3 Logistics:1; do
+  IFS=: read -r dom i <<<"$spec"
   d=$shared/paper-benchmarks/$dom
   for bound in lower upper; do
-    out=$work/$dom-$i-$k-$bound
+    out=$work/$dom-$i-$bound
     "$bin" compile --robot-domain "$d/dom.pddl" --robot-problem "$d/prob$i.pddl" \
-      --human-problem "$d/prob${i}_copy$k.pddl" --candidates restore-human --bound $bound -o "$out" >/dev/null
-    row="| $dom p$i c$k $bound"
+      --human-problem "$d/prob$i.pddl" --bound $bound -o "$out" >/dev/null
+    row="| $dom p$i $bound"
     for h in blind lmcut; do
       start=$(date +%s.%N)
       j=$(timeout 60 "$bin" plan "$out/domain.pddl" "$out/problem.pddl" --heuristic $h --json 2>/dev/null || echo '{}')
@@ -35,8 +36,10 @@ for spec in Blocksworld:2:1 Blocksworld:3:2 Logistics:1:1 Logistics:2:3 Depot:1:
     fd=$(cd "$work" && timeout 60 "$venv/bin/python" "$driver" --plan-file "$work/plan" \
       "$out/domain.pddl" "$out/problem.pddl" --search "astar(lmcut())" 2>&1 || true)
     t=$(python3 -c "print(f'{$(date +%s.%N)-$start:.2f}')")
-    c=$(grep -m1 -o 'Plan cost: [0-9]*' <<<"$fd" | cut -d' ' -f3); c=${c:-–}
-    e=$(grep -o 'Expanded [0-9]* state' <<<"$fd" | tail -1 | cut -d' ' -f2); e=${e:-–}
+    c=$( (grep -m1 -o 'Plan cost: [0-9]*' <<<"$fd" || true) | cut -d' ' -f3)
+    grep -q 'provably unsolvable\|Completely explored' <<<"$fd" && c=none
+    c=${c:-–}
+    e=$( (grep -o 'Expanded [0-9]* state' <<<"$fd" || true) | tail -1 | cut -d' ' -f2); e=${e:-–}
     ratio=$(python3 -c "print(f'{$lt/$t:.2f}')")
     echo "$row | $c | $e | $t | $ratio |"
   done

@@ -263,12 +263,7 @@ fn check(out: &mut dyn Write, args: &PairArgs, as_json: bool) -> Result<(), Fail
             "modifications": pair.modifications.len(),
             "finite_domain": fdr.json,
         });
-        writeln!(
-            out,
-            "{}",
-            serde_json::to_string_pretty(&v).unwrap_or_default()
-        )?;
-        return Ok(());
+        return write_json(out, &v);
     }
     writeln!(out, "pair {}", pair.name)?;
     writeln!(out, "objects {}", g.universe.num_objects())?;
@@ -300,6 +295,15 @@ fn check(out: &mut dyn Write, args: &PairArgs, as_json: bool) -> Result<(), Fail
     for line in fdr.lines {
         writeln!(out, "{line}")?;
     }
+    Ok(())
+}
+
+fn write_json(out: &mut dyn Write, v: &serde_json::Value) -> Result<(), Failure> {
+    writeln!(
+        out,
+        "{}",
+        serde_json::to_string_pretty(v).unwrap_or_default()
+    )?;
     Ok(())
 }
 
@@ -416,12 +420,7 @@ fn diff(
     });
     if as_json {
         let v = json!({"robot_only": robot_only, "human_only": human_only, "shared": r.iter().filter(|a| h.contains(a)).count(), "may_differ": may_differ});
-        writeln!(
-            out,
-            "{}",
-            serde_json::to_string_pretty(&v).unwrap_or_default()
-        )?;
-        return Ok(());
+        return write_json(out, &v);
     }
     writeln!(
         out,

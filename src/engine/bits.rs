@@ -59,3 +59,14 @@ pub fn distance_capped(a: &[u64], b: &[u64], stop: u32) -> u32 {
 pub fn distance(a: &[u64], b: &[u64]) -> u32 {
     a.iter().zip(b).map(|(x, y)| (x ^ y).count_ones()).sum()
 }
+
+/// A xorshift64 sequence from `seed` (not 0): the unit tests' random states and masks.
+#[cfg(test)]
+pub fn xorshift(mut seed: u64) -> impl FnMut() -> u64 {
+    move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        seed
+    }
+}

@@ -386,13 +386,7 @@ mod tests {
     /// the groups need.
     #[test]
     fn unpack_inverts_pack() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            seed
-        };
+        let mut next = crate::engine::bits::xorshift(0x9e37_79b9_7f4a_7c15u64);
         for vars in [3usize, 64, 65, 130, 300] {
             // Random disjoint groups of 2..40 variables.
             let mut order: Vec<u32> = (0..vars as u32).collect();
@@ -401,7 +395,7 @@ mod tests {
             }
             let mut groups = Vec::new();
             let mut rest = &order[..];
-            while rest.len() > 2 && next() % 3 != 0 {
+            while rest.len() > 2 && !next().is_multiple_of(3) {
                 let n = 2 + (next() % 39) as usize;
                 let (g, r) = rest.split_at(n.min(rest.len()));
                 groups.push(g.to_vec());
@@ -426,7 +420,7 @@ mod tests {
                     }
                 }
                 for &v in rest {
-                    if next() % 2 == 0 {
+                    if next().is_multiple_of(2) {
                         bits::set(&mut s, v as usize);
                     }
                 }

@@ -356,13 +356,7 @@ mod tests {
     /// duplicates are found, and `find` and `get` agree with a plain map.
     #[test]
     fn insert_and_find_match_a_map() {
-        let mut seed = 0x1234_5678_9abc_def1u64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            seed
-        };
+        let mut next = crate::engine::bits::xorshift(0x1234_5678_9abc_def1u64);
         let groups = vec![vec![0u32, 1, 2, 3, 4], vec![70, 71, 72]];
         for codec in [Codec::identity(100), Codec::new(100, &groups)] {
             let codec = Arc::new(codec);
@@ -378,7 +372,7 @@ mod tests {
                 }
                 // A few free bits, so that states repeat.
                 for v in [10usize, 20, 64, 90] {
-                    if next() % 2 == 0 {
+                    if next().is_multiple_of(2) {
                         crate::engine::bits::set(&mut s, v);
                     }
                 }

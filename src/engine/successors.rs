@@ -87,13 +87,7 @@ mod tests {
     /// over 1, 2 and 3 words (some with no positive precondition) and random states.
     #[test]
     fn matches_a_scan_of_every_action() {
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            seed
-        };
+        let mut next = crate::engine::bits::xorshift(0x2545_f491_4f6c_dd1du64);
         for vars in [5usize, 64, 100, 150] {
             let words = bits::words_for(vars);
             let mut random_mask = |k: usize| {

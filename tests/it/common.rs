@@ -372,3 +372,16 @@ where
     );
     serde_json::from_slice(&out.stdout).expect("json")
 }
+
+/// A design search's outcome as what the methods must agree on: the cost and the set of
+/// cheapest designs, or why there is none.
+pub fn outcome_set(
+    o: &gsd::design::Outcome,
+) -> Result<(u64, BTreeSet<gsd::pair::Design>), gsd::design::NoneReason> {
+    match o {
+        gsd::design::Outcome::Found { cost, designs } => {
+            Ok((*cost, designs.iter().map(|f| f.design.clone()).collect()))
+        }
+        gsd::design::Outcome::None(r) => Err(*r),
+    }
+}

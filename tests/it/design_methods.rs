@@ -49,15 +49,6 @@ fn brute_force(
     })
 }
 
-fn outcome_set(o: &Outcome) -> Result<(u64, BTreeSet<Design>), NoneReason> {
-    match o {
-        Outcome::Found { cost, designs } => {
-            Ok((*cost, designs.iter().map(|f| f.design.clone()).collect()))
-        }
-        Outcome::None(r) => Err(*r),
-    }
-}
-
 #[test]
 fn all_methods_agree_with_brute_force_on_random_design_problems() {
     let limits = [
@@ -100,7 +91,7 @@ fn all_methods_agree_with_brute_force_on_random_design_problems() {
             let r = design::search(&engine, &cfg, &mut |_| {})
                 .unwrap_or_else(|e| panic!("seed {seed} {}: {e}", method.name()));
             assert_eq!(
-                outcome_set(&r.outcome),
+                common::outcome_set(&r.outcome),
                 want,
                 "seed {seed} {} (l {l}, k {k})",
                 method.name()

@@ -3,11 +3,11 @@
 
 use crate::common;
 
-use gsd::design::{self, Method, NoneReason, Outcome, SearchConfig};
+use gsd::design::{self, Method, SearchConfig};
 use gsd::engine::{ExplicitEngine, Limits};
 use gsd::ground::Side;
+use gsd::pair::Pair;
 use gsd::pair::generate::{CANDIDATES, ipc_pair};
-use gsd::pair::{Design, Pair};
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -63,15 +63,6 @@ fn ipc() -> Option<PathBuf> {
     }
 }
 
-fn outcome_set(o: &Outcome) -> Result<(u64, BTreeSet<Design>), NoneReason> {
-    match o {
-        Outcome::Found { cost, designs } => {
-            Ok((*cost, designs.iter().map(|f| f.design.clone()).collect()))
-        }
-        Outcome::None(r) => Err(*r),
-    }
-}
-
 #[test]
 #[ignore = "needs ../shared"]
 fn main_agrees_with_auto_on_small_generated_ipc_pairs() {
@@ -99,7 +90,7 @@ fn main_agrees_with_auto_on_small_generated_ipc_pairs() {
                 };
                 let r = design::search(&engine, &cfg, &mut |_| {})
                     .unwrap_or_else(|e| panic!("{dom}/{prob} seed {seed} {}: {e}", method.name()));
-                got.push(outcome_set(&r.outcome));
+                got.push(common::outcome_set(&r.outcome));
             }
             assert_eq!(got[0], got[1], "{dom}/{prob} seed {seed}: auto, then main");
         }
