@@ -28,7 +28,7 @@ for spec in Blocksworld:1 Blocksworld:2 Depot:1 Depot:2 Elevator:3 Zenotravel:1 
       start=$(date +%s.%N)
       j=$(timeout 60 "$bin" plan "$out/domain.pddl" "$out/problem.pddl" --heuristic $h --json 2>/dev/null || echo '{}')
       t=$(python3 -c "print(f'{$(date +%s.%N)-$start:.2f}')")
-      read -r c e < <(python3 -c 'import json,sys; d=json.loads(sys.argv[1] or "{}"); print(d.get("cost","–"), d.get("expanded","–"))' "$j")
+      read -r c e < <(python3 -c 'import json,sys; t=sys.stdin.read().strip(); d=json.loads(t or "{}"); print(d.get("cost","–"), d.get("expanded","–"))' <<<"$j")
       row="$row | $c | $e | $t"
       if [[ $h == lmcut ]]; then lt=$t; fi
     done
