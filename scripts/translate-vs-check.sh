@@ -2,11 +2,19 @@
 # Grounding against Fast Downward's translator, folder by folder of ../shared/ipc-all, one after
 # the other: `gsd check` (parse and ground both models; the same problem on both sides) and
 # `fast-downward.py --translate` (parse, ground, invariants, finite-domain output), wall seconds.
-#   scripts/translate-vs-check.sh [--timeout SECONDS] [BINARY]
+#   scripts/translate-vs-check.sh [--timeout SECONDS] [--skip N] [BINARY]
+# (`--skip N` leaves out the first N folders, to continue a run).
 # Fast Downward runs from the environment ../shared/tools/fd-check installs (run it once).
 set -euo pipefail
 limit=60
-if [[ ${1:-} == --timeout ]]; then limit=$2; shift 2; fi
+skip=0
+while [[ ${1:-} == --* ]]; do
+  case $1 in
+    --timeout) limit=$2; shift 2 ;;
+    --skip) skip=$2; shift 2 ;;
+    *) echo "unknown flag $1" >&2; exit 2 ;;
+  esac
+done
 bin=${1:-target/release/gsd}
 all=$(cd "$(dirname "$0")/../../shared/ipc-all" 2>/dev/null && pwd) || { echo "../shared/ipc-all not found" >&2; exit 2; }
 venv=${GSD_FD_VENV:-$HOME/.cache/gsd-fd-venv}
@@ -16,7 +24,10 @@ work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 now() { python3 -c 'import time; print(time.monotonic())'; }
 echo "| folder | gsd check s | exit | FD translate s | exit | ratio |"
 echo "|---|---:|---:|---:|---:|---:|"
+n=0
 for dir in "$all"/*/; do
+  n=$((n + 1))
+  [[ $n -le $skip ]] && continue
   name=$(basename "$dir")
   prob=$(ls "$dir" | grep -v -e '^domain.pddl$' -e README | head -1)
   t0=$(now)
