@@ -37,6 +37,15 @@ pub fn ones(words: &[u64]) -> impl Iterator<Item = usize> + '_ {
     })
 }
 
+/// Whether `s` holds every bit of `pos` and none of `neg`: a conjunction of literals.
+#[inline]
+pub fn holds(s: &[u64], pos: &[u64], neg: &[u64]) -> bool {
+    s.iter()
+        .zip(pos)
+        .zip(neg)
+        .all(|((w, p), n)| w & p == *p && w & n == 0)
+}
+
 #[inline]
 pub fn count(words: &[u64]) -> u32 {
     words.iter().map(|w| w.count_ones()).sum()

@@ -252,10 +252,7 @@ impl StateTask {
 
     #[inline]
     pub fn applicable(a: &MaskAction, s: &[u64]) -> bool {
-        s.iter()
-            .zip(&a.pre_pos)
-            .zip(&a.pre_neg)
-            .all(|((w, p), n)| w & p == *p && w & n == 0)
+        bits::holds(s, &a.pre_pos, &a.pre_neg)
     }
 
     /// `(s \ del) ∪ add`, with conditional effects evaluated in `s`.
@@ -269,12 +266,7 @@ impl StateTask {
         let mut add = vec![0u64; s.len()];
         let mut del = vec![0u64; s.len()];
         for c in &a.cond {
-            let fires = s
-                .iter()
-                .zip(&c.pos)
-                .zip(&c.neg)
-                .all(|((w, p), n)| w & p == *p && w & n == 0);
-            if fires {
+            if bits::holds(s, &c.pos, &c.neg) {
                 for i in 0..s.len() {
                     add[i] |= c.add[i];
                     del[i] |= c.del[i];
@@ -319,12 +311,7 @@ impl StateTask {
     }
 
     pub fn is_goal(&self, s: &[u64]) -> bool {
-        self.goal.iter().any(|(p, n)| {
-            s.iter()
-                .zip(p)
-                .zip(n)
-                .all(|((w, p), n)| w & p == *p && w & n == 0)
-        })
+        self.goal.iter().any(|(p, n)| bits::holds(s, p, n))
     }
 }
 
@@ -342,12 +329,7 @@ pub fn close(axioms: &[MaskAxiom], strata: &[usize], derived: &[u64], s: &mut [u
         loop {
             let mut changed = false;
             for x in &axioms[k[0]..k[1]] {
-                if !bits::get(s, x.head as usize)
-                    && s.iter()
-                        .zip(&x.pos)
-                        .zip(&x.neg)
-                        .all(|((w, p), n)| w & p == *p && w & n == 0)
-                {
+                if !bits::get(s, x.head as usize) && bits::holds(s, &x.pos, &x.neg) {
                     bits::set(s, x.head as usize);
                     changed = true;
                 }
