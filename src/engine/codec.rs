@@ -300,16 +300,7 @@ impl Codec {
 
     /// The finite-domain packing from `init`, whether or not it saves a word.
     pub fn finite_domain(table: &FluentTable, groups: &MutexGroups, init: &[AtomId]) -> Codec {
-        let vars: Vec<Vec<u32>> = groups
-            .partition(init)
-            .into_iter()
-            .map(|g| {
-                g.into_iter()
-                    .filter_map(|a| table.var_of[a as usize])
-                    .collect()
-            })
-            .collect();
-        Codec::new(table.num_vars(), &vars)
+        Codec::new(table.num_vars(), &groups.partition_vars(table, init))
     }
 
     /// Whether packing is a plain copy.

@@ -472,10 +472,12 @@ impl ExplicitEngine {
         let mut task =
             StateTask::new(&g.table, model, &key.1).without_actions(g.table.num_vars(), &key.2);
         let keep_parents = self.limits.encoding == Encoding::Atoms;
+        let groups = || {
+            self.groups
+                .get_or_init(|| MutexGroups::find(&g.table, &g.models))
+        };
         if !keep_parents {
-            let groups = self
-                .groups
-                .get_or_init(|| MutexGroups::find(&g.table, &g.models));
+            let groups = groups();
             task = task.with_codec(match self.limits.encoding {
                 Encoding::Packed => Codec::finite_domain(&g.table, groups, &key.1),
                 _ => Codec::for_init(&g.table, groups, &key.1),
@@ -523,7 +525,8 @@ impl ExplicitEngine {
             from_store(&r, &mut set);
             Search::Explicit(r, task.clone())
         } else if symbolic {
-            let s = SymReach::explore(&g.table, &task, budget).map_err(interrupt)?;
+            let fd = groups().partition_vars(&g.table, &key.1);
+            let s = SymReach::explore(&g.table, &task, &fd, budget).map_err(interrupt)?;
             let goals = s.count_goal_states();
             if goals > max as f64 {
                 return Err(interrupt(Interrupt::StateLimit(max)));

@@ -181,6 +181,22 @@ impl MutexGroups {
         out
     }
 
+    /// [`MutexGroups::partition`] over the table's state variables (static atoms left out).
+    pub fn partition_vars(
+        &self,
+        table: &crate::ground::FluentTable,
+        init: &[AtomId],
+    ) -> Vec<Vec<u32>> {
+        self.partition(init)
+            .into_iter()
+            .map(|g| {
+                g.into_iter()
+                    .filter_map(|a| table.var_of[a as usize])
+                    .collect()
+            })
+            .collect()
+    }
+
     /// Whether `group` holds in every initial state a design can produce: the most atoms of
     /// it a design can make true is the original atoms plus every candidate's adds (adds win
     /// over removes), so at most one of those means the group holds for all designs.

@@ -4,7 +4,7 @@
 
 use crate::common::{self, Mem, Rng};
 use gsd::design::{self, SearchConfig};
-use gsd::engine::{Encoding, Engine, ExplicitEngine, Limits};
+use gsd::engine::{Encoding, Engine, ExplicitEngine, Limits, Reachability};
 use gsd::ground::Side;
 use gsd::ground::mutex::MutexGroups;
 use gsd::pair::{Design, Pair};
@@ -161,6 +161,62 @@ fn engine(pair: &Arc<Pair>, encoding: Encoding) -> ExplicitEngine {
     )
 }
 
+fn symbolic_engine(pair: &Arc<Pair>) -> ExplicitEngine {
+    ExplicitEngine::new(
+        pair.clone(),
+        Limits {
+            reachability: Reachability::Symbolic,
+            ..Limits::default()
+        },
+    )
+}
+
+/// The symbolic search against the per-atom reference for one design: the same bounds,
+/// final-state and stored-state counts, the same final states, and a plan to each of the
+/// same length (both are shortest; ties may be broken differently, and so the witnesses).
+/// Returns how many of the two models' searches were symbolic.
+fn compare_symbolic(
+    atoms: &ExplicitEngine,
+    symbolic: &ExplicitEngine,
+    d: &Design,
+    what: &str,
+) -> usize {
+    let want = atoms.bounds(d).expect("small");
+    let got = symbolic.bounds(d).expect("small");
+    let key = |b: &gsd::engine::Bounds| {
+        (
+            b.status,
+            b.lower_value(),
+            b.upper_value(),
+            b.human_final_states,
+            b.robot_final_states,
+            b.human_states,
+            b.robot_states,
+        )
+    };
+    assert_eq!(key(&got), key(&want), "{what}, design {d:?}: symbolic");
+    let mut searched = 0;
+    for side in Side::BOTH {
+        let (a, s) = (
+            atoms.final_states(side, d).expect("small"),
+            symbolic.final_states(side, d).expect("small"),
+        );
+        searched += usize::from(s.symbolic());
+        let index: HashMap<Vec<u32>, usize> = (0..a.len()).map(|i| (a.atoms(i), i)).collect();
+        for i in 0..s.len() {
+            let j = *index.get(&s.atoms(i)).unwrap_or_else(|| {
+                panic!("{what}, design {d:?}: symbolic final state {i} not explicit's")
+            });
+            assert_eq!(
+                s.plan(i).len(),
+                a.plan(j).len(),
+                "{what}, design {d:?}, {side:?}: plan length to final state {i}"
+            );
+        }
+    }
+    searched
+}
+
 /// Every subset of the candidates.
 fn all_designs(pair: &Pair) -> Vec<Design> {
     let n = pair.modifications.len() as u32;
@@ -171,16 +227,18 @@ fn all_designs(pair: &Pair) -> Vec<Design> {
 
 /// What the three encodings must agree on, for every design of `pair`: the whole of
 /// `bounds` (values, witness states and plans, final-state and stored-state counts) and the
-/// cheapest designs. Returns (designs whose search packed at least one group, designs whose
-/// initial state breaks a group that holds from the model's own).
-fn compare(pair: Pair, what: &str) -> (usize, usize) {
+/// cheapest designs; and the symbolic engine as [`compare_symbolic`] says. Returns (designs
+/// whose search packed at least one group, designs whose initial state breaks a group that
+/// holds from the model's own, model searches the symbolic engine ran).
+fn compare(pair: Pair, what: &str) -> (usize, usize, usize) {
     let pair = Arc::new(pair);
     let atoms = engine(&pair, Encoding::Atoms);
     let packed = engine(&pair, Encoding::Packed);
     let fdr = engine(&pair, Encoding::FiniteDomain);
+    let symbolic = symbolic_engine(&pair);
     let g = &pair.grounding;
     let groups = MutexGroups::find(&g.table, &g.models);
-    let (mut used, mut broken) = (0, 0);
+    let (mut used, mut broken, mut sym) = (0, 0, 0);
     for d in all_designs(&pair) {
         let want = atoms.bounds(&d).expect("small");
         assert_eq!(
@@ -189,6 +247,7 @@ fn compare(pair: Pair, what: &str) -> (usize, usize) {
             "{what}, design {d:?}"
         );
         assert_eq!(fdr.bounds(&d).expect("small"), want, "{what}, design {d:?}");
+        sym += compare_symbolic(&atoms, &symbolic, &d, what);
         for side in Side::BOTH {
             let init = pair.initial_state(side, &d);
             used += usize::from(!groups.partition(&init).is_empty());
@@ -203,21 +262,30 @@ fn compare(pair: Pair, what: &str) -> (usize, usize) {
     let want = design::search(&atoms, &cfg, &mut |_| {}).map(|r| r.outcome);
     let got = design::search(&packed, &cfg, &mut |_| {}).map(|r| r.outcome);
     assert_eq!(got, want, "{what}: cheapest designs");
-    (used, broken)
+    let got = design::search(&symbolic, &cfg, &mut |_| {}).map(|r| r.outcome);
+    assert_eq!(got, want, "{what}: cheapest designs, symbolic");
+    (used, broken, sym)
 }
 
 #[test]
 fn finite_domain_states_give_the_per_atom_answers_on_random_pairs_that_break_groups() {
-    let (mut cases, mut used, mut broken) = (0, 0, 0);
+    let (mut cases, mut used, mut broken, mut sym) = (0, 0, 0, 0);
     common::for_random_cases(500, |rng| {
         let mem = mover_pair(rng);
         let pair = common::load_random(&mem);
-        let (u, b) = compare(pair, &format!("{:?}", mem.0));
+        let (u, b, s) = compare(pair, &format!("{:?}", mem.0));
         cases += 1;
         used += usize::from(u > 0);
         broken += usize::from(b > 0);
+        sym += usize::from(s > 0);
     });
-    println!("{cases} pairs; groups packed in {used}; a candidate broke a group in {broken}");
+    println!(
+        "{cases} pairs; groups packed in {used}; a candidate broke a group in {broken}; symbolic searches in {sym}"
+    );
+    assert!(
+        sym * 10 >= cases * 4,
+        "symbolic searches in only {sym} of {cases}"
+    );
     // The generator is built for both; a change that lost them would make this test weak.
     assert!(
         used * 10 >= cases * 8,
