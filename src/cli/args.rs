@@ -137,6 +137,10 @@ pub struct PairArgs {
     /// Reachability search.
     #[arg(long, value_enum, default_value_t = EngineArg::Explicit)]
     pub engine: EngineArg,
+    /// With `--engine symbolic`: the BDD nodes the fixpoint over every design at once may
+    /// reach before the engine searches each design on its own (0: always per design).
+    #[arg(long, value_name = "N", default_value_t = gsd::engine::JOINT_MAX_NODES)]
+    pub max_joint_nodes: usize,
     /// How the explicit search stores states (never what the bounds count).
     #[arg(long, value_enum, default_value_t = EncodingArg::Fdr)]
     pub encoding: EncodingArg,

@@ -227,6 +227,7 @@ pub fn engine_limits(args: &PairArgs, limits: &SearchLimits, plans: PlanSet) -> 
         reachability: args.engine.into(),
         encoding: args.encoding.into(),
         plans,
+        max_joint_nodes: args.max_joint_nodes,
     }
 }
 

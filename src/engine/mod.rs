@@ -25,6 +25,7 @@ use std::collections::HashMap;
 use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex};
 use symbolic::SymReach;
+use symbolic::joint::{JointReach, NoJoint};
 use task::StateTask;
 
 /// Default cap on the states stored per model: none in practice (state ids are 32-bit);
@@ -398,6 +399,9 @@ pub struct Limits {
     pub encoding: Encoding,
     /// Not strictly a limit: which plans count. Not `All` means explicit search.
     pub plans: PlanSet,
+    /// Nodes the symbolic fixpoint over every design may reach before the engine searches
+    /// each design on its own instead (0: always per design).
+    pub max_joint_nodes: usize,
 }
 
 impl Default for Limits {
@@ -409,6 +413,7 @@ impl Default for Limits {
             reachability: Reachability::Explicit,
             encoding: Encoding::FiniteDomain,
             plans: PlanSet::All,
+            max_joint_nodes: JOINT_MAX_NODES,
         }
     }
 }
@@ -427,7 +432,17 @@ pub struct ExplicitEngine {
     same_model: bool,
     /// The pair's mutex groups, found on first use.
     groups: std::sync::OnceLock<MutexGroups>,
+    /// Per side, the symbolic fixpoint over every design, built on first use (symbolic
+    /// reachability only); `Err` says why the engine searches per design instead.
+    joint: [Mutex<Option<JointOutcome>>; 2],
 }
+
+/// A side's joint fixpoint, or why there is none.
+type JointOutcome = Result<Arc<JointReach>, NoJoint>;
+
+/// Nodes the joint fixpoint over every design may reach before the engine gives it up and
+/// searches each design on its own.
+pub const JOINT_MAX_NODES: usize = 4_000_000;
 
 /// Cached final-state sets are dropped once their explored states pass this many.
 const CACHE_STATE_BUDGET: usize = 20_000_000;
@@ -442,7 +457,49 @@ impl ExplicitEngine {
             cache: Mutex::new(HashMap::new()),
             same_model,
             groups: std::sync::OnceLock::new(),
+            joint: [Mutex::new(None), Mutex::new(None)],
         }
+    }
+
+    fn groups(&self) -> &MutexGroups {
+        let g = &self.pair.grounding;
+        self.groups
+            .get_or_init(|| MutexGroups::find(&g.table, &g.models))
+    }
+
+    /// The joint fixpoint of `side`, built on first call; `Ok(Err(why))` when there is none
+    /// (the engine then searches per design).
+    fn joint(&self, side: Side) -> Result<JointOutcome, EngineError> {
+        let mut slot = self.joint[side.index()]
+            .lock()
+            .map_err(|_| EngineError::Cancelled)?;
+        if let Some(j) = slot.as_ref() {
+            return Ok(j.clone());
+        }
+        let budget = Budget {
+            max_states: self.limits.max_states,
+            memory: self.limits.memory,
+            cancel: self.limits.cancel.as_deref(),
+        };
+        let max_nodes = self.limits.max_joint_nodes;
+        let j = match JointReach::explore(&self.pair, side, self.groups(), &budget, max_nodes) {
+            Ok(j) => j.map(Arc::new),
+            Err(Interrupt::Cancelled) => return Err(EngineError::Cancelled),
+            // Past the memory limit the fixpoint gives way to the searches per design, which
+            // hold one design's states at a time.
+            Err(Interrupt::MemoryLimit { .. } | Interrupt::StateLimit(_)) => {
+                Err(NoJoint::TooLarge(0))
+            }
+        };
+        *slot = Some(j.clone());
+        Ok(j)
+    }
+
+    /// How the symbolic engine answers for each side: `None` before its first search.
+    pub fn joint_status(&self, side: Side) -> Option<Result<usize, NoJoint>> {
+        let slot = self.joint[side.index()].lock().ok()?;
+        slot.as_ref()
+            .map(|j| j.as_ref().map(|j| j.nodes).map_err(Clone::clone))
     }
 
     /// `RG` of one side from `init`. With `within = Some((other, k))`, the explicit search
@@ -451,12 +508,20 @@ impl ExplicitEngine {
     fn compute(
         &self,
         side: Side,
+        design: &Design,
         key: &CacheKey,
         within: Option<(&StateSet, u32)>,
     ) -> Result<Option<FinalStates>, EngineError> {
         let g = &self.pair.grounding;
         let model = g.model(side);
         let what = format!("of the {}'s model", side.name());
+        // A plan subset is searched explicitly, whatever the engine.
+        let symbolic = self.limits.reachability == Reachability::Symbolic
+            && self.limits.plans == PlanSet::All
+            && symbolic::supports(&g.table, model);
+        if symbolic && let Ok(j) = self.joint(side)? {
+            return self.cofactor(side, &j, design, key).map(Some);
+        }
         let masks = StateTask::mask_bytes(&g.table, model);
         if !self.limits.memory.allows(masks) {
             return Err(EngineError::Limit(memory_hit(
@@ -472,12 +537,8 @@ impl ExplicitEngine {
         let mut task =
             StateTask::new(&g.table, model, &key.1).without_actions(g.table.num_vars(), &key.2);
         let keep_parents = self.limits.encoding == Encoding::Atoms;
-        let groups = || {
-            self.groups
-                .get_or_init(|| MutexGroups::find(&g.table, &g.models))
-        };
         if !keep_parents {
-            let groups = groups();
+            let groups = self.groups();
             task = task.with_codec(match self.limits.encoding {
                 Encoding::Packed => Codec::finite_domain(&g.table, groups, &key.1),
                 _ => Codec::for_init(&g.table, groups, &key.1),
@@ -504,9 +565,6 @@ impl ExplicitEngine {
                 }
             }
         };
-        // A plan subset is searched explicitly (the first branch below), whatever the engine.
-        let symbolic = self.limits.reachability == Reachability::Symbolic
-            && symbolic::supports(&g.table, model);
         let mut set = StateSet::new(fw);
         let mut full = base.clone();
         // The final states over F, straight from the store (no copy per state in between:
@@ -520,12 +578,12 @@ impl ExplicitEngine {
                 set.push(&full);
             }
         };
-        let search = if self.limits.plans != PlanSet::All {
+        let search = if !symbolic && self.limits.plans != PlanSet::All {
             let r = Reach::explore_cheapest(&task, self.limits.plans, budget).map_err(interrupt)?;
             from_store(&r, &mut set);
             Search::Explicit(r, task.clone())
         } else if symbolic {
-            let fd = groups().partition_vars(&g.table, &key.1);
+            let fd = self.groups().partition_vars(&g.table, &key.1);
             let s = SymReach::explore(&g.table, &task, &fd, budget).map_err(interrupt)?;
             let goals = s.count_goal_states();
             if goals > max as f64 {
@@ -558,6 +616,69 @@ impl ExplicitEngine {
             Search::Explicit(r, task.clone())
         };
         Ok(Some(FinalStates { set, search }))
+    }
+
+    /// One design's final states as a cofactor of the joint fixpoint `j`.
+    fn cofactor(
+        &self,
+        side: Side,
+        j: &JointReach,
+        design: &Design,
+        key: &CacheKey,
+    ) -> Result<FinalStates, EngineError> {
+        let g = &self.pair.grounding;
+        let what = format!("of the {}'s model", side.name());
+        let interrupt = |e| interrupt_error(&what, e);
+        let mut view = j.for_design(design);
+        if view.goal_states.is_false() {
+            // As a search from this design's state would: a goal unreachable with deletes
+            // ignored stops it at the initial state.
+            let task = StateTask::new(&g.table, g.model(side), &key.1)
+                .without_actions(g.table.num_vars(), &key.2);
+            if !task.goal_relaxed_reachable() {
+                view.truncate_to_init();
+            }
+        }
+        let max = self.limits.max_states;
+        let count = view.count_goal_states();
+        if count > max as f64 {
+            return Err(interrupt(Interrupt::StateLimit(max)));
+        }
+        let words = bits::words_for(g.table.num_vars());
+        let budget = Budget {
+            max_states: max,
+            memory: self.limits.memory,
+            cancel: self.limits.cancel.as_deref(),
+        };
+        let bytes = count * (words * 16 + 24) as f64;
+        budget
+            .reserve(bytes.min(usize::MAX as f64) as usize, count as usize)
+            .map_err(interrupt)?;
+        let goals = view.goal_states(words);
+        let fw = bits::words_for(g.table.len());
+        let base = bits::from_indices(
+            fw,
+            key.1
+                .iter()
+                .filter(|&&a| g.table.is_static[a as usize])
+                .map(|&a| a as usize),
+        );
+        let mut set = StateSet::new(fw);
+        let mut full = base.clone();
+        for w in &goals {
+            full.copy_from_slice(&base);
+            for v in bits::ones(w) {
+                let atom = g.table.atom_of_var[v] as usize;
+                if !g.table.hidden[atom] {
+                    bits::set(&mut full, atom);
+                }
+            }
+            set.push(&full);
+        }
+        Ok(FinalStates {
+            set,
+            search: Search::Symbolic(view, goals),
+        })
     }
 
     fn key(&self, side: Side, design: &Design) -> CacheKey {
@@ -604,7 +725,7 @@ impl Engine for ExplicitEngine {
         if let Some(f) = self.cached(&key)? {
             return Ok(f);
         }
-        match self.compute(side, &key, None)? {
+        match self.compute(side, design, &key, None)? {
             Some(f) => self.remember(key, f),
             // A search without `within` runs to the end or stops with an error.
             None => Err(EngineError::Cancelled),
@@ -654,7 +775,7 @@ impl Engine for ExplicitEngine {
             return Ok(divergence::all_within(&f.set, other, max_upper).then_some(f));
         }
         // A search stopped early is not cached: its set is incomplete.
-        match self.compute(side, &key, Some((other, max_upper)))? {
+        match self.compute(side, design, &key, Some((other, max_upper)))? {
             Some(f) => {
                 let f = self.remember(key, f)?;
                 Ok(divergence::all_within(&f.set, other, max_upper).then_some(f))

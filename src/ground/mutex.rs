@@ -148,11 +148,12 @@ impl MutexGroups {
     /// Downward's translator covers the atoms. Groups left with fewer than two atoms are
     /// dropped; their atoms stay binary.
     pub fn partition(&self, init: &[AtomId]) -> Vec<Vec<AtomId>> {
-        let valid: Vec<&Vec<AtomId>> = self
-            .groups
-            .iter()
-            .filter(|g| g.iter().filter(|a| init.binary_search(a).is_ok()).count() <= 1)
-            .collect();
+        self.partition_where(|g| g.iter().filter(|a| init.binary_search(a).is_ok()).count() <= 1)
+    }
+
+    /// A partition as [`MutexGroups::partition`] does it, over the groups `valid` keeps.
+    pub fn partition_where(&self, valid: impl Fn(&[AtomId]) -> bool) -> Vec<Vec<AtomId>> {
+        let valid: Vec<&Vec<AtomId>> = self.groups.iter().filter(|g| valid(g)).collect();
         // Lazy greedy: a group's count of free atoms only falls, so a popped entry whose
         // count is still right is the largest.
         let mut heap: std::collections::BinaryHeap<(usize, std::cmp::Reverse<usize>)> = valid
@@ -187,14 +188,22 @@ impl MutexGroups {
         table: &crate::ground::FluentTable,
         init: &[AtomId],
     ) -> Vec<Vec<u32>> {
-        self.partition(init)
-            .into_iter()
-            .map(|g| {
-                g.into_iter()
-                    .filter_map(|a| table.var_of[a as usize])
-                    .collect()
-            })
-            .collect()
+        to_vars(table, self.partition(init))
+    }
+
+    /// A partition over the table's state variables into groups that hold from every initial
+    /// state a design can produce from `init` with the atoms `adds` (sorted) its candidates
+    /// may add ([`MutexGroups::holds_for_all`]).
+    pub fn partition_vars_for_all(
+        &self,
+        table: &crate::ground::FluentTable,
+        init: &[AtomId],
+        adds: &[AtomId],
+    ) -> Vec<Vec<u32>> {
+        to_vars(
+            table,
+            self.partition_where(|g| MutexGroups::holds_for_all(g, init, adds)),
+        )
     }
 
     /// Whether `group` holds in every initial state a design can produce: the most atoms of
@@ -207,6 +216,18 @@ impl MutexGroups {
             .count()
             <= 1
     }
+}
+
+/// Groups of atoms as groups of the table's state variables (static atoms left out).
+fn to_vars(table: &crate::ground::FluentTable, groups: Vec<Vec<AtomId>>) -> Vec<Vec<u32>> {
+    groups
+        .into_iter()
+        .map(|g| {
+            g.into_iter()
+                .filter_map(|a| table.var_of[a as usize])
+                .collect()
+        })
+        .collect()
 }
 
 fn is_subset(small: &[AtomId], big: &[AtomId]) -> bool {

@@ -420,8 +420,11 @@ fn engine_bounds_equal_naive_all_pairs_on_random_pairs() {
         let b = engine.bounds(&design).expect("small");
         let symbolic = ExplicitEngine::new(
             pair.clone(),
+            // The search per design; the joint fixpoint over every design is compared in
+            // `encodings`.
             Limits {
                 reachability: Reachability::Symbolic,
+                max_joint_nodes: 0,
                 ..Limits::default()
             },
         );

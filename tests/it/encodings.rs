@@ -229,8 +229,9 @@ fn all_designs(pair: &Pair) -> Vec<Design> {
 /// `bounds` (values, witness states and plans, final-state and stored-state counts) and the
 /// cheapest designs; and the symbolic engine as [`compare_symbolic`] says. Returns (designs
 /// whose search packed at least one group, designs whose initial state breaks a group that
-/// holds from the model's own, model searches the symbolic engine ran).
-fn compare(pair: Pair, what: &str) -> (usize, usize, usize) {
+/// holds from the model's own, model searches the symbolic engine ran, sides answered from
+/// the joint fixpoint over every design).
+fn compare(pair: Pair, what: &str) -> (usize, usize, usize, usize) {
     let pair = Arc::new(pair);
     let atoms = engine(&pair, Encoding::Atoms);
     let packed = engine(&pair, Encoding::Packed);
@@ -264,23 +265,33 @@ fn compare(pair: Pair, what: &str) -> (usize, usize, usize) {
     assert_eq!(got, want, "{what}: cheapest designs");
     let got = design::search(&symbolic, &cfg, &mut |_| {}).map(|r| r.outcome);
     assert_eq!(got, want, "{what}: cheapest designs, symbolic");
-    (used, broken, sym)
+    // Counted as joint when a side's answers came from the fixpoint over every design.
+    let joint = Side::BOTH
+        .iter()
+        .filter(|&&s| symbolic.joint_status(s).is_some_and(|j| j.is_ok()))
+        .count();
+    (used, broken, sym, joint)
 }
 
 #[test]
 fn finite_domain_states_give_the_per_atom_answers_on_random_pairs_that_break_groups() {
-    let (mut cases, mut used, mut broken, mut sym) = (0, 0, 0, 0);
+    let (mut cases, mut used, mut broken, mut sym, mut joint) = (0, 0, 0, 0, 0);
     common::for_random_cases(500, |rng| {
         let mem = mover_pair(rng);
         let pair = common::load_random(&mem);
-        let (u, b, s) = compare(pair, &format!("{:?}", mem.0));
+        let (u, b, s, j) = compare(pair, &format!("{:?}", mem.0));
         cases += 1;
         used += usize::from(u > 0);
         broken += usize::from(b > 0);
         sym += usize::from(s > 0);
+        joint += usize::from(j > 0);
     });
     println!(
-        "{cases} pairs; groups packed in {used}; a candidate broke a group in {broken}; symbolic searches in {sym}"
+        "{cases} pairs; groups packed in {used}; a candidate broke a group in {broken}; symbolic searches in {sym}, from the joint fixpoint in {joint}"
+    );
+    assert!(
+        joint * 10 >= cases * 4,
+        "joint fixpoint in only {joint} of {cases}"
     );
     assert!(
         sym * 10 >= cases * 4,

@@ -5,7 +5,8 @@
 //! takes `⌈log₂(n + 1)⌉` BDD variables for `n` atoms, as in Gamer and SymK, instead of one per
 //! atom. Each BDD variable has a primed copy right after it: transition relations relate a
 //! state (unprimed) to its successor (primed), and because the copy is adjacent, renaming the
-//! primed variables of an image back to unprimed keeps the order.
+//! primed variables of an image back to unprimed keeps the order. For the fixpoint over every
+//! design at once, one variable per candidate modification comes first.
 //!
 //! The finite-domain variables are ordered after the causal graph, as Gamer orders them:
 //! variables that occur in one action (a precondition and an effect, or two effects) are
@@ -33,6 +34,9 @@ pub struct Layout {
     pub place: Vec<(u32, u32)>,
     /// Bits of a state (unprimed BDD variables).
     pub levels: usize,
+    /// BDD variables before the state's, one per candidate modification (the joint
+    /// fixpoint over every design; 0 for a search from one initial state).
+    pub design_vars: usize,
 }
 
 /// Swap attempts of the order's local search, per restart.
@@ -43,7 +47,12 @@ impl Layout {
     /// every reachable state; the other variables of `num_vars` stay binary. `actions`: for
     /// each action, the state variables it reads and those it writes (the causal graph's
     /// edges come from these).
-    pub fn new(num_vars: usize, groups: &[Vec<u32>], actions: &[(Vec<u32>, Vec<u32>)]) -> Layout {
+    pub fn new(
+        num_vars: usize,
+        groups: &[Vec<u32>],
+        actions: &[(Vec<u32>, Vec<u32>)],
+        design_vars: usize,
+    ) -> Layout {
         let mut place = vec![(u32::MAX, 0); num_vars];
         let mut fd: Vec<Vec<u32>> = Vec::new();
         for g in groups.iter().filter(|g| g.len() >= 2) {
@@ -70,7 +79,7 @@ impl Layout {
         }
         // At least two BDD variables, so that a task without state variables still has a
         // well-formed variable set.
-        let vars = BddVariableSet::new_anonymous((2 * level).max(2) as u16);
+        let vars = BddVariableSet::new_anonymous((design_vars + 2 * level).max(2) as u16);
         let fd = fd
             .into_iter()
             .zip(levels)
@@ -81,20 +90,33 @@ impl Layout {
             fd,
             place,
             levels: level,
+            design_vars,
         }
     }
 
-    /// Whether the BDD library's 16-bit variable ids hold this many state bits, primed too.
-    pub fn fits(levels: usize) -> bool {
-        2 * levels < u16::MAX as usize
+    /// Whether the BDD library's 16-bit variable ids hold this many state bits, primed too,
+    /// after this many design variables.
+    pub fn fits(levels: usize, design_vars: usize) -> bool {
+        design_vars + 2 * levels < u16::MAX as usize
     }
 
     pub fn unprimed(&self, level: usize) -> BddVariable {
-        BddVariable::from_index(2 * level)
+        BddVariable::from_index(self.design_vars + 2 * level)
     }
 
     pub fn primed(&self, level: usize) -> BddVariable {
-        BddVariable::from_index(2 * level + 1)
+        BddVariable::from_index(self.design_vars + 2 * level + 1)
+    }
+
+    /// The variable of candidate modification `m`.
+    pub fn design(&self, m: usize) -> BddVariable {
+        BddVariable::from_index(m)
+    }
+
+    /// Whether BDD variable `v` is a primed state bit.
+    pub fn is_primed(&self, v: BddVariable) -> bool {
+        let i = v.to_index();
+        i >= self.design_vars && (i - self.design_vars) % 2 == 1
     }
 
     /// The literals fixing finite-domain variable `f` to `value`, unprimed or primed.

@@ -8,6 +8,7 @@
 //! backwards. Actions with conditional effects and derived predicates are not handled here;
 //! the caller uses the explicit engine for such models.
 
+pub mod joint;
 pub mod layout;
 pub mod relation;
 
@@ -17,10 +18,11 @@ use crate::ground::{FluentTable, GroundModel};
 use biodivine_lib_bdd::{Bdd, BddPointer};
 use layout::Layout;
 use relation::Relation;
+use std::sync::Arc;
 
 /// The reachable states of one model from one initial state, as BFS layers.
 pub struct SymReach {
-    layout: Layout,
+    layout: Arc<Layout>,
     /// One relation per action of the task, in the task's order: what plans are rebuilt with.
     actions: Vec<(u32, Relation)>,
     /// `layers[d]`: states first reached after `d` steps.
@@ -29,6 +31,8 @@ pub struct SymReach {
     pub goal_states: Bdd,
     /// Words of a state over the task's variables.
     words: usize,
+    /// [`SymReach::count_reached`], once counted (the engine's cache asks often).
+    reached: std::sync::OnceLock<usize>,
 }
 
 /// Bytes per BDD node in biodivine-lib-bdd (a 16-bit variable and two 32-bit pointers,
@@ -39,13 +43,13 @@ pub const BDD_NODE_BYTES: usize = 24;
 /// derived predicates, and the variables, primed and unprimed, fit the BDD library's 16-bit
 /// variable ids.
 pub fn supports(table: &FluentTable, model: &GroundModel) -> bool {
-    Layout::fits(table.num_vars())
+    Layout::fits(table.num_vars(), 0)
         && model.axioms.is_empty()
         && model.actions.iter().all(|a| a.cond.is_empty())
 }
 
 /// Variables an action reads and writes, for the causal graph.
-fn touched(a: &crate::engine::task::MaskAction) -> (Vec<u32>, Vec<u32>) {
+pub(crate) fn touched(a: &crate::engine::task::MaskAction) -> (Vec<u32>, Vec<u32>) {
     let ones = |w: &[u64]| super::bits::ones(w).map(|v| v as u32).collect::<Vec<u32>>();
     let mut read = ones(&a.pre_pos);
     read.extend(ones(&a.pre_neg));
@@ -67,48 +71,24 @@ impl SymReach {
     ) -> Result<SymReach, Interrupt> {
         let max_nodes = budget.max_states;
         let touched: Vec<_> = task.actions.iter().map(touched).collect();
-        let layout = Layout::new(table.num_vars(), groups, &touched);
+        let layout = Arc::new(Layout::new(table.num_vars(), groups, &touched, 0));
         let vars = &layout.vars;
         let actions: Vec<(u32, Relation)> = task
             .actions
             .iter()
             .map(|a| (a.index, Relation::of_action(&layout, a)))
             .collect();
-        let mut sorted: Vec<Relation> = actions.iter().map(|(_, r)| r.clone()).collect();
-        sorted.sort_by(|a, b| a.written.cmp(&b.written));
-        let partitions = relation::merged(&layout, &sorted, relation::MERGE_NODES);
         let init = vars.mk_true().select(&layout.state(&task.init));
-        let mut reached = init.clone();
-        let mut frontier = init.clone();
-        let mut layers = vec![init];
         // As in the explicit search: a goal unreachable with deletes ignored proves there is
         // no plan, and the search stops at the initial state (one state stored).
-        if !task.goal_relaxed_reachable() {
-            frontier = vars.mk_false();
-        }
-        while !frontier.is_false() {
-            budget.reserve(
-                reached.size().saturating_mul(BDD_NODE_BYTES),
-                reached.size(),
-            )?;
-            let mut next = vars.mk_false();
-            for p in &partitions {
-                if budget.cancelled() {
-                    return Err(Interrupt::Cancelled);
-                }
-                next = next.or(&p.image(&frontier));
+        let (layers, reached) = if task.goal_relaxed_reachable() {
+            match breadth_first(&layout, &actions, init, &budget, max_nodes)? {
+                Ok(found) => found,
+                Err(_) => return Err(Interrupt::StateLimit(max_nodes)),
             }
-            let new = next.and_not(&reached);
-            if new.is_false() {
-                break;
-            }
-            reached = reached.or(&new);
-            if reached.size() > max_nodes {
-                return Err(Interrupt::StateLimit(max_nodes));
-            }
-            frontier = new.clone();
-            layers.push(new);
-        }
+        } else {
+            (vec![init.clone()], init)
+        };
         let mut goal = vars.mk_false();
         for (p, n) in &task.goal {
             // A disjunct asking an atom both true and false is false.
@@ -133,7 +113,39 @@ impl SymReach {
             layers,
             goal_states,
             words: task.words,
+            reached: std::sync::OnceLock::new(),
         })
+    }
+
+    /// A search's result from its parts (the view of one design in a joint fixpoint).
+    fn from_parts(
+        layout: Arc<Layout>,
+        actions: Vec<(u32, Relation)>,
+        layers: Vec<Bdd>,
+        goal_states: Bdd,
+        words: usize,
+    ) -> SymReach {
+        SymReach {
+            layout,
+            actions,
+            layers,
+            goal_states,
+            words,
+            reached: std::sync::OnceLock::new(),
+        }
+    }
+
+    /// Layers searched (the depth of the deepest state, plus one).
+    pub fn depth(&self) -> usize {
+        self.layers.len()
+    }
+
+    /// Stops the search at its initial state, as a search whose goal is unreachable even
+    /// with deletes ignored does.
+    pub fn truncate_to_init(&mut self) {
+        self.layers.truncate(1);
+        self.goal_states = self.layout.vars.mk_false();
+        self.reached = std::sync::OnceLock::new();
     }
 
     /// BDD variables that are not state bits (the primed copies, and the spare when there
@@ -146,11 +158,13 @@ impl SymReach {
     /// assignments, divided by the assignments of the variables it is free in, are its
     /// states. Saturates at `usize::MAX`.
     pub fn count_reached(&self) -> usize {
-        let free = self.free_vars();
-        self.layers
-            .iter()
-            .map(|l| usize::try_from(&(l.exact_cardinality() >> free)).unwrap_or(usize::MAX))
-            .fold(0, usize::saturating_add)
+        *self.reached.get_or_init(|| {
+            let free = self.free_vars();
+            self.layers
+                .iter()
+                .map(|l| usize::try_from(&(l.exact_cardinality() >> free)).unwrap_or(usize::MAX))
+                .fold(0, usize::saturating_add)
+        })
     }
 
     pub fn count_goal_states(&self) -> f64 {
@@ -160,7 +174,7 @@ impl SymReach {
     /// Every goal state as words over the state variables.
     pub fn goal_states(&self, words: usize) -> Vec<Vec<u64>> {
         let mut out = Vec::new();
-        for_each_state(&self.goal_states, self.layout.levels, &mut |bits| {
+        for_each_state(&self.goal_states, &self.layout, &mut |bits| {
             out.push(self.layout.decode(bits, words));
         });
         out
@@ -198,10 +212,54 @@ impl SymReach {
     }
 }
 
+/// Breadth-first layers from `start` under `actions` (their relations merged into
+/// partitions first), and the reached set; `Err(nodes)` once the reached set passes
+/// `max_nodes`. Before each layer the memory limit must allow the layer's image to be as
+/// large again as the reached set.
+pub(crate) fn breadth_first(
+    layout: &Layout,
+    actions: &[(u32, Relation)],
+    start: Bdd,
+    budget: &Budget,
+    max_nodes: usize,
+) -> Result<Result<(Vec<Bdd>, Bdd), usize>, Interrupt> {
+    let mut sorted: Vec<Relation> = actions.iter().map(|(_, r)| r.clone()).collect();
+    sorted.sort_by(|a, b| a.written.cmp(&b.written));
+    let partitions = relation::merged(layout, &sorted, relation::MERGE_NODES);
+    let vars = &layout.vars;
+    let mut reached = start.clone();
+    let mut frontier = start.clone();
+    let mut layers = vec![start];
+    while !frontier.is_false() {
+        budget.reserve(
+            reached.size().saturating_mul(BDD_NODE_BYTES),
+            reached.size(),
+        )?;
+        let mut next = vars.mk_false();
+        for p in &partitions {
+            if budget.cancelled() {
+                return Err(Interrupt::Cancelled);
+            }
+            next = next.or(&p.image(layout, &frontier));
+        }
+        let new = next.and_not(&reached);
+        if new.is_false() {
+            break;
+        }
+        reached = reached.or(&new);
+        if reached.size() > max_nodes {
+            return Ok(Err(reached.size()));
+        }
+        frontier = new.clone();
+        layers.push(new);
+    }
+    Ok(Ok((layers, reached)))
+}
+
 /// Calls `visit` with the state bits (by level) of every state in `set`, a BDD over the
-/// unprimed variables `0, 2, …, 2(levels − 1)` only; levels the diagram skips take both
-/// values.
-fn for_each_state(set: &Bdd, levels: usize, visit: &mut dyn FnMut(&[bool])) {
+/// layout's unprimed state variables only; levels the diagram skips take both values.
+fn for_each_state(set: &Bdd, layout: &Layout, visit: &mut dyn FnMut(&[bool])) {
+    let levels = layout.levels;
     if set.is_false() {
         return;
     }
@@ -224,7 +282,7 @@ fn for_each_state(set: &Bdd, levels: usize, visit: &mut dyn FnMut(&[bool])) {
         let value = top.2 == 1;
         top.2 += 1;
         bits[level] = value;
-        let child = if !node.is_terminal() && set.var_of(node).to_index() == 2 * level {
+        let child = if !node.is_terminal() && set.var_of(node) == layout.unprimed(level) {
             if value {
                 set.high_link_of(node)
             } else {

@@ -32,9 +32,24 @@ pub struct Relation {
 
 impl Relation {
     /// `∃x_W. S ∧ T`, primed variables renamed to unprimed.
-    pub fn image(&self, states: &Bdd) -> Bdd {
+    pub fn image(&self, layout: &Layout, states: &Bdd) -> Bdd {
         let img = Bdd::binary_op_with_exists(states, &self.bdd, op_function::and, &self.quantify);
-        unprime(img)
+        unprime(layout, img)
+    }
+
+    /// The same relation where `condition` (over the design variables) holds as well.
+    pub fn when(mut self, condition: &Bdd) -> Relation {
+        self.bdd = self.bdd.and(condition);
+        self
+    }
+
+    /// The relation for one design: its variables fixed by `design` and eliminated.
+    pub fn for_design(&self, design: &[(BddVariable, bool)]) -> Relation {
+        Relation {
+            bdd: self.bdd.restrict(design),
+            written: self.written.clone(),
+            quantify: self.quantify.clone(),
+        }
     }
 
     /// The relation of `a` over `layout`.
@@ -143,12 +158,11 @@ fn frame(layout: &Layout, f: usize) -> Bdd {
 /// Renames every primed variable of `b` to its unprimed twin. Only valid where `b` has no
 /// unprimed variable whose primed twin it also has: then, the twins being adjacent, the
 /// order is kept.
-fn unprime(b: Bdd) -> Bdd {
+fn unprime(layout: &Layout, b: Bdd) -> Bdd {
     let mut nodes = b.to_nodes();
     for n in nodes.iter_mut().skip(2) {
-        let i = n.var.to_index();
-        if i % 2 == 1 {
-            n.var = BddVariable::from_index(i - 1);
+        if layout.is_primed(n.var) {
+            n.var = BddVariable::from_index(n.var.to_index() - 1);
         }
     }
     match Bdd::from_nodes(&nodes) {

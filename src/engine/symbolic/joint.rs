@@ -1,0 +1,282 @@
+//! One fixpoint over every design at once.
+//!
+//! Each candidate modification gets a Boolean variable, ordered before the state's. The
+//! initial state is a function of them (SPEC §3's `Λ`: an atom holds if a chosen candidate
+//! adds it, or if it held and no chosen candidate removes it), and so are the precondition
+//! literals over static atoms a candidate changes and the actions a candidate takes away.
+//! The design variables never change, so one breadth-first fixpoint from the initial states
+//! of all designs together holds, for each design, exactly that design's layers: a design is
+//! then a cofactor ([`JointReach::for_design`]), not a search.
+//!
+//! The finite-domain variables are the mutex groups that hold from every design's initial
+//! state ([`MutexGroups::holds_for_all`]): a group one design breaks is left binary here.
+
+use super::SymReach;
+use super::layout::Layout;
+use super::relation::Relation;
+use crate::engine::bits;
+use crate::engine::reach::{Budget, Interrupt};
+use crate::engine::task::MaskAction;
+use crate::ground::mutex::MutexGroups;
+use crate::ground::{AtomId, Side};
+use crate::pair::{Design, Pair};
+use biodivine_lib_bdd::{Bdd, BddVariable};
+use std::sync::Arc;
+
+/// The reachable states of one model under every design, as breadth-first layers over the
+/// design variables and the state's.
+pub struct JointReach {
+    layout: Arc<Layout>,
+    actions: Vec<(u32, Relation)>,
+    layers: Vec<Bdd>,
+    goal_states: Bdd,
+    words: usize,
+    /// Nodes of the reached set.
+    pub nodes: usize,
+}
+
+/// Why there is no joint fixpoint for a model.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum NoJoint {
+    /// Conditional effects or derived predicates, or too many variables for the library.
+    Unsupported,
+    /// The reached set passed this many nodes (0: the memory limit came first).
+    TooLarge(usize),
+    /// Turned off (`Limits::max_joint_nodes` 0).
+    Off,
+}
+
+impl std::fmt::Display for NoJoint {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            NoJoint::Unsupported => write!(
+                f,
+                "conditional effects, derived predicates or too many variables"
+            ),
+            NoJoint::TooLarge(0) => write!(f, "the memory limit"),
+            NoJoint::TooLarge(n) => write!(f, "passed {n} nodes"),
+            NoJoint::Off => write!(f, "turned off"),
+        }
+    }
+}
+
+/// `Λ` for one side, atom by atom, as functions of the design variables.
+struct InitOf<'a> {
+    pair: &'a Pair,
+    side: Side,
+    layout: &'a Layout,
+}
+
+impl InitOf<'_> {
+    /// Whether atom `a` holds in the initial state of a design.
+    fn holds(&self, a: AtomId) -> Bdd {
+        let vars = &self.layout.vars;
+        let mut added = vars.mk_false();
+        let mut kept = if self.pair.model_init(self.side).binary_search(&a).is_ok() {
+            vars.mk_true()
+        } else {
+            vars.mk_false()
+        };
+        for (i, m) in self.pair.modifications.iter().enumerate() {
+            if !m.target.applies_to(self.side) {
+                continue;
+            }
+            let x = self.layout.design(i);
+            if m.add.contains(&a) {
+                added = added.or(&vars.mk_var(x));
+            }
+            if m.remove.contains(&a) {
+                kept = kept.and(&vars.mk_not_var(x));
+            }
+        }
+        added.or(&kept)
+    }
+}
+
+impl JointReach {
+    /// The fixpoint for `side`, or why there is none. `max_nodes` caps the reached set;
+    /// the memory limit is checked before each layer, as in the search from one state.
+    pub fn explore(
+        pair: &Pair,
+        side: Side,
+        groups: &MutexGroups,
+        budget: &Budget,
+        max_nodes: usize,
+    ) -> Result<Result<JointReach, NoJoint>, Interrupt> {
+        if max_nodes == 0 {
+            return Ok(Err(NoJoint::Off));
+        }
+        let g = &pair.grounding;
+        let (table, model) = (&g.table, g.model(side));
+        let m = pair.modifications.len();
+        if !model.axioms.is_empty()
+            || model.actions.iter().any(|a| !a.cond.is_empty())
+            || !Layout::fits(table.num_vars(), m)
+        {
+            return Ok(Err(NoJoint::Unsupported));
+        }
+        let words = bits::words_for(table.num_vars());
+        let init = pair.model_init(side);
+        let mut adds: Vec<AtomId> = pair
+            .modifications
+            .iter()
+            .filter(|x| x.target.applies_to(side))
+            .flat_map(|x| x.add.iter().copied())
+            .collect();
+        adds.sort_unstable();
+        adds.dedup();
+        let fd = groups.partition_vars_for_all(table, init, &adds);
+        // Actions as masks over the state variables; their static literals stay atoms here,
+        // for the design conditions below.
+        let mask = |atoms: &[AtomId]| {
+            bits::from_indices(
+                words,
+                atoms
+                    .iter()
+                    .filter_map(|&a| table.var_of[a as usize].map(|v| v as usize)),
+            )
+        };
+        let masks: Vec<MaskAction> = model
+            .actions
+            .iter()
+            .enumerate()
+            .map(|(i, a)| MaskAction {
+                index: i as u32,
+                cost: a.cost,
+                pre_pos: mask(&a.pre_pos),
+                pre_neg: mask(&a.pre_neg),
+                add: mask(&a.add),
+                del: mask(&a.del),
+                cond: Vec::new(),
+            })
+            .collect();
+        let touched: Vec<_> = masks.iter().map(super::touched).collect();
+        let layout = Arc::new(Layout::new(table.num_vars(), &fd, &touched, m));
+        let vars = &layout.vars;
+        let init_of = InitOf {
+            pair,
+            side,
+            layout: &layout,
+        };
+        // Per static atom, whether it holds, as a function of the design.
+        let mut statics: hashbrown::HashMap<AtomId, Bdd> = hashbrown::HashMap::new();
+        let mut static_holds =
+            |a: AtomId| -> Bdd { statics.entry(a).or_insert_with(|| init_of.holds(a)).clone() };
+        let mut actions = Vec::new();
+        for (a, ma) in model.actions.iter().zip(masks) {
+            let mut cond = vars.mk_true();
+            for &p in a
+                .pre_pos
+                .iter()
+                .filter(|&&p| table.var_of[p as usize].is_none())
+            {
+                cond = cond.and(&static_holds(p));
+            }
+            for &p in a
+                .pre_neg
+                .iter()
+                .filter(|&&p| table.var_of[p as usize].is_none())
+            {
+                cond = cond.and_not(&static_holds(p));
+            }
+            for (i, x) in pair.modifications.iter().enumerate() {
+                if x.disabled[side.index()].binary_search(&ma.index).is_ok() {
+                    cond = cond.and(&vars.mk_not_var(layout.design(i)));
+                }
+            }
+            if cond.is_false() {
+                continue;
+            }
+            let r = Relation::of_action(&layout, &ma).when(&cond);
+            actions.push((ma.index, r));
+        }
+        let mut start = vars.mk_true();
+        for (f, var) in layout.fd.iter().enumerate() {
+            let holds: Vec<Bdd> = var
+                .atoms
+                .iter()
+                .map(|&v| init_of.holds(table.atom_of_var[v as usize]))
+                .collect();
+            let value = |k: u32| vars.mk_true().select(&layout.value(f, k, false));
+            let none = holds
+                .iter()
+                .fold(vars.mk_true(), |t, h| t.and_not(h))
+                .and(&value(0));
+            let some = holds.iter().enumerate().fold(vars.mk_false(), |t, (k, h)| {
+                t.or(&h.and(&value(k as u32 + 1)))
+            });
+            start = start.and(&none.or(&some));
+        }
+        let mut goal = vars.mk_false();
+        for (pos, neg) in &model.goal.disjuncts {
+            let mut d = vars.mk_true();
+            for &a in pos {
+                d = match table.var_of[a as usize] {
+                    Some(v) => {
+                        let (f, k) = layout.place[v as usize];
+                        d.select(&layout.value(f as usize, k, false))
+                    }
+                    None => d.and(&static_holds(a)),
+                };
+            }
+            for &a in neg {
+                d = match table.var_of[a as usize] {
+                    Some(v) => {
+                        let (f, k) = layout.place[v as usize];
+                        d.and_not(&vars.mk_true().select(&layout.value(f as usize, k, false)))
+                    }
+                    None => d.and_not(&static_holds(a)),
+                };
+            }
+            goal = goal.or(&d);
+        }
+        let (layers, reached) =
+            match super::breadth_first(&layout, &actions, start, budget, max_nodes)? {
+                Ok(found) => found,
+                Err(nodes) => return Ok(Err(NoJoint::TooLarge(nodes))),
+            };
+        let goal_states = reached.and(&goal);
+        Ok(Ok(JointReach {
+            layout,
+            actions,
+            layers,
+            goal_states,
+            words,
+            nodes: reached.size(),
+        }))
+    }
+
+    fn cube(&self, d: &Design) -> Vec<(BddVariable, bool)> {
+        let chosen = d.ids();
+        (0..self.layout.design_vars)
+            .map(|i| (self.layout.design(i), chosen.contains(&(i as u32))))
+            .collect()
+    }
+
+    /// The search from design `d`'s initial state, as a cofactor of the fixpoint: its
+    /// layers, goal states and (for plans) actions.
+    pub fn for_design(&self, d: &Design) -> SymReach {
+        let cube = self.cube(d);
+        let mut layers: Vec<Bdd> = self.layers.iter().map(|l| l.restrict(&cube)).collect();
+        while layers.len() > 1 && layers.last().is_some_and(Bdd::is_false) {
+            layers.pop();
+        }
+        let actions = self
+            .actions
+            .iter()
+            .map(|(i, r)| (*i, r.for_design(&cube)))
+            .collect();
+        SymReach::from_parts(
+            self.layout.clone(),
+            actions,
+            layers,
+            self.goal_states.restrict(&cube),
+            self.words,
+        )
+    }
+
+    /// Breadth-first layers of the fixpoint (the deepest design's depth, plus one).
+    pub fn depth(&self) -> usize {
+        self.layers.len()
+    }
+}
