@@ -37,7 +37,7 @@ for dom in blocksworld depot elevator logistics zenotravel; do
         states=$(python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print(max(d["states"]["human"], d["states"]["robot"]))' "$out")
       else
         # "N states stored" in the limit's message, if it says.
-        states=$(grep -o '[0-9,]* states stored' "$err" | head -1 | tr -d , | cut -d' ' -f1)
+        states=$(grep -o '[0-9,]* states stored' "$err" | head -1 | tr -d , | cut -d' ' -f1 || true)
         [[ $code == 124 ]] && states="(timeout)"
       fi
       bps="–"
