@@ -49,8 +49,11 @@ impl SearchLimits {
 pub enum EngineArg {
     /// Explicit-state search (the default, fastest here).
     Explicit,
-    /// BDDs; models with conditional effects still search explicitly.
+    /// BDDs: one fixpoint over every design at once, else per design; models with
+    /// conditional effects or derived predicates still search explicitly.
     Symbolic,
+    /// Explicit while a model has few states, symbolic over every design when it has many.
+    Auto,
 }
 
 impl From<EngineArg> for Reachability {
@@ -58,6 +61,7 @@ impl From<EngineArg> for Reachability {
         match e {
             EngineArg::Explicit => Reachability::Explicit,
             EngineArg::Symbolic => Reachability::Symbolic,
+            EngineArg::Auto => Reachability::Auto,
         }
     }
 }

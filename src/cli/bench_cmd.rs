@@ -5,7 +5,7 @@ use super::args::{MethodArg, SearchLimits};
 use super::commands::Failure;
 use clap::Args;
 use gsd::design::{self, Method, Outcome, SearchConfig, SearchError};
-use gsd::engine::{Engine, EngineError, ExplicitEngine, Limits, divergence};
+use gsd::engine::{Engine, EngineError, ExplicitEngine, Limits, Reachability, divergence};
 use gsd::ground::Side;
 use gsd::limits::MemoryLimit;
 use gsd::pair::{
@@ -57,6 +57,9 @@ pub struct BenchArgs {
     /// `--ipc-pairs`: only the pairs whose name (e.g. `depot/p01/s1`) contains this.
     #[arg(long, value_name = "TEXT")]
     pub only: Option<String>,
+    /// The reachability search every measurement uses.
+    #[arg(long, value_enum, default_value_t = super::args::EngineArg::Explicit)]
+    pub engine: super::args::EngineArg,
 }
 
 const COLUMNS: [&str; 4] = ["MnGD", "MnGD+design", "MxGD", "toggle→redraw"];
@@ -117,7 +120,7 @@ fn reach_rate(pair: &Arc<Pair>) -> Option<ReachRate> {
     [Side::Human, Side::Robot]
         .into_iter()
         .map(|side| {
-            let e = fresh(pair);
+            let e = fresh(pair, Reachability::Explicit);
             let (f, t) = time(|| e.final_states(side, &Design::empty()));
             let f = f.ok()?;
             Some(ReachRate {
@@ -135,12 +138,18 @@ fn time<T>(f: impl FnOnce() -> T) -> (T, Duration) {
     (v, t.elapsed())
 }
 
-fn fresh(pair: &Arc<Pair>) -> ExplicitEngine {
-    ExplicitEngine::new(pair.clone(), Limits::default())
+fn fresh(pair: &Arc<Pair>, reachability: Reachability) -> ExplicitEngine {
+    ExplicitEngine::new(
+        pair.clone(),
+        Limits {
+            reachability,
+            ..Limits::default()
+        },
+    )
 }
 
-fn lower_only(pair: &Arc<Pair>, d: &Design) -> Option<Duration> {
-    let e = fresh(pair);
+fn lower_only(pair: &Arc<Pair>, d: &Design, reach: Reachability) -> Option<Duration> {
+    let e = fresh(pair, reach);
     let (r, t) = time(|| -> Option<()> {
         let h = e.final_states(Side::Human, d).ok()?;
         let r = e.final_states(Side::Robot, d).ok()?;
@@ -150,8 +159,8 @@ fn lower_only(pair: &Arc<Pair>, d: &Design) -> Option<Duration> {
     r.map(|_| t)
 }
 
-fn upper_only(pair: &Arc<Pair>, d: &Design) -> Option<Duration> {
-    let e = fresh(pair);
+fn upper_only(pair: &Arc<Pair>, d: &Design, reach: Reachability) -> Option<Duration> {
+    let e = fresh(pair, reach);
     let f = pair.grounding.table.num_visible() as u32;
     let (r, t) = time(|| -> Option<()> {
         let h = e.final_states(Side::Human, d).ok()?;
@@ -169,6 +178,7 @@ pub(super) fn timed_search(
     m: Method,
     limit: Duration,
     memory: MemoryLimit,
+    reachability: Reachability,
 ) -> (Result<design::SearchResult, SearchError>, Duration) {
     let cancel = Arc::new(AtomicBool::new(false));
     let e = ExplicitEngine::new(
@@ -176,6 +186,7 @@ pub(super) fn timed_search(
         Limits {
             cancel: Some(cancel.clone()),
             memory,
+            reachability,
             ..Limits::default()
         },
     );
@@ -211,6 +222,7 @@ fn measure(
     methods: &[Method],
     limit: Duration,
     memory: MemoryLimit,
+    reach: Reachability,
 ) -> Row {
     let pair = Arc::new(pair);
     let mut times = Vec::new();
@@ -218,7 +230,7 @@ fn measure(
     let mut outcome = String::new();
     let mut failures: Vec<String> = Vec::new();
     for &m in methods {
-        let (r, t) = timed_search(&pair, m, limit, memory);
+        let (r, t) = timed_search(&pair, m, limit, memory, reach);
         match r {
             Ok(res) => {
                 // The note tells the outcome of the first method that finished.
@@ -245,9 +257,9 @@ fn measure(
         }
     }
     for t in [
-        lower_only(&pair, &Design::empty()),
-        lower_only(&pair, &cheapest),
-        upper_only(&pair, &Design::empty()),
+        lower_only(&pair, &Design::empty(), reach),
+        lower_only(&pair, &cheapest, reach),
+        upper_only(&pair, &Design::empty(), reach),
     ] {
         times.push(t.map_or(Cell::Failed, Cell::Took));
     }
@@ -299,7 +311,15 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, limits: &SearchLimits) -> Resu
     for s in samples {
         let pair = load_manifest(&s, &Disk)?;
         let name = pair.name.clone();
-        rows.push(measure("samples", &name, pair, &methods, limit, memory));
+        rows.push(measure(
+            "samples",
+            &name,
+            pair,
+            &methods,
+            limit,
+            memory,
+            args.engine.into(),
+        ));
     }
     if args.paper.is_dir() {
         for domain in PAPER_DOMAINS {
@@ -319,6 +339,7 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, limits: &SearchLimits) -> Resu
                         &methods,
                         limit,
                         memory,
+                        args.engine.into(),
                     ));
                 }
             }

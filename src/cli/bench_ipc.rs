@@ -99,8 +99,8 @@ pub fn run(
             }
             let n = CANDIDATES.start() + (i + seed as usize) % span;
             let pair = Arc::new(ipc_pair(domain, problem, seed, n)?);
-            let (a, ta) = timed_search(&pair, Method::Auto, limit, memory);
-            let (m, tm) = timed_search(&pair, Method::Main, limit, memory);
+            let (a, ta) = timed_search(&pair, Method::Auto, limit, memory, args.engine.into());
+            let (m, tm) = timed_search(&pair, Method::Main, limit, memory, args.engine.into());
             let cell = |r: &Result<SearchResult, SearchError>, t: Duration| match r {
                 Ok(_) => ms(t),
                 Err(_) => format!(">{}", ms(t)),

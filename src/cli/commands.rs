@@ -228,6 +228,7 @@ pub fn engine_limits(args: &PairArgs, limits: &SearchLimits, plans: PlanSet) -> 
         encoding: args.encoding.into(),
         plans,
         max_joint_nodes: args.max_joint_nodes,
+        ..Limits::default()
     }
 }
 
@@ -493,6 +494,7 @@ fn bounds(
     let pair = eng.pair();
     if as_json {
         let mut v = bounds_json(pair, &b, &applied);
+        v["engine"] = json!(eng.describe());
         // Only when asked for: the default output keeps the exact shape.
         if plans != PlanSet::All {
             v["plans"] = json!(plans.name());
@@ -518,6 +520,9 @@ fn bounds(
         "fluents {}  final states: human {}, robot {}  (states explored: human {}, robot {})",
         b.fluents, b.human_final_states, b.robot_final_states, b.human_states, b.robot_states
     )?;
+    if eng.describe() != "explicit" {
+        writeln!(out, "engine {}", eng.describe())?;
+    }
     match (&b.lower, &b.upper) {
         (Some(lo), Some(hi)) => {
             writeln!(

@@ -38,13 +38,14 @@ pub fn run(out: &mut dyn Write, args: &DesignArgs, limits: &SearchLimits) -> Res
     })?;
     let pair = gsd::engine::Engine::pair(&engine);
     if args.json {
-        writeln!(
-            out,
-            "{}",
-            serde_json::to_string(&result_json(pair, &result)).unwrap_or_default()
-        )?;
+        let mut v = result_json(pair, &result);
+        v["engine"] = serde_json::json!(gsd::engine::Engine::describe(&engine));
+        writeln!(out, "{}", serde_json::to_string(&v).unwrap_or_default())?;
     } else {
         print_result(out, pair, &cfg, &result)?;
+        if gsd::engine::Engine::describe(&engine) != "explicit" {
+            writeln!(out, "engine {}", gsd::engine::Engine::describe(&engine))?;
+        }
     }
     Ok(())
 }

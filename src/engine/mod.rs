@@ -207,6 +207,11 @@ impl FinalStates {
 /// What every engine offers.
 pub trait Engine: Send + Sync {
     fn name(&self) -> &'static str;
+    /// What answered so far, for a status line or `--json`'s `"engine"`: by default the
+    /// engine's name.
+    fn describe(&self) -> String {
+        self.name().to_string()
+    }
     fn pair(&self) -> &Pair;
     /// Which plans' final states count.
     fn plans(&self) -> PlanSet {
@@ -308,8 +313,12 @@ pub trait Engine: Send + Sync {
 pub enum Reachability {
     #[default]
     Explicit,
-    /// BDD-based; models with conditional effects still use the explicit search.
+    /// BDD-based: the fixpoint over every design at once, else one search per design;
+    /// models with conditional effects or derived predicates still use the explicit search.
     Symbolic,
+    /// Explicit while a model's states are few ([`AUTO_PROBE_STATES`]), else symbolic over
+    /// every design at once, else explicit.
+    Auto,
 }
 
 /// How the explicit search stores states (SPEC §8: never what the bounds count).
@@ -402,6 +411,9 @@ pub struct Limits {
     /// Nodes the symbolic fixpoint over every design may reach before the engine searches
     /// each design on its own instead (0: always per design).
     pub max_joint_nodes: usize,
+    /// With `Reachability::Auto`: the states a side's first explicit search may store
+    /// before the engine turns to the symbolic fixpoint ([`AUTO_PROBE_STATES`]).
+    pub auto_probe_states: usize,
 }
 
 impl Default for Limits {
@@ -414,6 +426,7 @@ impl Default for Limits {
             encoding: Encoding::FiniteDomain,
             plans: PlanSet::All,
             max_joint_nodes: JOINT_MAX_NODES,
+            auto_probe_states: AUTO_PROBE_STATES,
         }
     }
 }
@@ -435,7 +448,20 @@ pub struct ExplicitEngine {
     /// Per side, the symbolic fixpoint over every design, built on first use (symbolic
     /// reachability only); `Err` says why the engine searches per design instead.
     joint: [Mutex<Option<JointOutcome>>; 2],
+    /// Per side, what `Reachability::Auto` picked, once it has.
+    picks: [Mutex<Option<Pick>>; 2],
 }
+
+/// What `Reachability::Auto` runs for a side.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pick {
+    Explicit,
+    Joint,
+}
+
+/// States the automatic choice lets the explicit search store before it turns to the
+/// symbolic fixpoint over every design.
+pub const AUTO_PROBE_STATES: usize = 50_000;
 
 /// A side's joint fixpoint, or why there is none.
 type JointOutcome = Result<Arc<JointReach>, NoJoint>;
@@ -458,6 +484,7 @@ impl ExplicitEngine {
             same_model,
             groups: std::sync::OnceLock::new(),
             joint: [Mutex::new(None), Mutex::new(None)],
+            picks: [Mutex::new(None), Mutex::new(None)],
         }
     }
 
@@ -514,14 +541,79 @@ impl ExplicitEngine {
     ) -> Result<Option<FinalStates>, EngineError> {
         let g = &self.pair.grounding;
         let model = g.model(side);
-        let what = format!("of the {}'s model", side.name());
         // A plan subset is searched explicitly, whatever the engine.
-        let symbolic = self.limits.reachability == Reachability::Symbolic
-            && self.limits.plans == PlanSet::All
-            && symbolic::supports(&g.table, model);
-        if symbolic && let Ok(j) = self.joint(side)? {
-            return self.cofactor(side, &j, design, key).map(Some);
+        let supported = self.limits.plans == PlanSet::All && symbolic::supports(&g.table, model);
+        match self.limits.reachability {
+            Reachability::Explicit => self.search(side, key, within, false, self.limits.max_states),
+            Reachability::Symbolic if supported => match self.joint(side)? {
+                Ok(j) => self.cofactor(side, &j, design, key).map(Some),
+                Err(_) => self.search(side, key, within, true, self.limits.max_states),
+            },
+            Reachability::Symbolic => self.search(side, key, within, false, self.limits.max_states),
+            Reachability::Auto => self.auto(side, design, key, within, supported),
         }
+    }
+
+    /// `Reachability::Auto`: the first search of a side runs explicitly up to
+    /// [`AUTO_PROBE_STATES`]; a side that fits stays explicit, and one that does not moves to
+    /// the joint fixpoint (explicit again if that passes its node limit).
+    fn auto(
+        &self,
+        side: Side,
+        design: &Design,
+        key: &CacheKey,
+        within: Option<(&StateSet, u32)>,
+        supported: bool,
+    ) -> Result<Option<FinalStates>, EngineError> {
+        let (max, probe) = (self.limits.max_states, self.limits.auto_probe_states);
+        let pick = *self.picks[side.index()]
+            .lock()
+            .map_err(|_| EngineError::Cancelled)?;
+        let set_pick = |p: Pick| -> Result<(), EngineError> {
+            *self.picks[side.index()]
+                .lock()
+                .map_err(|_| EngineError::Cancelled)? = Some(p);
+            Ok(())
+        };
+        match pick {
+            _ if !supported || max <= probe => self.search(side, key, within, false, max),
+            Some(Pick::Explicit) => self.search(side, key, within, false, max),
+            Some(Pick::Joint) => match self.joint(side)? {
+                Ok(j) => self.cofactor(side, &j, design, key).map(Some),
+                Err(_) => {
+                    set_pick(Pick::Explicit)?;
+                    self.search(side, key, within, false, max)
+                }
+            },
+            None => match self.search(side, key, within, false, probe) {
+                Ok(Some(f)) => {
+                    set_pick(Pick::Explicit)?;
+                    Ok(Some(f))
+                }
+                // Stopped early by `within`: nothing learnt about the size.
+                Ok(None) => Ok(None),
+                Err(EngineError::Limit(hit)) if hit.resource == "states" => {
+                    set_pick(Pick::Joint)?;
+                    self.auto(side, design, key, within, supported)
+                }
+                Err(e) => Err(e),
+            },
+        }
+    }
+
+    /// A search from one initial state: explicit, or symbolic for that state alone, with a
+    /// cap of `max` states.
+    fn search(
+        &self,
+        side: Side,
+        key: &CacheKey,
+        within: Option<(&StateSet, u32)>,
+        symbolic: bool,
+        max: usize,
+    ) -> Result<Option<FinalStates>, EngineError> {
+        let g = &self.pair.grounding;
+        let model = g.model(side);
+        let what = format!("of the {}'s model", side.name());
         let masks = StateTask::mask_bytes(&g.table, model);
         if !self.limits.memory.allows(masks) {
             return Err(EngineError::Limit(memory_hit(
@@ -546,7 +638,6 @@ impl ExplicitEngine {
         }
         let task = Arc::new(task);
         let interrupt = |e| interrupt_error(&what, e);
-        let max = self.limits.max_states;
         let budget = Budget {
             max_states: max,
             memory: self.limits.memory,
@@ -712,7 +803,56 @@ impl ExplicitEngine {
 
 impl Engine for ExplicitEngine {
     fn name(&self) -> &'static str {
-        "explicit"
+        match self.limits.reachability {
+            Reachability::Explicit => "explicit",
+            Reachability::Symbolic => "symbolic",
+            Reachability::Auto => "auto",
+        }
+    }
+    /// Per side, how its answers came: `explicit`, `symbolic-joint` (cofactors of the
+    /// fixpoint over every design, with its BDD nodes), `symbolic` (per design, with why
+    /// not joint); `symbolic:` and `auto:` say which engine was asked for.
+    fn describe(&self) -> String {
+        if self.limits.reachability == Reachability::Explicit {
+            return "explicit".into();
+        }
+        let side_says = |side: Side| -> String {
+            let g = &self.pair.grounding;
+            let supported =
+                self.limits.plans == PlanSet::All && symbolic::supports(&g.table, g.model(side));
+            let pick = self.picks[side.index()].lock().ok().and_then(|p| *p);
+            let joint = self.joint_status(side);
+            match (self.limits.reachability, supported, pick, joint) {
+                (_, false, _, _) => "explicit (not supported symbolically)".into(),
+                (Reachability::Auto, _, None, _) => "not searched yet".into(),
+                (Reachability::Auto, _, Some(Pick::Explicit), Some(Err(why))) => {
+                    format!("explicit (joint fixpoint: {why})")
+                }
+                (Reachability::Auto, _, Some(Pick::Explicit), _) => format!(
+                    "explicit (at most {} states)",
+                    thousands(self.limits.auto_probe_states as u64)
+                ),
+                (_, _, _, Some(Ok(nodes))) => format!(
+                    "symbolic-joint over {} candidates ({} nodes)",
+                    self.pair
+                        .modifications
+                        .iter()
+                        .filter(
+                            |m| m.target.applies_to(side) || !m.disabled[side.index()].is_empty()
+                        )
+                        .count(),
+                    thousands(nodes as u64)
+                ),
+                (_, _, _, Some(Err(why))) => format!("symbolic per design (joint fixpoint: {why})"),
+                (_, _, _, None) => "not searched yet".into(),
+            }
+        };
+        format!(
+            "{}: human {}; robot {}",
+            self.name(),
+            side_says(Side::Human),
+            side_says(Side::Robot)
+        )
     }
     fn pair(&self) -> &Pair {
         &self.pair

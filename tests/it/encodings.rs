@@ -171,6 +171,19 @@ fn symbolic_engine(pair: &Arc<Pair>) -> ExplicitEngine {
     )
 }
 
+/// The automatic choice, made to turn symbolic past 3 states (these pairs have a few dozen)
+/// so that both of its branches run.
+fn auto_engine(pair: &Arc<Pair>) -> ExplicitEngine {
+    ExplicitEngine::new(
+        pair.clone(),
+        Limits {
+            reachability: Reachability::Auto,
+            auto_probe_states: 3,
+            ..Limits::default()
+        },
+    )
+}
+
 /// The symbolic search against the per-atom reference for one design: the same bounds,
 /// final-state and stored-state counts, the same final states, and a plan to each of the
 /// same length (both are shortest; ties may be broken differently, and so the witnesses).
@@ -237,6 +250,7 @@ fn compare(pair: Pair, what: &str) -> (usize, usize, usize, usize) {
     let packed = engine(&pair, Encoding::Packed);
     let fdr = engine(&pair, Encoding::FiniteDomain);
     let symbolic = symbolic_engine(&pair);
+    let auto = auto_engine(&pair);
     let g = &pair.grounding;
     let groups = MutexGroups::find(&g.table, &g.models);
     let (mut used, mut broken, mut sym) = (0, 0, 0);
@@ -249,6 +263,7 @@ fn compare(pair: Pair, what: &str) -> (usize, usize, usize, usize) {
         );
         assert_eq!(fdr.bounds(&d).expect("small"), want, "{what}, design {d:?}");
         sym += compare_symbolic(&atoms, &symbolic, &d, what);
+        compare_symbolic(&atoms, &auto, &d, &format!("{what} (auto)"));
         for side in Side::BOTH {
             let init = pair.initial_state(side, &d);
             used += usize::from(!groups.partition(&init).is_empty());
@@ -265,6 +280,8 @@ fn compare(pair: Pair, what: &str) -> (usize, usize, usize, usize) {
     assert_eq!(got, want, "{what}: cheapest designs");
     let got = design::search(&symbolic, &cfg, &mut |_| {}).map(|r| r.outcome);
     assert_eq!(got, want, "{what}: cheapest designs, symbolic");
+    let got = design::search(&auto_engine(&pair), &cfg, &mut |_| {}).map(|r| r.outcome);
+    assert_eq!(got, want, "{what}: cheapest designs, auto");
     // Counted as joint when a side's answers came from the fixpoint over every design.
     let joint = Side::BOTH
         .iter()
