@@ -11,6 +11,7 @@
 //!   state that breaks a finite MxGD limit, and reachable sets are shared across designs
 //!   through the engine's cache keyed by initial state.
 
+pub mod frontier;
 mod order;
 pub mod paper;
 

@@ -1,0 +1,204 @@
+//! The design frontier (SPEC §7): every design's point `(cost, MnGD, MxGD)`, reduced to the
+//! points no other qualifying design dominates, each with every design that has it.
+//!
+//! The walk is the design search's cost-ordered one ([`CostOrder`]), over every subset of the
+//! candidates, with the same [`Ticker`] for the designs limit, memory and cancellation. Each
+//! design's bounds come from the two final-state sets (the engine caches them by initial
+//! state, so designs that give a model the same initial state share one search).
+//!
+//! Because designs come in order of cost, a new point can only dominate points of its own
+//! cost: every point kept so far is at most as costly. So the frontier is kept as it goes,
+//! and a design dominated on arrival is dropped at once instead of being stored.
+//!
+//! One pruning, exact: no design has MnGD or MxGD below 0, so once a point `(c, 0, 0)` is
+//! on the frontier every design costing more than `c` is dominated by it (as low, as high,
+//! cheaper), and the walk stops after the designs of cost `c`.
+
+use super::order::CostOrder;
+use super::{Progress, SearchConfig, SearchError, Ticker};
+use crate::engine::Engine;
+use crate::engine::divergence::{max_divergence, min_divergence};
+use crate::limits::MemoryLimit;
+use crate::pair::{Design, Limit};
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+use std::time::{Duration, Instant};
+
+/// The frontier walk's limits: the same as the design search's.
+#[derive(Clone, Debug)]
+pub struct FrontierConfig {
+    /// Stop with a cancellation error once this is set.
+    pub cancel: Option<Arc<AtomicBool>>,
+    /// Give up (as a resource limit) after checking this many designs.
+    pub max_designs: usize,
+    /// Cap on the process's live heap for the walk's own structures.
+    pub memory: MemoryLimit,
+}
+
+impl Default for FrontierConfig {
+    fn default() -> Self {
+        FrontierConfig {
+            cancel: None,
+            max_designs: super::DEFAULT_MAX_DESIGNS,
+            memory: MemoryLimit::process_default(),
+        }
+    }
+}
+
+/// One point of the frontier and every design that has exactly it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Point {
+    pub cost: u64,
+    pub lower: usize,
+    pub upper: usize,
+    /// Sorted by their modifications' names (`Pair::design_names`).
+    pub designs: Vec<Design>,
+}
+
+/// The frontier of a design problem.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Frontier {
+    /// By cost, then MnGD, then MxGD.
+    pub points: Vec<Point>,
+    /// Whether some design gives both models a plan; when not, `points` is empty and no
+    /// subset of the candidates makes both solvable.
+    pub solvable: bool,
+    pub designs_checked: usize,
+    /// Whether the walk stopped early at a `(c, 0, 0)` point (see the module doc).
+    pub pruned: bool,
+    pub elapsed: Duration,
+}
+
+/// Whether `a` dominates `b` (SPEC §7): at most as costly, as low and as high, and better
+/// in one of the three.
+pub fn dominates(a: (u64, usize, usize), b: (u64, usize, usize)) -> bool {
+    a.0 <= b.0 && a.1 <= b.1 && a.2 <= b.2 && a != b
+}
+
+/// Compute the frontier over every subset of `engine.pair().modifications`.
+pub fn frontier(
+    engine: &dyn Engine,
+    cfg: &FrontierConfig,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<Frontier, SearchError> {
+    // The ticker reads its limits from a search configuration; the bounds limits are unused.
+    let search_cfg = SearchConfig {
+        max_lower: Limit::Any,
+        max_upper: Limit::Any,
+        all: true,
+        cancel: cfg.cancel.clone(),
+        max_designs: cfg.max_designs,
+        memory: cfg.memory,
+        ..SearchConfig::default()
+    };
+    let mut t = Ticker {
+        start: Instant::now(),
+        checked: 0,
+        budget: 0,
+        cfg: &search_cfg,
+        progress,
+    };
+    let pair = engine.pair();
+    let fluents = pair.grounding.table.num_visible() as u32;
+    let mut order = CostOrder::new(pair.modifications.iter().map(|m| m.cost).collect());
+    let mut points: Vec<Point> = Vec::new();
+    let mut solvable = false;
+    let mut pruned = false;
+    // The cost of a `(c, 0, 0)` point, once one is found.
+    let mut zero_at: Option<u64> = None;
+    while let Some((d, cost)) = order.next() {
+        if zero_at.is_some_and(|c| cost > c) {
+            pruned = true;
+            break;
+        }
+        let growth = order.growth_bytes() + crate::engine::reach::vec_growth(&points, 1);
+        t.tick(cost, growth)?;
+        let (h, r) = engine.final_states_both(&d)?;
+        let (Some(lo), Some(hi)) = (
+            min_divergence(&h.set, &r.set),
+            max_divergence(&h.set, &r.set, fluents),
+        ) else {
+            continue; // a model has no plan: the design does not qualify
+        };
+        solvable = true;
+        let (lower, upper) = (lo.2 as usize, hi.2 as usize);
+        if lower == 0 && upper == 0 {
+            zero_at = Some(cost);
+        }
+        insert(&mut points, cost, lower, upper, d);
+    }
+    for p in &mut points {
+        p.designs.sort_by_cached_key(|d| pair.design_names(d));
+    }
+    points.sort_by_key(|p| (p.cost, p.lower, p.upper));
+    Ok(Frontier {
+        points,
+        solvable,
+        designs_checked: t.checked,
+        pruned,
+        elapsed: t.start.elapsed(),
+    })
+}
+
+/// Add a design's point to a frontier whose points all cost at most `cost`.
+fn insert(points: &mut Vec<Point>, cost: u64, lower: usize, upper: usize, d: Design) {
+    let new = (cost, lower, upper);
+    if let Some(p) = points
+        .iter_mut()
+        .find(|p| (p.cost, p.lower, p.upper) == new)
+    {
+        p.designs.push(d);
+        return;
+    }
+    if points
+        .iter()
+        .any(|p| dominates((p.cost, p.lower, p.upper), new))
+    {
+        return;
+    }
+    // Only a point of the same cost can be dominated by the new one (the others are cheaper).
+    points.retain(|p| !dominates(new, (p.cost, p.lower, p.upper)));
+    points.push(Point {
+        cost,
+        lower,
+        upper,
+        designs: vec![d],
+    });
+}
+
+impl Frontier {
+    /// The cheapest point with MnGD ≤ `l` and MxGD ≤ `k`: its cost is the `(l, k)` query's
+    /// cheapest cost, and its designs are among that query's cheapest designs (SPEC §7).
+    pub fn cheapest_within(&self, l: Limit, k: Limit) -> Option<&Point> {
+        self.points
+            .iter()
+            .find(|p| l.allows(p.lower) && k.allows(p.upper))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn insert_keeps_only_undominated_points() {
+        let mut pts = Vec::new();
+        insert(&mut pts, 0, 3, 5, Design::new(vec![]));
+        insert(&mut pts, 1, 3, 6, Design::new(vec![0])); // dominated by (0,3,5)
+        insert(&mut pts, 1, 2, 6, Design::new(vec![1]));
+        insert(&mut pts, 1, 2, 4, Design::new(vec![2])); // dominates (1,2,6)
+        insert(&mut pts, 1, 2, 4, Design::new(vec![3])); // tie
+        let got: Vec<_> = pts
+            .iter()
+            .map(|p| (p.cost, p.lower, p.upper, p.designs.len()))
+            .collect();
+        assert_eq!(got, vec![(0, 3, 5, 1), (1, 2, 4, 2)]);
+    }
+
+    #[test]
+    fn dominance_needs_a_strict_improvement() {
+        assert!(!dominates((1, 1, 1), (1, 1, 1)));
+        assert!(dominates((0, 1, 1), (1, 1, 1)));
+        assert!(!dominates((0, 2, 1), (1, 1, 1)));
+    }
+}
