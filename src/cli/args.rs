@@ -206,6 +206,8 @@ pub enum Command {
     },
     /// Cheapest sets of modifications that bring the bounds within limits (SPEC §3).
     Design(DesignArgs),
+    /// The design frontier: every undominated (cost, MnGD, MxGD) point and its designs.
+    Frontier(FrontierArgs),
     /// Write the paper's compiled planning task (M^λ, flattened, or with design) as PDDL.
     Compile(crate::cli::compile_cmd::CompileArgs),
     /// Solve a PDDL task optimally with the built-in planner.
@@ -246,4 +248,22 @@ pub struct DesignArgs {
     /// Print JSON (see docs/design-search.md).
     #[arg(long)]
     pub json: bool,
+}
+
+/// `gsd frontier`.
+#[derive(Args, Debug)]
+pub struct FrontierArgs {
+    #[command(flatten)]
+    pub pair: PairArgs,
+    /// Give up (exit 3) after checking this many designs.
+    #[arg(long, value_name = "N", default_value_t = gsd::design::DEFAULT_MAX_DESIGNS)]
+    pub max_designs: usize,
+    #[command(flatten)]
+    pub plans: PlansArg,
+    /// Print JSON (see docs/design-search.md).
+    #[arg(long)]
+    pub json: bool,
+    /// Also draw the frontier (cost against MnGD and MxGD) as an SVG file.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
 }

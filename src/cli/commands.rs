@@ -70,6 +70,7 @@ pub fn run(cli: Cli) -> ExitCode {
             json,
         }) => bounds(&mut out, &pair, &limits, &apply, plans.plans, json),
         Some(Command::Design(a)) => super::design_cmd::run(&mut out, &a, &limits),
+        Some(Command::Frontier(a)) => super::frontier_cmd::run(&mut out, &a, &limits),
         Some(Command::Compile(a)) => super::compile_cmd::run(&mut out, &a),
         Some(Command::Plan(a)) => super::plan_cmd::run(&mut out, &a, &limits),
         Some(Command::Bench(a)) => super::bench_cmd::run(&mut out, &a, &limits),

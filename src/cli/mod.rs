@@ -6,6 +6,8 @@ mod bench_ipc;
 mod commands;
 pub mod compile_cmd;
 pub mod design_cmd;
+mod frontier_cmd;
+mod frontier_plot;
 pub mod plan_cmd;
 
 pub use args::Cli;

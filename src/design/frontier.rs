@@ -174,6 +174,33 @@ impl Frontier {
             .iter()
             .find(|p| l.allows(p.lower) && k.allows(p.upper))
     }
+
+    /// The corners of a step line: at each cost `x` from the cheapest point's to `end`, the
+    /// least `value` (MnGD or MxGD) of a frontier point costing at most `x`. It only falls, at
+    /// the costs where a point improves on every cheaper one.
+    pub fn steps(&self, value: impl Fn(&Point) -> usize, end: u64) -> Vec<(u64, usize)> {
+        let mut out: Vec<(u64, usize)> = Vec::new();
+        let mut best: Option<usize> = None;
+        for p in &self.points {
+            let v = value(p);
+            if best.is_some_and(|b| v >= b) {
+                continue;
+            }
+            if let Some(b) = best
+                && out.last() != Some(&(p.cost, b))
+            {
+                out.push((p.cost, b));
+            }
+            out.push((p.cost, v));
+            best = Some(v);
+        }
+        if let (Some(b), Some(&(last, _))) = (best, out.last())
+            && end > last
+        {
+            out.push((end, b));
+        }
+        out
+    }
 }
 
 #[cfg(test)]
@@ -193,6 +220,31 @@ mod tests {
             .map(|p| (p.cost, p.lower, p.upper, p.designs.len()))
             .collect();
         assert_eq!(got, vec![(0, 3, 5, 1), (1, 2, 4, 2)]);
+    }
+
+    #[test]
+    fn steps_fall_only_where_a_point_improves() {
+        let p = |cost, lower, upper| Point {
+            cost,
+            lower,
+            upper,
+            designs: vec![],
+        };
+        let f = Frontier {
+            points: vec![p(0, 1, 5), p(1, 0, 3), p(1, 1, 1), p(2, 0, 0)],
+            solvable: true,
+            designs_checked: 0,
+            pruned: false,
+            elapsed: Duration::ZERO,
+        };
+        assert_eq!(
+            f.steps(|p| p.lower, 3),
+            vec![(0, 1), (1, 1), (1, 0), (3, 0)]
+        );
+        assert_eq!(
+            f.steps(|p| p.upper, 3),
+            vec![(0, 5), (1, 5), (1, 3), (1, 1), (2, 1), (2, 0), (3, 0)]
+        );
     }
 
     #[test]

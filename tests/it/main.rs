@@ -22,6 +22,7 @@ mod design_methods;
 mod differential;
 mod encodings;
 mod errors;
+mod frontier;
 mod generators;
 mod hardening_input;
 mod hardening_limits;
