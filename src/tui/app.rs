@@ -5,8 +5,8 @@
 pub(crate) use super::model::Running;
 use super::model::push_extra;
 pub use super::model::{
-    AtomRow, Bound, CANDIDATE_KINDS, Computed, Extra, Notice, Options, Overlay, PairInfo, Pane,
-    SearchState, candidate_name,
+    AtomRow, Bound, CANDIDATE_KINDS, Computed, Extra, FrontierState, Notice, Options, Overlay,
+    PairInfo, Pane, SearchState, candidate_name,
 };
 
 use super::event::Event;
@@ -44,6 +44,8 @@ pub struct App {
     /// The kind (search or not) and duration of the last finished job.
     pub(crate) last_job: Option<(bool, Duration)>,
     pub(crate) search: SearchState,
+    /// The design frontier (`f`).
+    pub(crate) frontier: FrontierState,
     /// Diagnostics of the last reload, which failed; the last good pair stays loaded.
     pub(crate) diagnostics: Option<Diagnostics>,
     pub(crate) focus: Pane,
@@ -141,6 +143,7 @@ impl App {
             running: None,
             last_job: None,
             search: SearchState::Idle,
+            frontier: FrontierState::Idle,
             diagnostics: None,
             focus: Pane::Mods,
             sel_mod: 0,
@@ -384,9 +387,12 @@ impl App {
                     .running
                     .as_ref()
                     .is_some_and(|r| r.generation == generation)
-                    && let SearchState::Running { progress: p, .. } = &mut self.search
                 {
-                    *p = Some(progress);
+                    if let SearchState::Running { progress: p, .. } = &mut self.search {
+                        *p = Some(progress);
+                    } else if let FrontierState::Running { progress: p, .. } = &mut self.frontier {
+                        *p = Some(progress);
+                    }
                 }
             }
             Event::Files(paths) => {

@@ -56,6 +56,7 @@ pub enum JobOutcome {
         result: Box<Result<Bounds, EngineError>>,
     },
     Search(Result<SearchResult, SearchError>),
+    Frontier(Result<crate::design::frontier::Frontier, SearchError>),
     /// The job panicked: an internal error, reported instead of taking the explorer down.
     Panicked(String),
 }

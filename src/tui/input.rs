@@ -67,6 +67,7 @@ impl App {
                     self.start_search();
                 }
             }
+            Action::Frontier => self.open_frontier(),
             Action::Cancel => {
                 if self.cancel_search() {
                     self.say("cancelling the search…");
@@ -228,6 +229,7 @@ impl App {
             return;
         }
         let keep = match &mut ov {
+            Overlay::Frontier { sel } => self.frontier_key(key.code, sel),
             Overlay::Restore(r) => match key.code {
                 KeyCode::Char('y') | KeyCode::Char('Y') => {
                     let r = r.clone();

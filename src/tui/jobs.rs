@@ -2,7 +2,7 @@
 
 use super::app::App;
 use super::event::{Done, JobOutcome};
-use super::model::{Computed, Pane, Running, SearchState};
+use super::model::{Computed, FrontierState, Pane, Running, SearchState};
 use super::worker::Job;
 use crate::design::SearchConfig;
 use crate::engine::EngineError;
@@ -15,6 +15,9 @@ impl App {
         });
         if matches!(self.search, SearchState::Running { .. }) {
             self.search = SearchState::Failed("cancelled: the design changed".into());
+        }
+        if matches!(self.frontier, FrontierState::Running { .. }) {
+            self.frontier = FrontierState::Failed("cancelled: the pair changed".into());
         }
         self.running = Some(Running {
             generation,
@@ -124,6 +127,7 @@ impl App {
                     Err(e) => SearchState::Failed(e.to_string()),
                 };
             }
+            JobOutcome::Frontier(r) => self.on_frontier(r, done.took),
             JobOutcome::Panicked(msg) => {
                 self.say_error(format!("internal error in the worker: {msg}"));
                 // A fresh engine, in case the panic left its cache poisoned.
@@ -131,6 +135,9 @@ impl App {
                 self.install(pair, false);
                 if matches!(self.search, SearchState::Running { .. }) {
                     self.search = SearchState::Failed(format!("internal error: {msg}"));
+                }
+                if matches!(self.frontier, FrontierState::Running { .. }) {
+                    self.frontier = FrontierState::Failed(format!("internal error: {msg}"));
                 }
                 // Do not retry the design that panicked: that would loop.
                 self.current = Some(Computed {

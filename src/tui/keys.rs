@@ -17,6 +17,8 @@ pub enum Action {
     ToggleNth(usize),
     ClearDesign,
     Search,
+    /// Open the design frontier.
+    Frontier,
     Cancel,
     Apply,
     Undo,
@@ -115,6 +117,12 @@ pub const BINDINGS: &[Binding] = &[
         label: "s",
         action: Action::Search,
         help: "search the cheapest designs within the pair's limits",
+    },
+    Binding {
+        keys: &[(KeyCode::Char('f'), NONE)],
+        label: "f",
+        action: Action::Frontier,
+        help: "the design frontier: what each unit of cost buys (Enter applies a point)",
     },
     Binding {
         keys: &[(KeyCode::Esc, NONE)],

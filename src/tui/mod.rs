@@ -17,6 +17,7 @@
 pub mod app;
 pub mod event;
 pub mod explain;
+mod frontier;
 pub mod history;
 mod input;
 mod jobs;

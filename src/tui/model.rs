@@ -81,6 +81,25 @@ pub enum SearchState {
     Failed(String),
 }
 
+/// The design frontier (`f`), as far as the explorer knows.
+#[derive(Clone, Debug)]
+pub enum FrontierState {
+    Idle,
+    Running {
+        started: Instant,
+        progress: Option<Progress>,
+    },
+    Done {
+        frontier: crate::design::frontier::Frontier,
+        took: Duration,
+        /// The load (or plan set) and the number of candidates it was computed for: a new
+        /// candidate or a reload makes it stale.
+        epoch: u64,
+        candidates: usize,
+    },
+    Failed(String),
+}
+
 /// A popup over the main screen; it gets the keys while open.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Overlay {
@@ -107,6 +126,10 @@ pub enum Overlay {
         confirm: Vec<PathBuf>,
         changes: Option<String>,
         error: Option<String>,
+    },
+    /// `f`: the design frontier, computed in the background; `sel` is the selected point.
+    Frontier {
+        sel: usize,
     },
     /// At start-up: restore the unwritten work a stopped explorer saved?
     Restore(Box<super::recovery::Recovered>),

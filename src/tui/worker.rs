@@ -11,6 +11,7 @@
 
 use super::event::{Done, Event, JobOutcome};
 use super::threads::panic_report;
+use crate::design::frontier::{self, FrontierConfig};
 use crate::design::{self, SearchConfig};
 use crate::engine::{Engine, ExplicitEngine};
 use crate::pair::Design;
@@ -53,6 +54,10 @@ pub enum Job {
     Search {
         engine: Arc<ExplicitEngine>,
         config: SearchConfig,
+    },
+    Frontier {
+        engine: Arc<ExplicitEngine>,
+        config: FrontierConfig,
     },
 }
 
@@ -155,17 +160,26 @@ fn run(job: Job, generation: u64, events: &Sender<Event>) -> JobOutcome {
             JobOutcome::Bounds { design, result }
         }
         Job::Search { engine, config } => {
-            let mut last: Option<Instant> = None;
-            let mut report = |p: &design::Progress| {
-                if last.is_none_or(|t| t.elapsed() >= PROGRESS_EVERY) {
-                    last = Some(Instant::now());
-                    let _ = events.send(Event::Progress {
-                        generation,
-                        progress: p.clone(),
-                    });
-                }
-            };
+            let mut report = reporter(generation, events);
             JobOutcome::Search(design::search(engine.as_ref(), &config, &mut report))
+        }
+        Job::Frontier { engine, config } => {
+            let mut report = reporter(generation, events);
+            JobOutcome::Frontier(frontier::frontier(engine.as_ref(), &config, &mut report))
+        }
+    }
+}
+
+/// A progress callback that sends at most one report per [`PROGRESS_EVERY`].
+fn reporter(generation: u64, events: &Sender<Event>) -> impl FnMut(&design::Progress) + '_ {
+    let mut last: Option<Instant> = None;
+    move |p: &design::Progress| {
+        if last.is_none_or(|t| t.elapsed() >= PROGRESS_EVERY) {
+            last = Some(Instant::now());
+            let _ = events.send(Event::Progress {
+                generation,
+                progress: p.clone(),
+            });
         }
     }
 }

@@ -9,7 +9,7 @@ use crossterm::event::{KeyCode, KeyModifiers, MouseButton, MouseEvent, MouseEven
 use gsd::design::{self, Method, Outcome, SearchConfig};
 use gsd::engine::{Bounds, Engine, ExplicitEngine, Limits};
 use gsd::pair::{self, Design, Disk, Limit, Modification, Pair, Target};
-use gsd::tui::app::{App, Options, Overlay};
+use gsd::tui::app::{App, FrontierState, Options, Overlay};
 use gsd::tui::{Clock, PairSource, Theme};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
@@ -614,4 +614,114 @@ fn a_disabling_candidate_is_written_back() {
         (vec!["spray".to_string()], Target::Robot)
     );
     assert_eq!(bounds_of(&written, &["lock-hose-reel"]), expected);
+}
+
+/// `f` on the greenhouse: the overlay lists the frontier the library computes (checked
+/// against samples/EXPECTED.md by hand in tests/it/frontier.rs), ↓ and Enter apply the
+/// selected point's first design, u undoes it.
+#[test]
+fn frontier_overlay_lists_points_and_applies_one() {
+    let mut app = open(PairSource::Embedded, "dark", false);
+    app.key(KeyCode::Char('f'));
+    assert!(matches!(app.overlay(), Some(Overlay::Frontier { .. })));
+    assert!(app.settle(WAIT), "frontier computed");
+    let want = {
+        let engine = ExplicitEngine::new(Arc::new(greenhouse()), Limits::default());
+        gsd::design::frontier::frontier(
+            &engine,
+            &gsd::design::frontier::FrontierConfig::default(),
+            &mut |_| {},
+        )
+        .expect("frontier")
+    };
+    let got = app.frontier().expect("computed").clone();
+    let key = |f: &gsd::design::frontier::Frontier| -> Vec<(u64, usize, usize, usize)> {
+        f.points
+            .iter()
+            .map(|p| (p.cost, p.lower, p.upper, p.designs.len()))
+            .collect()
+    };
+    assert_eq!(key(&got), key(&want));
+    for (w, h) in [(80, 24), (120, 40)] {
+        let mut t = Terminal::new(TestBackend::new(w, h)).expect("terminal");
+        t.draw(|f| gsd::tui::ui::draw(f, &app)).expect("draw");
+        insta::assert_snapshot!(format!("frontier_{w}x{h}"), t.backend());
+        let buf = t.backend().buffer();
+        let screen = rows(buf).join("\n");
+        assert!(find(buf, "Design frontier").is_some(), "{screen}");
+        for p in &want.points {
+            let row = format!("{:>4} {:>4} {:>4}", p.cost, p.lower, p.upper);
+            assert!(find(buf, &row).is_some(), "{row} listed:\n{screen}");
+        }
+        // The empty design is the current one, on the frontier at (0, 1, 5).
+        assert!(find(buf, "on the frontier").is_some(), "{screen}");
+    }
+    // The last point is the cheapest with MnGD = MxGD = 0; Enter applies its first design.
+    for _ in 0..want.points.len() {
+        app.key(KeyCode::Down);
+    }
+    app.key(KeyCode::Enter);
+    assert!(app.overlay().is_none(), "Enter closes the overlay");
+    let last = want.points.last().expect("points");
+    let first_names = greenhouse().design_names(&last.designs[0]);
+    assert_eq!(app.design_names(), first_names);
+    assert!(app.settle(WAIT));
+    let b = bounds_of(&greenhouse(), &["cover-lamps", "move-pail"]);
+    assert_eq!(app.bounds(), Some(&b));
+    app.key(KeyCode::Char('u'));
+    assert!(app.design_names().is_empty(), "u undoes the applied design");
+    // Opening again reuses the computed frontier; Esc closes.
+    app.key(KeyCode::Char('f'));
+    assert!(
+        matches!(app.frontier_state(), FrontierState::Done { .. }) && app.frontier().is_some(),
+        "the frontier is kept for the same pair"
+    );
+    app.key(KeyCode::Esc);
+    assert!(app.overlay().is_none());
+}
+
+/// Esc while the frontier is computed cancels it: 2^18 cost-0 designs take far longer than
+/// the two keys, and the walk polls the cancel flag before every design.
+#[test]
+fn frontier_overlay_esc_cancels_the_computation() {
+    let dir = tempfile::tempdir().expect("tmp");
+    for f in [
+        "domain.pddl",
+        "human-domain.pddl",
+        "robot.pddl",
+        "human.pddl",
+    ] {
+        std::fs::copy(sample("greenhouse").join(f), dir.path().join(f)).expect("copy");
+    }
+    let mut manifest =
+        std::fs::read_to_string(sample("greenhouse").join("pair.toml")).expect("manifest");
+    for i in 0..18 {
+        manifest.push_str(&format!(
+            "\n[[modification]]\nname = \"noop-{i}\"\ncost = 0\nadd = [\"(covered lamp-1)\"]\ntarget = \"human\"\n"
+        ));
+    }
+    // The [search] table must stay last in TOML terms: move it to the end.
+    let manifest = manifest.replacen("[search]\nmax_lower = 0\nmax_upper = 0\n", "", 1);
+    std::fs::write(dir.path().join("pair.toml"), manifest).expect("write");
+    let mut app = open(
+        PairSource::Manifest(dir.path().to_path_buf()),
+        "dark",
+        false,
+    );
+    assert_eq!(app.pair().modifications.len(), 21);
+    app.key(KeyCode::Char('f'));
+    assert!(matches!(
+        app.frontier_state(),
+        FrontierState::Running { .. }
+    ));
+    app.key(KeyCode::Esc);
+    assert!(app.overlay().is_none(), "Esc closes the overlay");
+    assert!(app.settle(WAIT));
+    match app.frontier_state() {
+        FrontierState::Failed(m) => assert_eq!(m, "cancelled"),
+        other => panic!("expected a cancelled frontier, got {other:?}"),
+    }
+    assert!(app.frontier().is_none());
+    // The explorer goes on: the bounds of the current design are known again.
+    assert!(app.bounds().is_some());
 }

@@ -3,11 +3,12 @@
 
 mod bounds;
 pub use bounds::max_scroll;
+mod frontier;
 pub mod layout;
 mod panes;
 mod popups;
 
-use super::app::{App, Bound, SearchState};
+use super::app::{App, Bound, FrontierState, SearchState};
 use super::keys::{self, Action};
 use super::source::short_path;
 use crate::engine::Status;
@@ -216,6 +217,17 @@ fn status(frame: &mut Frame, app: &App, area: Rect) {
             left.push(Span::styled(
                 format!(
                     " ⟳ searching: {tried} designs tried · budget τ = {tau} · {} · Esc cancels",
+                    human_duration(app.clock.since(r.started))
+                ),
+                st.busy,
+            ));
+        }
+        (Some(r), _)
+            if r.search && matches!(app.frontier_state(), FrontierState::Running { .. }) =>
+        {
+            left.push(Span::styled(
+                format!(
+                    " ⟳ computing the design frontier · {} · Esc cancels",
                     human_duration(app.clock.since(r.started))
                 ),
                 st.busy,

@@ -13,7 +13,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Clear, Paragraph, Wrap};
 
 /// A centred rectangle of at most `w`×`h`.
-fn centered(area: Rect, w: u16, h: u16) -> Rect {
+pub(super) fn centered(area: Rect, w: u16, h: u16) -> Rect {
     let w = w.min(area.width);
     let h = h.min(area.height);
     Rect::new(
@@ -24,7 +24,14 @@ fn centered(area: Rect, w: u16, h: u16) -> Rect {
     )
 }
 
-fn popup<'a>(frame: &mut Frame, app: &App, rect: Rect, title: &'a str, hint: &'a str) -> Rect {
+/// A bordered popup over the screen: its title, the hint at its foot; returns its inside.
+pub(super) fn popup<'a>(
+    frame: &mut Frame,
+    app: &App,
+    rect: Rect,
+    title: &'a str,
+    hint: &'a str,
+) -> Rect {
     let st = &app.theme().styles;
     frame.render_widget(Clear, rect);
     let block = Block::default()
@@ -44,6 +51,7 @@ pub fn overlay(frame: &mut Frame, app: &App, area: Rect) {
     };
     let st = &app.theme().styles;
     match ov {
+        Overlay::Frontier { sel } => super::frontier::overlay(frame, app, area, *sel),
         Overlay::Help { scroll } => {
             let rect = centered(area, 76, area.height.saturating_sub(2));
             let inner = popup(frame, app, rect, "Keys", "↑↓ scroll · Esc closes");
