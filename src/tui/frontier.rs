@@ -33,8 +33,14 @@ impl App {
 
     /// `f`: open the overlay, computing the frontier unless it is known for this pair.
     pub(crate) fn open_frontier(&mut self) {
+        // Known already: open on the current design's point, if it has one.
+        if self.frontier().is_some() {
+            let sel = self.frontier_point_of_design().unwrap_or(0);
+            self.overlay = Some(Overlay::Frontier { sel });
+            return;
+        }
         self.overlay = Some(Overlay::Frontier { sel: 0 });
-        if self.frontier().is_some() || matches!(self.frontier, FrontierState::Running { .. }) {
+        if matches!(self.frontier, FrontierState::Running { .. }) {
             return;
         }
         if matches!(self.search, SearchState::Running { .. }) {
