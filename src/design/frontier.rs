@@ -18,6 +18,7 @@ use super::order::CostOrder;
 use super::{Progress, SearchConfig, SearchError, Ticker};
 use crate::engine::Engine;
 use crate::engine::divergence::{max_divergence, min_divergence};
+use crate::engine::reach::vec_growth;
 use crate::limits::MemoryLimit;
 use crate::pair::{Design, Limit};
 use std::sync::Arc;
@@ -111,7 +112,14 @@ pub fn frontier(
             pruned = true;
             break;
         }
-        let growth = order.growth_bytes() + crate::engine::reach::vec_growth(&points, 1);
+        // The next design may add a point, or join the largest point's list of designs.
+        let joins = points
+            .iter()
+            .map(|p| vec_growth(&p.designs, 1))
+            .max()
+            .unwrap_or(0);
+        let ids = pair.modifications.len() * std::mem::size_of::<u32>();
+        let growth = order.growth_bytes() + vec_growth(&points, 1).max(joins) + ids;
         t.tick(cost, growth)?;
         let (h, r) = engine.final_states_both(&d)?;
         let (Some(lo), Some(hi)) = (

@@ -223,6 +223,35 @@ fn cli_json_on_greenhouse() {
          "designs": [["cover-lamps", "move-pail"], ["move-pail", "remove-hose"]]},
     ]);
     assert_eq!(v["points"], want, "{v}");
+    // (2, 0, 0) dominates every design of cost 3, so only the 1 + 3 + 3 designs of cost ≤ 2
+    // are checked.
+    assert_eq!(v["designs_checked"], 7, "{v}");
+    assert_eq!(v["pruned"], true, "{v}");
+    assert_eq!(v["solvable"], true, "{v}");
+}
+
+/// locked-stockroom's human has no plan without the keycard; with the keycard candidates
+/// removed, no subset of the rest gives both models a plan.
+#[test]
+fn no_solvable_design_gives_an_empty_frontier_that_says_so() {
+    let path = sample("locked-stockroom").join("pair.toml");
+    let mut pair = gsd::pair::load_manifest(&path, &gsd::pair::Disk).expect("sample");
+    let keep: Vec<_> = pair
+        .modifications
+        .iter()
+        .filter(|m| !m.name.contains("keycard"))
+        .cloned()
+        .collect();
+    assert!(!keep.is_empty() && keep.len() < pair.modifications.len());
+    pair.set_modifications(keep);
+    let pair = Arc::new(pair);
+    assert!(
+        all_points(&pair).is_empty(),
+        "brute force: nothing solvable"
+    );
+    let f = run_frontier(&pair);
+    assert!(f.points.is_empty() && !f.solvable);
+    assert_eq!(f.designs_checked, 1 << pair.modifications.len());
 }
 
 #[test]
