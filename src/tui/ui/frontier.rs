@@ -180,13 +180,13 @@ fn chart(frame: &mut Frame, app: &App, f: &Frontier, area: Rect, sel: usize) {
             .style(st.lower)
             .data(&lower),
         Dataset::default()
-            .name("selected")
+            .name("• selected")
             .marker(Marker::Dot)
             .graph_type(GraphType::Scatter)
             .style(st.text)
             .data(&selected),
         Dataset::default()
-            .name("this design")
+            .name("█ this design")
             .marker(Marker::Block)
             .graph_type(GraphType::Scatter)
             .style(st.key)
