@@ -71,6 +71,7 @@ pub fn frontier_json(pair: &Pair, f: &Frontier) -> serde_json::Value {
         "solvable": f.solvable,
         "designs_checked": f.designs_checked,
         "pruned": f.pruned,
+        "upper_skipped": f.skipped_upper,
     })
 }
 

@@ -10,9 +10,12 @@
 //! cost: every point kept so far is at most as costly. So the frontier is kept as it goes,
 //! and a design dominated on arrival is dropped at once instead of being stored.
 //!
-//! One pruning, exact: no design has MnGD or MxGD below 0, so once a point `(c, 0, 0)` is
-//! on the frontier every design costing more than `c` is dominated by it (as low, as high,
-//! cheaper), and the walk stops after the designs of cost `c`.
+//! Two prunings, both exact:
+//! - no design has MnGD or MxGD below 0, so once a point `(c, 0, 0)` is on the frontier every
+//!   design costing more than `c` is dominated by it (as low, as high, cheaper), and the walk
+//!   stops after the designs of cost `c`;
+//! - MxGD ≥ MnGD, so a design whose MnGD alone shows it dominated (a kept point is at most as
+//!   costly, has both bounds at most this MnGD, and is cheaper or lower) needs no MxGD.
 
 use super::order::CostOrder;
 use super::{Progress, SearchConfig, SearchError, Ticker};
@@ -65,6 +68,8 @@ pub struct Frontier {
     /// subset of the candidates makes both solvable.
     pub solvable: bool,
     pub designs_checked: usize,
+    /// Designs dropped without computing their MxGD (see [`dominated_whatever_upper`]).
+    pub skipped_upper: usize,
     /// Whether the walk stopped early at a `(c, 0, 0)` point (see the module doc).
     pub pruned: bool,
     pub elapsed: Duration,
@@ -105,6 +110,7 @@ pub fn frontier(
     let mut points: Vec<Point> = Vec::new();
     let mut solvable = false;
     let mut pruned = false;
+    let mut skipped_upper = 0;
     // The cost of a `(c, 0, 0)` point, once one is found.
     let mut zero_at: Option<u64> = None;
     while let Some((d, cost)) = order.next() {
@@ -122,14 +128,19 @@ pub fn frontier(
         let growth = order.growth_bytes() + vec_growth(&points, 1).max(joins) + ids;
         t.tick(cost, growth)?;
         let (h, r) = engine.final_states_both(&d)?;
-        let (Some(lo), Some(hi)) = (
-            min_divergence(&h.set, &r.set),
-            max_divergence(&h.set, &r.set, fluents),
-        ) else {
+        let Some(lo) = min_divergence(&h.set, &r.set) else {
             continue; // a model has no plan: the design does not qualify
         };
         solvable = true;
-        let (lower, upper) = (lo.2 as usize, hi.2 as usize);
+        let lower = lo.2 as usize;
+        if dominated_whatever_upper(&points, cost, lower) {
+            skipped_upper += 1;
+            continue;
+        }
+        let Some(hi) = max_divergence(&h.set, &r.set, fluents) else {
+            continue; // unreachable: both sets are non-empty
+        };
+        let upper = hi.2 as usize;
         if lower == 0 && upper == 0 {
             zero_at = Some(cost);
         }
@@ -143,8 +154,20 @@ pub fn frontier(
         points,
         solvable,
         designs_checked: t.checked,
+        skipped_upper,
         pruned,
         elapsed: t.start.elapsed(),
+    })
+}
+
+/// Whether a design of this cost and MnGD is dominated whatever its MxGD: MxGD ≥ MnGD (the
+/// largest difference over pairs of final states is at least the smallest), so a point at
+/// most as costly, with MnGD and MxGD at most `lower`, and cheaper or lower, dominates
+/// `(cost, lower, u)` for every `u ≥ lower`. (A point equal in cost and MnGD is not enough:
+/// the design may have exactly its point, and then it joins it.)
+fn dominated_whatever_upper(points: &[Point], cost: u64, lower: usize) -> bool {
+    points.iter().any(|p| {
+        p.cost <= cost && p.lower <= lower && p.upper <= lower && (p.cost < cost || p.lower < lower)
     })
 }
 
@@ -242,6 +265,7 @@ mod tests {
             points: vec![p(0, 1, 5), p(1, 0, 3), p(1, 1, 1), p(2, 0, 0)],
             solvable: true,
             designs_checked: 0,
+            skipped_upper: 0,
             pruned: false,
             elapsed: Duration::ZERO,
         };
@@ -253,6 +277,32 @@ mod tests {
             f.steps(|p| p.upper, 3),
             vec![(0, 5), (1, 5), (1, 3), (1, 1), (2, 1), (2, 0), (3, 0)]
         );
+    }
+
+    #[test]
+    fn a_low_enough_point_dominates_whatever_the_upper() {
+        let pts = vec![Point {
+            cost: 1,
+            lower: 1,
+            upper: 2,
+            designs: vec![],
+        }];
+        // Cheaper, and both bounds ≤ 2 ≤ any MxGD of a design with MnGD 2.
+        assert!(dominated_whatever_upper(&pts, 2, 2));
+        // Same cost, lower MnGD.
+        assert!(dominated_whatever_upper(&pts, 1, 2));
+        // MnGD 1 < the point's MxGD 2: a design with MxGD 1 would not be dominated.
+        assert!(!dominated_whatever_upper(&pts, 2, 1));
+        // Cheaper than the point.
+        assert!(!dominated_whatever_upper(&pts, 0, 5));
+        // Same cost and MnGD as a (1, 2, 2) point: the design may have exactly that point.
+        let tie = vec![Point {
+            cost: 1,
+            lower: 2,
+            upper: 2,
+            designs: vec![],
+        }];
+        assert!(!dominated_whatever_upper(&tie, 1, 2));
     }
 
     #[test]

@@ -100,6 +100,7 @@ fn check_order(pair: &Pair, f: &Frontier) {
 #[test]
 fn frontier_matches_brute_force_on_random_design_problems() {
     let (mut problems, mut unsolvable, mut ties, mut multi) = (0, 0, 0, 0);
+    let (mut pruned, mut skipped) = (0, 0);
     common::for_random_cases(300, |rng| {
         let pair = load_random(&random_pair(rng, None));
         if pair.modifications.is_empty() {
@@ -116,12 +117,19 @@ fn frontier_matches_brute_force_on_random_design_problems() {
         unsolvable += usize::from(!any_solvable);
         ties += usize::from(want.values().any(|s| s.len() > 1));
         multi += usize::from(want.len() > 1);
+        pruned += usize::from(got.pruned);
+        skipped += got.skipped_upper;
     });
     assert!(problems >= 200, "{problems} design problems");
     // The cases must cover what the frontier is about.
     assert!(
         unsolvable >= 5 && ties >= 10 && multi >= 20,
         "unsolvable {unsolvable}, ties {ties}, several points {multi}"
+    );
+    // Both prunings were taken on some cases, and the frontiers still matched.
+    assert!(
+        pruned >= 10 && skipped >= 10,
+        "walks pruned {pruned}, MxGD skipped {skipped}"
     );
 }
 
