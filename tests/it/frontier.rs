@@ -235,6 +235,9 @@ fn cli_json_on_greenhouse() {
     // are checked.
     assert_eq!(v["designs_checked"], 7, "{v}");
     assert_eq!(v["pruned"], true, "{v}");
+    // remove-hose + cover-lamps has MnGD 1 at cost 2: remove-hose's (1, 1, 1) dominates it
+    // whatever its MxGD. cover-lamps (1, 1, ?) is not skipped: it might have tied (1, 1, 1).
+    assert_eq!(v["upper_skipped"], 1, "{v}");
     assert_eq!(v["solvable"], true, "{v}");
 }
 
