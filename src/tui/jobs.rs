@@ -47,6 +47,10 @@ impl App {
             memory: self.memory,
             ..SearchConfig::default()
         };
+        if matches!(self.frontier, FrontierState::Running { .. }) {
+            // Its result will never be read: the search supersedes it.
+            self.frontier = FrontierState::Failed("cancelled: the search started".into());
+        }
         let generation = self.worker.submit(Job::Search {
             engine: self.engine.clone(),
             config,

@@ -724,4 +724,24 @@ fn frontier_overlay_esc_cancels_the_computation() {
     assert!(app.frontier().is_none());
     // The explorer goes on: the bounds of the current design are known again.
     assert!(app.bounds().is_some());
+
+    // A search started before a cancelled frontier has answered supersedes it: the frontier
+    // must not be left "running" with no job behind it, and `f` computes it again.
+    app.key(KeyCode::Char('f'));
+    app.key(KeyCode::Esc);
+    app.key(KeyCode::Char('s'));
+    assert!(!matches!(
+        app.frontier_state(),
+        FrontierState::Running { .. }
+    ));
+    app.key(KeyCode::Esc); // and cancel the search too (it has 2^21 designs to walk)
+    assert!(app.settle(WAIT));
+    app.key(KeyCode::Char('f'));
+    assert!(matches!(
+        app.frontier_state(),
+        FrontierState::Running { .. }
+    ));
+    app.key(KeyCode::Esc);
+    assert!(app.settle(WAIT));
+    assert!(matches!(app.frontier_state(), FrontierState::Failed(_)));
 }
