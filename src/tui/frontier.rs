@@ -65,18 +65,27 @@ impl App {
         self.frontier = FrontierState::Running {
             started,
             progress: None,
+            epoch: self.epoch,
+            candidates: self.pair.modifications.len(),
         };
     }
 
     pub(crate) fn on_frontier(&mut self, r: Result<Frontier, SearchError>, took: Duration) {
         // The status line reports bounds and searches; the overlay reports the frontier.
         self.last_job = Some((false, took));
+        // The pair it was computed for: a candidate added since makes it stale at once.
+        let (epoch, candidates) = match &self.frontier {
+            FrontierState::Running {
+                epoch, candidates, ..
+            } => (*epoch, *candidates),
+            _ => (self.epoch, self.pair.modifications.len()),
+        };
         self.frontier = match r {
             Ok(frontier) => FrontierState::Done {
                 frontier,
                 took,
-                epoch: self.epoch,
-                candidates: self.pair.modifications.len(),
+                epoch,
+                candidates,
             },
             Err(SearchError::Engine(EngineError::Cancelled)) => {
                 FrontierState::Failed("cancelled".into())

@@ -88,6 +88,9 @@ pub enum FrontierState {
     Running {
         started: Instant,
         progress: Option<Progress>,
+        /// What the result will belong to (as in `Done`), fixed when the job starts.
+        epoch: u64,
+        candidates: usize,
     },
     Done {
         frontier: crate::design::frontier::Frontier,

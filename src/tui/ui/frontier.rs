@@ -30,7 +30,12 @@ pub fn overlay(frame: &mut Frame, app: &App, area: Rect, sel: usize) {
         |text: String, style| Paragraph::new(Line::styled(text, style)).wrap(Wrap { trim: true });
     let f = match (app.frontier(), app.frontier_state()) {
         (Some(f), _) => f,
-        (None, FrontierState::Running { started, progress }) => {
+        (
+            None,
+            FrontierState::Running {
+                started, progress, ..
+            },
+        ) => {
             let (n, tau) = progress
                 .as_ref()
                 .map_or((0, 0), |p| (p.designs_checked, p.budget));
