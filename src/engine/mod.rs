@@ -25,7 +25,7 @@ use std::collections::HashMap;
 use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex};
 use symbolic::SymReach;
-use symbolic::joint::{JointReach, NoJoint};
+use symbolic::joint::{JointPair, JointReach, NoJoint};
 use task::StateTask;
 
 /// Default cap on the states stored per model: none in practice (state ids are 32-bit);
@@ -447,7 +447,7 @@ pub struct ExplicitEngine {
     groups: std::sync::OnceLock<MutexGroups>,
     /// Per side, the symbolic fixpoint over every design, built on first use (symbolic
     /// reachability only); `Err` says why the engine searches per design instead.
-    joint: [Mutex<Option<JointOutcome>>; 2],
+    joint: Mutex<Option<JointOutcome>>,
     /// Per side, what `Reachability::Auto` picked, once it has.
     picks: [Mutex<Option<Pick>>; 2],
 }
@@ -463,8 +463,8 @@ pub enum Pick {
 /// symbolic fixpoint over every design.
 pub const AUTO_PROBE_STATES: usize = 50_000;
 
-/// A side's joint fixpoint, or why there is none.
-type JointOutcome = Result<Arc<JointReach>, NoJoint>;
+/// Both sides' joint fixpoints, or why there are none.
+type JointOutcome = Result<Arc<JointPair>, NoJoint>;
 
 /// Nodes the joint fixpoint over every design may reach before the engine gives it up and
 /// searches each design on its own.
@@ -483,7 +483,7 @@ impl ExplicitEngine {
             cache: Mutex::new(HashMap::new()),
             same_model,
             groups: std::sync::OnceLock::new(),
-            joint: [Mutex::new(None), Mutex::new(None)],
+            joint: Mutex::new(None),
             picks: [Mutex::new(None), Mutex::new(None)],
         }
     }
@@ -494,12 +494,10 @@ impl ExplicitEngine {
             .get_or_init(|| MutexGroups::find(&g.table, &g.models))
     }
 
-    /// The joint fixpoint of `side`, built on first call; `Ok(Err(why))` when there is none
-    /// (the engine then searches per design).
-    fn joint(&self, side: Side) -> Result<JointOutcome, EngineError> {
-        let mut slot = self.joint[side.index()]
-            .lock()
-            .map_err(|_| EngineError::Cancelled)?;
+    /// Both sides' joint fixpoints, built on first call; `Ok(Err(why))` when there are
+    /// none (the engine then searches per design).
+    pub fn joint(&self) -> Result<JointOutcome, EngineError> {
+        let mut slot = self.joint.lock().map_err(|_| EngineError::Cancelled)?;
         if let Some(j) = slot.as_ref() {
             return Ok(j.clone());
         }
@@ -509,7 +507,7 @@ impl ExplicitEngine {
             cancel: self.limits.cancel.as_deref(),
         };
         let max_nodes = self.limits.max_joint_nodes;
-        let j = match JointReach::explore(&self.pair, side, self.groups(), &budget, max_nodes) {
+        let j = match JointReach::explore_both(&self.pair, self.groups(), &budget, max_nodes) {
             Ok(j) => j.map(Arc::new),
             Err(Interrupt::Cancelled) => return Err(EngineError::Cancelled),
             // Past the memory limit the fixpoint gives way to the searches per design, which
@@ -524,9 +522,12 @@ impl ExplicitEngine {
 
     /// How the symbolic engine answers for each side: `None` before its first search.
     pub fn joint_status(&self, side: Side) -> Option<Result<usize, NoJoint>> {
-        let slot = self.joint[side.index()].lock().ok()?;
-        slot.as_ref()
-            .map(|j| j.as_ref().map(|j| j.nodes).map_err(Clone::clone))
+        let slot = self.joint.lock().ok()?;
+        slot.as_ref().map(|j| {
+            j.as_ref()
+                .map(|j| j[side.index()].nodes)
+                .map_err(Clone::clone)
+        })
     }
 
     /// `RG` of one side from `init`. With `within = Some((other, k))`, the explicit search
@@ -545,8 +546,8 @@ impl ExplicitEngine {
         let supported = self.limits.plans == PlanSet::All && symbolic::supports(&g.table, model);
         match self.limits.reachability {
             Reachability::Explicit => self.search(side, key, within, false, self.limits.max_states),
-            Reachability::Symbolic if supported => match self.joint(side)? {
-                Ok(j) => self.cofactor(side, &j, design, key).map(Some),
+            Reachability::Symbolic if supported => match self.joint()? {
+                Ok(j) => self.cofactor(side, &j[side.index()], design, key).map(Some),
                 Err(_) => self.search(side, key, within, true, self.limits.max_states),
             },
             Reachability::Symbolic => self.search(side, key, within, false, self.limits.max_states),
@@ -578,8 +579,8 @@ impl ExplicitEngine {
         match pick {
             _ if !supported || max <= probe => self.search(side, key, within, false, max),
             Some(Pick::Explicit) => self.search(side, key, within, false, max),
-            Some(Pick::Joint) => match self.joint(side)? {
-                Ok(j) => self.cofactor(side, &j, design, key).map(Some),
+            Some(Pick::Joint) => match self.joint()? {
+                Ok(j) => self.cofactor(side, &j[side.index()], design, key).map(Some),
                 Err(_) => {
                     set_pick(Pick::Explicit)?;
                     self.search(side, key, within, false, max)

@@ -191,6 +191,16 @@ impl MutexGroups {
         to_vars(table, self.partition(init))
     }
 
+    /// A partition as [`MutexGroups::partition_where`] makes it, over the table's state
+    /// variables.
+    pub fn partition_vars_where(
+        &self,
+        table: &crate::ground::FluentTable,
+        valid: impl Fn(&[AtomId]) -> bool,
+    ) -> Vec<Vec<u32>> {
+        to_vars(table, self.partition_where(valid))
+    }
+
     /// A partition over the table's state variables into groups that hold from every initial
     /// state a design can produce from `init` with the atoms `adds` (sorted) its candidates
     /// may add ([`MutexGroups::holds_for_all`]).

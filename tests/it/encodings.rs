@@ -117,7 +117,10 @@ fn mover_pair(rng: &mut Rng) -> Mem {
     for m in 0..1 + rng.below(4) {
         let o = pick_one(rng, &objs);
         let l = pick_one(rng, &locs);
-        let (add, remove) = match rng.below(6) {
+        let (add, remove) = match rng.below(7) {
+            // (p1) is static: only `spawn` reads it, no action changes it.
+            6 if rng.chance(50) => ("\"(p1)\"".to_string(), String::new()),
+            6 => (String::new(), "\"(p1)\"".to_string()),
             0 => (format!("\"(at {o} {l})\""), String::new()),
             1 => (String::new(), format!("\"(at {o} {l})\"")),
             2 => (format!("\"(robot-at {l})\""), String::new()),
@@ -240,11 +243,22 @@ fn all_designs(pair: &Pair) -> Vec<Design> {
 
 /// What the three encodings must agree on, for every design of `pair`: the whole of
 /// `bounds` (values, witness states and plans, final-state and stored-state counts) and the
-/// cheapest designs; and the symbolic engine as [`compare_symbolic`] says. Returns (designs
-/// whose search packed at least one group, designs whose initial state breaks a group that
-/// holds from the model's own, model searches the symbolic engine ran, sides answered from
-/// the joint fixpoint over every design).
-fn compare(pair: Pair, what: &str) -> (usize, usize, usize, usize) {
+/// cheapest designs; and the symbolic engine as [`compare_symbolic`] says.
+/// What [`compare`] saw on one pair.
+struct Counts {
+    /// Designs whose search packed at least one group.
+    used: usize,
+    /// Designs whose initial state breaks a group that holds from the model's own.
+    broken: usize,
+    /// Model searches the symbolic engine ran.
+    symbolic: usize,
+    /// Sides answered from the joint fixpoint over every design.
+    joint: usize,
+    /// Whether some design leaves the two initial states with different static atoms.
+    static_differ: bool,
+}
+
+fn compare(pair: Pair, what: &str) -> Counts {
     let pair = Arc::new(pair);
     let atoms = engine(&pair, Encoding::Atoms);
     let packed = engine(&pair, Encoding::Packed);
@@ -254,8 +268,16 @@ fn compare(pair: Pair, what: &str) -> (usize, usize, usize, usize) {
     let g = &pair.grounding;
     let groups = MutexGroups::find(&g.table, &g.models);
     let (mut used, mut broken, mut sym) = (0, 0, 0);
+    let mut static_differ = false;
     for d in all_designs(&pair) {
         let want = atoms.bounds(&d).expect("small");
+        let statics = |side| -> Vec<u32> {
+            pair.initial_state(side, &d)
+                .into_iter()
+                .filter(|&a| g.table.is_static[a as usize])
+                .collect()
+        };
+        static_differ |= statics(Side::Human) != statics(Side::Robot);
         assert_eq!(
             packed.bounds(&d).expect("small"),
             want,
@@ -287,24 +309,37 @@ fn compare(pair: Pair, what: &str) -> (usize, usize, usize, usize) {
         .iter()
         .filter(|&&s| symbolic.joint_status(s).is_some_and(|j| j.is_ok()))
         .count();
-    (used, broken, sym, joint)
+    Counts {
+        used,
+        broken,
+        symbolic: sym,
+        joint,
+        static_differ,
+    }
 }
 
 #[test]
 fn finite_domain_states_give_the_per_atom_answers_on_random_pairs_that_break_groups() {
-    let (mut cases, mut used, mut broken, mut sym, mut joint) = (0, 0, 0, 0, 0);
+    let (mut cases, mut used, mut broken, mut sym, mut joint, mut statics) = (0, 0, 0, 0, 0, 0);
     common::for_random_cases(500, |rng| {
         let mem = mover_pair(rng);
         let pair = common::load_random(&mem);
-        let (u, b, s, j) = compare(pair, &format!("{:?}", mem.0));
+        let c = compare(pair, &format!("{:?}", mem.0));
         cases += 1;
-        used += usize::from(u > 0);
-        broken += usize::from(b > 0);
-        sym += usize::from(s > 0);
-        joint += usize::from(j > 0);
+        used += usize::from(c.used > 0);
+        broken += usize::from(c.broken > 0);
+        sym += usize::from(c.symbolic > 0);
+        joint += usize::from(c.joint > 0);
+        // Static atoms that differ between the two initial states ride along in the joint
+        // fixpoint as extra variables: counted where the joint answered.
+        statics += usize::from(c.joint > 0 && c.static_differ);
     });
     println!(
-        "{cases} pairs; groups packed in {used}; a candidate broke a group in {broken}; symbolic searches in {sym}, from the joint fixpoint in {joint}"
+        "{cases} pairs; groups packed in {used}; a candidate broke a group in {broken}; symbolic searches in {sym}, from the joint fixpoint in {joint} ({statics} with static atoms that differ)"
+    );
+    assert!(
+        statics * 10 >= cases,
+        "differing static atoms in only {statics} of {cases}"
     );
     assert!(
         joint * 10 >= cases * 4,

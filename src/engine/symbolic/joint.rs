@@ -93,41 +93,55 @@ impl InitOf<'_> {
     }
 }
 
+/// Both models' fixpoints, over one layout (so that their state sets can be compared node
+/// by node: [`super::designs`]).
+pub type JointPair = [JointReach; 2];
+
 impl JointReach {
-    /// The fixpoint for `side`, or why there is none. `max_nodes` caps the reached set;
-    /// the memory limit is checked before each layer, as in the search from one state.
-    pub fn explore(
+    /// Both models' fixpoints (indexed by [`Side::index`]), or why there are none.
+    /// `max_nodes` caps each reached set; the memory limit is checked before each layer, as
+    /// in the search from one state.
+    ///
+    /// The layout is shared: the mutex groups that hold from every design's initial state of
+    /// both models, the causal graph of both, and, as extra binary variables that no action
+    /// changes, the static atoms on which the two models' initial states can differ (so that
+    /// a divergence counted on the diagrams counts them too).
+    pub fn explore_both(
         pair: &Pair,
-        side: Side,
         groups: &MutexGroups,
         budget: &Budget,
         max_nodes: usize,
-    ) -> Result<Result<JointReach, NoJoint>, Interrupt> {
+    ) -> Result<Result<JointPair, NoJoint>, Interrupt> {
         if max_nodes == 0 {
             return Ok(Err(NoJoint::Off));
         }
         let g = &pair.grounding;
-        let (table, model) = (&g.table, g.model(side));
+        let table = &g.table;
         let m = pair.modifications.len();
-        if !model.axioms.is_empty()
-            || model.actions.iter().any(|a| !a.cond.is_empty())
-            || !Layout::fits(table.num_vars(), m)
+        if g.models.iter().any(|model| {
+            !model.axioms.is_empty() || model.actions.iter().any(|a| !a.cond.is_empty())
+        }) || !Layout::fits(table.num_vars(), m)
         {
             return Ok(Err(NoJoint::Unsupported));
         }
+        let adds_of = |side: Side| {
+            let mut adds: Vec<AtomId> = pair
+                .modifications
+                .iter()
+                .filter(|x| x.target.applies_to(side))
+                .flat_map(|x| x.add.iter().copied())
+                .collect();
+            adds.sort_unstable();
+            adds.dedup();
+            adds
+        };
+        let (adds_h, adds_r) = (adds_of(Side::Human), adds_of(Side::Robot));
+        let (init_h, init_r) = (pair.model_init(Side::Human), pair.model_init(Side::Robot));
+        let fd = groups.partition_vars_where(table, |gr| {
+            MutexGroups::holds_for_all(gr, init_h, &adds_h)
+                && MutexGroups::holds_for_all(gr, init_r, &adds_r)
+        });
         let words = bits::words_for(table.num_vars());
-        let init = pair.model_init(side);
-        let mut adds: Vec<AtomId> = pair
-            .modifications
-            .iter()
-            .filter(|x| x.target.applies_to(side))
-            .flat_map(|x| x.add.iter().copied())
-            .collect();
-        adds.sort_unstable();
-        adds.dedup();
-        let fd = groups.partition_vars_for_all(table, init, &adds);
-        // Actions as masks over the state variables; their static literals stay atoms here,
-        // for the design conditions below.
         let mask = |atoms: &[AtomId]| {
             bits::from_indices(
                 words,
@@ -136,28 +150,89 @@ impl JointReach {
                     .filter_map(|&a| table.var_of[a as usize].map(|v| v as usize)),
             )
         };
-        let masks: Vec<MaskAction> = model
-            .actions
-            .iter()
-            .enumerate()
-            .map(|(i, a)| MaskAction {
-                index: i as u32,
-                cost: a.cost,
-                pre_pos: mask(&a.pre_pos),
-                pre_neg: mask(&a.pre_neg),
-                add: mask(&a.add),
-                del: mask(&a.del),
-                cond: Vec::new(),
+        // Actions as masks over the state variables; their static literals stay atoms, for
+        // the design conditions.
+        let masks: [Vec<MaskAction>; 2] = [0, 1].map(|s| {
+            g.models[s]
+                .actions
+                .iter()
+                .enumerate()
+                .map(|(i, a)| MaskAction {
+                    index: i as u32,
+                    cost: a.cost,
+                    pre_pos: mask(&a.pre_pos),
+                    pre_neg: mask(&a.pre_neg),
+                    add: mask(&a.add),
+                    del: mask(&a.del),
+                    cond: Vec::new(),
+                })
+                .collect()
+        });
+        let touched: Vec<_> = masks.iter().flatten().map(super::touched).collect();
+        // Static atoms the two initial states can disagree on, under some design: found on a
+        // layout with the design variables only.
+        let probe = Layout::new(0, &[], &[], m);
+        let mut maybe: Vec<AtomId> = init_h.iter().chain(init_r).copied().collect();
+        for x in &pair.modifications {
+            maybe.extend(x.add.iter().chain(&x.remove));
+        }
+        maybe.sort_unstable();
+        maybe.dedup();
+        let frozen: Vec<AtomId> = maybe
+            .into_iter()
+            .filter(|&a| table.is_static[a as usize] && !table.hidden[a as usize])
+            .filter(|&a| {
+                let h = InitOf {
+                    pair,
+                    side: Side::Human,
+                    layout: &probe,
+                }
+                .holds(a);
+                let r = InitOf {
+                    pair,
+                    side: Side::Robot,
+                    layout: &probe,
+                }
+                .holds(a);
+                !h.iff(&r).is_true()
             })
             .collect();
-        let touched: Vec<_> = masks.iter().map(super::touched).collect();
-        let layout = Arc::new(Layout::new(table.num_vars(), &fd, &touched, m));
+        let mut layout = Layout::new(table.num_vars() + frozen.len(), &fd, &touched, m);
+        layout.real_vars = table.num_vars();
+        let layout = Arc::new(layout);
+        let [robot, human] = [Side::Robot, Side::Human].map(|side| {
+            let [mr, mh] = &masks;
+            let masks = if side == Side::Robot { mr } else { mh };
+            Self::explore_side(pair, side, &layout, masks, &frozen, budget, max_nodes)
+        });
+        Ok(match (robot?, human?) {
+            (Ok(r), Ok(h)) => {
+                let mut both = [r, h];
+                if Side::Robot.index() != 0 {
+                    both.swap(0, 1);
+                }
+                Ok(both)
+            }
+            (Err(e), _) | (_, Err(e)) => Err(e),
+        })
+    }
+
+    /// One model's fixpoint over `layout`; `frozen[j]` is the static atom of layout
+    /// variable `real_vars + j`.
+    fn explore_side(
+        pair: &Pair,
+        side: Side,
+        layout: &Arc<Layout>,
+        masks: &[MaskAction],
+        frozen: &[AtomId],
+        budget: &Budget,
+        max_nodes: usize,
+    ) -> Result<Result<JointReach, NoJoint>, Interrupt> {
+        let g = &pair.grounding;
+        let (table, model) = (&g.table, g.model(side));
+        let words = bits::words_for(table.num_vars());
         let vars = &layout.vars;
-        let init_of = InitOf {
-            pair,
-            side,
-            layout: &layout,
-        };
+        let init_of = InitOf { pair, side, layout };
         // Per static atom, whether it holds, as a function of the design.
         let mut statics: hashbrown::HashMap<AtomId, Bdd> = hashbrown::HashMap::new();
         let mut static_holds =
@@ -187,15 +262,21 @@ impl JointReach {
             if cond.is_false() {
                 continue;
             }
-            let r = Relation::of_action(&layout, &ma).when(&cond);
+            let r = Relation::of_action(layout, ma).when(&cond);
             actions.push((ma.index, r));
         }
+        let atom_of = |v: u32| -> AtomId {
+            match (v as usize).checked_sub(layout.real_vars) {
+                Some(j) => frozen[j],
+                None => table.atom_of_var[v as usize],
+            }
+        };
         let mut start = vars.mk_true();
         for (f, var) in layout.fd.iter().enumerate() {
             let holds: Vec<Bdd> = var
                 .atoms
                 .iter()
-                .map(|&v| init_of.holds(table.atom_of_var[v as usize]))
+                .map(|&v| init_of.holds(atom_of(v)))
                 .collect();
             let value = |k: u32| vars.mk_true().select(&layout.value(f, k, false));
             let none = holds
@@ -231,13 +312,13 @@ impl JointReach {
             goal = goal.or(&d);
         }
         let (layers, reached) =
-            match super::breadth_first(&layout, &actions, start, budget, max_nodes)? {
+            match super::breadth_first(layout, &actions, start, budget, max_nodes)? {
                 Ok(found) => found,
                 Err(nodes) => return Ok(Err(NoJoint::TooLarge(nodes))),
             };
         let goal_states = reached.and(&goal);
         Ok(Ok(JointReach {
-            layout,
+            layout: layout.clone(),
             actions,
             layers,
             goal_states,

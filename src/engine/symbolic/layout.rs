@@ -37,6 +37,9 @@ pub struct Layout {
     /// BDD variables before the state's, one per candidate modification (the joint
     /// fixpoint over every design; 0 for a search from one initial state).
     pub design_vars: usize,
+    /// Variables from this index on are not the task's state variables but static atoms
+    /// the joint fixpoint carries (never changed by an action, never decoded into a state).
+    pub real_vars: usize,
 }
 
 /// Swap attempts of the order's local search, per restart.
@@ -91,6 +94,7 @@ impl Layout {
             place,
             levels: level,
             design_vars,
+            real_vars: num_vars,
         }
     }
 
@@ -136,7 +140,13 @@ impl Layout {
             .collect()
     }
 
-    /// The value of every finite-domain variable in `state` (one bit per state variable).
+    /// Whether finite-domain variable `f` is a carried static atom (see `real_vars`).
+    pub fn is_frozen(&self, f: usize) -> bool {
+        self.fd[f].atoms[0] as usize >= self.real_vars
+    }
+
+    /// The value of every finite-domain variable in `state` (one bit per state variable;
+    /// carried static atoms read 0).
     pub fn values_of(&self, state: &[u64]) -> Vec<u32> {
         let mut values = vec![0u32; self.fd.len()];
         for v in bits::ones(state) {
@@ -146,10 +156,11 @@ impl Layout {
         values
     }
 
-    /// The literals of a whole state, unprimed.
+    /// The literals of a whole state, unprimed (carried static atoms left free).
     pub fn state(&self, state: &[u64]) -> Vec<(BddVariable, bool)> {
         let values = self.values_of(state);
         (0..self.fd.len())
+            .filter(|&f| !self.is_frozen(f))
             .flat_map(|f| self.value(f, values[f], false))
             .collect()
     }
@@ -158,7 +169,11 @@ impl Layout {
     /// `level_bits`. A value past a variable's atoms (no reachable state has one) is "none".
     pub fn decode(&self, level_bits: &[bool], words: usize) -> Vec<u64> {
         let mut out = vec![0u64; words];
-        for f in &self.fd {
+        for f in self
+            .fd
+            .iter()
+            .filter(|f| (f.atoms[0] as usize) < self.real_vars)
+        {
             let value: usize = f
                 .levels
                 .iter()

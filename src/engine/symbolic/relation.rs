@@ -133,6 +133,9 @@ impl Relation {
         let mut primed = Vec::new();
         let mut kept = Vec::new();
         for (f, &value) in target.iter().enumerate() {
+            if layout.is_frozen(f) {
+                continue;
+            }
             if self.written.binary_search(&(f as u32)).is_ok() {
                 primed.extend(layout.value(f, value, true));
             } else {
