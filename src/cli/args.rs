@@ -86,6 +86,9 @@ pub enum MethodArg {
     MainFl,
     /// Every subset by cost.
     Naive,
+    /// The qualifying designs as one diagram over the candidates, from the symbolic
+    /// fixpoint over every design; cheapest by a shortest path through it.
+    Symbolic,
 }
 
 impl From<MethodArg> for gsd::design::Method {
@@ -96,6 +99,7 @@ impl From<MethodArg> for gsd::design::Method {
             MethodArg::Main => Method::Main,
             MethodArg::MainFl => Method::MainFl,
             MethodArg::Naive => Method::Naive,
+            MethodArg::Symbolic => Method::Symbolic,
         }
     }
 }

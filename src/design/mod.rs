@@ -30,6 +30,9 @@ pub enum Method {
     Main,
     MainFl,
     Naive,
+    /// The qualifying designs as a diagram over the candidates, cheapest by a shortest path
+    /// ([`crate::engine::symbolic::designs`]).
+    Symbolic,
 }
 
 impl Method {
@@ -39,6 +42,7 @@ impl Method {
             "main" => Some(Method::Main),
             "main-fl" => Some(Method::MainFl),
             "naive" => Some(Method::Naive),
+            "symbolic" => Some(Method::Symbolic),
             _ => None,
         }
     }
@@ -48,9 +52,16 @@ impl Method {
             Method::Main => "main",
             Method::MainFl => "main-fl",
             Method::Naive => "naive",
+            Method::Symbolic => "symbolic",
         }
     }
-    pub const ALL: [Method; 4] = [Method::Auto, Method::Main, Method::MainFl, Method::Naive];
+    pub const ALL: [Method; 5] = [
+        Method::Auto,
+        Method::Main,
+        Method::MainFl,
+        Method::Naive,
+        Method::Symbolic,
+    ];
 }
 
 #[derive(Clone, Debug)]
@@ -249,6 +260,7 @@ pub fn search(
     let outcome = match cfg.method {
         Method::Naive => walk(engine, cfg, &mut t, false)?,
         Method::Auto => walk(engine, cfg, &mut t, true)?,
+        Method::Symbolic => on_diagram(engine, cfg, &mut t)?,
         Method::Main | Method::MainFl => {
             crate::compile::check_initial_states_only(engine.pair().modifications.iter())
                 .map_err(|d| SearchError::Compile(d.to_string()))?;
@@ -357,6 +369,56 @@ fn walk(
         }
     }
     Ok(finish(engine, best, found, solvable))
+}
+
+/// [`Method::Symbolic`]: the cheapest designs of the diagram, then each one's bounds.
+fn on_diagram(
+    engine: &dyn Engine,
+    cfg: &SearchConfig,
+    t: &mut Ticker,
+) -> Result<Outcome, SearchError> {
+    let diagram = engine
+        .design_diagram(cfg.max_lower, cfg.max_upper)?
+        .map_err(|why| {
+            SearchError::Compile(format!("--method symbolic: {why}; use --method auto"))
+        })?;
+    t.checked = diagram.set_pairs;
+    let pair = engine.pair();
+    let costs: Vec<u64> = pair.modifications.iter().map(|m| m.cost).collect();
+    let cheapest = diagram.cheapest(&costs, cfg.max_designs).map_err(|n| {
+        SearchError::Limit(LimitHit {
+            resource: "designs",
+            reached: format!(
+                "more than {} designs of the cheapest cost",
+                thousands(n as u64)
+            ),
+            flag: format!("--max-designs {n}"),
+        })
+    })?;
+    let Some((cost, mut designs)) = cheapest else {
+        return Ok(finish(
+            engine,
+            None,
+            Vec::new(),
+            !diagram.solvable.is_false(),
+        ));
+    };
+    if !cfg.all {
+        // The one the cost-ordered walk finds first: fewest candidates, then lowest indices.
+        designs.sort_by(|a, b| (a.ids().len(), a.ids()).cmp(&(b.ids().len(), b.ids())));
+        designs.truncate(1);
+    }
+    let mut found = Vec::new();
+    for d in designs {
+        // A qualifying design has both plans, so both sets are non-empty.
+        let (lower, upper) = diagram.bounds(&d).unwrap_or((0, 0));
+        found.push(Found {
+            design: d,
+            lower: lower as usize,
+            upper: upper as usize,
+        });
+    }
+    Ok(finish(engine, Some(cost), found, true))
 }
 
 pub(crate) fn finish(

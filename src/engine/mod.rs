@@ -25,6 +25,7 @@ use std::collections::HashMap;
 use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex};
 use symbolic::SymReach;
+use symbolic::designs::DesignDiagram;
 use symbolic::joint::{JointPair, JointReach, NoJoint};
 use task::StateTask;
 
@@ -249,6 +250,20 @@ pub trait Engine: Send + Sync {
             self.final_states(Side::Human, design)?,
             self.final_states(Side::Robot, design)?,
         ))
+    }
+    /// The designs after which both models have a plan and MnGD ≤ `max_lower`, MxGD ≤
+    /// `max_upper`, as a diagram over the candidates (from the symbolic fixpoint over every
+    /// design); `Ok(Err(why))` where this engine has none.
+    fn design_diagram(
+        &self,
+        max_lower: crate::pair::Limit,
+        max_upper: crate::pair::Limit,
+    ) -> Result<Result<DesignDiagram, String>, EngineError> {
+        let _ = (max_lower, max_upper);
+        Ok(Err(format!(
+            "the {} engine has no design diagram",
+            self.name()
+        )))
     }
     /// Both bounds with witnesses.
     fn bounds(&self, design: &Design) -> Result<Bounds, EngineError> {
@@ -860,6 +875,23 @@ impl Engine for ExplicitEngine {
     }
     fn plans(&self) -> PlanSet {
         self.limits.plans
+    }
+    /// From the joint fixpoint, whichever reachability search the engine runs per design.
+    fn design_diagram(
+        &self,
+        max_lower: crate::pair::Limit,
+        max_upper: crate::pair::Limit,
+    ) -> Result<Result<DesignDiagram, String>, EngineError> {
+        if self.limits.plans != PlanSet::All {
+            return Ok(Err(format!(
+                "the diagrams range over every plan, not `{}`",
+                self.limits.plans.name()
+            )));
+        }
+        Ok(match self.joint()? {
+            Ok(j) => Ok(DesignDiagram::build(&j, max_lower, max_upper)),
+            Err(why) => Err(format!("no symbolic fixpoint over every design ({why})")),
+        })
     }
     fn final_states(&self, side: Side, design: &Design) -> Result<Arc<FinalStates>, EngineError> {
         let key = self.key(side, design);

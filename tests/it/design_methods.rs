@@ -58,6 +58,7 @@ fn all_methods_agree_with_brute_force_on_random_design_problems() {
         (Limit::Any, Limit::AtMost(1)),
     ];
     let (mut problems, mut found, mut none_bounds, mut none_unsolvable, mut ties) = (0, 0, 0, 0, 0);
+    let mut on_diagram = 0;
     let mut seed = 0;
     common::for_random_cases(300, |rng| {
         seed += 1;
@@ -88,8 +89,16 @@ fn all_methods_agree_with_brute_force_on_random_design_problems() {
                 all: true,
                 ..Default::default()
             };
-            let r = design::search(&engine, &cfg, &mut |_| {})
-                .unwrap_or_else(|e| panic!("seed {seed} {}: {e}", method.name()));
+            let r = match design::search(&engine, &cfg, &mut |_| {}) {
+                Ok(r) => r,
+                // The diagrams need a STRIPS pair (these may have conditional effects).
+                Err(design::SearchError::Compile(m)) if method == Method::Symbolic => {
+                    assert!(m.contains("conditional effects"), "seed {seed}: {m}");
+                    continue;
+                }
+                Err(e) => panic!("seed {seed} {}: {e}", method.name()),
+            };
+            on_diagram += usize::from(method == Method::Symbolic);
             assert_eq!(
                 common::outcome_set(&r.outcome),
                 want,
@@ -115,6 +124,12 @@ fn all_methods_agree_with_brute_force_on_random_design_problems() {
         }
     });
     assert!(problems >= 200, "{problems} design problems");
+    println!("{problems} design problems; {on_diagram} answered by --method symbolic");
+    // About half the generated pairs have conditional effects, which the diagrams refuse.
+    assert!(
+        on_diagram * 10 >= problems * 4,
+        "symbolic on {on_diagram} of {problems}"
+    );
     assert!(
         found >= 40 && ties >= 10 && none_bounds >= 5 && none_unsolvable >= 5,
         "found {found}, ties {ties}, none: bounds {none_bounds}, unsolvable {none_unsolvable}"

@@ -304,6 +304,19 @@ fn compare(pair: Pair, what: &str) -> Counts {
     assert_eq!(got, want, "{what}: cheapest designs, symbolic");
     let got = design::search(&auto_engine(&pair), &cfg, &mut |_| {}).map(|r| r.outcome);
     assert_eq!(got, want, "{what}: cheapest designs, auto");
+    let on_diagram = SearchConfig {
+        method: design::Method::Symbolic,
+        ..SearchConfig::default()
+    };
+    match design::search(&atoms, &on_diagram, &mut |_| {}) {
+        Ok(r) => assert_eq!(
+            Ok(r.outcome),
+            want,
+            "{what}: cheapest designs, --method symbolic"
+        ),
+        Err(design::SearchError::Compile(m)) => assert!(m.contains("conditional"), "{what}: {m}"),
+        Err(e) => panic!("{what}: --method symbolic: {e}"),
+    }
     // Counted as joint when a side's answers came from the fixpoint over every design.
     let joint = Side::BOTH
         .iter()

@@ -186,7 +186,7 @@ fn design_search_finds_the_hand_derived_cheapest_designs_with_every_method() {
             let r = match design::search(&engine, &cfg, &mut |_| {}) {
                 Ok(r) => r,
                 Err(design::SearchError::Compile(m))
-                    if matches!(method, Method::Main | Method::MainFl) =>
+                    if matches!(method, Method::Main | Method::MainFl | Method::Symbolic) =>
                 {
                     eprintln!("{}: {} skipped: {m}", sec.sample, method.name());
                     continue;

@@ -26,10 +26,10 @@ use std::sync::Arc;
 /// The reachable states of one model under every design, as breadth-first layers over the
 /// design variables and the state's.
 pub struct JointReach {
-    layout: Arc<Layout>,
+    pub(crate) layout: Arc<Layout>,
     actions: Vec<(u32, Relation)>,
     layers: Vec<Bdd>,
-    goal_states: Bdd,
+    pub(crate) goal_states: Bdd,
     words: usize,
     /// Nodes of the reached set.
     pub nodes: usize,

@@ -8,6 +8,7 @@
 //! backwards. Actions with conditional effects and derived predicates are not handled here;
 //! the caller uses the explicit engine for such models.
 
+pub mod designs;
 pub mod joint;
 pub mod layout;
 pub mod relation;
