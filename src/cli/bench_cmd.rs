@@ -57,6 +57,10 @@ pub struct BenchArgs {
     /// `--ipc-pairs`: only the pairs whose name (e.g. `depot/p01/s1`) contains this.
     #[arg(long, value_name = "TEXT")]
     pub only: Option<String>,
+    /// Instead: `auto` against `--method symbolic` on generated IPC pairs with 10, 20, 30
+    /// and 40 candidates (`gsd::pair::generate::ipc_pair_scaled`).
+    #[arg(long)]
+    pub candidates_scale: bool,
     /// The reachability search every measurement uses.
     #[arg(long, value_enum, default_value_t = super::args::EngineArg::Explicit)]
     pub engine: super::args::EngineArg,
@@ -297,6 +301,9 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, limits: &SearchLimits) -> Resu
     let limit = Duration::from_secs_f64(args.limit_s.max(0.001));
     if args.ipc_pairs {
         return super::bench_ipc::run(out, args, limit, memory);
+    }
+    if args.candidates_scale {
+        return super::bench_ipc::run_scale(out, args, limit, memory);
     }
     let mut rows = Vec::new();
     let mut samples: Vec<PathBuf> = std::fs::read_dir(&args.samples)

@@ -7,7 +7,7 @@ use super::commands::Failure;
 use gsd::design::{Method, Outcome, SearchError, SearchResult};
 use gsd::engine::EngineError;
 use gsd::limits::MemoryLimit;
-use gsd::pair::generate::{CANDIDATES, ipc_pair};
+use gsd::pair::generate::{CANDIDATES, ipc_pair, ipc_pair_scaled};
 use std::io::Write;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -126,6 +126,85 @@ pub fn run(
                 cell(&m, tm),
             )?;
             out.flush()?;
+        }
+    }
+    Ok(())
+}
+
+/// `gsd bench --candidates-scale`: `auto` (the cost-ordered walk) against `--method
+/// symbolic` (the design diagram) as the candidates grow, one row per pair and count.
+pub fn run_scale(
+    out: &mut dyn Write,
+    args: &BenchArgs,
+    limit: Duration,
+    memory: MemoryLimit,
+) -> Result<(), Failure> {
+    if !args.ipc.is_dir() {
+        eprintln!("IPC problems not found at {}", args.ipc.display());
+        return Ok(());
+    }
+    writeln!(
+        out,
+        "Generated IPC pairs with many candidates, milliseconds per run, limit {:.0} s per run; engine {}.",
+        limit.as_secs_f64(),
+        gsd::engine::Reachability::from(args.engine).name()
+    )?;
+    writeln!(out)?;
+    writeln!(
+        out,
+        "| pair | candidates | auto ms | auto designs checked | symbolic ms | outcome |"
+    )?;
+    writeln!(out, "|---|---:|---:|---:|---:|---|")?;
+    // Small state spaces, so that what grows is the number of designs.
+    let picks = [
+        ("zenotravel", "p01.pddl"),
+        ("zenotravel", "p03.pddl"),
+        ("depot", "p01.pddl"),
+    ];
+    for (dom, file) in picks {
+        let (domain, problem) = (
+            args.ipc.join(dom).join("domain.pddl"),
+            args.ipc.join(dom).join(file),
+        );
+        if !problem.is_file() {
+            continue;
+        }
+        for n in [10, 20, 30, 40] {
+            for seed in 1..=args.seeds {
+                let name = format!("{dom}/{}/s{seed}", file.trim_end_matches(".pddl"));
+                if args
+                    .only
+                    .as_ref()
+                    .is_some_and(|o| !name.contains(o.as_str()))
+                {
+                    continue;
+                }
+                let pair = Arc::new(ipc_pair_scaled(&domain, &problem, seed, n)?);
+                let (a, ta) = timed_search(&pair, Method::Auto, limit, memory, args.engine.into());
+                let (s, ts) =
+                    timed_search(&pair, Method::Symbolic, limit, memory, args.engine.into());
+                let cell = |r: &Result<SearchResult, SearchError>, t: Duration| match r {
+                    Ok(_) => ms(t),
+                    Err(_) => format!(">{}", ms(t)),
+                };
+                let checked = a
+                    .as_ref()
+                    .map_or("–".into(), |r| r.designs_checked.to_string());
+                let (oa, os) = (outcome(&a), outcome(&s));
+                let said = if oa == os {
+                    oa
+                } else {
+                    format!("auto: {oa}; symbolic: {os}")
+                };
+                writeln!(
+                    out,
+                    "| {name} | {} | {} | {checked} | {} | {said} |",
+                    pair.modifications.len(),
+                    cell(&a, ta),
+                    cell(&s, ts),
+                )?;
+                out.flush()?;
+            }
         }
     }
     Ok(())

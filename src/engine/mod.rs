@@ -336,6 +336,16 @@ pub enum Reachability {
     Auto,
 }
 
+impl Reachability {
+    pub fn name(self) -> &'static str {
+        match self {
+            Reachability::Explicit => "explicit",
+            Reachability::Symbolic => "symbolic",
+            Reachability::Auto => "auto",
+        }
+    }
+}
+
 /// How the explicit search stores states (SPEC §8: never what the bounds count).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Encoding {
@@ -819,11 +829,7 @@ impl ExplicitEngine {
 
 impl Engine for ExplicitEngine {
     fn name(&self) -> &'static str {
-        match self.limits.reachability {
-            Reachability::Explicit => "explicit",
-            Reachability::Symbolic => "symbolic",
-            Reachability::Auto => "auto",
-        }
+        self.limits.reachability.name()
     }
     /// Per side, how its answers came: `explicit`, `symbolic-joint` (cofactors of the
     /// fixpoint over every design, with its BDD nodes), `symbolic` (per design, with why
@@ -889,7 +895,12 @@ impl Engine for ExplicitEngine {
             )));
         }
         Ok(match self.joint()? {
-            Ok(j) => Ok(DesignDiagram::build(&j, max_lower, max_upper)),
+            Ok(j) => {
+                Ok(
+                    DesignDiagram::build(&j, max_lower, max_upper, self.limits.cancel.as_deref())
+                        .ok_or(EngineError::Cancelled)?,
+                )
+            }
             Err(why) => Err(format!("no symbolic fixpoint over every design ({why})")),
         })
     }

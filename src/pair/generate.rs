@@ -72,6 +72,27 @@ pub fn ipc_pair(
     seed: u64,
     candidates: usize,
 ) -> Result<Pair, Diagnostics> {
+    let n = candidates.clamp(*CANDIDATES.start(), *CANDIDATES.end());
+    pair_with_candidates(domain, problem, seed, n)
+}
+
+/// [`ipc_pair`] with `candidates` modifications as asked (at least 1), for scaling the
+/// design search in the number of candidates; fewer if the problem has too few atoms.
+pub fn ipc_pair_scaled(
+    domain: &Path,
+    problem: &Path,
+    seed: u64,
+    candidates: usize,
+) -> Result<Pair, Diagnostics> {
+    pair_with_candidates(domain, problem, seed, candidates.max(1))
+}
+
+fn pair_with_candidates(
+    domain: &Path,
+    problem: &Path,
+    seed: u64,
+    candidates: usize,
+) -> Result<Pair, Diagnostics> {
     let robot = load_files(
         PairFiles {
             manifest: None,
@@ -229,7 +250,7 @@ fn modification(
 }
 
 /// The fixes on the human's side, the same fixes made to the world, then decoys, up to
-/// `n` (clamped to [`CANDIDATES`]); no two with the same name.
+/// `n` of them; no two with the same name.
 fn candidate_set(
     pair: &Pair,
     from: &FluentTable,
@@ -237,7 +258,6 @@ fn candidate_set(
     rng: &mut SplitMix,
     n: usize,
 ) -> Vec<Modification> {
-    let n = n.clamp(*CANDIDATES.start(), *CANDIDATES.end());
     let mut out: Vec<Modification> = Vec::new();
     let push = |out: &mut Vec<Modification>, m: Option<Modification>| {
         let Some(m) = m else { return };
@@ -274,7 +294,7 @@ fn candidate_set(
     // Decoys: other fluent atoms, any target, cost 1 or 2. Bounded tries: a tiny table may
     // not have enough distinct ones.
     let targets = [Target::Human, Target::Robot, Target::Both];
-    for _ in 0..64 {
+    for _ in 0..64.max(8 * n) {
         if out.len() >= n {
             break;
         }

@@ -17,6 +17,7 @@ use crate::pair::{Design, Limit};
 use biodivine_lib_bdd::{Bdd, BddPointer};
 use hashbrown::HashMap;
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The designs that qualify, and those after which both models have a plan, as BDDs over the
 /// design variables.
@@ -119,8 +120,14 @@ impl<'a> Distances<'a> {
 }
 
 impl DesignDiagram {
-    /// The designs within `(max_lower, max_upper)` from both models' joint fixpoints.
-    pub fn build(joint: &JointPair, max_lower: Limit, max_upper: Limit) -> DesignDiagram {
+    /// The designs within `(max_lower, max_upper)` from both models' joint fixpoints;
+    /// `None` once `cancel` is set.
+    pub fn build(
+        joint: &JointPair,
+        max_lower: Limit,
+        max_upper: Limit,
+        cancel: Option<&AtomicBool>,
+    ) -> Option<DesignDiagram> {
         let h = &joint[Side::Human.index()].goal_states;
         let r = &joint[Side::Robot.index()].goal_states;
         let layout = joint[Side::Human.index()].layout.clone();
@@ -133,17 +140,18 @@ impl DesignDiagram {
             max_lower,
             max_upper,
             leaves: 0,
+            cancel,
         };
-        let (qualifying, solvable) = walk.pair(h.root_pointer(), r.root_pointer(), 0);
+        let (qualifying, solvable) = walk.pair(h.root_pointer(), r.root_pointer(), 0)?;
         let set_pairs = walk.leaves;
-        DesignDiagram {
+        Some(DesignDiagram {
             layout: layout.clone(),
             human: h.clone(),
             robot: r.clone(),
             qualifying,
             solvable,
             set_pairs,
-        }
+        })
     }
 
     /// (MnGD, MxGD) after design `d`, on its cofactors of the two diagrams; `None` if a
@@ -260,18 +268,23 @@ struct DesignWalk<'a> {
     max_lower: Limit,
     max_upper: Limit,
     leaves: usize,
+    cancel: Option<&'a AtomicBool>,
 }
 
 impl DesignWalk<'_> {
-    /// (qualifying, solvable) over design variables `i..` below `h` and `r`.
-    fn pair(&mut self, h: BddPointer, r: BddPointer, i: usize) -> (Bdd, Bdd) {
+    /// (qualifying, solvable) over design variables `i..` below `h` and `r`; `None` once
+    /// cancelled.
+    fn pair(&mut self, h: BddPointer, r: BddPointer, i: usize) -> Option<(Bdd, Bdd)> {
         let vars = &self.layout.vars;
         if h.is_zero() || r.is_zero() {
-            return (vars.mk_false(), vars.mk_false());
+            return Some((vars.mk_false(), vars.mk_false()));
         }
         let key = (h.to_index() as u32, r.to_index() as u32, i as u32);
         if let Some(v) = self.memo.get(&key) {
-            return v.clone();
+            return Some(v.clone());
+        }
+        if self.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+            return None;
         }
         let out = if i == self.layout.design_vars {
             self.leaves += 1;
@@ -292,8 +305,8 @@ impl DesignWalk<'_> {
                 }
             };
             let ((h0, h1), (r0, r1)) = (split(self.h, h), split(self.r, r));
-            let (q0, s0) = self.pair(h0, r0, i + 1);
-            let (q1, s1) = self.pair(h1, r1, i + 1);
+            let (q0, s0) = self.pair(h0, r0, i + 1)?;
+            let (q1, s1) = self.pair(h1, r1, i + 1)?;
             let v = vars.mk_var(x);
             (
                 Bdd::if_then_else(&v, &q1, &q0),
@@ -301,6 +314,6 @@ impl DesignWalk<'_> {
             )
         };
         self.memo.insert(key, out.clone());
-        out
+        Some(out)
     }
 }

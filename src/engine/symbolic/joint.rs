@@ -239,6 +239,9 @@ impl JointReach {
             |a: AtomId| -> Bdd { statics.entry(a).or_insert_with(|| init_of.holds(a)).clone() };
         let mut actions = Vec::new();
         for (a, ma) in model.actions.iter().zip(masks) {
+            if budget.cancelled() {
+                return Err(Interrupt::Cancelled);
+            }
             let mut cond = vars.mk_true();
             for &p in a
                 .pre_pos
