@@ -24,6 +24,7 @@ use reach::{Budget, Interrupt, Reach};
 use std::collections::HashMap;
 use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex};
+use std::time::Duration;
 use symbolic::SymReach;
 use symbolic::designs::DesignDiagram;
 use symbolic::joint::{JointPair, JointReach, NoJoint};
@@ -475,6 +476,14 @@ pub struct ExplicitEngine {
     joint: Mutex<Option<JointOutcome>>,
     /// Per side, what `Reachability::Auto` picked, once it has.
     picks: [Mutex<Option<Pick>>; 2],
+    /// How long the explicit probe that sent `Reachability::Auto` to the joint fixpoint took.
+    probe_time: Mutex<Option<Duration>>,
+}
+
+fn timed<T>(f: impl FnOnce() -> T) -> (T, Duration) {
+    let t = std::time::Instant::now();
+    let v = f();
+    (v, t.elapsed())
 }
 
 /// What `Reachability::Auto` runs for a side.
@@ -487,6 +496,13 @@ pub enum Pick {
 /// States the automatic choice lets the explicit search store before it turns to the
 /// symbolic fixpoint over every design.
 pub const AUTO_PROBE_STATES: usize = 50_000;
+
+/// How many times the explicit probe's time the automatic choice gives the joint fixpoint
+/// before it goes back to explicit search for good. On the paper's pairs, Logistics'
+/// fixpoints (941,192 states per model) take a few probes, and symbolic search is then up to
+/// 9× faster than explicit; Blocksworld's take dozens, where explicit is 10× faster (so
+/// there `auto` pays up to ten probes, some 0.2–0.4 s, for finding out).
+pub const AUTO_JOINT_PROBES: u32 = 10;
 
 /// Both sides' joint fixpoints, or why there are none.
 type JointOutcome = Result<Arc<JointPair>, NoJoint>;
@@ -510,6 +526,7 @@ impl ExplicitEngine {
             groups: std::sync::OnceLock::new(),
             joint: Mutex::new(None),
             picks: [Mutex::new(None), Mutex::new(None)],
+            probe_time: Mutex::new(None),
         }
     }
 
@@ -522,6 +539,11 @@ impl ExplicitEngine {
     /// Both sides' joint fixpoints, built on first call; `Ok(Err(why))` when there are
     /// none (the engine then searches per design).
     pub fn joint(&self) -> Result<JointOutcome, EngineError> {
+        self.joint_within(None)
+    }
+
+    /// [`ExplicitEngine::joint`], given up (for good) if not built within `time`.
+    fn joint_within(&self, time: Option<Duration>) -> Result<JointOutcome, EngineError> {
         let mut slot = self.joint.lock().map_err(|_| EngineError::Cancelled)?;
         if let Some(j) = slot.as_ref() {
             return Ok(j.clone());
@@ -532,7 +554,8 @@ impl ExplicitEngine {
             cancel: self.limits.cancel.as_deref(),
         };
         let max_nodes = self.limits.max_joint_nodes;
-        let j = match JointReach::explore_both(&self.pair, self.groups(), &budget, max_nodes) {
+        let j = match JointReach::explore_both(&self.pair, self.groups(), &budget, max_nodes, time)
+        {
             Ok(j) => j.map(Arc::new),
             Err(Interrupt::Cancelled) => return Err(EngineError::Cancelled),
             // Past the memory limit the fixpoint gives way to the searches per design, which
@@ -604,27 +627,35 @@ impl ExplicitEngine {
         match pick {
             _ if !supported || max <= probe => self.search(side, key, within, false, max),
             Some(Pick::Explicit) => self.search(side, key, within, false, max),
-            Some(Pick::Joint) => match self.joint()? {
+            Some(Pick::Joint) => match self.joint_within(Some(self.joint_time()?))? {
                 Ok(j) => self.cofactor(side, &j[side.index()], design, key).map(Some),
                 Err(_) => {
                     set_pick(Pick::Explicit)?;
                     self.search(side, key, within, false, max)
                 }
             },
-            None => match self.search(side, key, within, false, probe) {
-                Ok(Some(f)) => {
+            None => match timed(|| self.search(side, key, within, false, probe)) {
+                (Ok(Some(f)), _) => {
                     set_pick(Pick::Explicit)?;
                     Ok(Some(f))
                 }
                 // Stopped early by `within`: nothing learnt about the size.
-                Ok(None) => Ok(None),
-                Err(EngineError::Limit(hit)) if hit.resource == "states" => {
+                (Ok(None), _) => Ok(None),
+                (Err(EngineError::Limit(hit)), t) if hit.resource == "states" => {
+                    *self.probe_time.lock().map_err(|_| EngineError::Cancelled)? = Some(t);
                     set_pick(Pick::Joint)?;
                     self.auto(side, design, key, within, supported)
                 }
-                Err(e) => Err(e),
+                (Err(e), _) => Err(e),
             },
         }
+    }
+
+    /// The time the automatic choice gives the joint fixpoint: [`AUTO_JOINT_PROBES`] times
+    /// the probe that sent it there.
+    fn joint_time(&self) -> Result<Duration, EngineError> {
+        let probe = *self.probe_time.lock().map_err(|_| EngineError::Cancelled)?;
+        Ok(probe.unwrap_or_default() * AUTO_JOINT_PROBES)
     }
 
     /// A search from one initial state: explicit, or symbolic for that state alone, with a

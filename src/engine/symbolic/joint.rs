@@ -44,6 +44,8 @@ pub enum NoJoint {
     TooLarge(usize),
     /// Turned off (`Limits::max_joint_nodes` 0).
     Off,
+    /// Not finished by the time the automatic choice gave it.
+    TooSlow(std::time::Duration),
 }
 
 impl std::fmt::Display for NoJoint {
@@ -56,8 +58,17 @@ impl std::fmt::Display for NoJoint {
             NoJoint::TooLarge(0) => write!(f, "the memory limit"),
             NoJoint::TooLarge(n) => write!(f, "passed {n} nodes"),
             NoJoint::Off => write!(f, "turned off"),
+            NoJoint::TooSlow(t) => write!(f, "not done within {:.0} ms", t.as_secs_f64() * 1e3),
         }
     }
+}
+
+/// When a fixpoint gives up.
+#[derive(Clone, Copy)]
+struct Stops {
+    max_nodes: usize,
+    deadline: Option<std::time::Instant>,
+    time: Option<std::time::Duration>,
 }
 
 /// `Λ` for one side, atom by atom, as functions of the design variables.
@@ -111,7 +122,9 @@ impl JointReach {
         groups: &MutexGroups,
         budget: &Budget,
         max_nodes: usize,
+        time: Option<std::time::Duration>,
     ) -> Result<Result<JointPair, NoJoint>, Interrupt> {
+        let deadline = time.map(|t| std::time::Instant::now() + t);
         if max_nodes == 0 {
             return Ok(Err(NoJoint::Off));
         }
@@ -203,7 +216,12 @@ impl JointReach {
         let [robot, human] = [Side::Robot, Side::Human].map(|side| {
             let [mr, mh] = &masks;
             let masks = if side == Side::Robot { mr } else { mh };
-            Self::explore_side(pair, side, &layout, masks, &frozen, budget, max_nodes)
+            let stop = Stops {
+                max_nodes,
+                deadline,
+                time,
+            };
+            Self::explore_side(pair, side, &layout, masks, &frozen, budget, stop)
         });
         Ok(match (robot?, human?) {
             (Ok(r), Ok(h)) => {
@@ -226,7 +244,7 @@ impl JointReach {
         masks: &[MaskAction],
         frozen: &[AtomId],
         budget: &Budget,
-        max_nodes: usize,
+        stop: Stops,
     ) -> Result<Result<JointReach, NoJoint>, Interrupt> {
         let g = &pair.grounding;
         let (table, model) = (&g.table, g.model(side));
@@ -314,11 +332,20 @@ impl JointReach {
             }
             goal = goal.or(&d);
         }
-        let (layers, reached) =
-            match super::breadth_first(layout, &actions, start, budget, max_nodes)? {
-                Ok(found) => found,
-                Err(nodes) => return Ok(Err(NoJoint::TooLarge(nodes))),
-            };
+        let (layers, reached) = match super::breadth_first(
+            layout,
+            &actions,
+            start,
+            budget,
+            stop.max_nodes,
+            stop.deadline,
+        )? {
+            Ok(found) => found,
+            Err(super::Stop::Nodes(nodes)) => return Ok(Err(NoJoint::TooLarge(nodes))),
+            Err(super::Stop::Deadline) => {
+                return Ok(Err(NoJoint::TooSlow(stop.time.unwrap_or_default())));
+            }
+        };
         let goal_states = reached.and(&goal);
         Ok(Ok(JointReach {
             layout: layout.clone(),

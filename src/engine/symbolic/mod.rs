@@ -83,7 +83,7 @@ impl SymReach {
         // As in the explicit search: a goal unreachable with deletes ignored proves there is
         // no plan, and the search stops at the initial state (one state stored).
         let (layers, reached) = if task.goal_relaxed_reachable() {
-            match breadth_first(&layout, &actions, init, &budget, max_nodes)? {
+            match breadth_first(&layout, &actions, init, &budget, max_nodes, None)? {
                 Ok(found) => found,
                 Err(_) => return Err(Interrupt::StateLimit(max_nodes)),
             }
@@ -213,17 +213,26 @@ impl SymReach {
     }
 }
 
+/// Why [`breadth_first`] stopped before its fixpoint.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stop {
+    /// The reached set passed its node limit, at this many nodes.
+    Nodes(usize),
+    Deadline,
+}
+
 /// Breadth-first layers from `start` under `actions` (their relations merged into
-/// partitions first), and the reached set; `Err(nodes)` once the reached set passes
-/// `max_nodes`. Before each layer the memory limit must allow the layer's image to be as
-/// large again as the reached set.
+/// partitions first), and the reached set; `Err(Stop)` once the reached set passes
+/// `max_nodes`, or `deadline`. Before each layer the memory limit must allow the layer's
+/// image to be as large again as the reached set.
 pub(crate) fn breadth_first(
     layout: &Layout,
     actions: &[(u32, Relation)],
     start: Bdd,
     budget: &Budget,
     max_nodes: usize,
-) -> Result<Result<(Vec<Bdd>, Bdd), usize>, Interrupt> {
+    deadline: Option<std::time::Instant>,
+) -> Result<Result<(Vec<Bdd>, Bdd), Stop>, Interrupt> {
     let mut sorted: Vec<Relation> = actions.iter().map(|(_, r)| r.clone()).collect();
     sorted.sort_by(|a, b| a.written.cmp(&b.written));
     let partitions = relation::merged(layout, &sorted, relation::MERGE_NODES);
@@ -241,6 +250,9 @@ pub(crate) fn breadth_first(
             if budget.cancelled() {
                 return Err(Interrupt::Cancelled);
             }
+            if deadline.is_some_and(|d| std::time::Instant::now() > d) {
+                return Ok(Err(Stop::Deadline));
+            }
             next = next.or(&p.image(layout, &frontier));
         }
         let new = next.and_not(&reached);
@@ -249,7 +261,7 @@ pub(crate) fn breadth_first(
         }
         reached = reached.or(&new);
         if reached.size() > max_nodes {
-            return Ok(Err(reached.size()));
+            return Ok(Err(Stop::Nodes(reached.size())));
         }
         frontier = new.clone();
         layers.push(new);
