@@ -18,6 +18,13 @@ pub struct Cli {
     pub theme: Option<String>,
     #[command(flatten)]
     pub limits: SearchLimits,
+    /// The explorer's reachability search (`gsd PAIR`) [default: explicit; see docs/tui.md].
+    #[arg(long, value_enum, value_name = "ENGINE")]
+    pub engine: Option<EngineArg>,
+    /// The explorer's cap on the BDD nodes of the fixpoint over every design (symbolic and
+    /// auto; 0: always per design).
+    #[arg(long, value_name = "N", default_value_t = gsd::engine::JOINT_MAX_NODES)]
+    pub max_joint_nodes: usize,
 }
 
 /// The resource limits of every command that searches (SPEC §9): a search stops with exit 3
@@ -138,10 +145,10 @@ pub struct PairArgs {
     /// Candidate modifications when the pair names none.
     #[arg(long, value_name = "SET", value_enum, default_value_t = CandidateSet::Default)]
     pub candidates: CandidateSet,
-    /// Reachability search.
-    #[arg(long, value_enum, default_value_t = EngineArg::Explicit)]
-    pub engine: EngineArg,
-    /// With `--engine symbolic`: the BDD nodes the fixpoint over every design at once may
+    /// Reachability search [default: explicit].
+    #[arg(long, value_enum, value_name = "ENGINE")]
+    pub engine: Option<EngineArg>,
+    /// With `--engine symbolic` or `auto`: the BDD nodes the fixpoint over every design at once may
     /// reach before the engine searches each design on its own (0: always per design).
     #[arg(long, value_name = "N", default_value_t = gsd::engine::JOINT_MAX_NODES)]
     pub max_joint_nodes: usize,

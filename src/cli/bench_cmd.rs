@@ -60,6 +60,38 @@ pub struct BenchArgs {
     /// The reachability search every measurement uses.
     #[arg(long, value_enum, default_value_t = super::args::EngineArg::Explicit)]
     pub engine: super::args::EngineArg,
+    /// Instead of the samples and the paper's pairs: the explorer's toggle→redraw time on a
+    /// Logistics-sized pair whose candidates move the robot's vehicles
+    /// (`gsd::pair::generate::vehicle_moves_pair`), per engine.
+    #[arg(long)]
+    pub toggles: bool,
+    /// `--toggles`: the problem on both sides.
+    #[arg(
+        long,
+        value_name = "P",
+        default_value = "../shared/paper-benchmarks/Logistics/prob1.pddl"
+    )]
+    pub toggle_problem: PathBuf,
+    /// `--toggles`: its domain [default: dom.pddl beside the problem].
+    #[arg(long, value_name = "D")]
+    pub toggle_domain: Option<PathBuf>,
+    /// `--toggles`: the generator's and the toggle walk's seed.
+    #[arg(long, default_value_t = 1)]
+    pub toggle_seed: u64,
+    /// `--toggles`: candidates (5–8).
+    #[arg(long, default_value_t = 8)]
+    pub moves: usize,
+    /// `--toggles`: toggles timed, each to a design not seen before.
+    #[arg(long, default_value_t = 20)]
+    pub toggle_count: usize,
+    /// `--toggles`: the engines compared (comma-separated).
+    #[arg(
+        long,
+        value_enum,
+        default_value = "explicit,symbolic,auto",
+        value_delimiter = ','
+    )]
+    pub toggle_engines: Vec<super::args::EngineArg>,
 }
 
 const COLUMNS: [&str; 4] = ["MnGD", "MnGD+design", "MxGD", "toggle→redraw"];
@@ -297,6 +329,9 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, limits: &SearchLimits) -> Resu
     let limit = Duration::from_secs_f64(args.limit_s.max(0.001));
     if args.ipc_pairs {
         return super::bench_ipc::run(out, args, limit, memory);
+    }
+    if args.toggles {
+        return super::bench_toggles::run(out, args, memory);
     }
     let mut rows = Vec::new();
     let mut samples: Vec<PathBuf> = std::fs::read_dir(&args.samples)

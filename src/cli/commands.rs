@@ -1,4 +1,4 @@
-use super::args::{CandidateSet, Cli, Command, PairArgs, SearchLimits};
+use super::args::{CandidateSet, Cli, Command, EngineArg, PairArgs, SearchLimits};
 use super::{EXIT_BAD_INPUT, EXIT_IO, EXIT_LIMIT};
 use gsd::diag::{Diagnostic, Diagnostics};
 use gsd::engine::{Bounds, Engine, EngineError, ExplicitEngine, Limits, PlanSet, Witness};
@@ -74,8 +74,20 @@ pub fn run(cli: Cli) -> ExitCode {
         Some(Command::Compile(a)) => super::compile_cmd::run(&mut out, &a),
         Some(Command::Plan(a)) => super::plan_cmd::run(&mut out, &a, &limits),
         Some(Command::Bench(a)) => super::bench_cmd::run(&mut out, &a, &limits),
-        Some(Command::Tui { pair }) => explore_args(&pair, &limits, cli.theme),
-        None => explore(cli.pair, &limits, cli.theme),
+        Some(Command::Tui { pair }) => {
+            let engine = ExplorerEngine {
+                engine: pair.engine,
+                max_joint_nodes: pair.max_joint_nodes,
+            };
+            explore_args(&pair, &limits, engine, cli.theme)
+        }
+        None => {
+            let engine = ExplorerEngine {
+                engine: cli.engine,
+                max_joint_nodes: cli.max_joint_nodes,
+            };
+            explore(cli.pair, &limits, engine, cli.theme)
+        }
     };
     let result = result.and_then(|()| out.flush().map_err(Failure::Io));
     exit_code(result)
@@ -108,23 +120,36 @@ fn exit_code(result: Result<(), Failure>) -> ExitCode {
     }
 }
 
+/// The explorer's `--engine` (unset: the explorer's default) and `--max-joint-nodes`.
+#[derive(Clone, Copy, Debug)]
+pub struct ExplorerEngine {
+    pub engine: Option<EngineArg>,
+    pub max_joint_nodes: usize,
+}
+
 #[cfg(feature = "tui")]
 /// The explorer, on a pair or (with none) on the greenhouse sample built into the binary.
 fn explore(
     pair: Option<std::path::PathBuf>,
     limits: &SearchLimits,
+    engine: ExplorerEngine,
     theme: Option<String>,
 ) -> Result<(), Failure> {
     need_terminal()?;
-    gsd::tui::run(pair, theme, explorer_options(limits)).map_err(tui_failure)
+    gsd::tui::run(pair, theme, explorer_options(limits, engine)).map_err(tui_failure)
 }
 
 #[cfg(feature = "tui")]
-fn explorer_options(limits: &SearchLimits) -> gsd::tui::Options {
+pub fn explorer_options(limits: &SearchLimits, engine: ExplorerEngine) -> gsd::tui::Options {
+    let defaults = gsd::tui::Options::default();
     gsd::tui::Options {
         max_states: limits.states(),
         memory: limits.memory(),
-        ..gsd::tui::Options::default()
+        reachability: engine
+            .engine
+            .map_or(defaults.reachability, gsd::engine::Reachability::from),
+        max_joint_nodes: engine.max_joint_nodes,
+        ..defaults
     }
 }
 
@@ -143,13 +168,14 @@ fn need_terminal() -> Result<(), Failure> {
 fn explore_args(
     args: &PairArgs,
     limits: &SearchLimits,
+    engine: ExplorerEngine,
     theme: Option<String>,
 ) -> Result<(), Failure> {
     if !direct(args) && args.candidates == CandidateSet::Default {
-        return explore(args.pair.clone(), limits, theme);
+        return explore(args.pair.clone(), limits, engine, theme);
     }
     need_terminal()?;
-    gsd::tui::run_pair(load(args)?, theme, explorer_options(limits)).map_err(tui_failure)
+    gsd::tui::run_pair(load(args)?, theme, explorer_options(limits, engine)).map_err(tui_failure)
 }
 
 #[cfg(feature = "tui")]
@@ -164,6 +190,7 @@ fn tui_failure(e: gsd::tui::TuiError) -> Failure {
 fn explore(
     _pair: Option<std::path::PathBuf>,
     _limits: &SearchLimits,
+    _engine: ExplorerEngine,
     _theme: Option<String>,
 ) -> Result<(), Failure> {
     Err(Diagnostic::plain("this gsd was built without the explorer")
@@ -175,9 +202,10 @@ fn explore(
 fn explore_args(
     args: &PairArgs,
     limits: &SearchLimits,
+    engine: ExplorerEngine,
     theme: Option<String>,
 ) -> Result<(), Failure> {
-    explore(args.pair.clone(), limits, theme)
+    explore(args.pair.clone(), limits, engine, theme)
 }
 
 /// Whether the files are given directly (not through a manifest).
@@ -225,7 +253,7 @@ pub fn engine_limits(args: &PairArgs, limits: &SearchLimits, plans: PlanSet) -> 
         max_states: limits.states(),
         memory: limits.memory(),
         cancel: None,
-        reachability: args.engine.into(),
+        reachability: args.engine.unwrap_or(EngineArg::Explicit).into(),
         encoding: args.encoding.into(),
         plans,
         max_joint_nodes: args.max_joint_nodes,

@@ -3,6 +3,7 @@
 mod args;
 pub mod bench_cmd;
 mod bench_ipc;
+mod bench_toggles;
 mod commands;
 pub mod compile_cmd;
 pub mod design_cmd;

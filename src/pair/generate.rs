@@ -325,6 +325,140 @@ fn replace_init(text: &str, atoms: &[&str]) -> Option<String> {
     Some(out)
 }
 
+/// The fewest and most candidates [`vehicle_moves_pair`] makes.
+pub const MOVES: std::ops::RangeInclusive<usize> = 5..=8;
+
+/// The explorer's toggle benchmark (a Logistics-sized pair): `problem` (over `domain`) on
+/// both sides, with `candidates` modifications (clamped to [`MOVES`]) that move the robot's
+/// vehicles. A *vehicle* is an object something can be `(in X vehicle)`; a move takes
+/// `(at v p)` of the initial state away and adds `(at v q)` for another place `q` the
+/// grounding can reach, for the robot's model only (target `robot`: the human does not see
+/// it) or for both. Each vehicle gets one destination, so any design keeps one place per
+/// vehicle. When the vehicles give fewer moves than asked, packages (objects something is
+/// `in`) are moved the same way, one destination each. Costs are 1 or 2. The same seed
+/// always gives the same pair (splitmix64 over the table's atoms in id order).
+pub fn vehicle_moves_pair(
+    domain: &Path,
+    problem: &Path,
+    seed: u64,
+    candidates: usize,
+) -> Result<Pair, Diagnostics> {
+    let mut pair = load_files(
+        PairFiles {
+            manifest: None,
+            robot_domain: domain.to_path_buf(),
+            robot_problem: problem.to_path_buf(),
+            human_domain: None,
+            human_problem: problem.to_path_buf(),
+        },
+        &Disk,
+    )?;
+    let n = candidates.clamp(*MOVES.start(), *MOVES.end());
+    let mut rng = SplitMix(seed);
+    let table = &pair.grounding.table;
+    let words = |a: usize| -> Vec<&str> {
+        table.names[a]
+            .trim_matches(|c| c == '(' || c == ')')
+            .split_whitespace()
+            .collect()
+    };
+    // (predicate, first argument, second argument) of every two-argument atom.
+    let pairs: Vec<(AtomId, [&str; 3])> = (0..table.len())
+        .filter_map(|a| match words(a).as_slice() {
+            [p, x, y] => Some((a as AtomId, [*p, *x, *y])),
+            _ => None,
+        })
+        .collect();
+    let mut vehicles: Vec<&str> = pairs
+        .iter()
+        .filter(|(_, w)| w[0] == "in")
+        .map(|(_, w)| w[2])
+        .collect();
+    let mut packages: Vec<&str> = pairs
+        .iter()
+        .filter(|(_, w)| w[0] == "in")
+        .map(|(_, w)| w[1])
+        .collect();
+    vehicles.sort_unstable();
+    vehicles.dedup();
+    packages.sort_unstable();
+    packages.dedup();
+    let init = pair.model_init(crate::ground::Side::Robot);
+    // Per object, where it is and one other place it may go (chosen from the seed).
+    let mut moves_of = |objects: &[&str]| -> Vec<(AtomId, AtomId)> {
+        let mut out = Vec::new();
+        for o in objects {
+            let at = |x: &&(AtomId, [&str; 3])| x.1[0] == "at" && x.1[1] == *o;
+            let Some(&(from, _)) = pairs
+                .iter()
+                .filter(at)
+                .find(|(a, _)| init.binary_search(a).is_ok())
+            else {
+                continue;
+            };
+            let to: Vec<AtomId> = pairs
+                .iter()
+                .filter(at)
+                .map(|(a, _)| *a)
+                .filter(|a| init.binary_search(a).is_err())
+                .collect();
+            if let Some(q) = rng.pick(&to) {
+                out.push((from, q));
+            }
+        }
+        out
+    };
+    let mut pool = moves_of(&vehicles);
+    let mut extra = moves_of(&packages);
+    let mut mods: Vec<Modification> = Vec::new();
+    let mut add_moves = |pool: &mut Vec<(AtomId, AtomId)>, mods: &mut Vec<Modification>| {
+        // Each move for the robot and for both, in an order drawn from the seed.
+        let mut options: Vec<((AtomId, AtomId), Target)> = pool
+            .iter()
+            .flat_map(|&m| [(m, Target::Robot), (m, Target::Both)])
+            .collect();
+        while !options.is_empty() && mods.len() < n {
+            let ((from, to), target) = options.swap_remove(rng.below(options.len()));
+            let w = words(to as usize);
+            mods.push(Modification {
+                name: format!(
+                    "move {} to {} ({})",
+                    w.get(1).copied().unwrap_or("?"),
+                    w.get(2).copied().unwrap_or("?"),
+                    target.name()
+                ),
+                cost: 1 + rng.below(2) as u64,
+                add: vec![to],
+                remove: vec![from],
+                target,
+                ..Default::default()
+            });
+        }
+        pool.clear();
+    };
+    add_moves(&mut pool, &mut mods);
+    add_moves(&mut extra, &mut mods);
+    if mods.len() < *MOVES.start() {
+        return Err(Diagnostic::plain(format!(
+            "{}: only {} moves of vehicles and packages (`(at X p)` with something `(in _ X)`); \
+             the toggle benchmark needs at least {}",
+            problem.display(),
+            mods.len(),
+            MOVES.start()
+        ))
+        .into());
+    }
+    pair.set_modifications(mods);
+    pair.default_modifications = false;
+    pair.name = format!(
+        "{}/moves-s{seed}",
+        problem
+            .file_stem()
+            .map_or(String::new(), |n| n.to_string_lossy().into_owned())
+    );
+    Ok(pair)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -69,7 +69,9 @@ pub struct App {
     pub(crate) quit_asked: bool,
     pub(crate) quit: bool,
     pub(crate) clock: Clock,
-    pub(crate) max_states: usize,
+    /// The engine's limits and reachability search, from the options (the cancel flag is
+    /// the worker's; the plan set is the engine's).
+    pub(crate) limits: Limits,
     pub(crate) memory: crate::limits::MemoryLimit,
     pub(crate) cancel: Arc<AtomicBool>,
     /// The text of every file at the last load attempt.
@@ -129,10 +131,20 @@ impl App {
         } else {
             themes
         };
+        let limits = Limits {
+            max_states: opts.max_states,
+            memory: opts.memory,
+            cancel: Some(cancel.clone()),
+            reachability: opts.reachability,
+            max_joint_nodes: opts.max_joint_nodes,
+            auto_probe_states: opts.auto_probe_states,
+            ..Limits::default()
+        };
         let mut app = App {
             source,
             info: PairInfo::of(&pair),
-            engine: engine_for(&pair, (opts.max_states, opts.memory), &cancel, opts.plans),
+            engine: engine_for(&pair, &limits, opts.plans),
+            limits,
             pair,
             epoch: 0,
             extras: Vec::new(),
@@ -162,7 +174,6 @@ impl App {
             quit_asked: false,
             quit: false,
             clock: opts.clock,
-            max_states: opts.max_states,
             memory: opts.memory,
             cancel,
             seen,
@@ -217,6 +228,17 @@ impl App {
             .as_ref()
             .filter(|c| c.design == self.design && c.epoch == self.epoch)
             .and_then(|c| c.result.as_ref().ok())
+    }
+    /// What answered the current bounds ([`crate::engine::Engine::describe`]), once computed.
+    pub fn engine_description(&self) -> Option<&str> {
+        self.current
+            .as_ref()
+            .filter(|c| c.epoch == self.epoch)
+            .map(|c| c.engine.as_str())
+    }
+    /// The reachability search the explorer's engine runs.
+    pub fn reachability(&self) -> crate::engine::Reachability {
+        self.limits.reachability
     }
     pub fn computed(&self) -> Option<&Computed> {
         self.current.as_ref()
@@ -523,12 +545,7 @@ impl App {
     pub(crate) fn install(&mut self, pair: Pair, changed: bool) {
         let pair = Arc::new(pair);
         self.info = PairInfo::of(&pair);
-        self.engine = engine_for(
-            &pair,
-            (self.max_states, self.memory),
-            &self.cancel,
-            self.plans(),
-        );
+        self.engine = engine_for(&pair, &self.limits, self.plans());
         self.pair = pair;
         self.sel_mod = self
             .sel_mod
@@ -596,12 +613,7 @@ impl App {
             Some(i) => CYCLE[(i + 1) % CYCLE.len()],
             None => PlanSet::All,
         };
-        self.engine = engine_for(
-            &self.pair,
-            (self.max_states, self.memory),
-            &self.cancel,
-            plans,
-        );
+        self.engine = engine_for(&self.pair, &self.limits, plans);
         self.epoch += 1;
         self.search = SearchState::Idle;
         if self.focus == Pane::Suggestions {
@@ -618,24 +630,25 @@ impl App {
     }
 }
 
-/// The explorer's engine over `pair`: its state cap and memory limit, the worker's cancel
-/// flag, a plan set.
-fn engine_for(
-    pair: &Arc<Pair>,
-    (max_states, memory): (usize, crate::limits::MemoryLimit),
-    cancel: &Arc<AtomicBool>,
-    plans: PlanSet,
-) -> Arc<ExplicitEngine> {
+/// The explorer's engine over `pair`: the options' limits and reachability search (with the
+/// worker's cancel flag), a plan set.
+fn engine_for(pair: &Arc<Pair>, limits: &Limits, plans: PlanSet) -> Arc<ExplicitEngine> {
     Arc::new(ExplicitEngine::new(
         pair.clone(),
         Limits {
-            max_states,
-            memory,
-            cancel: Some(cancel.clone()),
             plans,
-            ..Default::default()
+            ..limits.clone()
         },
     ))
+}
+
+/// `--engine`'s word for a reachability search.
+pub fn reachability_label(r: crate::engine::Reachability) -> &'static str {
+    match r {
+        crate::engine::Reachability::Explicit => "explicit",
+        crate::engine::Reachability::Symbolic => "symbolic",
+        crate::engine::Reachability::Auto => "auto",
+    }
 }
 
 /// How the explorer names a plan set.

@@ -54,6 +54,8 @@ pub enum JobOutcome {
     Bounds {
         design: Design,
         result: Box<Result<Bounds, EngineError>>,
+        /// [`crate::engine::Engine::describe`] after the computation.
+        engine: String,
     },
     Search(Result<SearchResult, SearchError>),
     Frontier(Result<crate::design::frontier::Frontier, SearchError>),

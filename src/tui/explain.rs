@@ -144,6 +144,24 @@ pub fn paragraphs(app: &App) -> Vec<(String, String)> {
             pair.modifications.len()
         ),
     ));
+    let engine = match app.engine_description() {
+        Some(d) => format!("For these numbers: {d}."),
+        None => "(the bounds of the current design are still being computed)".into(),
+    };
+    out.push((
+        format!(
+            "Which engine answered (--engine {})",
+            crate::tui::app::reachability_label(app.reachability())
+        ),
+        format!(
+            "explicit searches each design's initial state state by state; symbolic-joint \
+             holds one fixpoint of BDDs over every design at once, each candidate a variable, so \
+             a toggle only restricts it (a cofactor) instead of searching; symbolic per design \
+             searches with BDDs from each initial state; auto searches explicitly while a model \
+             has few states and turns to the joint fixpoint when it has many. Every engine \
+             gives the same numbers. {engine}"
+        ),
+    ));
     out
 }
 

@@ -5,7 +5,7 @@ use super::event::{Done, JobOutcome};
 use super::model::{Computed, FrontierState, Pane, Running, SearchState};
 use super::worker::Job;
 use crate::design::SearchConfig;
-use crate::engine::EngineError;
+use crate::engine::{Engine, EngineError};
 
 impl App {
     pub(crate) fn request_bounds(&mut self) {
@@ -90,7 +90,11 @@ impl App {
         let search = self.running.take().is_some_and(|r| r.search);
         self.last_job = Some((search, done.took));
         match done.outcome {
-            JobOutcome::Bounds { design, result } => {
+            JobOutcome::Bounds {
+                design,
+                result,
+                engine,
+            } => {
                 let result = *result;
                 if result == Err(EngineError::Cancelled) {
                     // Cancelled without a newer job: e.g. Esc pressed as it started.
@@ -102,6 +106,7 @@ impl App {
                         result,
                         took: done.took,
                         epoch: self.epoch,
+                        engine,
                     };
                     // The same design computed again (e.g. after undo-redo) keeps the
                     // previous design's values; a different one pushes them back.
@@ -150,6 +155,7 @@ impl App {
                     result: Err(EngineError::Cancelled),
                     took: done.took,
                     epoch: self.epoch,
+                    engine: self.engine.describe(),
                 });
             }
         }

@@ -3,7 +3,7 @@
 
 use super::worker::Clock;
 use crate::design::{Progress, SearchResult};
-use crate::engine::{Bounds, EngineError, PlanSet};
+use crate::engine::{Bounds, EngineError, PlanSet, Reachability};
 use crate::ground::{AtomId, Side};
 use crate::pair::{Design, Limit, Modification, Pair, Target};
 use std::path::PathBuf;
@@ -21,6 +21,13 @@ pub struct Options {
     pub memory: crate::limits::MemoryLimit,
     /// Which plans' final states count at start-up (`p` cycles).
     pub plans: PlanSet,
+    /// The engine's reachability search (`--engine`).
+    pub reachability: Reachability,
+    /// Nodes the symbolic fixpoint over every design may reach (`--max-joint-nodes`).
+    pub max_joint_nodes: usize,
+    /// With `Reachability::Auto`: the states a side's first explicit search may store before
+    /// the engine turns to the joint fixpoint.
+    pub auto_probe_states: usize,
 }
 
 impl Default for Options {
@@ -32,9 +39,15 @@ impl Default for Options {
             max_states: crate::engine::DEFAULT_MAX_STATES,
             memory: crate::limits::MemoryLimit::process_default(),
             plans: PlanSet::All,
+            reachability: EXPLORER_ENGINE,
+            max_joint_nodes: crate::engine::JOINT_MAX_NODES,
+            auto_probe_states: crate::engine::AUTO_PROBE_STATES,
         }
     }
 }
+
+/// The explorer's engine when `--engine` is not given (docs/tui.md says why).
+pub const EXPLORER_ENGINE: Reachability = Reachability::Explicit;
 
 /// The panes the keyboard can be in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -62,6 +75,8 @@ pub struct Computed {
     pub took: Duration,
     /// Which load of the pair (or choice of plan set) it belongs to.
     pub epoch: u64,
+    /// What answered, as [`crate::engine::Engine::describe`] said once the bounds were in.
+    pub engine: String,
 }
 
 /// The design search, as far as the explorer knows.

@@ -157,7 +157,11 @@ fn run(job: Job, generation: u64, events: &Sender<Event>) -> JobOutcome {
     match job {
         Job::Bounds { engine, design } => {
             let result = Box::new(engine.bounds(&design));
-            JobOutcome::Bounds { design, result }
+            JobOutcome::Bounds {
+                design,
+                result,
+                engine: engine.describe(),
+            }
         }
         Job::Search { engine, config } => {
             let mut report = reporter(generation, events);

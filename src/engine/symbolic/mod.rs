@@ -33,6 +33,9 @@ pub struct SymReach {
     words: usize,
     /// [`SymReach::count_reached`], once counted (the engine's cache asks often).
     reached: std::sync::OnceLock<usize>,
+    /// [`SymReach::plan_to`]'s answers by target: both witnesses often end in the same final
+    /// state (one final state per model is common), and each plan is a backward walk.
+    plans: std::sync::Mutex<std::collections::HashMap<Vec<u64>, Vec<u32>>>,
 }
 
 /// Bytes per BDD node in biodivine-lib-bdd (a 16-bit variable and two 32-bit pointers,
@@ -114,6 +117,7 @@ impl SymReach {
             goal_states,
             words: task.words,
             reached: std::sync::OnceLock::new(),
+            plans: Default::default(),
         })
     }
 
@@ -132,6 +136,7 @@ impl SymReach {
             goal_states,
             words,
             reached: std::sync::OnceLock::new(),
+            plans: Default::default(),
         }
     }
 
@@ -146,6 +151,7 @@ impl SymReach {
         self.layers.truncate(1);
         self.goal_states = self.layout.vars.mk_false();
         self.reached = std::sync::OnceLock::new();
+        self.plans = Default::default();
     }
 
     /// BDD variables that are not state bits (the primed copies, and the spare when there
@@ -183,6 +189,18 @@ impl SymReach {
     /// A shortest plan (model action indices) to the state `target`: backwards through the
     /// layers, the first action (in the task's order) with a predecessor in the layer above.
     pub fn plan_to(&self, target: &[u64]) -> Vec<u32> {
+        if let Some(p) = self.plans.lock().ok().and_then(|m| m.get(target).cloned()) {
+            return p;
+        }
+        let plan = self.walk_back(target);
+        if let Ok(mut m) = self.plans.lock() {
+            m.insert(target.to_vec(), plan.clone());
+        }
+        plan
+    }
+
+    /// [`SymReach::plan_to`], uncached.
+    fn walk_back(&self, target: &[u64]) -> Vec<u32> {
         let lits = self.layout.state(target);
         let Some(mut depth) = self.layers.iter().position(|l| !l.select(&lits).is_false()) else {
             return Vec::new();

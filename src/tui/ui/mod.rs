@@ -201,7 +201,66 @@ fn counts_line(app: &App, width: u16) -> Vec<Span<'static>> {
     } else {
         vec![&atoms, &finals]
     };
-    chosen.into_iter().flatten().cloned().collect()
+    let mut line: Vec<Span<'static>> = chosen.into_iter().flatten().cloned().collect();
+    // Which engine answered, in the room left (the `e` screen has it in full).
+    if let Some(d) = app.engine_description() {
+        let room = (width as usize).saturating_sub(line.iter().map(Span::width).sum::<usize>());
+        if let Some(text) = engine_labels(d)
+            .into_iter()
+            .find(|t| t.chars().count() + 3 <= room)
+        {
+            line.push(Span::styled(" · ", st.muted));
+            line.push(Span::styled(text, st.muted));
+        }
+    }
+    line
+}
+
+/// [`crate::engine::Engine::describe`] shortened for the header, longest first: e.g.
+/// `engine: robot joint (29 nodes), human explicit`, then without the node counts, then the
+/// engine's name alone.
+pub fn engine_labels(describe: &str) -> Vec<String> {
+    let Some((name, sides)) = describe.split_once(": ") else {
+        return vec![format!("engine: {describe}")];
+    };
+    let side = |who: &str| {
+        sides
+            .split("; ")
+            .find_map(|p| p.strip_prefix(who))
+            .map(str::trim)
+            .unwrap_or("")
+            .to_string()
+    };
+    // (with node counts, without)
+    let short = |s: &str| -> (String, String) {
+        if let Some(rest) = s.strip_prefix("symbolic-joint") {
+            let nodes = rest
+                .rsplit_once('(')
+                .and_then(|(_, n)| n.strip_suffix(')'))
+                .unwrap_or("");
+            (format!("joint ({nodes})"), "joint".into())
+        } else if s.starts_with("symbolic per design") {
+            ("symbolic per design".into(), "symbolic".into())
+        } else if s.starts_with("explicit") {
+            ("explicit".into(), "explicit".into())
+        } else if s.starts_with("not searched") {
+            ("…".into(), "…".into())
+        } else {
+            (s.to_string(), s.to_string())
+        }
+    };
+    let (robot, human) = (short(&side("robot ")), short(&side("human ")));
+    let both = |r: &str, h: &str| {
+        if r == h {
+            format!("engine: {name}, {r} for both")
+        } else {
+            format!("engine: robot {r}, human {h}")
+        }
+    };
+    let mut out = vec![both(&robot.0, &human.0), both(&robot.1, &human.1)];
+    out.push(format!("engine: {name}"));
+    out.dedup();
+    out
 }
 
 fn status(frame: &mut Frame, app: &App, area: Rect) {

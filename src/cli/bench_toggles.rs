@@ -1,0 +1,277 @@
+//! `gsd bench --toggles`: the explorer's toggle→redraw time on a Logistics-sized pair, per
+//! engine: the start-up (first bounds), then toggles of designs not seen before, each timed
+//! from the key to the redrawn 120×40 screen through the same `App`/`TestBackend` path as
+//! `bench_toggle`; and, apart, the build of the joint symbolic fixpoint of each model.
+
+use super::bench_cmd::BenchArgs;
+use super::commands::Failure;
+use gsd::diag::Diagnostic;
+use gsd::engine::reach::Budget;
+use gsd::engine::symbolic::joint::JointReach;
+use gsd::engine::{JOINT_MAX_NODES, Reachability};
+use gsd::ground::Side;
+use gsd::ground::mutex::MutexGroups;
+use gsd::limits::MemoryLimit;
+use gsd::pair::generate::vehicle_moves_pair;
+use gsd::pair::{Design, Pair};
+use std::collections::HashSet;
+use std::io::Write;
+use std::time::{Duration, Instant};
+
+/// Toggles (modification indices, in order) from the empty design, each reaching a design
+/// whose pair of initial states (robot, human) no earlier design of the walk had: `count`
+/// of them at most (fewer if the walk is stuck). Seeded: the same walk for every engine.
+pub fn toggle_walk(pair: &Pair, seed: u64, count: usize) -> Vec<usize> {
+    let inits = |d: &Design| {
+        (
+            pair.initial_state(Side::Robot, d),
+            pair.initial_state(Side::Human, d),
+        )
+    };
+    let mut design = Design::empty();
+    let mut seen = HashSet::from([inits(&design)]);
+    let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+    let mut out = Vec::new();
+    let n = pair.modifications.len();
+    while out.len() < count && n > 0 {
+        // xorshift64: a fresh start among the candidates for each step.
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        let start = (state % n as u64) as usize;
+        let next = (0..n).map(|k| (start + k) % n).find(|&i| {
+            let d = design.toggled(i as u32);
+            !seen.contains(&inits(&d))
+        });
+        let Some(i) = next else { break };
+        design = design.toggled(i as u32);
+        seen.insert(inits(&design));
+        out.push(i);
+    }
+    out
+}
+
+/// One engine's run: start-up, per-toggle times, and what the bounds were after each.
+struct Run {
+    startup: Result<Duration, String>,
+    toggles: Vec<Duration>,
+    bounds: Vec<Option<(usize, usize)>>,
+    engine: String,
+    error: Option<String>,
+}
+
+fn median_max(v: &[Duration]) -> Option<(Duration, Duration)> {
+    let mut v = v.to_vec();
+    v.sort();
+    Some((v[v.len() / 2], *v.last()?))
+}
+
+fn engine_name(r: Reachability) -> &'static str {
+    match r {
+        Reachability::Explicit => "explicit",
+        Reachability::Symbolic => "symbolic",
+        Reachability::Auto => "auto",
+    }
+}
+
+fn ms(d: Duration) -> String {
+    format!("{:.1}", d.as_secs_f64() * 1e3)
+}
+
+#[cfg(feature = "tui")]
+fn run_engine(pair: &Pair, reachability: Reachability, walk: &[usize], memory: MemoryLimit) -> Run {
+    use crossterm::event::KeyCode;
+    use gsd::tui::{App, Options, PairSource, Theme, source::Snapshot, ui};
+    use ratatui::{Terminal, backend::TestBackend};
+    const LIMIT: Duration = Duration::from_secs(3600);
+    let mut run = Run {
+        startup: Err("not started".into()),
+        toggles: Vec::new(),
+        bounds: Vec::new(),
+        engine: String::new(),
+        error: None,
+    };
+    let mut term = match Terminal::new(TestBackend::new(120, 40)) {
+        Ok(t) => t,
+        Err(e) => {
+            run.startup = Err(e.to_string());
+            return run;
+        }
+    };
+    let start = Instant::now();
+    let mut app = App::new(
+        PairSource::of(pair),
+        pair.clone(),
+        Snapshot::new(),
+        vec![Theme::default_theme()],
+        Options {
+            watch: false,
+            size: (120, 40),
+            memory,
+            reachability,
+            ..Options::default()
+        },
+    );
+    if !app.settle(LIMIT) {
+        run.startup = Err("the start-up computation did not finish".into());
+        return run;
+    }
+    if let Err(e) = term.draw(|f| ui::draw(f, &app)) {
+        run.startup = Err(e.to_string());
+        return run;
+    }
+    run.startup = Ok(start.elapsed());
+    let digits = ['1', '2', '3', '4', '5', '6', '7', '8', '9'];
+    for &i in walk {
+        let Some(&c) = digits.get(i) else { break };
+        let start = Instant::now();
+        app.key(KeyCode::Char(c));
+        if !app.wait_until(LIMIT, |a| {
+            !a.is_computing_bounds() && a.computed().is_some_and(|c| &c.design == a.design())
+        }) {
+            run.error = Some("a recomputation did not finish".into());
+            break;
+        }
+        if let Err(e) = term.draw(|f| ui::draw(f, &app)) {
+            run.error = Some(e.to_string());
+            break;
+        }
+        run.toggles.push(start.elapsed());
+        match app.computed().map(|c| &c.result) {
+            Some(Ok(b)) => run.bounds.push(b.lower_value().zip(b.upper_value())),
+            Some(Err(e)) => {
+                run.error = Some(e.to_string());
+                break;
+            }
+            None => run.bounds.push(None),
+        }
+    }
+    run.engine = app.engine_description().unwrap_or("").to_string();
+    run
+}
+
+#[cfg(not(feature = "tui"))]
+fn run_engine(_: &Pair, _: Reachability, _: &[usize], _: MemoryLimit) -> Run {
+    Run {
+        startup: Err("this gsd was built without the explorer".into()),
+        toggles: Vec::new(),
+        bounds: Vec::new(),
+        engine: String::new(),
+        error: None,
+    }
+}
+
+/// The joint fixpoint of each model, built on its own: seconds and BDD nodes.
+fn joint_builds(pair: &Pair, memory: MemoryLimit) -> Vec<(Side, Duration, Result<usize, String>)> {
+    let g = &pair.grounding;
+    let groups = MutexGroups::find(&g.table, &g.models);
+    [Side::Robot, Side::Human]
+        .into_iter()
+        .map(|side| {
+            let budget = Budget {
+                max_states: usize::MAX,
+                memory,
+                cancel: None,
+            };
+            let t = Instant::now();
+            let j = JointReach::explore(pair, side, &groups, &budget, JOINT_MAX_NODES);
+            let took = t.elapsed();
+            let nodes = match j {
+                Ok(Ok(j)) => Ok(j.nodes),
+                Ok(Err(why)) => Err(why.to_string()),
+                Err(i) => Err(format!("{i:?}")),
+            };
+            (side, took, nodes)
+        })
+        .collect()
+}
+
+pub fn run(out: &mut dyn Write, args: &BenchArgs, memory: MemoryLimit) -> Result<(), Failure> {
+    let problem = &args.toggle_problem;
+    let domain = match &args.toggle_domain {
+        Some(d) => d.clone(),
+        None => problem.with_file_name("dom.pddl"),
+    };
+    let pair = vehicle_moves_pair(&domain, problem, args.toggle_seed, args.moves)?;
+    let walk = toggle_walk(&pair, args.toggle_seed, args.toggle_count);
+    if walk.is_empty() {
+        return Err(Diagnostic::plain("no toggle reaches a design not seen before").into());
+    }
+    writeln!(
+        out,
+        "pair {} ({} candidates: {}); {} toggles: {}",
+        pair.name,
+        pair.modifications.len(),
+        pair.modifications
+            .iter()
+            .map(|m| m.name.as_str())
+            .collect::<Vec<_>>()
+            .join(", "),
+        walk.len(),
+        walk.iter()
+            .map(|i| (i + 1).to_string())
+            .collect::<Vec<_>>()
+            .join(" ")
+    )?;
+    writeln!(out)?;
+    writeln!(out, "Joint symbolic fixpoint, built on its own:")?;
+    writeln!(out)?;
+    writeln!(out, "| model | build ms | BDD nodes |")?;
+    writeln!(out, "|---|---:|---:|")?;
+    for (side, took, nodes) in joint_builds(&pair, memory) {
+        let nodes = match nodes {
+            Ok(n) => n.to_string(),
+            Err(e) => format!("none: {e}"),
+        };
+        writeln!(out, "| {} | {} | {nodes} |", side.name(), ms(took))?;
+    }
+    writeln!(out)?;
+    writeln!(
+        out,
+        "The explorer (120×40 TestBackend), milliseconds: start-up to the first bounds drawn, \
+         then each toggle to its redrawn bounds."
+    )?;
+    writeln!(out)?;
+    writeln!(
+        out,
+        "| engine | start-up | toggles | toggle median | toggle max | answered by |"
+    )?;
+    writeln!(out, "|---|---:|---:|---:|---:|---|")?;
+    let mut reference: Option<Vec<Option<(usize, usize)>>> = None;
+    for &e in &args.toggle_engines {
+        let reachability: Reachability = e.into();
+        let run = run_engine(&pair, reachability, &walk, memory);
+        let startup = match &run.startup {
+            Ok(d) => ms(*d),
+            Err(e) => format!("failed: {e}"),
+        };
+        let (med, max) =
+            median_max(&run.toggles).map_or(("–".into(), "–".into()), |(a, b)| (ms(a), ms(b)));
+        let mut note = run.engine.clone();
+        if args.instances {
+            note += &format!(
+                " [each: {}]",
+                run.toggles
+                    .iter()
+                    .map(|d| ms(*d))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            );
+        }
+        if let Some(err) = &run.error {
+            note += &format!(" (stopped: {err})");
+        }
+        match &reference {
+            None => reference = Some(run.bounds.clone()),
+            Some(r) if r != &run.bounds => note += " (BOUNDS DIFFER from the first engine)",
+            Some(_) => {}
+        }
+        writeln!(
+            out,
+            "| {} | {startup} | {} | {med} | {max} | {note} |",
+            engine_name(reachability),
+            run.toggles.len()
+        )?;
+    }
+    Ok(())
+}
