@@ -54,6 +54,8 @@ pub fn toggle_walk(pair: &Pair, seed: u64, count: usize) -> Vec<usize> {
 /// One engine's run: start-up, per-toggle times, and what the bounds were after each.
 struct Run {
     startup: Result<Duration, String>,
+    /// Until the worker was idle (a symbolic engine has built its joint fixpoints).
+    ready: Duration,
     toggles: Vec<Duration>,
     bounds: Vec<Option<(usize, usize)>>,
     engine: String,
@@ -86,6 +88,7 @@ fn run_engine(pair: &Pair, reachability: Reachability, walk: &[usize], memory: M
     const LIMIT: Duration = Duration::from_secs(3600);
     let mut run = Run {
         startup: Err("not started".into()),
+        ready: Duration::ZERO,
         toggles: Vec::new(),
         bounds: Vec::new(),
         engine: String::new(),
@@ -112,7 +115,7 @@ fn run_engine(pair: &Pair, reachability: Reachability, walk: &[usize], memory: M
             ..Options::default()
         },
     );
-    if !app.settle(LIMIT) {
+    if !app.wait_until(LIMIT, |a| a.computed().is_some()) {
         run.startup = Err("the start-up computation did not finish".into());
         return run;
     }
@@ -121,6 +124,13 @@ fn run_engine(pair: &Pair, reachability: Reachability, walk: &[usize], memory: M
         return run;
     }
     run.startup = Ok(start.elapsed());
+    // The engine's preparation for fast toggles (the joint fixpoints), after the first
+    // bounds are on screen.
+    if !app.settle(LIMIT) {
+        run.error = Some("the preparation did not finish".into());
+        return run;
+    }
+    run.ready = start.elapsed();
     let digits = ['1', '2', '3', '4', '5', '6', '7', '8', '9'];
     for &i in walk {
         let Some(&c) = digits.get(i) else { break };
@@ -154,6 +164,7 @@ fn run_engine(pair: &Pair, reachability: Reachability, walk: &[usize], memory: M
 fn run_engine(_: &Pair, _: Reachability, _: &[usize], _: MemoryLimit) -> Run {
     Run {
         startup: Err("this gsd was built without the explorer".into()),
+        ready: Duration::ZERO,
         toggles: Vec::new(),
         bounds: Vec::new(),
         engine: String::new(),
@@ -229,14 +240,15 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, memory: MemoryLimit) -> Result
     writeln!(
         out,
         "The explorer (120×40 TestBackend), milliseconds: start-up to the first bounds drawn, \
-         then each toggle to its redrawn bounds."
+         to the worker idle (the engine prepared for toggles), then each toggle to its redrawn \
+         bounds."
     )?;
     writeln!(out)?;
     writeln!(
         out,
-        "| engine | start-up | toggles | toggle median | toggle max | answered by |"
+        "| engine | first bounds | idle | toggles | toggle median | toggle max | answered by |"
     )?;
-    writeln!(out, "|---|---:|---:|---:|---:|---|")?;
+    writeln!(out, "|---|---:|---:|---:|---:|---:|---|")?;
     let mut reference: Option<Vec<Option<(usize, usize)>>> = None;
     for &e in &args.toggle_engines {
         let reachability: Reachability = e.into();
@@ -268,8 +280,9 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, memory: MemoryLimit) -> Result
         }
         writeln!(
             out,
-            "| {} | {startup} | {} | {med} | {max} | {note} |",
+            "| {} | {startup} | {} | {} | {med} | {max} | {note} |",
             engine_name(reachability),
+            ms(run.ready),
             run.toggles.len()
         )?;
     }

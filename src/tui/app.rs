@@ -72,6 +72,8 @@ pub struct App {
     /// The engine's limits and reachability search, from the options (the cancel flag is
     /// the worker's; the plan set is the engine's).
     pub(crate) limits: Limits,
+    /// The engine was given its [`super::worker::Job::Warm`] (a new engine needs another).
+    pub(crate) warmed: bool,
     pub(crate) memory: crate::limits::MemoryLimit,
     pub(crate) cancel: Arc<AtomicBool>,
     /// The text of every file at the last load attempt.
@@ -145,6 +147,7 @@ impl App {
             info: PairInfo::of(&pair),
             engine: engine_for(&pair, &limits, opts.plans),
             limits,
+            warmed: false,
             pair,
             epoch: 0,
             extras: Vec::new(),
@@ -295,7 +298,7 @@ impl App {
         self.running.is_some() || self.reloading
     }
     pub fn is_computing_bounds(&self) -> bool {
-        self.running.as_ref().is_some_and(|r| !r.search)
+        self.running.as_ref().is_some_and(|r| !r.search && !r.warm)
     }
     /// A sender into the event queue (the terminal's input thread uses it).
     pub fn sender(&self) -> Sender<Event> {
@@ -546,6 +549,7 @@ impl App {
         let pair = Arc::new(pair);
         self.info = PairInfo::of(&pair);
         self.engine = engine_for(&pair, &self.limits, self.plans());
+        self.warmed = false;
         self.pair = pair;
         self.sel_mod = self
             .sel_mod
@@ -614,6 +618,7 @@ impl App {
             None => PlanSet::All,
         };
         self.engine = engine_for(&self.pair, &self.limits, plans);
+        self.warmed = false;
         self.epoch += 1;
         self.search = SearchState::Idle;
         if self.focus == Pane::Suggestions {

@@ -59,6 +59,8 @@ pub enum JobOutcome {
     },
     Search(Result<SearchResult, SearchError>),
     Frontier(Result<crate::design::frontier::Frontier, SearchError>),
+    /// The engine built its per-model structures ([`super::worker::Job::Warm`]).
+    Warm,
     /// The job panicked: an internal error, reported instead of taking the explorer down.
     Panicked(String),
 }

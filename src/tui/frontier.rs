@@ -60,6 +60,7 @@ impl App {
         self.running = Some(Running {
             generation,
             search: true,
+            warm: false,
             started,
         });
         self.frontier = FrontierState::Running {

@@ -22,6 +22,7 @@ impl App {
         self.running = Some(Running {
             generation,
             search: false,
+            warm: false,
             started: self.clock.now(),
         });
     }
@@ -59,6 +60,7 @@ impl App {
         self.running = Some(Running {
             generation,
             search: true,
+            warm: false,
             started,
         });
         self.search = SearchState::Running {
@@ -137,6 +139,7 @@ impl App {
                 };
             }
             JobOutcome::Frontier(r) => self.on_frontier(r, done.took),
+            JobOutcome::Warm => {}
             JobOutcome::Panicked(msg) => {
                 self.say_error(format!("internal error in the worker: {msg}"));
                 // A fresh engine, in case the panic left its cache poisoned.
@@ -160,5 +163,28 @@ impl App {
             }
         }
         self.ensure_bounds();
+        self.warm_engine();
+    }
+
+    /// Once the first bounds are in and the worker is idle, let a symbolic or automatic
+    /// engine build its fixpoint over every design for both models, so that no later toggle
+    /// waits for it (each model's is otherwise built when a design first changes its state).
+    pub(crate) fn warm_engine(&mut self) {
+        if self.warmed
+            || self.running.is_some()
+            || self.limits.reachability == crate::engine::Reachability::Explicit
+        {
+            return;
+        }
+        self.warmed = true;
+        let generation = self.worker.submit(Job::Warm {
+            engine: self.engine.clone(),
+        });
+        self.running = Some(Running {
+            generation,
+            search: false,
+            warm: true,
+            started: self.clock.now(),
+        });
     }
 }

@@ -230,6 +230,8 @@ impl PairInfo {
 pub(crate) struct Running {
     pub generation: u64,
     pub search: bool,
+    /// A [`super::worker::Job::Warm`]: nothing the user asked for waits on it.
+    pub warm: bool,
     pub started: Instant,
 }
 

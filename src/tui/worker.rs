@@ -14,6 +14,7 @@ use super::threads::panic_report;
 use crate::design::frontier::{self, FrontierConfig};
 use crate::design::{self, SearchConfig};
 use crate::engine::{Engine, ExplicitEngine};
+use crate::ground::Side;
 use crate::pair::Design;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
@@ -59,6 +60,10 @@ pub enum Job {
         engine: Arc<ExplicitEngine>,
         config: FrontierConfig,
     },
+    /// Build what the engine builds once per model (the symbolic fixpoint over every design)
+    /// before a toggle needs it: each model is asked for a design one toggle away that
+    /// changes its initial state. A toggle supersedes it like any job.
+    Warm { engine: Arc<ExplicitEngine> },
 }
 
 /// The event loop's handle on the worker thread.
@@ -170,6 +175,20 @@ fn run(job: Job, generation: u64, events: &Sender<Event>) -> JobOutcome {
         Job::Frontier { engine, config } => {
             let mut report = reporter(generation, events);
             JobOutcome::Frontier(frontier::frontier(engine.as_ref(), &config, &mut report))
+        }
+        Job::Warm { engine } => {
+            let pair = engine.pair();
+            for side in [Side::Human, Side::Robot] {
+                let init = pair.initial_state(side, &Design::empty());
+                let neighbour = (0..pair.modifications.len() as u32)
+                    .map(|i| Design::empty().toggled(i))
+                    .find(|d| pair.initial_state(side, d) != init);
+                if let Some(d) = neighbour {
+                    // Only the side effect counts; an error shows when that design is asked.
+                    let _ = engine.final_states(side, &d);
+                }
+            }
+            JobOutcome::Warm
         }
     }
 }

@@ -745,3 +745,102 @@ fn frontier_overlay_esc_cancels_the_computation() {
     assert!(app.settle(WAIT));
     assert!(matches!(app.frontier_state(), FrontierState::Failed(_)));
 }
+
+/// The explorer on `name` with `reachability` (and a probe of one state, so `auto` turns to
+/// the joint fixpoint at once), toggled through `keys`: after each toggle the bounds, on
+/// screen and in the app, are those `ExplicitEngine::bounds` gives with the explicit search.
+fn same_bounds_as_explicit(
+    name: &str,
+    reachability: gsd::engine::Reachability,
+    keys: &str,
+) -> String {
+    let reference = pair::load_manifest(&sample(name), &Disk).expect("sample loads");
+    let explicit = ExplicitEngine::new(Arc::new(reference.clone()), Limits::default());
+    let themes = Theme::cycle_from(Theme::default_theme());
+    let opts = Options {
+        reachability,
+        auto_probe_states: 1,
+        size: (120, 40),
+        ..options(false)
+    };
+    let mut app = App::open(PairSource::Manifest(sample(name)), themes, opts).expect("loads");
+    assert!(app.settle(WAIT));
+    for c in std::iter::once(None).chain(keys.chars().map(Some)) {
+        if let Some(c) = c {
+            app.key(KeyCode::Char(c));
+            assert!(app.settle(WAIT), "{name}: toggle {c} finished");
+        }
+        let d = reference
+            .design_from_names(&app.design_names())
+            .expect("the explorer's design is the pair's");
+        let want = explicit.bounds(&d).expect("explicit bounds");
+        let got = app.bounds().expect("bounds computed");
+        let what = format!("{name} {:?} after {:?}", reachability, app.design_names());
+        assert_eq!(got.status, want.status, "{what}");
+        assert_eq!(got.lower_value(), want.lower_value(), "{what}");
+        assert_eq!(got.upper_value(), want.upper_value(), "{what}");
+        assert_eq!(
+            (got.human_final_states, got.robot_final_states),
+            (want.human_final_states, want.robot_final_states),
+            "{what}"
+        );
+        let screen = draw(&app, 120, 40);
+        assert_bounds_shown(&screen, &want);
+    }
+    // What answered, named in full on the `e` screen.
+    let described = app.engine_description().expect("described").to_string();
+    let explained = gsd::tui::explain::paragraphs(&app);
+    assert!(
+        explained.iter().any(|(_, text)| text.contains(&described)),
+        "{explained:?}"
+    );
+    described
+}
+
+#[test]
+fn symbolic_and_auto_explorers_show_the_explicit_bounds_after_toggles() {
+    use gsd::engine::Reachability::{Auto, Symbolic};
+    for (name, keys) in [
+        ("greenhouse", "1213231"),
+        ("many-finals", "1213231"),
+        ("phantom-action", "12121"),
+        ("static-difference", "1234213"),
+    ] {
+        let sym = same_bounds_as_explicit(name, Symbolic, keys);
+        let auto = same_bounds_as_explicit(name, Auto, &keys[..4]);
+        // Each side by the fixpoint over every design, unless its model is beyond the
+        // symbolic search (conditional effects: the greenhouse's robot).
+        for d in [sym, auto] {
+            let joint = d.matches("symbolic-joint").count();
+            let unsupported = d.matches("explicit (not supported symbolically)").count();
+            assert_eq!(joint + unsupported, 2, "{d}");
+            assert!(joint >= 1, "{d}");
+        }
+    }
+}
+
+#[test]
+fn the_header_names_the_engine_shortly() {
+    use gsd::tui::ui::engine_labels;
+    assert_eq!(engine_labels("explicit"), ["engine: explicit"]);
+    assert_eq!(
+        engine_labels(
+            "auto: human explicit (at most 50,000 states); robot symbolic-joint over 5 candidates (29 nodes)"
+        ),
+        [
+            "engine: robot joint (29 nodes), human explicit",
+            "engine: robot joint, human explicit",
+            "engine: auto",
+        ]
+    );
+    assert_eq!(
+        engine_labels(
+            "symbolic: human symbolic-joint over 2 candidates (7 nodes); robot symbolic-joint over 2 candidates (7 nodes)"
+        ),
+        [
+            "engine: symbolic, joint (7 nodes) for both",
+            "engine: symbolic, joint for both",
+            "engine: symbolic",
+        ]
+    );
+}

@@ -292,6 +292,13 @@ fn status(frame: &mut Frame, app: &App, area: Rect) {
                 st.busy,
             ));
         }
+        (Some(r), _) if r.warm => left.push(Span::styled(
+            format!(
+                " ⟳ preparing the engine for fast toggles ({}) · a toggle goes first",
+                human_duration(app.clock.since(r.started))
+            ),
+            st.busy,
+        )),
         (Some(r), _) => left.push(Span::styled(
             format!(
                 " ⟳ computing bounds for {} ({})",
