@@ -21,7 +21,9 @@ use std::time::{Duration, Instant};
 /// Toggles (modification indices, in order) from the empty design, each reaching a design
 /// whose pair of initial states (robot, human) no earlier design of the walk had: `count`
 /// of them at most (fewer if the walk is stuck). Seeded: the same walk for every engine.
-pub fn toggle_walk(pair: &Pair, seed: u64, count: usize) -> Vec<usize> {
+/// Beside each, whether it is *fresh*: one of its two initial states is new to the walk, so
+/// an engine caching per initial state (the explicit one) must search again.
+pub fn toggle_walk(pair: &Pair, seed: u64, count: usize) -> Vec<(usize, bool)> {
     let inits = |d: &Design| {
         (
             pair.initial_state(Side::Robot, d),
@@ -30,6 +32,8 @@ pub fn toggle_walk(pair: &Pair, seed: u64, count: usize) -> Vec<usize> {
     };
     let mut design = Design::empty();
     let mut seen = HashSet::from([inits(&design)]);
+    let mut states: HashSet<Vec<gsd::ground::AtomId>> =
+        HashSet::from([inits(&design).0, inits(&design).1]);
     let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
     let mut out = Vec::new();
     let n = pair.modifications.len();
@@ -45,8 +49,12 @@ pub fn toggle_walk(pair: &Pair, seed: u64, count: usize) -> Vec<usize> {
         });
         let Some(i) = next else { break };
         design = design.toggled(i as u32);
-        seen.insert(inits(&design));
-        out.push(i);
+        let (r, h) = inits(&design);
+        let fresh = !states.contains(&r) || !states.contains(&h);
+        states.insert(r.clone());
+        states.insert(h.clone());
+        seen.insert((r, h));
+        out.push((i, fresh));
     }
     out
 }
@@ -81,7 +89,12 @@ fn ms(d: Duration) -> String {
 }
 
 #[cfg(feature = "tui")]
-fn run_engine(pair: &Pair, reachability: Reachability, walk: &[usize], memory: MemoryLimit) -> Run {
+fn run_engine(
+    pair: &Pair,
+    reachability: Reachability,
+    walk: &[(usize, bool)],
+    memory: MemoryLimit,
+) -> Run {
     use crossterm::event::KeyCode;
     use gsd::tui::{App, Options, PairSource, Theme, source::Snapshot, ui};
     use ratatui::{Terminal, backend::TestBackend};
@@ -132,7 +145,7 @@ fn run_engine(pair: &Pair, reachability: Reachability, walk: &[usize], memory: M
     }
     run.ready = start.elapsed();
     let digits = ['1', '2', '3', '4', '5', '6', '7', '8', '9'];
-    for &i in walk {
+    for &(i, _) in walk {
         let Some(&c) = digits.get(i) else { break };
         let start = Instant::now();
         app.key(KeyCode::Char(c));
@@ -161,7 +174,7 @@ fn run_engine(pair: &Pair, reachability: Reachability, walk: &[usize], memory: M
 }
 
 #[cfg(not(feature = "tui"))]
-fn run_engine(_: &Pair, _: Reachability, _: &[usize], _: MemoryLimit) -> Run {
+fn run_engine(_: &Pair, _: Reachability, _: &[(usize, bool)], _: MemoryLimit) -> Run {
     Run {
         startup: Err("this gsd was built without the explorer".into()),
         ready: Duration::ZERO,
@@ -220,9 +233,14 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, memory: MemoryLimit) -> Result
             .join(", "),
         walk.len(),
         walk.iter()
-            .map(|i| (i + 1).to_string())
+            .map(|(i, fresh)| format!("{}{}", i + 1, if *fresh { "*" } else { "" }))
             .collect::<Vec<_>>()
             .join(" ")
+    )?;
+    writeln!(
+        out,
+        "(* fresh: one of the design's two initial states is new to the walk, so the \
+         explicit engine searches again; the other toggles reach initial states it has cached)"
     )?;
     writeln!(out)?;
     writeln!(out, "Joint symbolic fixpoint, built on its own:")?;
@@ -246,9 +264,9 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, memory: MemoryLimit) -> Result
     writeln!(out)?;
     writeln!(
         out,
-        "| engine | first bounds | idle | toggles | toggle median | toggle max | answered by |"
+        "| engine | first bounds | idle | toggles | median | max | fresh | fresh median | fresh max | answered by |"
     )?;
-    writeln!(out, "|---|---:|---:|---:|---:|---:|---|")?;
+    writeln!(out, "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|")?;
     let mut reference: Option<Vec<Option<(usize, usize)>>> = None;
     for &e in &args.toggle_engines {
         let reachability: Reachability = e.into();
@@ -259,6 +277,15 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, memory: MemoryLimit) -> Result
         };
         let (med, max) =
             median_max(&run.toggles).map_or(("–".into(), "–".into()), |(a, b)| (ms(a), ms(b)));
+        let fresh: Vec<Duration> = run
+            .toggles
+            .iter()
+            .zip(&walk)
+            .filter(|(_, (_, f))| *f)
+            .map(|(d, _)| *d)
+            .collect();
+        let (fmed, fmax) =
+            median_max(&fresh).map_or(("–".into(), "–".into()), |(a, b)| (ms(a), ms(b)));
         let mut note = run.engine.clone();
         if args.instances {
             note += &format!(
@@ -280,10 +307,11 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, memory: MemoryLimit) -> Result
         }
         writeln!(
             out,
-            "| {} | {startup} | {} | {} | {med} | {max} | {note} |",
+            "| {} | {startup} | {} | {} | {med} | {max} | {} | {fmed} | {fmax} | {note} |",
             engine_name(reachability),
             ms(run.ready),
-            run.toggles.len()
+            run.toggles.len(),
+            fresh.len()
         )?;
     }
     Ok(())
