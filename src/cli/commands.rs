@@ -122,6 +122,7 @@ fn exit_code(result: Result<(), Failure>) -> ExitCode {
 
 /// The explorer's `--engine` (unset: the explorer's default) and `--max-joint-nodes`.
 #[derive(Clone, Copy, Debug)]
+#[cfg_attr(not(feature = "tui"), allow(dead_code))]
 pub struct ExplorerEngine {
     pub engine: Option<EngineArg>,
     pub max_joint_nodes: usize,
