@@ -296,7 +296,7 @@ fn measure(
         times.push(t.map_or(Cell::Failed, Cell::Took));
     }
     // The explorer: a toggle of the first modification to the redrawn bounds (120×40).
-    times.push(toggle_cell(&pair));
+    times.push(toggle_cell(&pair, reach));
 
     Row {
         group: group.into(),
@@ -500,21 +500,22 @@ pub fn paper_pair(domain_dir: &Path, i: usize, k: usize) -> Result<Pair, Failure
 }
 
 #[cfg(feature = "tui")]
-fn toggle_cell(pair: &Pair) -> Cell {
-    bench_toggle(pair).map_or(Cell::Failed, Cell::Took)
+fn toggle_cell(pair: &Pair, reach: Reachability) -> Cell {
+    bench_toggle(pair, reach).map_or(Cell::Failed, Cell::Took)
 }
 
 #[cfg(not(feature = "tui"))]
-fn toggle_cell(_pair: &Pair) -> Cell {
+fn toggle_cell(_pair: &Pair, _reach: Reachability) -> Cell {
     Cell::Failed
 }
 
 /// The time from a toggle of the pair's first modification to its bounds drawn on a 120×40
 /// screen (recomputation on the worker, the event round trip, and the redraw into a
-/// `TestBackend`), as a user's first toggle after start-up sees it. The start-up computation
-/// itself is not timed.
+/// `TestBackend`), as a user's first toggle after start-up sees it, with the explorer on
+/// `reachability` (`--engine`). The start-up computation (and a symbolic engine's
+/// preparation after it) is not timed.
 #[cfg(feature = "tui")]
-fn bench_toggle(pair: &Pair) -> Result<Duration, String> {
+fn bench_toggle(pair: &Pair, reachability: Reachability) -> Result<Duration, String> {
     use crossterm::event::KeyCode;
     use gsd::tui::{App, Options, PairSource, Theme, source::Snapshot, ui};
     use ratatui::{Terminal, backend::TestBackend};
@@ -530,6 +531,7 @@ fn bench_toggle(pair: &Pair) -> Result<Duration, String> {
         Options {
             watch: false,
             size: (120, 40),
+            reachability,
             ..Options::default()
         },
     );

@@ -96,3 +96,65 @@ fn main_agrees_with_auto_on_small_generated_ipc_pairs() {
         }
     }
 }
+
+/// `vehicle_moves_pair` on the paper's Logistics prob1: the same seed gives the same pair;
+/// every candidate moves one object (one `at` atom out, another in) for the robot or for
+/// both; and under every design, in both initial states, each object is at exactly one
+/// place or in exactly one vehicle (checked over all 2^n designs, from the atoms' names).
+#[test]
+fn vehicle_moves_keep_one_place_per_object_under_every_design() {
+    use gsd::pair::generate::{MOVES, vehicle_moves_pair};
+    use gsd::pair::{Design, Target};
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/paper-benchmarks/Logistics");
+    if !dir.is_dir() {
+        common::say_skipped(&format!("{} not found", dir.display()));
+        return;
+    }
+    let (domain, problem) = (dir.join("dom.pddl"), dir.join("prob1.pddl"));
+    for seed in 1..=3 {
+        for n in [MOVES.start() - 1, 6, MOVES.end() + 3] {
+            let p = vehicle_moves_pair(&domain, &problem, seed, n).expect("pair");
+            let again = vehicle_moves_pair(&domain, &problem, seed, n).expect("pair");
+            assert_eq!(fingerprint(&p), fingerprint(&again), "seed {seed}");
+            assert_eq!(p.modifications.len(), n.clamp(*MOVES.start(), *MOVES.end()));
+            let t = &p.grounding.table;
+            let init = p.model_init(Side::Robot);
+            // Both sides start from the same problem.
+            assert_eq!(init, p.model_init(Side::Human));
+            for m in &p.modifications {
+                assert!(
+                    matches!(m.target, Target::Robot | Target::Both),
+                    "{}",
+                    m.name
+                );
+                assert_eq!((m.add.len(), m.remove.len()), (1, 1), "{}", m.name);
+                let (a, r) = (t.name(m.add[0]), t.name(m.remove[0]));
+                assert!(a.starts_with("(at ") && r.starts_with("(at "), "{}", m.name);
+                assert!(init.contains(&m.remove[0]) && !init.contains(&m.add[0]));
+            }
+            // Objects that are somewhere: the first argument of every `at` and `in` atom.
+            let objects: BTreeSet<String> = t
+                .names
+                .iter()
+                .filter(|n| n.starts_with("(at ") || n.starts_with("(in "))
+                .filter_map(|n| n.split_whitespace().nth(1).map(str::to_string))
+                .collect();
+            let m = p.modifications.len() as u32;
+            for bits in 0..(1u32 << m) {
+                let d = Design::new((0..m).filter(|i| bits >> i & 1 == 1).collect());
+                for side in [Side::Robot, Side::Human] {
+                    let s = p.initial_state(side, &d);
+                    for o in &objects {
+                        let places = s
+                            .iter()
+                            .map(|&a| t.name(a))
+                            .filter(|n| n.starts_with("(at ") || n.starts_with("(in "))
+                            .filter(|n| n.split_whitespace().nth(1) == Some(o.as_str()))
+                            .count();
+                        assert_eq!(places, 1, "{o} under {:?} ({side:?})", p.design_names(&d));
+                    }
+                }
+            }
+        }
+    }
+}
