@@ -73,7 +73,7 @@ struct Run {
 fn median_max(v: &[Duration]) -> Option<(Duration, Duration)> {
     let mut v = v.to_vec();
     v.sort();
-    Some((v[v.len() / 2], *v.last()?))
+    Some((*v.get(v.len() / 2)?, *v.last()?))
 }
 
 fn engine_name(r: Reachability) -> &'static str {

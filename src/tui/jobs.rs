@@ -173,6 +173,8 @@ impl App {
         if self.warmed
             || self.running.is_some()
             || self.limits.reachability == crate::engine::Reachability::Explicit
+            // A plan subset is searched explicitly whatever the engine: nothing to build.
+            || self.plans() != crate::engine::PlanSet::All
         {
             return;
         }
