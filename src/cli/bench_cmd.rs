@@ -64,6 +64,38 @@ pub struct BenchArgs {
     /// The reachability search every measurement uses.
     #[arg(long, value_enum, default_value_t = super::args::EngineArg::Explicit)]
     pub engine: super::args::EngineArg,
+    /// Instead of the samples and the paper's pairs: the explorer's toggle→redraw time on a
+    /// Logistics-sized pair whose candidates move the robot's vehicles
+    /// (`gsd::pair::generate::vehicle_moves_pair`), per engine.
+    #[arg(long)]
+    pub toggles: bool,
+    /// `--toggles`: the problem on both sides.
+    #[arg(
+        long,
+        value_name = "P",
+        default_value = "../shared/paper-benchmarks/Logistics/prob1.pddl"
+    )]
+    pub toggle_problem: PathBuf,
+    /// `--toggles`: its domain [default: dom.pddl beside the problem].
+    #[arg(long, value_name = "D")]
+    pub toggle_domain: Option<PathBuf>,
+    /// `--toggles`: the generator's and the toggle walk's seed.
+    #[arg(long, default_value_t = 1)]
+    pub toggle_seed: u64,
+    /// `--toggles`: candidates (5–8).
+    #[arg(long, default_value_t = 8)]
+    pub moves: usize,
+    /// `--toggles`: toggles timed, each to a design not seen before.
+    #[arg(long, default_value_t = 20)]
+    pub toggle_count: usize,
+    /// `--toggles`: the engines compared (comma-separated).
+    #[arg(
+        long,
+        value_enum,
+        default_value = "explicit,symbolic,auto",
+        value_delimiter = ','
+    )]
+    pub toggle_engines: Vec<super::args::EngineArg>,
 }
 
 const COLUMNS: [&str; 4] = ["MnGD", "MnGD+design", "MxGD", "toggle→redraw"];
@@ -268,7 +300,7 @@ fn measure(
         times.push(t.map_or(Cell::Failed, Cell::Took));
     }
     // The explorer: a toggle of the first modification to the redrawn bounds (120×40).
-    times.push(toggle_cell(&pair));
+    times.push(toggle_cell(&pair, reach));
 
     Row {
         group: group.into(),
@@ -304,6 +336,9 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, limits: &SearchLimits) -> Resu
     }
     if args.candidates_scale {
         return super::bench_ipc::run_scale(out, args, limit, memory);
+    }
+    if args.toggles {
+        return super::bench_toggles::run(out, args, memory);
     }
     let mut rows = Vec::new();
     let mut samples: Vec<PathBuf> = std::fs::read_dir(&args.samples)
@@ -472,21 +507,22 @@ pub fn paper_pair(domain_dir: &Path, i: usize, k: usize) -> Result<Pair, Failure
 }
 
 #[cfg(feature = "tui")]
-fn toggle_cell(pair: &Pair) -> Cell {
-    bench_toggle(pair).map_or(Cell::Failed, Cell::Took)
+fn toggle_cell(pair: &Pair, reach: Reachability) -> Cell {
+    bench_toggle(pair, reach).map_or(Cell::Failed, Cell::Took)
 }
 
 #[cfg(not(feature = "tui"))]
-fn toggle_cell(_pair: &Pair) -> Cell {
+fn toggle_cell(_pair: &Pair, _reach: Reachability) -> Cell {
     Cell::Failed
 }
 
 /// The time from a toggle of the pair's first modification to its bounds drawn on a 120×40
 /// screen (recomputation on the worker, the event round trip, and the redraw into a
-/// `TestBackend`), as a user's first toggle after start-up sees it. The start-up computation
-/// itself is not timed.
+/// `TestBackend`), as a user's first toggle after start-up sees it, with the explorer on
+/// `reachability` (`--engine`). The start-up computation (and a symbolic engine's
+/// preparation after it) is not timed.
 #[cfg(feature = "tui")]
-fn bench_toggle(pair: &Pair) -> Result<Duration, String> {
+fn bench_toggle(pair: &Pair, reachability: Reachability) -> Result<Duration, String> {
     use crossterm::event::KeyCode;
     use gsd::tui::{App, Options, PairSource, Theme, source::Snapshot, ui};
     use ratatui::{Terminal, backend::TestBackend};
@@ -502,6 +538,7 @@ fn bench_toggle(pair: &Pair) -> Result<Duration, String> {
         Options {
             watch: false,
             size: (120, 40),
+            reachability,
             ..Options::default()
         },
     );

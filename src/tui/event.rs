@@ -54,9 +54,13 @@ pub enum JobOutcome {
     Bounds {
         design: Design,
         result: Box<Result<Bounds, EngineError>>,
+        /// [`crate::engine::Engine::describe`] after the computation.
+        engine: String,
     },
     Search(Result<SearchResult, SearchError>),
     Frontier(Result<crate::design::frontier::Frontier, SearchError>),
+    /// The engine built its per-model structures ([`super::worker::Job::Warm`]).
+    Warm,
     /// The job panicked: an internal error, reported instead of taking the explorer down.
     Panicked(String),
 }

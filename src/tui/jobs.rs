@@ -5,7 +5,7 @@ use super::event::{Done, JobOutcome};
 use super::model::{Computed, FrontierState, Pane, Running, SearchState};
 use super::worker::Job;
 use crate::design::SearchConfig;
-use crate::engine::EngineError;
+use crate::engine::{Engine, EngineError};
 
 impl App {
     pub(crate) fn request_bounds(&mut self) {
@@ -22,6 +22,7 @@ impl App {
         self.running = Some(Running {
             generation,
             search: false,
+            warm: false,
             started: self.clock.now(),
         });
     }
@@ -59,6 +60,7 @@ impl App {
         self.running = Some(Running {
             generation,
             search: true,
+            warm: false,
             started,
         });
         self.search = SearchState::Running {
@@ -90,7 +92,11 @@ impl App {
         let search = self.running.take().is_some_and(|r| r.search);
         self.last_job = Some((search, done.took));
         match done.outcome {
-            JobOutcome::Bounds { design, result } => {
+            JobOutcome::Bounds {
+                design,
+                result,
+                engine,
+            } => {
                 let result = *result;
                 if result == Err(EngineError::Cancelled) {
                     // Cancelled without a newer job: e.g. Esc pressed as it started.
@@ -102,6 +108,7 @@ impl App {
                         result,
                         took: done.took,
                         epoch: self.epoch,
+                        engine,
                     };
                     // The same design computed again (e.g. after undo-redo) keeps the
                     // previous design's values; a different one pushes them back.
@@ -132,6 +139,7 @@ impl App {
                 };
             }
             JobOutcome::Frontier(r) => self.on_frontier(r, done.took),
+            JobOutcome::Warm => {}
             JobOutcome::Panicked(msg) => {
                 self.say_error(format!("internal error in the worker: {msg}"));
                 // A fresh engine, in case the panic left its cache poisoned.
@@ -150,9 +158,35 @@ impl App {
                     result: Err(EngineError::Cancelled),
                     took: done.took,
                     epoch: self.epoch,
+                    engine: self.engine.describe(),
                 });
             }
         }
         self.ensure_bounds();
+        self.warm_engine();
+    }
+
+    /// Once the first bounds are in and the worker is idle, let a symbolic or automatic
+    /// engine build its fixpoint over every design for both models, so that no later toggle
+    /// waits for it (each model's is otherwise built when a design first changes its state).
+    pub(crate) fn warm_engine(&mut self) {
+        if self.warmed
+            || self.running.is_some()
+            || self.limits.reachability == crate::engine::Reachability::Explicit
+            // A plan subset is searched explicitly whatever the engine: nothing to build.
+            || self.plans() != crate::engine::PlanSet::All
+        {
+            return;
+        }
+        self.warmed = true;
+        let generation = self.worker.submit(Job::Warm {
+            engine: self.engine.clone(),
+        });
+        self.running = Some(Running {
+            generation,
+            search: false,
+            warm: true,
+            started: self.clock.now(),
+        });
     }
 }
