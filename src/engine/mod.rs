@@ -440,6 +440,9 @@ pub struct Limits {
     /// With `Reachability::Auto`: the states a side's first explicit search may store
     /// before the engine turns to the symbolic fixpoint ([`AUTO_PROBE_STATES`]).
     pub auto_probe_states: usize,
+    /// With `Reachability::Auto`: how many times the probe's time the joint fixpoint may take
+    /// ([`AUTO_JOINT_PROBES`]; 0: no limit).
+    pub auto_joint_probes: u32,
 }
 
 impl Default for Limits {
@@ -453,6 +456,7 @@ impl Default for Limits {
             plans: PlanSet::All,
             max_joint_nodes: JOINT_MAX_NODES,
             auto_probe_states: AUTO_PROBE_STATES,
+            auto_joint_probes: AUTO_JOINT_PROBES,
         }
     }
 }
@@ -627,7 +631,7 @@ impl ExplicitEngine {
         match pick {
             _ if !supported || max <= probe => self.search(side, key, within, false, max),
             Some(Pick::Explicit) => self.search(side, key, within, false, max),
-            Some(Pick::Joint) => match self.joint_within(Some(self.joint_time()?))? {
+            Some(Pick::Joint) => match self.joint_within(self.joint_time()?)? {
                 Ok(j) => self.cofactor(side, &j[side.index()], design, key).map(Some),
                 Err(_) => {
                     set_pick(Pick::Explicit)?;
@@ -651,11 +655,12 @@ impl ExplicitEngine {
         }
     }
 
-    /// The time the automatic choice gives the joint fixpoint: [`AUTO_JOINT_PROBES`] times
-    /// the probe that sent it there.
-    fn joint_time(&self) -> Result<Duration, EngineError> {
+    /// The time the automatic choice gives the joint fixpoint: `auto_joint_probes` times
+    /// the probe that sent it there, and at least 50 ms; `None`: no limit.
+    fn joint_time(&self) -> Result<Option<Duration>, EngineError> {
         let probe = *self.probe_time.lock().map_err(|_| EngineError::Cancelled)?;
-        Ok(probe.unwrap_or_default() * AUTO_JOINT_PROBES)
+        let n = self.limits.auto_joint_probes;
+        Ok((n > 0).then(|| (probe.unwrap_or_default() * n).max(Duration::from_millis(50))))
     }
 
     /// A search from one initial state: explicit, or symbolic for that state alone, with a

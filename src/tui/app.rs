@@ -140,6 +140,7 @@ impl App {
             reachability: opts.reachability,
             max_joint_nodes: opts.max_joint_nodes,
             auto_probe_states: opts.auto_probe_states,
+            auto_joint_probes: opts.auto_joint_probes,
             ..Limits::default()
         };
         let mut app = App {

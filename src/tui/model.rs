@@ -28,6 +28,9 @@ pub struct Options {
     /// With `Reachability::Auto`: the states a side's first explicit search may store before
     /// the engine turns to the joint fixpoint.
     pub auto_probe_states: usize,
+    /// With `Reachability::Auto`: how many probes' time the joint fixpoint may take (0: no
+    /// limit).
+    pub auto_joint_probes: u32,
 }
 
 impl Default for Options {
@@ -42,6 +45,7 @@ impl Default for Options {
             reachability: EXPLORER_ENGINE,
             max_joint_nodes: crate::engine::JOINT_MAX_NODES,
             auto_probe_states: crate::engine::AUTO_PROBE_STATES,
+            auto_joint_probes: crate::engine::AUTO_JOINT_PROBES,
         }
     }
 }

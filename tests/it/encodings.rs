@@ -175,13 +175,15 @@ fn symbolic_engine(pair: &Arc<Pair>) -> ExplicitEngine {
 }
 
 /// The automatic choice, made to turn symbolic past 3 states (these pairs have a few dozen)
-/// so that both of its branches run.
+/// so that both of its branches run, with no time limit on the fixpoint (which would make
+/// the choice depend on the machine's speed).
 fn auto_engine(pair: &Arc<Pair>) -> ExplicitEngine {
     ExplicitEngine::new(
         pair.clone(),
         Limits {
             reachability: Reachability::Auto,
             auto_probe_states: 3,
+            auto_joint_probes: 0,
             ..Limits::default()
         },
     )

@@ -759,7 +759,10 @@ fn same_bounds_as_explicit(
     let themes = Theme::cycle_from(Theme::default_theme());
     let opts = Options {
         reachability,
+        // Turned symbolic at once, with no time limit on the fixpoint (which would make the
+        // choice depend on the machine's speed).
         auto_probe_states: 1,
+        auto_joint_probes: 0,
         size: (120, 40),
         ..options(false)
     };
@@ -808,13 +811,15 @@ fn symbolic_and_auto_explorers_show_the_explicit_bounds_after_toggles() {
     ] {
         let sym = same_bounds_as_explicit(name, Symbolic, keys);
         let auto = same_bounds_as_explicit(name, Auto, &keys[..4]);
-        // Each side by the fixpoint over every design, unless its model is beyond the
-        // symbolic search (conditional effects: the greenhouse's robot).
+        // Both sides by the fixpoint over every design (built for both models together),
+        // unless a model is beyond the symbolic search (conditional effects: the
+        // greenhouse's robot): that side explicit, the other then searched per design.
         for d in [sym, auto] {
             let joint = d.matches("symbolic-joint").count();
             let unsupported = d.matches("explicit (not supported symbolically)").count();
-            assert_eq!(joint + unsupported, 2, "{d}");
-            assert!(joint >= 1, "{d}");
+            let per_design = d.matches("(joint fixpoint: conditional effects").count();
+            assert_eq!(joint + unsupported + per_design, 2, "{d}");
+            assert!(joint == 2 || unsupported >= 1, "{d}");
         }
     }
 }
