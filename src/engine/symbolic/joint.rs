@@ -25,6 +25,7 @@ use std::sync::Arc;
 
 /// The reachable states of one model under every design, as breadth-first layers over the
 /// design variables and the state's.
+#[derive(Clone)]
 pub struct JointReach {
     pub(crate) layout: Arc<Layout>,
     actions: Vec<(u32, Relation)>,
@@ -165,6 +166,7 @@ impl JointReach {
         };
         // Actions as masks over the state variables; their static literals stay atoms, for
         // the design conditions.
+        // Indexed by `Side::index`, as the models are.
         let masks: [Vec<MaskAction>; 2] = [0, 1].map(|s| {
             g.models[s]
                 .actions
@@ -213,16 +215,35 @@ impl JointReach {
         let mut layout = Layout::new(table.num_vars() + frozen.len(), &fd, &touched, m);
         layout.real_vars = table.num_vars();
         let layout = Arc::new(layout);
-        let [robot, human] = [Side::Robot, Side::Human].map(|side| {
-            let [mr, mh] = &masks;
-            let masks = if side == Side::Robot { mr } else { mh };
-            let stop = Stops {
-                max_nodes,
-                deadline,
-                time,
-            };
+        let stop = Stops {
+            max_nodes,
+            deadline,
+            time,
+        };
+        // One model twice (the same actions, goal and initial state, every candidate for
+        // both): one fixpoint serves both.
+        let [r, h] = &g.models;
+        let twins = r.actions == h.actions
+            && r.goal == h.goal
+            && init_h == init_r
+            && pair
+                .modifications
+                .iter()
+                .all(|x| x.target == crate::pair::Target::Both && x.disabled[0] == x.disabled[1]);
+        let explore = |side: Side| {
+            let masks = &masks[side.index()];
             Self::explore_side(pair, side, &layout, masks, &frozen, budget, stop)
-        });
+        };
+        let (robot, human) = if twins {
+            let one = explore(Side::Robot);
+            let other = match &one {
+                Ok(Ok(j)) => Ok(Ok(j.clone())),
+                _ => explore(Side::Human),
+            };
+            (one, other)
+        } else {
+            (explore(Side::Robot), explore(Side::Human))
+        };
         Ok(match (robot?, human?) {
             (Ok(r), Ok(h)) => {
                 let mut both = [r, h];
