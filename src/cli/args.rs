@@ -285,4 +285,8 @@ pub struct FrontierArgs {
     /// Also draw the frontier (cost against MnGD and MxGD) as an SVG file.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
+    /// Compute the frontier on the diagrams of the symbolic fixpoint over every design
+    /// instead of walking every design (STRIPS pairs; the same points).
+    #[arg(long)]
+    pub symbolic: bool,
 }

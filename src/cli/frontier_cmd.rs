@@ -23,7 +23,12 @@ pub fn run(out: &mut dyn Write, args: &FrontierArgs, limits: &SearchLimits) -> R
         Arc::new(pair),
         engine_limits(&args.pair, limits, args.plans.plans),
     );
-    let f = frontier::frontier(&engine, &cfg, &mut |_| {}).map_err(|e| match e {
+    let f = if args.symbolic {
+        frontier::on_diagram(&engine, &cfg)
+    } else {
+        frontier::frontier(&engine, &cfg, &mut |_| {})
+    };
+    let f = f.map_err(|e| match e {
         SearchError::Compile(m) => Failure::Input(Diagnostic::plain(m).into()),
         SearchError::Limit(hit) => Failure::Limit(hit),
         SearchError::Engine(e) => Failure::from(e),
@@ -51,7 +56,7 @@ pub fn run(out: &mut dyn Write, args: &FrontierArgs, limits: &SearchLimits) -> R
         }
         writeln!(out, "{}", serde_json::to_string(&v).unwrap_or_default())?;
     } else {
-        print_frontier(out, pair, &f)?;
+        print_frontier(out, pair, &f, args.symbolic)?;
         if let Some(p) = plotted {
             writeln!(out, "plot written to {}", p.display())?;
         }
@@ -75,7 +80,12 @@ pub fn frontier_json(pair: &Pair, f: &Frontier) -> serde_json::Value {
     })
 }
 
-fn print_frontier(out: &mut dyn Write, pair: &Pair, f: &Frontier) -> Result<(), Failure> {
+fn print_frontier(
+    out: &mut dyn Write,
+    pair: &Pair,
+    f: &Frontier,
+    on_diagram: bool,
+) -> Result<(), Failure> {
     let n = pair.modifications.len();
     writeln!(
         out,
@@ -118,9 +128,14 @@ fn print_frontier(out: &mut dyn Write, pair: &Pair, f: &Frontier) -> Result<(), 
     } else {
         ""
     };
+    let checked = if on_diagram {
+        "pairs of final-state sets bounded on the diagrams"
+    } else {
+        "designs checked"
+    };
     writeln!(
         out,
-        "{} designs checked in {:.1} ms{pruned}",
+        "{} {checked} in {:.1} ms{pruned}",
         f.designs_checked,
         f.elapsed.as_secs_f64() * 1e3
     )?;

@@ -234,6 +234,49 @@ impl Frontier {
     }
 }
 
+/// The frontier computed on the diagrams of the symbolic fixpoint over every design, not by
+/// walking designs ([`crate::engine::symbolic::designs::frontier`]): the same points, for
+/// STRIPS pairs. `designs_checked` counts the pairs of final-state sets whose bounds were
+/// computed.
+pub fn on_diagram(engine: &dyn Engine, cfg: &FrontierConfig) -> Result<Frontier, SearchError> {
+    let start = Instant::now();
+    let pair = engine.pair();
+    let f = engine
+        .frontier_diagram(cfg.max_designs)?
+        .map_err(|why| SearchError::Compile(format!("the frontier on the diagrams: {why}")))?
+        .map_err(|n| {
+            SearchError::Limit(crate::limits::LimitHit {
+                resource: "designs",
+                reached: format!(
+                    "more than {} designs at one point of the frontier",
+                    crate::limits::thousands(n as u64)
+                ),
+                flag: format!("--max-designs {n}"),
+            })
+        })?;
+    let points = f
+        .points
+        .into_iter()
+        .map(|(cost, lower, upper, mut designs)| {
+            designs.sort_by_key(|d| pair.design_names(d));
+            Point {
+                cost,
+                lower: lower as usize,
+                upper: upper as usize,
+                designs,
+            }
+        })
+        .collect();
+    Ok(Frontier {
+        points,
+        solvable: f.solvable,
+        designs_checked: f.set_pairs,
+        skipped_upper: 0,
+        pruned: false,
+        elapsed: start.elapsed(),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

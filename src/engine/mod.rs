@@ -266,6 +266,16 @@ pub trait Engine: Send + Sync {
             self.name()
         )))
     }
+    /// The design frontier on the diagrams ([`symbolic::designs::frontier`]); `Ok(Err(why))`
+    /// where this engine has none, `Ok(Ok(Err(n)))` once a point has more than `max_designs`
+    /// designs.
+    fn frontier_diagram(&self, max_designs: usize) -> Result<FrontierOutcome, EngineError> {
+        let _ = max_designs;
+        Ok(Err(format!(
+            "the {} engine has no design diagram",
+            self.name()
+        )))
+    }
     /// Both bounds with witnesses.
     fn bounds(&self, design: &Design) -> Result<Bounds, EngineError> {
         let (h, r) = self.final_states_both(design)?;
@@ -507,6 +517,9 @@ pub const AUTO_PROBE_STATES: usize = 50_000;
 /// 9× faster than explicit; Blocksworld's take dozens, where explicit is 10× faster (so
 /// there `auto` pays up to ten probes, some 0.2–0.4 s, for finding out).
 pub const AUTO_JOINT_PROBES: u32 = 10;
+
+/// [`Engine::frontier_diagram`]'s answer.
+pub type FrontierOutcome = Result<Result<symbolic::designs::DiagramFrontier, usize>, String>;
 
 /// Both sides' joint fixpoints, or why there are none.
 type JointOutcome = Result<Arc<JointPair>, NoJoint>;
@@ -937,6 +950,25 @@ impl Engine for ExplicitEngine {
                         .ok_or(EngineError::Cancelled)?,
                 )
             }
+            Err(why) => Err(format!("no symbolic fixpoint over every design ({why})")),
+        })
+    }
+    fn frontier_diagram(&self, max_designs: usize) -> Result<FrontierOutcome, EngineError> {
+        if self.limits.plans != PlanSet::All {
+            return Ok(Err(format!(
+                "the diagrams range over every plan, not `{}`",
+                self.limits.plans.name()
+            )));
+        }
+        let costs: Vec<u64> = self.pair.modifications.iter().map(|m| m.cost).collect();
+        Ok(match self.joint()? {
+            Ok(j) => Ok(symbolic::designs::frontier(
+                &j,
+                &costs,
+                max_designs,
+                self.limits.cancel.as_deref(),
+            )
+            .ok_or(EngineError::Cancelled)?),
             Err(why) => Err(format!("no symbolic fixpoint over every design ({why})")),
         })
     }

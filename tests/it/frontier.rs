@@ -133,6 +133,41 @@ fn frontier_matches_brute_force_on_random_design_problems() {
     );
 }
 
+/// The frontier computed on the diagrams of the symbolic fixpoint (no walk over designs)
+/// against the same brute force, on the random problems it covers (no conditional effects).
+#[test]
+fn the_frontier_on_the_diagrams_matches_brute_force() {
+    let (mut problems, mut covered, mut multi) = (0, 0, 0);
+    common::for_random_cases(300, |rng| {
+        let pair = load_random(&random_pair(rng, None));
+        if pair.modifications.is_empty() {
+            return;
+        }
+        let pair = Arc::new(pair);
+        problems += 1;
+        let engine = ExplicitEngine::new(pair.clone(), Limits::default());
+        let got = match frontier::on_diagram(&engine, &FrontierConfig::default()) {
+            Ok(f) => f,
+            Err(design::SearchError::Compile(m)) => {
+                assert!(m.contains("conditional effects"), "{m}");
+                return;
+            }
+            Err(e) => panic!("{e}"),
+        };
+        let want = brute_force(&pair);
+        assert_eq!(as_points(&got), want, "{:?}", pair.modifications);
+        check_order(&pair, &got);
+        assert_eq!(got.solvable, !all_points(&pair).is_empty());
+        covered += 1;
+        multi += usize::from(want.len() > 1);
+    });
+    println!("{problems} problems; {covered} on the diagrams, {multi} with several points");
+    assert!(
+        covered * 10 >= problems * 4 && multi >= 20,
+        "{covered} of {problems}, {multi} with several points"
+    );
+}
+
 #[test]
 fn frontier_matches_brute_force_on_every_sample() {
     for name in [

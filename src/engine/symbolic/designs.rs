@@ -131,17 +131,10 @@ impl DesignDiagram {
         let h = &joint[Side::Human.index()].goal_states;
         let r = &joint[Side::Robot.index()].goal_states;
         let layout = joint[Side::Human.index()].layout.clone();
-        let mut walk = DesignWalk {
-            layout: &layout,
-            h,
-            r,
-            dist: Distances::new(&layout, h, r),
-            memo: HashMap::new(),
-            max_lower,
-            max_upper,
-            leaves: 0,
-            cancel,
-        };
+        let mut dist = Distances::new(&layout, h, r);
+        let accept =
+            |(lo, hi): (u32, u32)| max_lower.allows(lo as usize) && max_upper.allows(hi as usize);
+        let mut walk = DesignWalk::new(&layout, h, r, &mut dist, &accept, cancel);
         let (qualifying, solvable) = walk.pair(h.root_pointer(), r.root_pointer(), 0)?;
         let set_pairs = walk.leaves;
         Some(DesignDiagram {
@@ -259,19 +252,42 @@ impl DesignDiagram {
 }
 
 /// The recursion over the design variables of both final-state diagrams.
-struct DesignWalk<'a> {
+struct DesignWalk<'a, 'd> {
     layout: &'a Layout,
     h: &'a Bdd,
     r: &'a Bdd,
-    dist: Distances<'a>,
+    dist: &'d mut Distances<'a>,
     memo: HashMap<(u32, u32, u32), (Bdd, Bdd)>,
-    max_lower: Limit,
-    max_upper: Limit,
+    /// Which bounds (MnGD, MxGD) make a design count.
+    accept: &'d dyn Fn((u32, u32)) -> bool,
     leaves: usize,
+    /// Every (MnGD, MxGD) some design has.
+    seen: std::collections::BTreeSet<(u32, u32)>,
     cancel: Option<&'a AtomicBool>,
 }
 
-impl DesignWalk<'_> {
+impl<'a, 'd> DesignWalk<'a, 'd> {
+    fn new(
+        layout: &'a Layout,
+        h: &'a Bdd,
+        r: &'a Bdd,
+        dist: &'d mut Distances<'a>,
+        accept: &'d dyn Fn((u32, u32)) -> bool,
+        cancel: Option<&'a AtomicBool>,
+    ) -> Self {
+        DesignWalk {
+            layout,
+            h,
+            r,
+            dist,
+            memo: HashMap::new(),
+            accept,
+            leaves: 0,
+            seen: Default::default(),
+            cancel,
+        }
+    }
+
     /// (qualifying, solvable) over design variables `i..` below `h` and `r`; `None` once
     /// cancelled.
     fn pair(&mut self, h: BddPointer, r: BddPointer, i: usize) -> Option<(Bdd, Bdd)> {
@@ -288,9 +304,9 @@ impl DesignWalk<'_> {
         }
         let out = if i == self.layout.design_vars {
             self.leaves += 1;
-            let ok = self.dist.extremes(h, r, 0).is_some_and(|(lo, hi)| {
-                self.max_lower.allows(lo as usize) && self.max_upper.allows(hi as usize)
-            });
+            let e = self.dist.extremes(h, r, 0);
+            self.seen.extend(e);
+            let ok = e.is_some_and(self.accept);
             (
                 if ok { vars.mk_true() } else { vars.mk_false() },
                 vars.mk_true(),
@@ -316,4 +332,75 @@ impl DesignWalk<'_> {
         self.memo.insert(key, out.clone());
         Some(out)
     }
+}
+
+/// One point of the frontier from the diagrams: its cost, bounds and every design with them.
+pub type RawPoint = (u64, u32, u32, Vec<Design>);
+
+/// [`frontier`]'s answer.
+pub struct DiagramFrontier {
+    pub points: Vec<RawPoint>,
+    /// Whether some design gives both models a plan.
+    pub solvable: bool,
+    /// Pairs of final-state sets whose bounds were computed.
+    pub set_pairs: usize,
+}
+
+/// The design frontier (SPEC §7) on the diagrams: for each (MnGD, MxGD) some design has, the
+/// cheapest designs with exactly those bounds (a costlier one is dominated by them), then the
+/// points no other dominates. Returns the points, whether some design gives both models a
+/// plan, and the pairs of final-state sets whose bounds were computed; `None` once
+/// cancelled; `Err(n)` once a point has more than `max` designs.
+pub fn frontier(
+    joint: &JointPair,
+    costs: &[u64],
+    max: usize,
+    cancel: Option<&AtomicBool>,
+) -> Option<Result<DiagramFrontier, usize>> {
+    let h = &joint[Side::Human.index()].goal_states;
+    let r = &joint[Side::Robot.index()].goal_states;
+    let layout = joint[Side::Human.index()].layout.clone();
+    let mut dist = Distances::new(&layout, h, r);
+    let all = |_: (u32, u32)| true;
+    let (seen, solvable, set_pairs) = {
+        let mut walk = DesignWalk::new(&layout, h, r, &mut dist, &all, cancel);
+        let (_, solvable) = walk.pair(h.root_pointer(), r.root_pointer(), 0)?;
+        (walk.seen.clone(), !solvable.is_false(), walk.leaves)
+    };
+    let mut points: Vec<RawPoint> = Vec::new();
+    for v in seen {
+        let exactly = move |e: (u32, u32)| e == v;
+        let mut walk = DesignWalk::new(&layout, h, r, &mut dist, &exactly, cancel);
+        let (q, _) = walk.pair(h.root_pointer(), r.root_pointer(), 0)?;
+        let diagram = DesignDiagram {
+            layout: layout.clone(),
+            human: h.clone(),
+            robot: r.clone(),
+            qualifying: q,
+            solvable: layout.vars.mk_false(),
+            set_pairs: 0,
+        };
+        match diagram.cheapest(costs, max) {
+            Ok(Some((cost, designs))) => points.push((cost, v.0, v.1, designs)),
+            Ok(None) => {}
+            Err(n) => return Some(Err(n)),
+        }
+    }
+    let key = |p: &RawPoint| (p.0, p.1 as usize, p.2 as usize);
+    let undominated: Vec<RawPoint> = points
+        .iter()
+        .filter(|p| {
+            !points
+                .iter()
+                .any(|o| crate::design::frontier::dominates(key(o), key(p)))
+        })
+        .cloned()
+        .collect();
+    let mut out = undominated;
+    out.sort_by_key(|p| (p.0, p.1, p.2));
+    Some(Ok(DiagramFrontier {
+        points: out,
+        solvable,
+        set_pairs,
+    }))
 }
