@@ -54,6 +54,32 @@ fn outcome(r: &Result<SearchResult, SearchError>) -> String {
     }
 }
 
+/// Whether the IPC folder is there (else says so on standard error).
+fn ipc_present(args: &BenchArgs) -> bool {
+    let there = args.ipc.is_dir();
+    if !there {
+        eprintln!("IPC problems not found at {}", args.ipc.display());
+    }
+    there
+}
+
+/// A run's time, or `>time` for one that stopped without an answer.
+fn cell(r: &Result<SearchResult, SearchError>, t: Duration) -> String {
+    match r {
+        Ok(_) => ms(t),
+        Err(_) => format!(">{}", ms(t)),
+    }
+}
+
+/// One outcome for two runs that agree, both where they differ.
+fn said(a: (&str, String), b: (&str, String)) -> String {
+    if a.1 == b.1 {
+        a.1
+    } else {
+        format!("{}: {}; {}: {}", a.0, a.1, b.0, b.1)
+    }
+}
+
 fn ms(d: Duration) -> String {
     format!("{:.1}", d.as_secs_f64() * 1e3)
 }
@@ -64,8 +90,7 @@ pub fn run(
     limit: Duration,
     memory: MemoryLimit,
 ) -> Result<(), Failure> {
-    if !args.ipc.is_dir() {
-        eprintln!("IPC problems not found at {}", args.ipc.display());
+    if !ipc_present(args) {
         return Ok(());
     }
     writeln!(
@@ -101,22 +126,13 @@ pub fn run(
             let pair = Arc::new(ipc_pair(domain, problem, seed, n)?);
             let (a, ta) = timed_search(&pair, Method::Auto, limit, memory, args.engine.into());
             let (m, tm) = timed_search(&pair, Method::Main, limit, memory, args.engine.into());
-            let cell = |r: &Result<SearchResult, SearchError>, t: Duration| match r {
-                Ok(_) => ms(t),
-                Err(_) => format!(">{}", ms(t)),
-            };
             let ratio = match (&a, &m) {
                 (Ok(_), Ok(_)) if ta.as_secs_f64() > 0.0 => {
                     format!("{:.1}", tm.as_secs_f64() / ta.as_secs_f64())
                 }
                 _ => "–".into(),
             };
-            let (oa, om) = (outcome(&a), outcome(&m));
-            let said = if oa == om {
-                oa
-            } else {
-                format!("auto: {oa}; main: {om}")
-            };
+            let said = said(("auto", outcome(&a)), ("main", outcome(&m)));
             writeln!(
                 out,
                 "| {dom}/{} | {} | {} | {} | {ratio} | {said} |",
@@ -139,8 +155,7 @@ pub fn run_scale(
     limit: Duration,
     memory: MemoryLimit,
 ) -> Result<(), Failure> {
-    if !args.ipc.is_dir() {
-        eprintln!("IPC problems not found at {}", args.ipc.display());
+    if !ipc_present(args) {
         return Ok(());
     }
     writeln!(
@@ -183,19 +198,10 @@ pub fn run_scale(
                 let (a, ta) = timed_search(&pair, Method::Auto, limit, memory, args.engine.into());
                 let (s, ts) =
                     timed_search(&pair, Method::Symbolic, limit, memory, args.engine.into());
-                let cell = |r: &Result<SearchResult, SearchError>, t: Duration| match r {
-                    Ok(_) => ms(t),
-                    Err(_) => format!(">{}", ms(t)),
-                };
                 let checked = a
                     .as_ref()
                     .map_or("–".into(), |r| r.designs_checked.to_string());
-                let (oa, os) = (outcome(&a), outcome(&s));
-                let said = if oa == os {
-                    oa
-                } else {
-                    format!("auto: {oa}; symbolic: {os}")
-                };
+                let said = said(("auto", outcome(&a)), ("symbolic", outcome(&s)));
                 writeln!(
                     out,
                     "| {name} | {} | {} | {checked} | {} | {said} |",

@@ -7,6 +7,16 @@ use super::successors::SuccessorGenerator;
 use crate::ground::{AtomId, FluentTable, GroundModel};
 use std::sync::Arc;
 
+/// The state variables of `atoms` as a bit mask (static atoms left out).
+pub fn var_mask(table: &FluentTable, atoms: &[AtomId]) -> Vec<u64> {
+    bits::from_indices(
+        words_for(table.num_vars()),
+        atoms
+            .iter()
+            .filter_map(|&a| table.var_of[a as usize].map(|v| v as usize)),
+    )
+}
+
 #[derive(Clone, Debug)]
 pub struct MaskEffect {
     pub pos: Vec<u64>,
@@ -110,14 +120,7 @@ impl StateTask {
             }
             Some((p, n))
         };
-        let mask = |atoms: &[AtomId]| {
-            bits::from_indices(
-                words,
-                atoms
-                    .iter()
-                    .filter_map(|&a| table.var_of[a as usize].map(|v| v as usize)),
-            )
-        };
+        let mask = |atoms: &[AtomId]| var_mask(table, atoms);
         let mut actions = Vec::new();
         for (i, a) in model.actions.iter().enumerate() {
             let Some((pre_pos, pre_neg)) = split(&a.pre_pos, &a.pre_neg) else {

@@ -155,15 +155,7 @@ impl JointReach {
             MutexGroups::holds_for_all(gr, init_h, &adds_h)
                 && MutexGroups::holds_for_all(gr, init_r, &adds_r)
         });
-        let words = bits::words_for(table.num_vars());
-        let mask = |atoms: &[AtomId]| {
-            bits::from_indices(
-                words,
-                atoms
-                    .iter()
-                    .filter_map(|&a| table.var_of[a as usize].map(|v| v as usize)),
-            )
-        };
+        let mask = |atoms: &[AtomId]| crate::engine::task::var_mask(table, atoms);
         // Actions as masks over the state variables; their static literals stay atoms, for
         // the design conditions.
         // Indexed by `Side::index`, as the models are.
