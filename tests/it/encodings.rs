@@ -18,6 +18,16 @@ use std::sync::Arc;
 /// `spawn` action that adds an `at` without deleting, a human `pick` that ignores the hand.
 /// Candidates add a second place, remove the only one, fill or free the hand.
 fn mover_pair(rng: &mut Rng) -> Mem {
+    mover_pair_with(rng, 1..=4, false)
+}
+
+/// [`mover_pair`] with `candidates` modifications, and without conditional effects when
+/// `strips` (so that the symbolic engine covers both models).
+fn mover_pair_with(
+    rng: &mut Rng,
+    candidates: std::ops::RangeInclusive<usize>,
+    strips: bool,
+) -> Mem {
     let objs: Vec<String> = (1..=1 + rng.below(2)).map(|i| format!("o{i}")).collect();
     let locs: Vec<String> = (1..=2 + rng.below(2)).map(|i| format!("l{i}")).collect();
     let pick = |hand: bool| {
@@ -31,7 +41,7 @@ fn mover_pair(rng: &mut Rng) -> Mem {
         pick(true),
         "(:action drop :parameters (?o - obj ?l - loc) :precondition (and (held ?o) (robot-at ?l)) :effect (and (at ?o ?l) (not (held ?o)) (handfree)))".to_string(),
     ];
-    if rng.chance(50) {
+    if !strips && rng.chance(50) {
         robot.push(format!(
             "(:action push :parameters (?o - obj ?a ?b - loc) :precondition (and (at ?o ?a) (robot-at ?a){}) :effect (and (not (at ?o ?a)) (at ?o ?b) (when (p0) (and (not (robot-at ?a)) (robot-at ?b)))))",
             if rng.chance(50) { " (not (at ?o ?b))" } else { "" }
@@ -114,7 +124,8 @@ fn mover_pair(rng: &mut Rng) -> Mem {
     if human.is_some() {
         manifest.push_str("domain = \"hd.pddl\"\n");
     }
-    for m in 0..1 + rng.below(4) {
+    let span = candidates.end() - candidates.start() + 1;
+    for m in 0..candidates.start() + rng.below(span) {
         let o = pick_one(rng, &objs);
         let l = pick_one(rng, &locs);
         let (add, remove) = match rng.below(7) {
@@ -390,4 +401,33 @@ fn finite_domain_states_give_the_per_atom_answers_on_every_sample() {
         n += 1;
     }
     assert!(n >= 5, "{n} samples");
+}
+
+/// More candidates (5–8, so 32–256 designs, several touching the robot), STRIPS only: the
+/// joint fixpoint, `auto` and `--method symbolic` against the per-atom engine on every design.
+#[test]
+fn the_symbolic_engine_gives_the_per_atom_answers_with_up_to_eight_candidates() {
+    let (mut cases, mut joint, mut robot_touched) = (0, 0, 0);
+    common::for_random_cases(200, |rng| {
+        let mem = mover_pair_with(rng, 5..=8, true);
+        let pair = common::load_random(&mem);
+        robot_touched += usize::from(
+            pair.modifications
+                .iter()
+                .filter(|m| m.target.applies_to(Side::Robot))
+                .count()
+                >= 2,
+        );
+        let c = compare(pair, &format!("{:?}", mem.0));
+        cases += 1;
+        joint += usize::from(c.joint == 2);
+    });
+    println!(
+        "{cases} pairs; both models from the joint fixpoint in {joint}; {robot_touched} with 2+ candidates for the robot"
+    );
+    assert!(joint * 10 >= cases * 9, "joint in only {joint} of {cases}");
+    assert!(
+        robot_touched * 2 >= cases,
+        "robot touched in only {robot_touched} of {cases}"
+    );
 }
