@@ -3,7 +3,7 @@
 //! random pairs built to have mutex groups and candidates that break them, and on the samples.
 
 use crate::common::{self, Mem, Rng};
-use gsd::design::{self, SearchConfig};
+use gsd::design::{self, SearchConfig, frontier};
 use gsd::engine::{Encoding, Engine, ExplicitEngine, Limits, Reachability};
 use gsd::ground::Side;
 use gsd::ground::mutex::MutexGroups;
@@ -329,6 +329,23 @@ fn compare(pair: Pair, what: &str) -> Counts {
         ),
         Err(design::SearchError::Compile(m)) => assert!(m.contains("conditional"), "{what}: {m}"),
         Err(e) => panic!("{what}: --method symbolic: {e}"),
+    }
+    // The frontier: walked with the per-atom engine, and on the diagrams.
+    let fcfg = frontier::FrontierConfig::default();
+    let walked = frontier::frontier(&atoms, &fcfg, &mut |_| {}).expect("small");
+    match frontier::on_diagram(&symbolic, &fcfg) {
+        Ok(f) => {
+            let points = |f: &frontier::Frontier| -> Vec<_> {
+                f.points
+                    .iter()
+                    .map(|p| (p.cost, p.lower, p.upper, p.designs.clone()))
+                    .collect()
+            };
+            assert_eq!(points(&f), points(&walked), "{what}: frontier");
+            assert_eq!(f.solvable, walked.solvable, "{what}: frontier");
+        }
+        Err(design::SearchError::Compile(m)) => assert!(m.contains("conditional"), "{what}: {m}"),
+        Err(e) => panic!("{what}: frontier on the diagrams: {e}"),
     }
     // Counted as joint when a side's answers came from the fixpoint over every design.
     let joint = Side::BOTH
