@@ -512,11 +512,12 @@ pub enum Pick {
 pub const AUTO_PROBE_STATES: usize = 50_000;
 
 /// How many times the explicit probe's time the automatic choice gives the joint fixpoint
-/// before it goes back to explicit search for good. On the paper's pairs, Logistics'
-/// fixpoints (941,192 states per model) take a few probes, and symbolic search is then up to
-/// 9× faster than explicit; Blocksworld's take dozens, where explicit is 10× faster (so
-/// there `auto` pays up to ten probes, some 0.2–0.4 s, for finding out).
-pub const AUTO_JOINT_PROBES: u32 = 10;
+/// before it goes back to explicit search for good. On the paper's pairs (docs/benchmarks.md)
+/// Logistics' fixpoints (941,192 states per model) take about ten to twenty probes, and the
+/// design search is then 2× faster than explicit (ten was too few: no gain); Blocksworld's
+/// take more, where explicit is faster, so there `auto` pays up to twenty probes, some
+/// 0.3 s, for finding out.
+pub const AUTO_JOINT_PROBES: u32 = 20;
 
 /// [`Engine::frontier_diagram`]'s answer.
 pub type FrontierOutcome = Result<Result<symbolic::designs::DiagramFrontier, usize>, String>;
