@@ -28,7 +28,7 @@ use std::sync::Arc;
 #[derive(Clone)]
 pub struct JointReach {
     pub(crate) layout: Arc<Layout>,
-    actions: Vec<(u32, Relation)>,
+    actions: Arc<Vec<(u32, Relation)>>,
     layers: Vec<Bdd>,
     pub(crate) goal_states: Bdd,
     words: usize,
@@ -327,19 +327,13 @@ impl JointReach {
             let mut d = vars.mk_true();
             for &a in pos {
                 d = match table.var_of[a as usize] {
-                    Some(v) => {
-                        let (f, k) = layout.place[v as usize];
-                        d.select(&layout.value(f as usize, k, false))
-                    }
+                    Some(v) => d.and(&layout.holds(v as usize)),
                     None => d.and(&static_holds(a)),
                 };
             }
             for &a in neg {
                 d = match table.var_of[a as usize] {
-                    Some(v) => {
-                        let (f, k) = layout.place[v as usize];
-                        d.and_not(&vars.mk_true().select(&layout.value(f as usize, k, false)))
-                    }
+                    Some(v) => d.and_not(&layout.holds(v as usize)),
                     None => d.and_not(&static_holds(a)),
                 };
             }
@@ -362,7 +356,7 @@ impl JointReach {
         let goal_states = reached.and(&goal);
         Ok(Ok(JointReach {
             layout: layout.clone(),
-            actions,
+            actions: Arc::new(actions),
             layers,
             goal_states,
             words,
@@ -378,23 +372,20 @@ impl JointReach {
     }
 
     /// The search from design `d`'s initial state, as a cofactor of the fixpoint: its
-    /// layers, goal states and (for plans) actions.
+    /// layers and goal states (the actions are restricted to it only when a plan is rebuilt).
     pub fn for_design(&self, d: &Design) -> SymReach {
         let cube = self.cube(d);
         let mut layers: Vec<Bdd> = self.layers.iter().map(|l| l.restrict(&cube)).collect();
         while layers.len() > 1 && layers.last().is_some_and(Bdd::is_false) {
             layers.pop();
         }
-        let actions = self
-            .actions
-            .iter()
-            .map(|(i, r)| (*i, r.for_design(&cube)))
-            .collect();
+        let goal_states = self.goal_states.restrict(&cube);
         SymReach::from_parts(
             self.layout.clone(),
-            actions,
+            self.actions.clone(),
+            cube,
             layers,
-            self.goal_states.restrict(&cube),
+            goal_states,
             self.words,
         )
     }

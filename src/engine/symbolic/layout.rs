@@ -13,7 +13,7 @@
 //! kept close, by minimising the sum over such pairs of the squared distance between them.
 
 use super::super::bits;
-use biodivine_lib_bdd::{BddVariable, BddVariableSet};
+use biodivine_lib_bdd::{Bdd, BddVariable, BddVariableSet};
 
 /// One finite-domain variable.
 #[derive(Clone, Debug)]
@@ -138,6 +138,15 @@ impl Layout {
                 (v, value >> j & 1 == 1)
             })
             .collect()
+    }
+
+    /// The states where state variable `v`'s atom holds (its finite-domain variable has its
+    /// value), unprimed.
+    pub fn holds(&self, v: usize) -> Bdd {
+        let (f, k) = self.place[v];
+        self.vars
+            .mk_true()
+            .select(&self.value(f as usize, k, false))
     }
 
     /// Whether finite-domain variable `f` is a carried static atom (see `real_vars`).

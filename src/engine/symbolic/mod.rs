@@ -16,7 +16,7 @@ pub mod relation;
 use super::reach::{Budget, Interrupt};
 use super::task::StateTask;
 use crate::ground::{FluentTable, GroundModel};
-use biodivine_lib_bdd::{Bdd, BddPointer};
+use biodivine_lib_bdd::{Bdd, BddPointer, BddVariable};
 use layout::Layout;
 use relation::Relation;
 use std::sync::Arc;
@@ -24,8 +24,12 @@ use std::sync::Arc;
 /// The reachable states of one model from one initial state, as BFS layers.
 pub struct SymReach {
     layout: Arc<Layout>,
-    /// One relation per action of the task, in the task's order: what plans are rebuilt with.
-    actions: Vec<(u32, Relation)>,
+    /// One relation per action of the task, in the task's order: what plans are rebuilt with
+    /// (shared with the joint fixpoint a view comes from).
+    actions: Arc<Vec<(u32, Relation)>>,
+    /// For a view of one design in a joint fixpoint, its design variables' values: the
+    /// relations are restricted to them when a plan is rebuilt, not before.
+    design: Vec<(BddVariable, bool)>,
     /// `layers[d]`: states first reached after `d` steps.
     layers: Vec<Bdd>,
     /// Reachable states satisfying the goal.
@@ -101,19 +105,18 @@ impl SymReach {
             }
             let mut d = vars.mk_true();
             for v in super::bits::ones(p) {
-                let (f, k) = layout.place[v];
-                d = d.select(&layout.value(f as usize, k, false));
+                d = d.and(&layout.holds(v));
             }
             for v in super::bits::ones(n) {
-                let (f, k) = layout.place[v];
-                d = d.and_not(&vars.mk_true().select(&layout.value(f as usize, k, false)));
+                d = d.and_not(&layout.holds(v));
             }
             goal = goal.or(&d);
         }
         let goal_states = reached.and(&goal);
         Ok(SymReach {
             layout,
-            actions,
+            actions: Arc::new(actions),
+            design: Vec::new(),
             layers,
             goal_states,
             words: task.words,
@@ -125,7 +128,8 @@ impl SymReach {
     /// A search's result from its parts (the view of one design in a joint fixpoint).
     fn from_parts(
         layout: Arc<Layout>,
-        actions: Vec<(u32, Relation)>,
+        actions: Arc<Vec<(u32, Relation)>>,
+        design: Vec<(BddVariable, bool)>,
         layers: Vec<Bdd>,
         goal_states: Bdd,
         words: usize,
@@ -133,6 +137,7 @@ impl SymReach {
         SymReach {
             layout,
             actions,
+            design,
             layers,
             goal_states,
             words,
@@ -211,7 +216,9 @@ impl SymReach {
         while depth > 0 {
             let above = &self.layers[depth - 1];
             let step = self.actions.iter().find_map(|(index, r)| {
-                let pred = r.preimage_of_state(&self.layout, &cur).and(above);
+                let pred = r
+                    .preimage_of_state(&self.layout, &cur, &self.design)
+                    .and(above);
                 let val = pred.first_valuation()?;
                 let bits: Vec<bool> = (0..self.layout.levels)
                     .map(|l| val.value(self.layout.unprimed(l)))

@@ -43,27 +43,16 @@ impl Relation {
         self
     }
 
-    /// The relation for one design: its variables fixed by `design` and eliminated.
-    pub fn for_design(&self, design: &[(BddVariable, bool)]) -> Relation {
-        Relation {
-            bdd: self.bdd.restrict(design),
-            written: self.written.clone(),
-            quantify: self.quantify.clone(),
-        }
-    }
-
     /// The relation of `a` over `layout`.
     pub fn of_action(layout: &Layout, a: &MaskAction) -> Relation {
         let vars = &layout.vars;
         let cube = |lits: &[(BddVariable, bool)]| vars.mk_true().select(lits);
         let mut t = vars.mk_true();
         for v in bits::ones(&a.pre_pos) {
-            let (f, k) = layout.place[v];
-            t = t.and(&cube(&layout.value(f as usize, k, false)));
+            t = t.and(&layout.holds(v));
         }
         for v in bits::ones(&a.pre_neg) {
-            let (f, k) = layout.place[v];
-            t = t.and_not(&cube(&layout.value(f as usize, k, false)));
+            t = t.and_not(&layout.holds(v));
         }
         let n = layout.fd.len();
         let (mut added, mut deleted) = (vec![0u32; n], vec![Vec::new(); n]);
@@ -128,9 +117,15 @@ impl Relation {
     }
 
     /// The preimage of the single state `target` (its unprimed literals), as a set of
-    /// unprimed states: the states from which this relation leads to `target`.
-    pub fn preimage_of_state(&self, layout: &Layout, target: &[u32]) -> Bdd {
-        let mut primed = Vec::new();
+    /// unprimed states: the states from which this relation leads to `target`, under the
+    /// design whose variables' values are `design` (empty outside a joint fixpoint).
+    pub fn preimage_of_state(
+        &self,
+        layout: &Layout,
+        target: &[u32],
+        design: &[(BddVariable, bool)],
+    ) -> Bdd {
+        let mut primed = design.to_vec();
         let mut kept = Vec::new();
         for (f, &value) in target.iter().enumerate() {
             if layout.is_frozen(f) {
