@@ -494,6 +494,19 @@ pub struct ExplicitEngine {
     probe_time: Mutex<Option<Duration>>,
 }
 
+/// A state over the variables, `w`, as a state over F into `full`: the static atoms `base`
+/// of its initial state, and its variables' atoms (the grounder's auxiliary atoms are not
+/// atoms of F).
+fn full_state(table: &crate::ground::FluentTable, base: &[u64], w: &[u64], full: &mut [u64]) {
+    full.copy_from_slice(base);
+    for v in bits::ones(w) {
+        let atom = table.atom_of_var[v] as usize;
+        if !table.hidden[atom] {
+            bits::set(full, atom);
+        }
+    }
+}
+
 fn timed<T>(f: impl FnOnce() -> T) -> (T, Duration) {
     let t = std::time::Instant::now();
     let v = f();
@@ -584,6 +597,20 @@ impl ExplicitEngine {
         };
         *slot = Some(j.clone());
         Ok(j)
+    }
+
+    /// The joint fixpoints the design diagrams are read from, or why there are none (a plan
+    /// subset: the diagrams range over every plan).
+    fn joint_for_diagrams(&self) -> Result<Result<Arc<JointPair>, String>, EngineError> {
+        if self.limits.plans != PlanSet::All {
+            return Ok(Err(format!(
+                "the diagrams range over every plan, not `{}`",
+                self.limits.plans.name()
+            )));
+        }
+        Ok(self
+            .joint()?
+            .map_err(|why| format!("no symbolic fixpoint over every design ({why})")))
     }
 
     /// How the symbolic engine answers for each side: `None` before its first search.
@@ -721,17 +748,7 @@ impl ExplicitEngine {
         };
         let fw = bits::words_for(g.table.len());
         let base = bits::from_indices(fw, task.static_true.iter().map(|&a| a as usize));
-        // A state over the variables, as a state over F (static atoms of this init added).
-        let to_full = |w: &[u64], full: &mut Vec<u64>| {
-            full.copy_from_slice(&base);
-            for v in bits::ones(w) {
-                let atom = g.table.atom_of_var[v] as usize;
-                // The grounder's auxiliary atoms are not atoms of F.
-                if !g.table.hidden[atom] {
-                    bits::set(full, atom);
-                }
-            }
-        };
+        let to_full = |w: &[u64], full: &mut Vec<u64>| full_state(&g.table, &base, w, full);
         let mut set = StateSet::new(fw);
         let mut full = base.clone();
         // The final states over F, straight from the store (no copy per state in between:
@@ -833,13 +850,7 @@ impl ExplicitEngine {
         let mut set = StateSet::new(fw);
         let mut full = base.clone();
         for w in &goals {
-            full.copy_from_slice(&base);
-            for v in bits::ones(w) {
-                let atom = g.table.atom_of_var[v] as usize;
-                if !g.table.hidden[atom] {
-                    bits::set(&mut full, atom);
-                }
-            }
+            full_state(&g.table, &base, w, &mut full);
             set.push(&full);
         }
         Ok(FinalStates {
@@ -938,39 +949,20 @@ impl Engine for ExplicitEngine {
         max_lower: crate::pair::Limit,
         max_upper: crate::pair::Limit,
     ) -> Result<Result<DesignDiagram, String>, EngineError> {
-        if self.limits.plans != PlanSet::All {
-            return Ok(Err(format!(
-                "the diagrams range over every plan, not `{}`",
-                self.limits.plans.name()
-            )));
-        }
-        Ok(match self.joint()? {
-            Ok(j) => {
-                Ok(
-                    DesignDiagram::build(&j, max_lower, max_upper, self.limits.cancel.as_deref())
-                        .ok_or(EngineError::Cancelled)?,
-                )
-            }
-            Err(why) => Err(format!("no symbolic fixpoint over every design ({why})")),
+        let cancel = self.limits.cancel.as_deref();
+        Ok(match self.joint_for_diagrams()? {
+            Ok(j) => Ok(DesignDiagram::build(&j, max_lower, max_upper, cancel)
+                .ok_or(EngineError::Cancelled)?),
+            Err(why) => Err(why),
         })
     }
     fn frontier_diagram(&self, max_designs: usize) -> Result<FrontierOutcome, EngineError> {
-        if self.limits.plans != PlanSet::All {
-            return Ok(Err(format!(
-                "the diagrams range over every plan, not `{}`",
-                self.limits.plans.name()
-            )));
-        }
         let costs: Vec<u64> = self.pair.modifications.iter().map(|m| m.cost).collect();
-        Ok(match self.joint()? {
-            Ok(j) => Ok(symbolic::designs::frontier(
-                &j,
-                &costs,
-                max_designs,
-                self.limits.cancel.as_deref(),
-            )
-            .ok_or(EngineError::Cancelled)?),
-            Err(why) => Err(format!("no symbolic fixpoint over every design ({why})")),
+        let cancel = self.limits.cancel.as_deref();
+        Ok(match self.joint_for_diagrams()? {
+            Ok(j) => Ok(symbolic::designs::frontier(&j, &costs, max_designs, cancel)
+                .ok_or(EngineError::Cancelled)?),
+            Err(why) => Err(why),
         })
     }
     fn final_states(&self, side: Side, design: &Design) -> Result<Arc<FinalStates>, EngineError> {
