@@ -87,13 +87,9 @@ pub fn ipc_pair_scaled(
     pair_with_candidates(domain, problem, seed, candidates.max(1))
 }
 
-fn pair_with_candidates(
-    domain: &Path,
-    problem: &Path,
-    seed: u64,
-    candidates: usize,
-) -> Result<Pair, Diagnostics> {
-    let robot = load_files(
+/// `problem` (over `domain`) on both sides, read from disk: what the generators start from.
+fn problem_against_itself(domain: &Path, problem: &Path) -> Result<Pair, Diagnostics> {
+    load_files(
         PairFiles {
             manifest: None,
             robot_domain: domain.to_path_buf(),
@@ -102,7 +98,16 @@ fn pair_with_candidates(
             human_problem: problem.to_path_buf(),
         },
         &Disk,
-    )?;
+    )
+}
+
+fn pair_with_candidates(
+    domain: &Path,
+    problem: &Path,
+    seed: u64,
+    candidates: usize,
+) -> Result<Pair, Diagnostics> {
+    let robot = problem_against_itself(domain, problem)?;
     let mut rng = SplitMix(seed);
     let diff = choose_difference(&robot, &mut rng)?;
     let table = &robot.grounding.table;
@@ -363,16 +368,7 @@ pub fn vehicle_moves_pair(
     seed: u64,
     candidates: usize,
 ) -> Result<Pair, Diagnostics> {
-    let mut pair = load_files(
-        PairFiles {
-            manifest: None,
-            robot_domain: domain.to_path_buf(),
-            robot_problem: problem.to_path_buf(),
-            human_domain: None,
-            human_problem: problem.to_path_buf(),
-        },
-        &Disk,
-    )?;
+    let mut pair = problem_against_itself(domain, problem)?;
     let n = candidates.clamp(*MOVES.start(), *MOVES.end());
     let mut rng = SplitMix(seed);
     let table = &pair.grounding.table;
