@@ -131,98 +131,28 @@ impl Reach {
         keep_parents: bool,
         keep_going: &mut dyn FnMut(&[u64]) -> bool,
     ) -> Result<Option<Reach>, Interrupt> {
-        let mut store = StateStore::new(task.codec.clone());
-        let mut parent = keep_parents.then(Vec::new);
-        let mut goals = Vec::new();
-        store.insert(&task.init);
-        if let Some(p) = &mut parent {
-            p.push((0u32, u32::MAX));
-        }
-        let mut layers = vec![0u32, 1];
-        if !task.goal_relaxed_reachable() {
-            return Ok(Some(Reach {
-                store,
-                parent,
-                layers,
-                goals,
-            }));
-        }
-        let mut cur = vec![0u64; task.words];
-        let mut next = vec![0u64; task.words];
-        let mut packed_cur = vec![0u64; task.codec.packed_words];
-        let mut succ: Vec<u64> = Vec::new();
-        let mut ids = Vec::new();
-        let mut applicable = Vec::new();
-        let mut i = 0usize;
-        while i < store.len() {
-            // What else grows (goals, successor lists) is checked here.
-            budget.checkpoint(i, store.len())?;
-            if i > 0 && i as u32 == layers[layers.len() - 1] {
-                // Layer d is complete when its first state is expanded.
-                layers.push(store.len() as u32);
-            }
-            store.get_into(i as u32, &mut cur);
-            if task.is_goal(&cur) {
-                goals.push(i as u32);
-                if !keep_going(&cur) {
-                    return Ok(None);
-                }
-            }
-            task.applicable_actions(&cur, &mut applicable);
-            // Successors packed: from the packed state by masks where the action allows,
-            // else applied unpacked and packed.
-            let pw = task.codec.packed_words;
-            packed_cur.copy_from_slice(store.packed(i as u32));
-            succ.resize(applicable.len() * pw, 0);
-            for (k, &ai) in applicable.iter().enumerate() {
-                let out = &mut succ[k * pw..(k + 1) * pw];
-                match task.packed.get(ai as usize) {
-                    Some((clear, set)) => {
-                        for j in 0..pw {
-                            out[j] = (packed_cur[j] & !clear[j]) | set[j];
-                        }
-                    }
-                    None => {
-                        task.successor(&task.actions[ai as usize], &cur, &mut next);
-                        debug_assert!(task.codec.respects(&next), "a mutex group broken");
-                        task.codec.pack(&next, out);
-                    }
-                }
-                #[cfg(debug_assertions)]
-                {
-                    task.successor(&task.actions[ai as usize], &cur, &mut next);
-                    let mut check = vec![0u64; pw];
-                    task.codec.pack(&next, &mut check);
-                    debug_assert_eq!(out, &check[..], "packed successor");
-                }
-            }
-            let growth = store.growth_bytes_for(applicable.len())
-                + parent
-                    .as_ref()
-                    .map_or(0, |p| vec_growth(p, applicable.len()));
-            if growth > 0 {
-                budget.reserve(growth, store.len())?;
-            }
-            store.insert_packed_batch(&succ, &mut ids);
-            for (&ai, &(_, new)) in applicable.iter().zip(&ids) {
-                if new && let Some(p) = &mut parent {
-                    p.push((i as u32, task.actions[ai as usize].index));
-                }
-            }
-            if store.len() > budget.max_states {
-                return Err(Interrupt::StateLimit(budget.max_states));
-            }
-            i += 1;
-        }
-        if layers[layers.len() - 1] as usize != store.len() {
-            layers.push(store.len() as u32);
-        }
-        Ok(Some(Reach {
-            store,
-            parent,
-            layers,
-            goals,
-        }))
+        let mut bfs = BreadthFirst::new(task, keep_parents);
+        Ok(match bfs.run(task, budget, keep_going, usize::MAX)? {
+            Step::Stopped => None,
+            _ => Some(bfs.finish()),
+        })
+    }
+
+    /// A breadth-first search until it expands `target` (a goal state), and `target`'s id;
+    /// `None` if it is not reachable. Enough for a shortest plan to it ([`Reach::path_to`]):
+    /// every layer above the target's is complete.
+    pub fn explore_to(
+        task: &StateTask,
+        budget: Budget,
+        target: &[u64],
+    ) -> Result<Option<(Reach, u32)>, Interrupt> {
+        let mut bfs = BreadthFirst::new(task, false);
+        let step = bfs.run(task, budget, &mut |s| s != target, usize::MAX)?;
+        let reach = bfs.finish();
+        Ok(match reach.goals.last() {
+            Some(&id) if step == Step::Stopped => Some((reach, id)),
+            _ => None,
+        })
     }
 
     /// The goal states that `plans` keeps, by the cost of their cheapest plan, cheapest
@@ -387,5 +317,163 @@ impl Reach {
             }
         }
         best
+    }
+}
+
+/// How a run of [`BreadthFirst`] ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Step {
+    /// Every reachable state is stored.
+    Done,
+    /// `keep_going` said stop at a goal state.
+    Stopped,
+    /// More states stored than the run's pause point: [`BreadthFirst::run`] goes on from
+    /// where it paused.
+    Paused,
+}
+
+/// A breadth-first search that can pause and go on: the engine pauses it to try a targeted
+/// search, and resumes it, with nothing searched twice, if that gives up.
+pub struct BreadthFirst {
+    store: StateStore,
+    parent: Option<Vec<(u32, u32)>>,
+    layers: Vec<u32>,
+    goals: Vec<u32>,
+    /// The next state to expand.
+    next: usize,
+    /// Whether the delete relaxation refutes the goal (nothing to search).
+    refuted: bool,
+}
+
+impl BreadthFirst {
+    pub fn new(task: &StateTask, keep_parents: bool) -> BreadthFirst {
+        let mut store = StateStore::new(task.codec.clone());
+        store.insert(&task.init);
+        BreadthFirst {
+            store,
+            parent: keep_parents.then(|| vec![(0u32, u32::MAX)]),
+            layers: vec![0u32, 1],
+            goals: Vec::new(),
+            next: 0,
+            refuted: !task.goal_relaxed_reachable(),
+        }
+    }
+
+    /// States stored so far.
+    pub fn len(&self) -> usize {
+        self.store.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.store.is_empty()
+    }
+
+    /// Expands states until every reachable one is stored, `keep_going` says stop at a goal
+    /// state (shown to it when expanded), or more than `pause_at` states are stored.
+    pub fn run(
+        &mut self,
+        task: &StateTask,
+        budget: Budget,
+        keep_going: &mut dyn FnMut(&[u64]) -> bool,
+        pause_at: usize,
+    ) -> Result<Step, Interrupt> {
+        if self.refuted {
+            return Ok(Step::Done);
+        }
+        let BreadthFirst {
+            store,
+            parent,
+            layers,
+            goals,
+            next: i,
+            ..
+        } = self;
+        let mut cur = vec![0u64; task.words];
+        let mut next = vec![0u64; task.words];
+        let mut packed_cur = vec![0u64; task.codec.packed_words];
+        let mut succ: Vec<u64> = Vec::new();
+        let mut ids = Vec::new();
+        let mut applicable = Vec::new();
+        while *i < store.len() {
+            if store.len() > pause_at {
+                return Ok(Step::Paused);
+            }
+            // What else grows (goals, successor lists) is checked here.
+            budget.checkpoint(*i, store.len())?;
+            if *i > 0 && *i as u32 == layers[layers.len() - 1] {
+                // Layer d is complete when its first state is expanded.
+                layers.push(store.len() as u32);
+            }
+            store.get_into(*i as u32, &mut cur);
+            if task.is_goal(&cur) {
+                goals.push(*i as u32);
+                if !keep_going(&cur) {
+                    return Ok(Step::Stopped);
+                }
+            }
+            task.applicable_actions(&cur, &mut applicable);
+            // Successors packed: from the packed state by masks where the action allows,
+            // else applied unpacked and packed.
+            let pw = task.codec.packed_words;
+            packed_cur.copy_from_slice(store.packed(*i as u32));
+            succ.resize(applicable.len() * pw, 0);
+            for (k, &ai) in applicable.iter().enumerate() {
+                let out = &mut succ[k * pw..(k + 1) * pw];
+                match task.packed.get(ai as usize) {
+                    Some((clear, set)) => {
+                        for j in 0..pw {
+                            out[j] = (packed_cur[j] & !clear[j]) | set[j];
+                        }
+                    }
+                    None => {
+                        task.successor(&task.actions[ai as usize], &cur, &mut next);
+                        debug_assert!(task.codec.respects(&next), "a mutex group broken");
+                        task.codec.pack(&next, out);
+                    }
+                }
+                #[cfg(debug_assertions)]
+                {
+                    task.successor(&task.actions[ai as usize], &cur, &mut next);
+                    let mut check = vec![0u64; pw];
+                    task.codec.pack(&next, &mut check);
+                    debug_assert_eq!(out, &check[..], "packed successor");
+                }
+            }
+            let growth = store.growth_bytes_for(applicable.len())
+                + parent
+                    .as_ref()
+                    .map_or(0, |p| vec_growth(p, applicable.len()));
+            if growth > 0 {
+                budget.reserve(growth, store.len())?;
+            }
+            store.insert_packed_batch(&succ, &mut ids);
+            for (&ai, &(_, new)) in applicable.iter().zip(&ids) {
+                if new && let Some(p) = parent {
+                    p.push((*i as u32, task.actions[ai as usize].index));
+                }
+            }
+            if store.len() > budget.max_states {
+                return Err(Interrupt::StateLimit(budget.max_states));
+            }
+            *i += 1;
+        }
+        Ok(Step::Done)
+    }
+
+    /// The states stored, as a [`Reach`] (layers closed if the search ran to the end).
+    pub fn finish(self) -> Reach {
+        let mut layers = self.layers;
+        if !self.refuted
+            && self.next >= self.store.len()
+            && layers[layers.len() - 1] as usize != self.store.len()
+        {
+            layers.push(self.store.len() as u32);
+        }
+        Reach {
+            store: self.store,
+            parent: self.parent,
+            layers,
+            goals: self.goals,
+        }
     }
 }

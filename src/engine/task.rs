@@ -286,7 +286,13 @@ impl StateTask {
     /// (negative preconditions and goals ignored). When not, no plan exists: a cheap proof
     /// that spares the search, common when a human model lacks an atom it needs.
     pub fn goal_relaxed_reachable(&self) -> bool {
-        let covers = |have: &[u64], need: &[u64]| have.iter().zip(need).all(|(h, n)| h & n == *n);
+        let have = self.relaxed_reachable_atoms();
+        self.goal.iter().any(|(p, _)| covers(&have, p))
+    }
+
+    /// The atoms reachable from the initial state in the delete relaxation (negative
+    /// preconditions ignored): a superset of the atoms of every reachable state.
+    pub fn relaxed_reachable_atoms(&self) -> Vec<u64> {
         let mut have = self.init.clone();
         loop {
             let before = have.clone();
@@ -310,12 +316,17 @@ impl StateTask {
                 break;
             }
         }
-        self.goal.iter().any(|(p, _)| covers(&have, p))
+        have
     }
 
     pub fn is_goal(&self, s: &[u64]) -> bool {
         self.goal.iter().any(|(p, n)| bits::holds(s, p, n))
     }
+}
+
+/// Whether `have` holds every atom of `need`.
+pub fn covers(have: &[u64], need: &[u64]) -> bool {
+    have.iter().zip(need).all(|(h, n)| h & n == *n)
 }
 
 /// Set `s`'s derived atoms from its other atoms: every derived atom false, then each stratum's

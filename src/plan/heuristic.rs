@@ -74,6 +74,10 @@ pub struct Relaxed {
     stack: Vec<u32>,
     cut_slots: Vec<u32>,
     slot_in_cut: Vec<bool>,
+    /// Per operator, the summed cost of its preconditions reached so far (h^add).
+    op_sum: Vec<u64>,
+    /// h^add's queue: the facts reached at each cost.
+    buckets: Vec<Vec<u32>>,
 }
 
 fn bits_of(mask: &[u64]) -> impl Iterator<Item = u32> + '_ {
@@ -179,6 +183,8 @@ impl Relaxed {
             stack: Vec::new(),
             cut_slots: Vec::new(),
             slot_in_cut: vec![false; n_actions + 1],
+            op_sum: vec![0; n_ops],
+            buckets: Vec::new(),
             ops,
         }
     }
@@ -227,6 +233,69 @@ impl Relaxed {
                     if nc < self.fact_cost[ei] {
                         self.fact_cost[ei] = nc;
                         self.heap.push(Reverse((nc, e)));
+                    }
+                }
+            }
+        }
+        self.fact_cost[goal]
+    }
+
+    /// h^add of `state` with every action counted as one step (`INF` for a relaxed dead
+    /// end): the summed depth of the goal's facts in the relaxed planning graph. Not
+    /// admissible; a guide for greedy search, not for A*.
+    pub fn hadd_steps(&mut self, state: &[u64]) -> u64 {
+        self.fact_cost.fill(INF);
+        self.done.fill(false);
+        self.op_sum.fill(0);
+        for (u, op) in self.unsat.iter_mut().zip(&self.ops) {
+            *u = op.pre.len() as u32;
+        }
+        // Costs are small integers: a bucket per cost instead of a heap.
+        for b in &mut self.buckets {
+            b.clear();
+        }
+        let truth = self.vars as u32;
+        if self.buckets.is_empty() {
+            self.buckets.push(Vec::new());
+        }
+        for f in bits_of(state).chain(std::iter::once(truth)) {
+            self.fact_cost[f as usize] = 0;
+            self.buckets[0].push(f);
+        }
+        let goal = self.goal();
+        let goal_slot = self.base_cost.len() as u32 - 1;
+        let mut c = 0usize;
+        while c < self.buckets.len() {
+            let Some(f) = self.buckets[c].pop() else {
+                c += 1;
+                continue;
+            };
+            let fi = f as usize;
+            if self.done[fi] || self.fact_cost[fi] != c as u64 {
+                continue;
+            }
+            self.done[fi] = true;
+            if fi == goal {
+                break;
+            }
+            for &o in &self.pre_of[fi] {
+                let oi = o as usize;
+                self.op_sum[oi] = self.op_sum[oi].saturating_add(c as u64);
+                self.unsat[oi] -= 1;
+                if self.unsat[oi] != 0 {
+                    continue;
+                }
+                let op = &self.ops[oi];
+                let nc = self.op_sum[oi].saturating_add(u64::from(op.slot != goal_slot));
+                for &e in &op.add {
+                    let ei = e as usize;
+                    if nc < self.fact_cost[ei] {
+                        self.fact_cost[ei] = nc;
+                        let b = nc as usize;
+                        if b >= self.buckets.len() {
+                            self.buckets.resize_with(b + 1, Vec::new);
+                        }
+                        self.buckets[b].push(e);
                     }
                 }
             }
