@@ -159,6 +159,10 @@ pub struct PairArgs {
     /// How the explicit search stores states (never what the bounds count).
     #[arg(long, value_enum, default_value_t = EncodingArg::Fdr)]
     pub encoding: EncodingArg,
+    /// Store every reachable state: never turn to the targeted search, which stops once it
+    /// has reached every state a pinned-down goal allows (docs/concepts.md §12).
+    #[arg(long)]
+    pub exhaustive: bool,
 }
 
 /// `--encoding`: how the explicit search stores states.

@@ -64,6 +64,10 @@ pub struct BenchArgs {
     /// The reachability search every measurement uses.
     #[arg(long, value_enum, default_value_t = super::args::EngineArg::Explicit)]
     pub engine: super::args::EngineArg,
+    /// Every measurement stores every reachable state (no targeted search; see
+    /// `gsd bounds --exhaustive`).
+    #[arg(long)]
+    pub exhaustive: bool,
     /// Instead of the samples and the paper's pairs: the explorer's toggle→redraw time on a
     /// Logistics-sized pair whose candidates move the robot's vehicles
     /// (`gsd::pair::generate::vehicle_moves_pair`), per engine.
@@ -156,7 +160,14 @@ fn reach_rate(pair: &Arc<Pair>) -> Option<ReachRate> {
     [Side::Human, Side::Robot]
         .into_iter()
         .map(|side| {
-            let e = fresh(pair, Reachability::Explicit);
+            // The rate of breadth-first search over every reachable state.
+            let e = fresh(
+                pair,
+                Search {
+                    reachability: Reachability::Explicit,
+                    targeted_after: usize::MAX,
+                },
+            );
             let (f, t) = time(|| e.final_states(side, &Design::empty()));
             let f = f.ok()?;
             Some(ReachRate {
@@ -174,17 +185,38 @@ fn time<T>(f: impl FnOnce() -> T) -> (T, Duration) {
     (v, t.elapsed())
 }
 
-fn fresh(pair: &Arc<Pair>, reachability: Reachability) -> ExplicitEngine {
-    ExplicitEngine::new(
-        pair.clone(),
-        Limits {
-            reachability,
-            ..Limits::default()
-        },
-    )
+/// What every measurement's engine runs: `--engine`, and `--exhaustive`.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Search {
+    pub reachability: Reachability,
+    pub targeted_after: usize,
 }
 
-fn lower_only(pair: &Arc<Pair>, d: &Design, reach: Reachability) -> Option<Duration> {
+impl Search {
+    pub fn of(args: &BenchArgs) -> Search {
+        Search {
+            reachability: args.engine.into(),
+            targeted_after: if args.exhaustive {
+                usize::MAX
+            } else {
+                gsd::engine::TARGETED_AFTER
+            },
+        }
+    }
+    fn limits(self) -> Limits {
+        Limits {
+            reachability: self.reachability,
+            targeted_after: self.targeted_after,
+            ..Limits::default()
+        }
+    }
+}
+
+fn fresh(pair: &Arc<Pair>, search: Search) -> ExplicitEngine {
+    ExplicitEngine::new(pair.clone(), search.limits())
+}
+
+fn lower_only(pair: &Arc<Pair>, d: &Design, reach: Search) -> Option<Duration> {
     let e = fresh(pair, reach);
     let (r, t) = time(|| -> Option<()> {
         let h = e.final_states(Side::Human, d).ok()?;
@@ -195,7 +227,7 @@ fn lower_only(pair: &Arc<Pair>, d: &Design, reach: Reachability) -> Option<Durat
     r.map(|_| t)
 }
 
-fn upper_only(pair: &Arc<Pair>, d: &Design, reach: Reachability) -> Option<Duration> {
+fn upper_only(pair: &Arc<Pair>, d: &Design, reach: Search) -> Option<Duration> {
     let e = fresh(pair, reach);
     let f = pair.grounding.table.num_visible() as u32;
     let (r, t) = time(|| -> Option<()> {
@@ -214,7 +246,7 @@ pub(super) fn timed_search(
     m: Method,
     limit: Duration,
     memory: MemoryLimit,
-    reachability: Reachability,
+    search: Search,
 ) -> (Result<design::SearchResult, SearchError>, Duration) {
     let cancel = Arc::new(AtomicBool::new(false));
     let e = ExplicitEngine::new(
@@ -222,8 +254,7 @@ pub(super) fn timed_search(
         Limits {
             cancel: Some(cancel.clone()),
             memory,
-            reachability,
-            ..Limits::default()
+            ..search.limits()
         },
     );
     let cfg = SearchConfig {
@@ -258,7 +289,7 @@ fn measure(
     methods: &[Method],
     limit: Duration,
     memory: MemoryLimit,
-    reach: Reachability,
+    reach: Search,
 ) -> Row {
     let pair = Arc::new(pair);
     let mut times = Vec::new();
@@ -300,7 +331,7 @@ fn measure(
         times.push(t.map_or(Cell::Failed, Cell::Took));
     }
     // The explorer: a toggle of the first modification to the redrawn bounds (120×40).
-    times.push(toggle_cell(&pair, reach));
+    times.push(toggle_cell(&pair, reach.reachability));
 
     Row {
         group: group.into(),
@@ -360,7 +391,7 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, limits: &SearchLimits) -> Resu
             &methods,
             limit,
             memory,
-            args.engine.into(),
+            Search::of(args),
         ));
     }
     if args.paper.is_dir() {
@@ -381,7 +412,7 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, limits: &SearchLimits) -> Resu
                         &methods,
                         limit,
                         memory,
-                        args.engine.into(),
+                        Search::of(args),
                     ));
                 }
             }

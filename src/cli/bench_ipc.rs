@@ -2,7 +2,7 @@
 //! ([`gsd::pair::generate::ipc_pair`]), one row per pair, so that the paper's method can be
 //! compared with the explicit walk on state spaces larger than the paper's.
 
-use super::bench_cmd::{BenchArgs, timed_search};
+use super::bench_cmd::{BenchArgs, Search, timed_search};
 use super::commands::Failure;
 use gsd::design::{Method, Outcome, SearchError, SearchResult};
 use gsd::engine::EngineError;
@@ -124,8 +124,8 @@ pub fn run(
             }
             let n = CANDIDATES.start() + (i + seed as usize) % span;
             let pair = Arc::new(ipc_pair(domain, problem, seed, n)?);
-            let (a, ta) = timed_search(&pair, Method::Auto, limit, memory, args.engine.into());
-            let (m, tm) = timed_search(&pair, Method::Main, limit, memory, args.engine.into());
+            let (a, ta) = timed_search(&pair, Method::Auto, limit, memory, Search::of(args));
+            let (m, tm) = timed_search(&pair, Method::Main, limit, memory, Search::of(args));
             let ratio = match (&a, &m) {
                 (Ok(_), Ok(_)) if ta.as_secs_f64() > 0.0 => {
                     format!("{:.1}", tm.as_secs_f64() / ta.as_secs_f64())
@@ -195,9 +195,9 @@ pub fn run_scale(
                     continue;
                 }
                 let pair = Arc::new(ipc_pair_scaled(&domain, &problem, seed, n)?);
-                let (a, ta) = timed_search(&pair, Method::Auto, limit, memory, args.engine.into());
+                let (a, ta) = timed_search(&pair, Method::Auto, limit, memory, Search::of(args));
                 let (s, ts) =
-                    timed_search(&pair, Method::Symbolic, limit, memory, args.engine.into());
+                    timed_search(&pair, Method::Symbolic, limit, memory, Search::of(args));
                 let checked = a
                     .as_ref()
                     .map_or("–".into(), |r| r.designs_checked.to_string());

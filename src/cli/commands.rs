@@ -258,6 +258,11 @@ pub fn engine_limits(args: &PairArgs, limits: &SearchLimits, plans: PlanSet) -> 
         encoding: args.encoding.into(),
         plans,
         max_joint_nodes: args.max_joint_nodes,
+        targeted_after: if args.exhaustive {
+            usize::MAX
+        } else {
+            gsd::engine::TARGETED_AFTER
+        },
         ..Limits::default()
     }
 }

@@ -12,6 +12,7 @@ pub mod reach;
 pub mod store;
 pub mod successors;
 pub mod symbolic;
+pub mod targeted;
 pub mod task;
 
 use crate::ground::mutex::MutexGroups;
@@ -22,7 +23,7 @@ use codec::Codec;
 use divergence::StateSet;
 use reach::{Budget, Interrupt, Reach};
 use std::collections::HashMap;
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 use symbolic::SymReach;
@@ -154,6 +155,17 @@ enum Search {
     Explicit(Reach, Arc<StateTask>),
     /// With each final state's packed words over the state variables.
     Symbolic(SymReach, Vec<Vec<u64>>),
+    /// A targeted search's states ([`targeted`]), with the task and the limits the search
+    /// for plans gets, and the plans to every final state once one was asked for.
+    Targeted(Box<TargetedSearch>),
+}
+
+struct TargetedSearch {
+    found: targeted::Targeted,
+    task: Arc<StateTask>,
+    max_states: usize,
+    memory: MemoryLimit,
+    plans: Mutex<Option<Vec<Vec<u32>>>>,
 }
 
 /// The final states of one model under one design, as bitsets over F.
@@ -183,6 +195,7 @@ impl FinalStates {
         match &self.search {
             Search::Explicit(r, _) => r.store.len(),
             Search::Symbolic(s, _) => s.count_reached(),
+            Search::Targeted(t) => t.found.store.len(),
         }
     }
     /// The bytes the explicit search's state store holds (arena, hash table, parent links);
@@ -191,17 +204,42 @@ impl FinalStates {
         match &self.search {
             Search::Explicit(r, _) => Some(r.bytes()),
             Search::Symbolic(..) => None,
+            Search::Targeted(t) => Some(t.found.store.bytes()),
         }
     }
     /// Whether the symbolic engine found these states.
     pub fn symbolic(&self) -> bool {
         matches!(self.search, Search::Symbolic(..))
     }
-    /// Ground action indices of a shortest plan to final state `i`.
-    pub fn plan(&self, i: usize) -> Vec<u32> {
+    /// Whether a targeted search found these states ([`targeted`]): it stored fewer states
+    /// than are reachable, unless it ran out of states to expand.
+    pub fn targeted(&self) -> bool {
+        matches!(self.search, Search::Targeted(..))
+    }
+    /// Ground action indices of a shortest plan to final state `i`. After a targeted search
+    /// the first call searches for the plans to every final state, which can pass a limit.
+    pub fn plan(&self, i: usize) -> Result<Vec<u32>, Interrupt> {
         match &self.search {
-            Search::Explicit(r, task) => r.path_to(task, r.goals[i]),
-            Search::Symbolic(s, goals) => s.plan_to(&goals[i]),
+            Search::Explicit(r, task) => Ok(r.path_to(task, r.goals[i])),
+            Search::Symbolic(s, goals) => Ok(s.plan_to(&goals[i])),
+            Search::Targeted(t) => {
+                let mut plans = t.plans.lock().map_err(|_| Interrupt::Cancelled)?;
+                if plans.is_none() {
+                    let targets: Vec<Vec<u64>> = t
+                        .found
+                        .goals
+                        .iter()
+                        .map(|&id| t.found.store.get(id))
+                        .collect();
+                    let budget = Budget {
+                        max_states: t.max_states,
+                        memory: t.memory,
+                        cancel: None,
+                    };
+                    *plans = Some(targeted::shortest_plans(&t.task, &targets, budget)?);
+                }
+                Ok(plans.as_ref().map_or_else(Vec::new, |p| p[i].clone()))
+            }
         }
     }
 }
@@ -453,6 +491,10 @@ pub struct Limits {
     /// With `Reachability::Auto`: how many times the probe's time the joint fixpoint may take
     /// ([`AUTO_JOINT_PROBES`]; 0: no limit).
     pub auto_joint_probes: u32,
+    /// The states a breadth-first search may store before the engine tries a targeted
+    /// search instead, where the goal pins its final states down ([`targeted`],
+    /// [`TARGETED_AFTER`]; `usize::MAX`: never, so every reachable state is stored).
+    pub targeted_after: usize,
 }
 
 impl Default for Limits {
@@ -467,6 +509,7 @@ impl Default for Limits {
             max_joint_nodes: JOINT_MAX_NODES,
             auto_probe_states: AUTO_PROBE_STATES,
             auto_joint_probes: AUTO_JOINT_PROBES,
+            targeted_after: TARGETED_AFTER,
         }
     }
 }
@@ -492,6 +535,10 @@ pub struct ExplicitEngine {
     picks: [Mutex<Option<Pick>>; 2],
     /// How long the explicit probe that sent `Reachability::Auto` to the joint fixpoint took.
     probe_time: Mutex<Option<Duration>>,
+    /// Per side, the targeted searches that gave up: past [`TARGETED_MAX_FAILURES`] the
+    /// engine stops trying them for that side (their invariants leave targets no plan
+    /// reaches, and each try costs its states).
+    targeted_failures: [std::sync::atomic::AtomicUsize; 2],
 }
 
 /// A state over the variables, `w`, as a state over F into `full`: the static atoms `base`
@@ -532,6 +579,16 @@ pub const AUTO_PROBE_STATES: usize = 50_000;
 /// 0.3 s, for finding out.
 pub const AUTO_JOINT_PROBES: u32 = 20;
 
+/// States a breadth-first search stores before it pauses for a targeted search: below it,
+/// every reachable state is stored and counted.
+pub const TARGETED_AFTER: usize = 20_000;
+
+/// Targeted searches of one side that may give up before the engine stops trying them.
+const TARGETED_MAX_FAILURES: usize = 2;
+
+/// The fewest states a targeted search may store before it gives up.
+const TARGETED_MIN_STATES: usize = 1_000;
+
 /// [`Engine::frontier_diagram`]'s answer.
 pub type FrontierOutcome = Result<Result<symbolic::designs::DiagramFrontier, usize>, String>;
 
@@ -558,6 +615,7 @@ impl ExplicitEngine {
             joint: Mutex::new(None),
             picks: [Mutex::new(None), Mutex::new(None)],
             probe_time: Mutex::new(None),
+            targeted_failures: Default::default(),
         }
     }
 
@@ -787,19 +845,107 @@ impl ExplicitEngine {
         } else {
             let mut keep_going = |w: &[u64]| {
                 within.is_none_or(|(other, k)| {
+                    let mut full = base.clone();
                     to_full(w, &mut full);
                     divergence::within(&full, other, k)
                 })
             };
-            let Some(r) = Reach::explore_until(&task, budget, keep_parents, &mut keep_going)
-                .map_err(interrupt)?
-            else {
-                return Ok(None);
+            // Past `targeted_after` states the breadth-first search pauses for a targeted
+            // search, and goes on if that gives up.
+            let after = self.limits.targeted_after;
+            let failures = &self.targeted_failures[side.index()];
+            let tried_enough = failures.load(Ordering::Relaxed) >= TARGETED_MAX_FAILURES;
+            let pause = if keep_parents || after >= max || tried_enough {
+                usize::MAX
+            } else {
+                after
             };
+            let mut bfs = reach::BreadthFirst::new(&task, keep_parents);
+            let mut step = bfs
+                .run(&task, budget, &mut keep_going, pause)
+                .map_err(interrupt)?;
+            if step == reach::Step::Paused {
+                match self
+                    .targeted(&task, &key.1, budget, within.is_some(), &mut keep_going)
+                    .map_err(interrupt)?
+                {
+                    targeted::Outcome::Stopped => return Ok(None),
+                    targeted::Outcome::Found(t) => {
+                        let mut w = vec![0u64; task.words];
+                        for &id in &t.goals {
+                            t.store.get_into(id, &mut w);
+                            to_full(&w, &mut full);
+                            set.push(&full);
+                        }
+                        let search = Search::Targeted(Box::new(TargetedSearch {
+                            found: t,
+                            task,
+                            max_states: max,
+                            memory: self.limits.memory,
+                            plans: Mutex::new(None),
+                        }));
+                        return Ok(Some(FinalStates { set, search }));
+                    }
+                    targeted::Outcome::GaveUp => {
+                        failures.fetch_add(1, Ordering::Relaxed);
+                        step = bfs
+                            .run(&task, budget, &mut keep_going, usize::MAX)
+                            .map_err(interrupt)?;
+                    }
+                }
+            }
+            if step == reach::Step::Stopped {
+                return Ok(None);
+            }
+            let r = bfs.finish();
             from_store(&r, &mut set);
             Search::Explicit(r, task.clone())
         };
         Ok(Some(FinalStates { set, search }))
+    }
+
+    /// The targeted search ([`targeted`]) for a task whose breadth-first search paused at
+    /// [`Limits::targeted_after`] states: where the goal pins its final states down, or where
+    /// `keep_going` may stop it at a final state (`stops`). [`targeted::Outcome::GaveUp`]
+    /// where it does not apply or passes its cap; the breadth-first search then goes on.
+    fn targeted(
+        &self,
+        task: &StateTask,
+        init: &[AtomId],
+        budget: Budget,
+        stops: bool,
+        keep_going: &mut dyn FnMut(&[u64]) -> bool,
+    ) -> Result<targeted::Outcome, Interrupt> {
+        let g = &self.pair.grounding;
+        let groups: Vec<Vec<u32>> = self
+            .groups()
+            .groups
+            .iter()
+            .filter(|grp| grp.iter().filter(|a| init.binary_search(a).is_ok()).count() <= 1)
+            .map(|grp| {
+                grp.iter()
+                    .filter_map(|&a| g.table.var_of[a as usize])
+                    .collect()
+            })
+            .collect();
+        let targets = targeted::Invariants::new(task, g.table.num_vars(), &groups)
+            .and_then(|mut inv| targeted::targets(task, &g.table, &mut inv))
+            .map(|t| t.len());
+        // Without targets the search cannot stop early unless a final state stops it.
+        if targets.is_none() && !stops {
+            return Ok(targeted::Outcome::GaveUp);
+        }
+        // A target the invariants do not rule out may still be unreachable, and then the
+        // search cannot stop early: it gets a twentieth of the states the breadth-first
+        // search paused at (h^add costs about ten breadth-first expansions), so that a
+        // failed try costs about half the pause's states.
+        let after = self.limits.targeted_after;
+        let cap = if after == 0 {
+            TARGETED_AFTER
+        } else {
+            (after / 20).max(TARGETED_MIN_STATES)
+        };
+        targeted::search(task, targets, cap, budget, keep_going)
     }
 
     /// One design's final states as a cofactor of the joint fixpoint `j`.
@@ -1036,7 +1182,12 @@ impl Engine for ExplicitEngine {
     ) -> Result<Vec<String>, EngineError> {
         let f = self.final_states(side, design)?;
         let model = self.pair.grounding.model(side);
+        let what = format!(
+            "by the search for a shortest plan in the {}'s model",
+            side.name()
+        );
         Ok(f.plan(index)
+            .map_err(|e| interrupt_error(&what, e))?
             .into_iter()
             .map(|a| model.actions[a as usize].name.clone())
             .collect())

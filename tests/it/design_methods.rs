@@ -138,7 +138,8 @@ fn all_methods_agree_with_brute_force_on_random_design_problems() {
 
 /// The search stops when its cancellation flag is set, also inside a model's search: a
 /// Logistics pair of the paper's set where no design qualifies (every subset is searched,
-/// several seconds of work) is cancelled shortly after it starts.
+/// several seconds of work when every reachable state is stored: the targeted search, which
+/// answers it in tens of milliseconds, is off) is cancelled shortly after it starts.
 #[test]
 #[ignore = "needs ../shared"]
 fn a_running_search_stops_when_cancelled() {
@@ -159,6 +160,7 @@ fn a_running_search_stops_when_cancelled() {
             Arc::new(pair.clone()),
             Limits {
                 cancel: Some(cancel.clone()),
+                targeted_after: usize::MAX,
                 ..Limits::default()
             },
         );

@@ -237,8 +237,8 @@ fn compare_symbolic(
                 panic!("{what}, design {d:?}: symbolic final state {i} not explicit's")
             });
             assert_eq!(
-                s.plan(i).len(),
-                a.plan(j).len(),
+                s.plan(i).expect("small").len(),
+                a.plan(j).expect("small").len(),
                 "{what}, design {d:?}, {side:?}: plan length to final state {i}"
             );
         }

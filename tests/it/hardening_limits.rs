@@ -53,17 +53,51 @@ fn direct_files(dir: &Path) -> Vec<String> {
 fn a_huge_state_space_stops_at_the_memory_limit() {
     let dir = tempfile::tempdir().expect("tempdir");
     // 2^28 states of one word each: about 6 GiB in the engine's store, far over 32 MiB.
+    // The goal names every switch, so the targeted search would answer at once (the next
+    // test): `--exhaustive` asks for every reachable state.
     switches(dir.path(), 28);
     gsd()
         .arg("bounds")
         .args(direct_files(dir.path()))
-        .args(["--max-memory", "32M"])
+        .args(["--max-memory", "32M", "--exhaustive"])
         .timeout(std::time::Duration::from_secs(120))
         .assert()
         .code(3)
         .stderr(predicate::str::contains("memory limit reached"))
         .stderr(predicate::str::contains("states stored"))
         .stderr(predicate::str::contains("--max-memory 32.0 MiB"));
+}
+
+/// The same 2^28 states with the targeted search: the goal (every switch on) pins one final
+/// state, which a greedy search reaches storing a few hundred states, well within 32 MiB;
+/// the witness plan switches each switch on once.
+#[test]
+fn a_pinned_goal_is_answered_within_the_memory_limit_without_storing_every_state() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    switches(dir.path(), 28);
+    let out = gsd()
+        .arg("bounds")
+        .args(direct_files(dir.path()))
+        .args(["--max-memory", "32M", "--json"])
+        .timeout(std::time::Duration::from_secs(120))
+        .output()
+        .expect("runs");
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert_eq!(v["robot_final_states"], 1);
+    assert_eq!(
+        (v["lower"].as_u64(), v["upper"].as_u64()),
+        (Some(0), Some(0))
+    );
+    let stored = v["states"]["robot"].as_u64().expect("states");
+    assert!(stored < 100_000, "{stored} states stored");
+    let plan = v["lower_witness"]["robot_plan"].as_array().expect("plan");
+    assert_eq!(plan.len(), 28, "{plan:?}");
 }
 
 #[test]

@@ -36,5 +36,6 @@ mod plan_subsets;
 mod planner;
 mod samples;
 mod states;
+mod targeted;
 #[cfg(feature = "tui")]
 mod tui;

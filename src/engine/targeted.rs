@@ -1,0 +1,674 @@
+//! Final states by a goal-directed search, for goals that pin their final states down.
+//!
+//! A breadth-first search stores every reachable state to find the few that satisfy the
+//! goal. Many goals leave only a handful of states that can satisfy them: the paper's goals
+//! name every block's place, every package's and every vehicle's location, and with the
+//! task's invariants (mutex groups, and groups of which every reachable state holds exactly
+//! one atom) one state is left. Those states are the goal's *completions*; the final states
+//! are the completions that are reachable. A greedy best-first search guided by h^add
+//! reaches them after a few hundred states where breadth-first search stores hundreds of
+//! thousands.
+//!
+//! The answer is exact, not a guess: the search stops early only once it has reached every
+//! completion, and otherwise runs until nothing is left to expand (states whose goal the
+//! delete relaxation refutes are stored but not expanded: no goal state lies beyond them).
+//! Either way the goal states it stored are every reachable goal state. A search that passes
+//! its state cap gives up, and the caller falls back to breadth-first search.
+//!
+//! Shortest plans to the final states are searched for when a plan is first asked for
+//! ([`shortest_plans`]).
+
+use super::bits;
+use super::reach::{BreadthFirst, Budget, Interrupt, StateStore, heap_growth};
+use super::task::{StateTask, covers};
+use crate::ground::FluentTable;
+use crate::plan::astar::astar;
+use crate::plan::heuristic::Heuristic;
+use crate::plan::heuristic::{INF, Relaxed};
+use std::cmp::Reverse;
+use std::collections::{BTreeSet, BinaryHeap, HashMap};
+
+/// The most completions a goal may have for the targeted search to be tried.
+pub const MAX_COMPLETIONS: usize = 64;
+
+/// States A* may store on its way to a final state before breadth-first search takes over.
+const ASTAR_MAX_STATES: usize = 20_000;
+
+/// Branches the enumeration of completions may take before it gives up.
+const MAX_BRANCHES: usize = 10_000;
+
+/// Sets of state variables of which no reachable state holds two atoms (mutex groups), or
+/// of which every reachable state holds at least one (covers), or both.
+pub struct Invariants {
+    sets: Vec<Invariant>,
+    /// Per variable, the variables no reachable state holds together with it (h^2); an
+    /// atom h^2 finds unreachable is false everywhere (`unreachable`).
+    mutex: Vec<Vec<u64>>,
+    unreachable: Vec<u64>,
+    /// The actions h^2 does not rule out.
+    live: Vec<bool>,
+    words: usize,
+    num_vars: usize,
+}
+
+struct Invariant {
+    mask: Vec<u64>,
+    at_most_one: bool,
+    at_least_one: bool,
+}
+
+/// Steps a cover may grow by while it is looked for, candidates checked per atom, and actions
+/// tested in all: bounds on the search's work.
+const MAX_COVER_STEPS: usize = 4;
+const MAX_COVER_CANDIDATES: usize = 5_000;
+const MAX_COVER_ACTION_TESTS: usize = 4_000_000;
+
+/// How many undecided atoms a goal may leave for covers to be looked for.
+const MAX_COVER_SEEDS: usize = 256;
+
+fn meets(a: &[u64], b: &[u64]) -> bool {
+    a.iter().zip(b).any(|(x, y)| x & y != 0)
+}
+
+fn held(state: &[u64], mask: &[u64]) -> u32 {
+    state
+        .iter()
+        .zip(mask)
+        .map(|(x, m)| (x & m).count_ones())
+        .sum()
+}
+
+impl Invariants {
+    /// `groups` (over the task's variables) must hold in the task's initial state (at most
+    /// one atom each) and be balanced for its actions, as [`crate::ground::mutex`]'s are. A
+    /// set is a cover when the initial state holds one of its atoms and every action that
+    /// deletes one surely adds one or requires one it keeps. Conditional effects are not
+    /// looked into: the caller leaves such tasks out.
+    pub fn new(task: &StateTask, num_vars: usize, groups: &[Vec<u32>]) -> Option<Invariants> {
+        let words = task.words;
+        let h2 = H2::new(task, num_vars)?;
+        let sets = groups
+            .iter()
+            .map(|g| {
+                let mask = bits::from_indices(words, g.iter().map(|&v| v as usize));
+                let at_least_one = is_cover(task, &h2.live, &mask);
+                Invariant {
+                    mask,
+                    at_most_one: true,
+                    at_least_one,
+                }
+            })
+            .collect();
+        Some(Invariants {
+            sets,
+            mutex: h2.mutex,
+            unreachable: h2.unreachable,
+            live: h2.live,
+            words,
+            num_vars,
+        })
+    }
+
+    /// Looks for a cover holding each atom the goal leaves undecided (after what the other
+    /// invariants imply), as Fast Downward's invariant synthesis grows a candidate: from the
+    /// atom, add what the first action that breaks the candidate adds, an atom or a family of
+    /// atoms ([`Families`]), up to [`MAX_COVER_STEPS`] times.
+    pub fn add_covers(&mut self, task: &StateTask, table: &FluentTable) {
+        let mut seeds = BTreeSet::new();
+        for (pos, neg) in &task.goal {
+            let (mut t, mut f) = (pos.clone(), neg.clone());
+            if !self.propagate(&mut t, &mut f) {
+                continue;
+            }
+            let decided: Vec<u64> = t.iter().zip(&f).map(|(x, y)| x | y).collect();
+            seeds.extend((0..self.num_vars).filter(|&v| !bits::get(&decided, v)));
+            if seeds.len() > MAX_COVER_SEEDS {
+                return;
+            }
+        }
+        if seeds.is_empty() {
+            return;
+        }
+        let families = Families::new(table, self.words);
+        let mut found: BTreeSet<Vec<u64>> = BTreeSet::new();
+        let mut tests = MAX_COVER_ACTION_TESTS;
+        let live_actions = self.live.iter().filter(|&&l| l).count().max(1);
+        for v in seeds {
+            let start = bits::from_indices(self.words, [v]);
+            // Each candidate tests at most every live action.
+            let mut work = MAX_COVER_CANDIDATES.min(tests / live_actions);
+            if work == 0 {
+                break;
+            }
+            tests -= work * live_actions;
+            let mut best = None;
+            let grow = Grow {
+                task,
+                live: &self.live,
+                families: &families,
+            };
+            grow.cover(start, MAX_COVER_STEPS, &mut work, &mut best);
+            tests += work * live_actions;
+            found.extend(best);
+        }
+        self.sets.extend(found.into_iter().map(|mask| Invariant {
+            mask,
+            at_most_one: false,
+            at_least_one: true,
+        }));
+    }
+
+    /// Every state over the variables that satisfies one of `task`'s goal disjuncts and
+    /// breaks no invariant, or `None` if there are more than `cap` (or too many to tell).
+    pub fn completions(&self, task: &StateTask, cap: usize) -> Option<Vec<Vec<u64>>> {
+        let mut found = BTreeSet::new();
+        let mut branches = 0usize;
+        for (pos, neg) in &task.goal {
+            let mut stack = vec![(pos.clone(), neg.clone())];
+            while let Some((mut t, mut f)) = stack.pop() {
+                branches += 1;
+                if branches > MAX_BRANCHES {
+                    return None;
+                }
+                if !self.propagate(&mut t, &mut f) {
+                    continue;
+                }
+                match self.branch(&t, &f) {
+                    Branch::Done => {
+                        found.insert(t);
+                        if found.len() > cap {
+                            return None;
+                        }
+                    }
+                    Branch::OneOf(vars) => {
+                        for v in vars {
+                            let mut t2 = t.clone();
+                            bits::set(&mut t2, v);
+                            stack.push((t2, f.clone()));
+                        }
+                    }
+                    Branch::Either(v) => {
+                        let mut t2 = t.clone();
+                        bits::set(&mut t2, v);
+                        stack.push((t2, f.clone()));
+                        bits::set(&mut f, v);
+                        stack.push((t, f));
+                    }
+                }
+            }
+        }
+        Some(found.into_iter().collect())
+    }
+
+    /// Draws what the invariants imply from the true atoms `t` and false atoms `f`; `false`
+    /// if they contradict each other or an invariant.
+    fn propagate(&self, t: &mut [u64], f: &mut [u64]) -> bool {
+        for (x, u) in f.iter_mut().zip(&self.unreachable) {
+            *x |= u;
+        }
+        loop {
+            let mut changed = false;
+            for v in bits::ones(t) {
+                if let Some(m) = self.mutex.get(v) {
+                    for (x, y) in f.iter_mut().zip(m) {
+                        if *y & !*x != 0 {
+                            *x |= y;
+                            changed = true;
+                        }
+                    }
+                }
+            }
+            for s in &self.sets {
+                let n = held(t, &s.mask);
+                if s.at_most_one && n > 1 {
+                    return false;
+                }
+                if s.at_most_one && n == 1 {
+                    for k in 0..self.words {
+                        let open = s.mask[k] & !t[k] & !f[k];
+                        if open != 0 {
+                            f[k] |= open;
+                            changed = true;
+                        }
+                    }
+                }
+                if s.at_least_one && n == 0 {
+                    let open: Vec<u64> = (0..self.words).map(|k| s.mask[k] & !f[k]).collect();
+                    match bits::count(&open) {
+                        0 => return false,
+                        1 => {
+                            for k in 0..self.words {
+                                t[k] |= open[k];
+                            }
+                            changed = true;
+                        }
+                        _ => {}
+                    }
+                }
+            }
+            if meets(t, f) {
+                return false;
+            }
+            if !changed {
+                return true;
+            }
+        }
+    }
+
+    /// What to decide next: a cover with no true atom yet, else an undecided variable.
+    fn branch(&self, t: &[u64], f: &[u64]) -> Branch {
+        for s in &self.sets {
+            if s.at_least_one && !meets(t, &s.mask) {
+                let open: Vec<u64> = (0..self.words).map(|k| s.mask[k] & !f[k]).collect();
+                return Branch::OneOf(bits::ones(&open).collect());
+            }
+        }
+        let decided: Vec<u64> = t.iter().zip(f).map(|(x, y)| x | y).collect();
+        match (0..self.num_vars).find(|&v| !bits::get(&decided, v)) {
+            Some(v) => Branch::Either(v),
+            None => Branch::Done,
+        }
+    }
+}
+
+/// The first action that can take every atom of `mask` away: it deletes one, adds none, and
+/// requires none that it keeps.
+fn breaker<'a>(
+    task: &'a StateTask,
+    live: &[bool],
+    mask: &[u64],
+) -> Option<&'a super::task::MaskAction> {
+    task.actions
+        .iter()
+        .zip(live)
+        .filter(|(_, l)| **l)
+        .map(|(a, _)| a)
+        .find(|a| {
+            let (mut deletes, mut adds, mut keeps) = (false, false, false);
+            for (k, m) in mask.iter().enumerate() {
+                deletes |= a.del[k] & m != 0;
+                adds |= a.add[k] & m != 0;
+                keeps |= a.pre_pos[k] & !a.del[k] & m != 0;
+            }
+            deletes && !adds && !keeps
+        })
+}
+
+/// Whether every reachable state holds an atom of `mask`: the initial state does, and no
+/// action breaks it ([`breaker`]).
+fn is_cover(task: &StateTask, live: &[bool], mask: &[u64]) -> bool {
+    held(&task.init, mask) > 0 && breaker(task, live, mask).is_none()
+}
+
+/// The search for covers.
+struct Grow<'a> {
+    task: &'a StateTask,
+    live: &'a [bool],
+    families: &'a Families,
+}
+
+impl Grow<'_> {
+    /// The smallest cover holding `mask`'s atoms that `steps` growth steps find: each step
+    /// adds, for one atom the first action that breaks the candidate adds, the atom alone or
+    /// one of its families. `work` counts the candidates checked; at 0 the search stops.
+    fn cover(&self, mask: Vec<u64>, steps: usize, work: &mut usize, best: &mut Option<Vec<u64>>) {
+        let size = bits::count(&mask);
+        if *work == 0 || best.as_ref().is_some_and(|b| bits::count(b) <= size) {
+            return;
+        }
+        *work -= 1;
+        let Some(a) = breaker(self.task, self.live, &mask) else {
+            if held(&self.task.init, &mask) > 0 {
+                *best = Some(mask);
+            }
+            return;
+        };
+        if steps == 0 {
+            return;
+        }
+        for q in bits::ones(&a.add) {
+            let alone = bits::from_indices(self.families.words, [q]);
+            for grow in std::iter::once(&alone).chain(self.families.of(q)) {
+                let bigger: Vec<u64> = mask.iter().zip(grow).map(|(m, g)| m | g).collect();
+                self.cover(bigger, steps - 1, work, best);
+            }
+        }
+    }
+}
+
+/// The pairs of atoms no reachable state holds together, by h^2 (Haslum and Geffner 2000):
+/// the fixpoint of the atoms and pairs an action can make true from reachable pairs.
+struct H2 {
+    mutex: Vec<Vec<u64>>,
+    unreachable: Vec<u64>,
+    live: Vec<bool>,
+}
+
+/// The most `variables² × actions` h^2 is computed for (a bound on its time).
+const MAX_H2_WORK: usize = 10_000_000;
+
+impl H2 {
+    fn new(task: &StateTask, num_vars: usize) -> Option<H2> {
+        let w = task.words;
+        if num_vars * num_vars / 64 * task.actions.len().max(1) > MAX_H2_WORK {
+            return None;
+        }
+        let mut single = task.init.clone();
+        // `pair[x]`: the atoms reachable together with x (x itself once x is reachable).
+        let mut pair: Vec<Vec<u64>> = (0..num_vars)
+            .map(|x| {
+                if bits::get(&task.init, x) {
+                    task.init.clone()
+                } else {
+                    vec![0; w]
+                }
+            })
+            .collect();
+        let mut live = vec![false; task.actions.len()];
+        loop {
+            let mut changed = false;
+            for (i, a) in task.actions.iter().enumerate() {
+                if !covers(&single, &a.pre_pos)
+                    || !bits::ones(&a.pre_pos).all(|p| covers(&pair[p], &a.pre_pos))
+                {
+                    continue;
+                }
+                live[i] = true;
+                let adds: Vec<usize> = bits::ones(&a.add).collect();
+                for &p in &adds {
+                    if !bits::get(&single, p) {
+                        bits::set(&mut single, p);
+                        changed = true;
+                    }
+                    for &q in &adds {
+                        if !bits::get(&pair[p], q) {
+                            bits::set(&mut pair[p], q);
+                            changed = true;
+                        }
+                    }
+                }
+                // An atom the action keeps, reachable with its whole precondition, is
+                // reachable with each atom it adds.
+                for x in 0..num_vars {
+                    if !bits::get(&single, x)
+                        || bits::get(&a.del, x)
+                        || bits::get(&a.add, x)
+                        || !covers(&pair[x], &a.pre_pos)
+                    {
+                        continue;
+                    }
+                    for &p in &adds {
+                        if !bits::get(&pair[x], p) {
+                            bits::set(&mut pair[x], p);
+                            bits::set(&mut pair[p], x);
+                            changed = true;
+                        }
+                    }
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        let vars = bits::from_indices(w, 0..num_vars);
+        let mutex = pair
+            .iter()
+            .map(|row| {
+                row.iter()
+                    .zip(&vars)
+                    .zip(&single)
+                    .map(|((r, v), s)| !r & v & s)
+                    .collect()
+            })
+            .collect();
+        let unreachable = vars.iter().zip(&single).map(|(v, s)| v & !s).collect();
+        Some(H2 {
+            mutex,
+            unreachable,
+            live,
+        })
+    }
+}
+
+/// Whether some action can lead to the full state `c` from another state: it adds nothing
+/// `c` lacks, deletes nothing `c` holds (unless it adds it back), and `c` holds what it
+/// requires and leaves alone. A completion with none, other than the initial state, is
+/// unreachable.
+fn has_predecessor(task: &StateTask, live: &[bool], c: &[u64]) -> bool {
+    task.actions.iter().zip(live).any(|(a, &l)| {
+        l && (0..c.len()).all(|k| {
+            let touched = a.add[k] | a.del[k];
+            c[k] & a.add[k] == a.add[k]
+                && c[k] & a.del[k] & !a.add[k] == 0
+                && a.pre_pos[k] & !touched & !c[k] == 0
+                && a.pre_neg[k] & !touched & c[k] == 0
+        })
+    })
+}
+
+/// Per state variable, its atom's families: for each argument, the variables whose atoms
+/// have the same predicate and the same other arguments (`(on ?x d)` for `(on a d)`).
+struct Families {
+    words: usize,
+    of_var: Vec<Vec<usize>>,
+    masks: Vec<Vec<u64>>,
+}
+
+impl Families {
+    fn new(table: &FluentTable, words: usize) -> Families {
+        let mut index: HashMap<(u32, usize, Vec<u32>), usize> = HashMap::new();
+        let mut members: Vec<Vec<usize>> = Vec::new();
+        let mut of_var = vec![Vec::new(); table.atom_of_var.len()];
+        for (v, &atom) in table.atom_of_var.iter().enumerate() {
+            let ga = &table.atoms[atom as usize];
+            for c in 0..ga.args.len() {
+                let mut rest = ga.args.clone();
+                rest.remove(c);
+                let next = members.len();
+                let id = *index.entry((ga.predicate, c, rest)).or_insert(next);
+                if id == next {
+                    members.push(Vec::new());
+                }
+                members[id].push(v);
+                of_var[v].push(id);
+            }
+        }
+        let masks = members
+            .into_iter()
+            .map(|m| bits::from_indices(words, m))
+            .collect();
+        Families {
+            words,
+            of_var,
+            masks,
+        }
+    }
+
+    fn of(&self, v: usize) -> impl Iterator<Item = &Vec<u64>> {
+        self.of_var[v].iter().map(|&i| &self.masks[i])
+    }
+}
+
+enum Branch {
+    Done,
+    OneOf(Vec<usize>),
+    Either(usize),
+}
+
+/// The goal's completions that some action can lead to: every reachable goal state is one of
+/// them. `None` for tasks with derived predicates or conditional effects (the invariants here
+/// do not look into them), or with too many completions.
+pub fn targets(
+    task: &StateTask,
+    table: &FluentTable,
+    invariants: &mut Invariants,
+) -> Option<Vec<Vec<u64>>> {
+    if !task.axioms.is_empty() || task.actions.iter().any(|a| !a.cond.is_empty()) {
+        return None;
+    }
+    invariants.add_covers(task, table);
+    let all = invariants.completions(task, MAX_COMPLETIONS)?;
+    Some(
+        all.into_iter()
+            .filter(|c| *c == task.init || has_predecessor(task, &invariants.live, c))
+            .collect(),
+    )
+}
+
+/// What a targeted search stored: the goal states among them are every reachable goal state.
+pub struct Targeted {
+    pub store: StateStore,
+    /// Ids of the goal states stored, in the order found.
+    pub goals: Vec<u32>,
+}
+
+/// How a targeted search ended.
+pub enum Outcome {
+    /// Every reachable goal state is among the states stored.
+    Found(Targeted),
+    /// `keep_going` said stop at a goal state.
+    Stopped,
+    /// Past its cap on states.
+    GaveUp,
+}
+
+/// Greedy best-first search with h^add from `task`'s initial state until it has stored
+/// `targets` goal states (every completion of the goal, [`targets`]; `None`: never) or has
+/// nothing left to expand; [`Outcome::GaveUp`] if it stores more than `max_states` states
+/// first. Each goal state is shown to `keep_going` when stored; when that returns false the
+/// search stops. Eager: a state is evaluated when first stored; ties go to the older state.
+pub fn search(
+    task: &StateTask,
+    targets: Option<usize>,
+    max_states: usize,
+    budget: Budget,
+    keep_going: &mut dyn FnMut(&[u64]) -> bool,
+) -> Result<Outcome, Interrupt> {
+    let mut store = StateStore::new(task.codec.clone());
+    store.insert(&task.init);
+    let mut goals = Vec::new();
+    if task.is_goal(&task.init) {
+        if !keep_going(&task.init) {
+            return Ok(Outcome::Stopped);
+        }
+        goals.push(0);
+    }
+    if Some(goals.len()) == targets {
+        return Ok(Outcome::Found(Targeted { store, goals }));
+    }
+    budget.reserve(Relaxed::estimate_bytes(task), 1)?;
+    let mut relaxed = Relaxed::new(task);
+    let mut open: BinaryHeap<(Reverse<u64>, Reverse<u32>)> = BinaryHeap::new();
+    let h0 = relaxed.hadd_steps(&task.init);
+    if h0 != INF {
+        open.push((Reverse(h0), Reverse(0)));
+    }
+    let (mut cur, mut next) = (vec![0u64; task.words], vec![0u64; task.words]);
+    let mut applicable = Vec::new();
+    let mut expanded = 0usize;
+    while let Some((_, Reverse(id))) = open.pop() {
+        budget.checkpoint(expanded, store.len())?;
+        expanded += 1;
+        store.get_into(id, &mut cur);
+        task.applicable_actions(&cur, &mut applicable);
+        for &ai in &applicable {
+            task.successor(&task.actions[ai as usize], &cur, &mut next);
+            let growth = store.growth_bytes() + heap_growth(&open);
+            if growth > 0 {
+                budget.reserve(growth, store.len())?;
+            }
+            let (nid, new) = store.insert(&next);
+            if !new {
+                continue;
+            }
+            if store.len() > max_states {
+                return Ok(Outcome::GaveUp);
+            }
+            if task.is_goal(&next) {
+                if !keep_going(&next) {
+                    return Ok(Outcome::Stopped);
+                }
+                goals.push(nid);
+                if Some(goals.len()) == targets {
+                    return Ok(Outcome::Found(Targeted { store, goals }));
+                }
+            }
+            let h = relaxed.hadd_steps(&next);
+            if h != INF {
+                open.push((Reverse(h), Reverse(nid)));
+            }
+        }
+    }
+    Ok(Outcome::Found(Targeted { store, goals }))
+}
+
+/// Ground action indices of a shortest plan (fewest actions) from `task`'s initial state to
+/// each of `targets` (reachable goal states over the variables). One target: A* with LM-cut
+/// on a copy of the task whose goal is the target and whose actions cost 1 each (LM-cut is
+/// admissible, so the plan is as short as breadth-first search's), up to
+/// [`ASTAR_MAX_STATES`] states. Several, or past that: one breadth-first search until it
+/// has expanded every target, whose expansions are much cheaper.
+pub fn shortest_plans(
+    task: &StateTask,
+    targets: &[Vec<u64>],
+    budget: Budget,
+) -> Result<Vec<Vec<u32>>, Interrupt> {
+    if let [target] = targets
+        && let Some(plan) = astar_plan(task, target, budget)?
+    {
+        return Ok(vec![plan]);
+    }
+    let mut left: BTreeSet<&[u64]> = targets.iter().map(Vec::as_slice).collect();
+    let mut bfs = BreadthFirst::new(task, false);
+    bfs.run(
+        task,
+        budget,
+        &mut |s| {
+            left.remove(s);
+            !left.is_empty()
+        },
+        usize::MAX,
+    )?;
+    let reach = bfs.finish();
+    Ok(targets
+        .iter()
+        .map(|t| match reach.store.find(t) {
+            Some(id) => reach.path_to(task, id),
+            // Cannot happen for a state a search from the same initial state stored.
+            None => Vec::new(),
+        })
+        .collect())
+}
+
+/// A* with LM-cut to `target` with unit costs; `None` past [`ASTAR_MAX_STATES`] states.
+fn astar_plan(
+    task: &StateTask,
+    target: &[u64],
+    budget: Budget,
+) -> Result<Option<Vec<u32>>, Interrupt> {
+    let mut to_target = task.clone();
+    for a in &mut to_target.actions {
+        a.cost = 1;
+    }
+    // Bits past the variables are 0 in every state, so "not set" holds for them.
+    to_target.goal = vec![(target.to_vec(), target.iter().map(|x| !x).collect())];
+    let capped = Budget {
+        max_states: budget.max_states.min(ASTAR_MAX_STATES),
+        ..budget
+    };
+    let found = match astar(&to_target, capped, Heuristic::Lmcut) {
+        Err(Interrupt::StateLimit(_)) => return Ok(None),
+        r => r?,
+    };
+    let Some((mut id, _)) = found.goal else {
+        return Ok(None);
+    };
+    let mut plan = Vec::new();
+    while id != 0 {
+        let (p, a) = found.parent[id as usize];
+        plan.push(a);
+        id = p;
+    }
+    plan.reverse();
+    Ok(Some(plan))
+}
