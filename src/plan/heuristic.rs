@@ -76,9 +76,14 @@ pub struct Relaxed {
     slot_in_cut: Vec<bool>,
     /// Per operator, the summed cost of its preconditions reached so far (h^add).
     op_sum: Vec<u64>,
-    /// h^add's queue: the facts reached at each cost.
+    /// h^add's queue, and h^max's where costs are small: the facts reached at each cost.
     buckets: Vec<Vec<u32>>,
+    /// Every action costs at most [`MAX_BUCKET_COST`].
+    small_costs: bool,
 }
+
+/// The largest action cost for which h^max keeps its queue in buckets.
+const MAX_BUCKET_COST: u64 = 64;
 
 fn bits_of(mask: &[u64]) -> impl Iterator<Item = u32> + '_ {
     mask.iter().enumerate().flat_map(|(w, &word)| {
@@ -167,6 +172,7 @@ impl Relaxed {
             }
         }
         let n_ops = ops.len();
+        let small_costs = base_cost.iter().all(|&c| c <= MAX_BUCKET_COST);
         Relaxed {
             vars,
             base_cost,
@@ -185,6 +191,7 @@ impl Relaxed {
             slot_in_cut: vec![false; n_actions + 1],
             op_sum: vec![0; n_ops],
             buckets: Vec::new(),
+            small_costs,
             ops,
         }
     }
@@ -202,16 +209,45 @@ impl Relaxed {
         for (u, op) in self.unsat.iter_mut().zip(&self.ops) {
             *u = op.pre.len() as u32;
         }
-        self.heap.clear();
         let truth = self.vars as u32;
+        let goal = self.goal();
+        let small = self.small_costs;
+        self.heap.clear();
+        for b in &mut self.buckets {
+            b.clear();
+        }
+        if self.buckets.is_empty() {
+            self.buckets.push(Vec::new());
+        }
         for f in bits_of(state).chain(std::iter::once(truth)) {
             self.fact_cost[f as usize] = 0;
-            self.heap.push(Reverse((0, f)));
+            if small {
+                self.buckets[0].push(f);
+            } else {
+                self.heap.push(Reverse((0, f)));
+            }
         }
-        let goal = self.goal();
-        while let Some(Reverse((c, f))) = self.heap.pop() {
+        // Small integer costs (every action's at most MAX_BUCKET_COST, as in the compiled
+        // tasks, whose actions cost 0 or 1): a bucket per cost instead of a heap.
+        let mut bucket = 0usize;
+        loop {
+            let (c, f) = if small {
+                match self.buckets[bucket].pop() {
+                    Some(f) => (bucket as u64, f),
+                    None if bucket + 1 < self.buckets.len() => {
+                        bucket += 1;
+                        continue;
+                    }
+                    None => break,
+                }
+            } else {
+                match self.heap.pop() {
+                    Some(Reverse(e)) => e,
+                    None => break,
+                }
+            };
             let fi = f as usize;
-            if self.done[fi] {
+            if self.done[fi] || self.fact_cost[fi] != c {
                 continue;
             }
             self.done[fi] = true;
@@ -224,7 +260,7 @@ impl Relaxed {
                 if self.unsat[oi] != 0 {
                     continue;
                 }
-                // Facts leave the heap in order of cost: `f` is a costliest precondition.
+                // Facts leave the queue in order of cost: `f` is a costliest precondition.
                 self.pcf[oi] = f;
                 let op = &self.ops[oi];
                 let nc = c.saturating_add(self.cost[op.slot as usize]);
@@ -232,7 +268,15 @@ impl Relaxed {
                     let ei = e as usize;
                     if nc < self.fact_cost[ei] {
                         self.fact_cost[ei] = nc;
-                        self.heap.push(Reverse((nc, e)));
+                        if small {
+                            let b = nc as usize;
+                            if b >= self.buckets.len() {
+                                self.buckets.resize_with(b + 1, Vec::new);
+                            }
+                            self.buckets[b].push(e);
+                        } else {
+                            self.heap.push(Reverse((nc, e)));
+                        }
                     }
                 }
             }
