@@ -672,3 +672,67 @@ fn astar_plan(
     plan.reverse();
     Ok(Some(plan))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::diag::Source;
+    use std::path::Path;
+
+    fn task(domain: &str, problem: &str) -> (crate::ground::Grounding, StateTask) {
+        let d = crate::pddl::parse_domain(&Source::new(Path::new("d.pddl"), domain));
+        let p = crate::pddl::parse_problem(&Source::new(Path::new("p.pddl"), problem));
+        let g =
+            crate::plan::ground_task(&d.expect("domain"), &p.expect("problem")).expect("grounds");
+        let model = g.model(crate::ground::Side::Robot);
+        let t = StateTask::new(&g.table, model, &model.init);
+        (g, t)
+    }
+
+    fn targets_of(domain: &str, problem: &str) -> Vec<Vec<u64>> {
+        let (g, t) = task(domain, problem);
+        let groups = crate::ground::mutex::MutexGroups::find(&g.table, &g.models);
+        let vars: Vec<Vec<u32>> = groups
+            .groups
+            .iter()
+            .map(|grp| {
+                grp.iter()
+                    .filter_map(|&a| g.table.var_of[a as usize])
+                    .collect()
+            })
+            .collect();
+        let mut inv = Invariants::new(&t, g.table.num_vars(), &vars).expect("small");
+        targets(&t, &g.table, &mut inv).expect("few completions")
+    }
+
+    /// A set no action empties is no cover unless the initial state holds one of its atoms:
+    /// `(lit)` is never deleted but starts false, so both `(done)` states stay targets.
+    #[test]
+    fn a_set_the_initial_state_does_not_hold_is_no_cover() {
+        let domain = "(define (domain lamp) (:predicates (lit) (done) (ready))
+            (:action light :precondition (ready) :effect (lit))
+            (:action finish :precondition (ready) :effect (done)))";
+        let problem = "(define (problem p) (:domain lamp) (:init (ready)) (:goal (done)))";
+        assert_eq!(targets_of(domain, problem).len(), 2);
+    }
+
+    /// A Blocksworld goal that names every block's place leaves one target: covers put
+    /// something on or above each block, h² keeps `(clear b)` from `(on a b)`, and the state
+    /// where the blocks form a cycle has no predecessor.
+    #[test]
+    fn a_tower_goal_leaves_one_target() {
+        let domain = "(define (domain bw) (:predicates (on ?x ?y) (ontable ?x) (clear ?x) (handempty) (holding ?x))
+            (:action pick-up :parameters (?x) :precondition (and (clear ?x) (ontable ?x) (handempty))
+             :effect (and (not (ontable ?x)) (not (clear ?x)) (not (handempty)) (holding ?x)))
+            (:action put-down :parameters (?x) :precondition (holding ?x)
+             :effect (and (not (holding ?x)) (clear ?x) (handempty) (ontable ?x)))
+            (:action stack :parameters (?x ?y) :precondition (and (holding ?x) (clear ?y))
+             :effect (and (not (holding ?x)) (not (clear ?y)) (clear ?x) (handempty) (on ?x ?y)))
+            (:action unstack :parameters (?x ?y) :precondition (and (on ?x ?y) (clear ?x) (handempty))
+             :effect (and (holding ?x) (clear ?y) (not (clear ?x)) (not (handempty)) (not (on ?x ?y)))))";
+        let problem = "(define (problem p) (:domain bw) (:objects a b c)
+            (:init (ontable a) (ontable b) (ontable c) (clear a) (clear b) (clear c) (handempty))
+            (:goal (and (on a b) (on b c))))";
+        assert_eq!(targets_of(domain, problem).len(), 1);
+    }
+}
