@@ -721,15 +721,7 @@ mod tests {
     /// where the blocks form a cycle has no predecessor.
     #[test]
     fn a_tower_goal_leaves_one_target() {
-        let domain = "(define (domain bw) (:predicates (on ?x ?y) (ontable ?x) (clear ?x) (handempty) (holding ?x))
-            (:action pick-up :parameters (?x) :precondition (and (clear ?x) (ontable ?x) (handempty))
-             :effect (and (not (ontable ?x)) (not (clear ?x)) (not (handempty)) (holding ?x)))
-            (:action put-down :parameters (?x) :precondition (holding ?x)
-             :effect (and (not (holding ?x)) (clear ?x) (handempty) (ontable ?x)))
-            (:action stack :parameters (?x ?y) :precondition (and (holding ?x) (clear ?y))
-             :effect (and (not (holding ?x)) (not (clear ?y)) (clear ?x) (handempty) (on ?x ?y)))
-            (:action unstack :parameters (?x ?y) :precondition (and (on ?x ?y) (clear ?x) (handempty))
-             :effect (and (holding ?x) (clear ?y) (not (clear ?x)) (not (handempty)) (not (on ?x ?y)))))";
+        let domain = include_str!("../../tests/data/blocksworld.pddl");
         let problem = "(define (problem p) (:domain bw) (:objects a b c)
             (:init (ontable a) (ontable b) (ontable c) (clear a) (clear b) (clear c) (handempty))
             (:goal (and (on a b) (on b c))))";

@@ -239,15 +239,33 @@ pub fn random_pair(rng: &mut Rng, goal: Option<&str>) -> Mem {
             ));
         }
     }
+    mem_pair(
+        manifest,
+        shape.domain(&robot, false),
+        human_domain,
+        problem(&r_init, &goal),
+        problem(&h_init, &goal),
+    )
+}
+
+/// A random pair's files under `/mem/random`: `pair.toml`, the robot's domain `d.pddl` (and
+/// the human's `hd.pddl` when it has its own; the manifest names it), and the two problems.
+pub fn mem_pair(
+    manifest: String,
+    domain: String,
+    human_domain: Option<String>,
+    robot_problem: String,
+    human_problem: String,
+) -> Mem {
     let dir = PathBuf::from("/mem/random");
     let mut files = HashMap::new();
     files.insert(dir.join("pair.toml"), manifest);
-    files.insert(dir.join("d.pddl"), shape.domain(&robot, false));
+    files.insert(dir.join("d.pddl"), domain);
     if let Some(hd) = human_domain {
         files.insert(dir.join("hd.pddl"), hd);
     }
-    files.insert(dir.join("r.pddl"), problem(&r_init, &goal));
-    files.insert(dir.join("h.pddl"), problem(&h_init, &goal));
+    files.insert(dir.join("r.pddl"), robot_problem);
+    files.insert(dir.join("h.pddl"), human_problem);
     Mem(files)
 }
 
@@ -384,4 +402,21 @@ pub fn outcome_set(
         }
         gsd::design::Outcome::None(r) => Err(*r),
     }
+}
+
+/// Every sample of `samples/` (a folder with a `pair.toml`), loaded, with its folder; at
+/// least five, so that a lost folder fails the tests that walk them.
+pub fn samples() -> Vec<(PathBuf, Pair)> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("samples");
+    let mut out = Vec::new();
+    for entry in std::fs::read_dir(&dir).expect("samples") {
+        let path = entry.expect("entry").path();
+        if !path.join("pair.toml").is_file() {
+            continue;
+        }
+        let pair = pair::load_manifest(&path.join("pair.toml"), &pair::Disk).expect("sample loads");
+        out.push((path, pair));
+    }
+    assert!(out.len() >= 5, "{} samples", out.len());
+    out
 }

@@ -9,7 +9,6 @@ use gsd::ground::Side;
 use gsd::ground::mutex::MutexGroups;
 use gsd::pair::{Design, Pair};
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 /// A robot that walks between locations, picks up and drops objects (one at a time), and may
@@ -153,16 +152,13 @@ fn mover_pair_with(
             init.join(" ")
         )
     };
-    let dir = PathBuf::from("/mem/random");
-    let mut files = HashMap::new();
-    files.insert(dir.join("pair.toml"), manifest);
-    files.insert(dir.join("d.pddl"), domain(&robot));
-    if let Some(h) = &human {
-        files.insert(dir.join("hd.pddl"), domain(h));
-    }
-    files.insert(dir.join("r.pddl"), problem(&r_init));
-    files.insert(dir.join("h.pddl"), problem(&h_init));
-    Mem(files)
+    common::mem_pair(
+        manifest,
+        domain(&robot),
+        human.as_deref().map(&domain),
+        problem(&r_init),
+        problem(&h_init),
+    )
 }
 
 fn engine(pair: &Arc<Pair>, encoding: Encoding) -> ExplicitEngine {
@@ -405,19 +401,9 @@ fn finite_domain_states_give_the_per_atom_answers_on_random_pairs_that_break_gro
 
 #[test]
 fn finite_domain_states_give_the_per_atom_answers_on_every_sample() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("samples");
-    let mut n = 0;
-    for entry in std::fs::read_dir(&dir).expect("samples") {
-        let path = entry.expect("entry").path();
-        if !path.join("pair.toml").is_file() {
-            continue;
-        }
-        let pair = gsd::pair::load_manifest(&path.join("pair.toml"), &gsd::pair::Disk)
-            .expect("sample loads");
+    for (path, pair) in common::samples() {
         compare(pair, &path.display().to_string());
-        n += 1;
     }
-    assert!(n >= 5, "{n} samples");
 }
 
 /// More candidates (5–8, so 32–256 designs, several touching the robot), STRIPS only: the

@@ -10,27 +10,15 @@ use gsd::engine::{Engine, ExplicitEngine, Limits};
 use gsd::ground::Side;
 use gsd::pair::{Design, Pair};
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-/// Four-operator Blocksworld over 3–5 blocks (`stack ?x ?x` is not excluded, as in the
-/// paper's domain). The goal names every block's place, as the paper's do, or leaves one
+/// Blocksworld (`tests/data/blocksworld.pddl`) over 3–5 blocks. The goal names every block's place, as the paper's do, or leaves one
 /// block free; the human's initial state lacks an atom or two of the robot's, and the
 /// candidates restore them or move a block.
 fn blocks_pair(rng: &mut Rng) -> Mem {
     let n = 3 + rng.below(3);
     let blocks: Vec<String> = (0..n).map(|i| format!("b{i}")).collect();
-    let domain = "(define (domain bw) (:requirements :strips)
-(:predicates (on ?x ?y) (ontable ?x) (clear ?x) (handempty) (holding ?x))
-(:action pick-up :parameters (?x) :precondition (and (clear ?x) (ontable ?x) (handempty))
- :effect (and (not (ontable ?x)) (not (clear ?x)) (not (handempty)) (holding ?x)))
-(:action put-down :parameters (?x) :precondition (holding ?x)
- :effect (and (not (holding ?x)) (clear ?x) (handempty) (ontable ?x)))
-(:action stack :parameters (?x ?y) :precondition (and (holding ?x) (clear ?y))
- :effect (and (not (holding ?x)) (not (clear ?y)) (clear ?x) (handempty) (on ?x ?y)))
-(:action unstack :parameters (?x ?y) :precondition (and (on ?x ?y) (clear ?x) (handempty))
- :effect (and (holding ?x) (clear ?y) (not (clear ?x)) (not (handempty)) (not (on ?x ?y)))))
-";
+    let domain = include_str!("../data/blocksworld.pddl");
     // A random arrangement as towers: each block on the table or on an earlier block that
     // is still clear.
     let towers = |rng: &mut Rng| -> Vec<(String, Option<String>)> {
@@ -116,13 +104,13 @@ fn blocks_pair(rng: &mut Rng) -> Mem {
             goal.join(" ")
         )
     };
-    let dir = PathBuf::from("/mem/random");
-    let mut files = HashMap::new();
-    files.insert(dir.join("pair.toml"), manifest);
-    files.insert(dir.join("d.pddl"), domain.to_string());
-    files.insert(dir.join("r.pddl"), problem(&r_init));
-    files.insert(dir.join("h.pddl"), problem(&h_init));
-    Mem(files)
+    common::mem_pair(
+        manifest,
+        domain.to_string(),
+        None,
+        problem(&r_init),
+        problem(&h_init),
+    )
 }
 
 /// A robot that moves objects between 2–3 places, one at a time; the human's domain may lack
@@ -203,16 +191,13 @@ fn mover_pair(rng: &mut Rng) -> Mem {
             goal.join(" ")
         )
     };
-    let dir = PathBuf::from("/mem/random");
-    let mut files = HashMap::new();
-    files.insert(dir.join("pair.toml"), manifest);
-    files.insert(dir.join("d.pddl"), domain(&robot));
-    if let Some(h) = &human {
-        files.insert(dir.join("hd.pddl"), domain(h));
-    }
-    files.insert(dir.join("r.pddl"), problem(&r_init));
-    files.insert(dir.join("h.pddl"), problem(&h_init));
-    Mem(files)
+    common::mem_pair(
+        manifest,
+        domain(&robot),
+        human.as_deref().map(&domain),
+        problem(&r_init),
+        problem(&h_init),
+    )
 }
 
 fn engine(pair: &Arc<Pair>, targeted_after: usize) -> ExplicitEngine {
@@ -339,17 +324,7 @@ fn targeted_search_gives_breadth_first_answers_on_random_pinned_goals() {
 
 #[test]
 fn targeted_search_gives_breadth_first_answers_on_every_sample() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("samples");
-    let mut n = 0;
-    for entry in std::fs::read_dir(&dir).expect("samples") {
-        let path = entry.expect("entry").path();
-        if !path.join("pair.toml").is_file() {
-            continue;
-        }
-        let pair = gsd::pair::load_manifest(&path.join("pair.toml"), &gsd::pair::Disk)
-            .expect("sample loads");
+    for (path, pair) in common::samples() {
         compare(pair, &path.display().to_string());
-        n += 1;
     }
-    assert!(n >= 5, "{n} samples");
 }
