@@ -880,7 +880,9 @@ impl ExplicitEngine {
                         let search = Search::Targeted(Box::new(TargetedSearch {
                             found: t,
                             task,
-                            max_states: max,
+                            // The engine's cap, not `max`: `auto`'s probe passes a lower one,
+                            // which the plans' search must not inherit.
+                            max_states: self.limits.max_states,
                             memory: self.limits.memory,
                             plans: Mutex::new(None),
                         }));

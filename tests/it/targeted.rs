@@ -225,6 +225,18 @@ fn compare(pair: Pair, what: &str) -> Seen {
     let pair = Arc::new(pair);
     let full = engine(&pair, usize::MAX);
     let targeted = engine(&pair, 0);
+    // `auto` whose explicit probe (50 states) answers with the targeted search: the plans'
+    // searches that follow must get the engine's cap, not the probe's.
+    let auto = ExplicitEngine::new(
+        pair.clone(),
+        Limits {
+            reachability: gsd::engine::Reachability::Auto,
+            auto_probe_states: 50,
+            auto_joint_probes: 0,
+            targeted_after: 0,
+            ..Limits::default()
+        },
+    );
     let n = pair.modifications.len() as u32;
     let mut seen = Seen::default();
     for m in 0..1u32 << n {
@@ -243,6 +255,10 @@ fn compare(pair: Pair, what: &str) -> Seen {
             )
         };
         assert_eq!(key(&got), key(&want), "{what}, design {d:?}");
+        let by_auto = auto
+            .bounds(&d)
+            .unwrap_or_else(|e| panic!("{what}, auto: {e}"));
+        assert_eq!(key(&by_auto), key(&want), "{what}, design {d:?}: auto");
         for side in Side::BOTH {
             let (a, t) = (
                 full.final_states(side, &d).expect("small"),
