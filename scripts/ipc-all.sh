@@ -1,20 +1,33 @@
 #!/usr/bin/env bash
 # The IPC collection table of docs/benchmarks.md: for every folder of ../shared/ipc-all, the
 # same problem on both sides, under default limits and a wall-clock limit per command:
-#   scripts/ipc-all.sh [--timeout SECONDS] [BINARY]
+#   scripts/ipc-all.sh [--timeout SECONDS] [--engine ENGINE] [--folders FILE] [BINARY]
+# `--engine` is passed to `gsd bounds`; `--folders` names the folders to run, one per line
+# (default: every folder).
 # `read`: `gsd check` exit code (0 read, 2 refused with the reason's first line, 124 timeout)
 # and its seconds (parsing and grounding both models).
 # `bounds`: `gsd bounds --json` outcome (answered, limit: which, timeout), states per model
 # (stored, or reached when a limit stopped it), seconds and peak resident MB (GNU time).
 set -euo pipefail
 limit=20
-if [[ ${1:-} == --timeout ]]; then limit=$2; shift 2; fi
+engine=()
+folders=
+while [[ ${1:-} == --* ]]; do
+  case $1 in
+    --timeout) limit=$2 ;;
+    --engine) engine=(--engine "$2") ;;
+    --folders) folders=$2 ;;
+    *) echo "unknown flag $1" >&2; exit 2 ;;
+  esac
+  shift 2
+done
 bin=${1:-target/release/gsd}
 all=$(cd "$(dirname "$0")/../../shared/ipc-all" 2>/dev/null && pwd) || { echo "../shared/ipc-all not found" >&2; exit 2; }
 echo "| folder | read | check s | bounds | states | s | peak MB |"
 echo "|---|---|---:|---|---:|---:|---:|"
 for dir in "$all"/*/; do
   name=$(basename "$dir")
+  if [[ -n $folders ]] && ! grep -qx "$name" "$folders"; then continue; fi
   prob=$(ls "$dir" | grep -v -e '^domain.pddl$' -e README | head -1)
   args=(--robot-domain "$dir/domain.pddl" --robot-problem "$dir/$prob" --human-problem "$dir/$prob")
   err=$(mktemp); out=$(mktemp); tm=$(mktemp)
@@ -31,7 +44,7 @@ for dir in "$all"/*/; do
   bounds="–"; states="–"; secs="–"; mb="–"
   if [[ $code == 0 ]]; then
     set +e
-    /usr/bin/time -f "%e %M" -o "$tm" timeout "$limit" "$bin" bounds --json "${args[@]}" >"$out" 2>"$err"
+    /usr/bin/time -f "%e %M" -o "$tm" timeout "$limit" "$bin" bounds --json "${engine[@]}" "${args[@]}" >"$out" 2>"$err"
     code=$?
     set -e
     read -r secs kb < <(tail -1 "$tm")
