@@ -67,7 +67,7 @@ pub struct Relaxed {
     unsat: Vec<u32>,
     /// The precondition choice function: the precondition reached last (an argmax of h^max).
     pcf: Vec<u32>,
-    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    queue: FactQueue,
     cost: Vec<u64>,
     goal_zone: Vec<bool>,
     before_goal: Vec<bool>,
@@ -76,10 +76,57 @@ pub struct Relaxed {
     slot_in_cut: Vec<bool>,
     /// Per operator, the summed cost of its preconditions reached so far (h^add).
     op_sum: Vec<u64>,
-    /// h^add's queue, and h^max's where costs are small: the facts reached at each cost.
-    buckets: Vec<Vec<u32>>,
     /// Every action costs at most [`MAX_BUCKET_COST`].
     small_costs: bool,
+}
+
+/// The facts reached, cheapest first: a bucket per cost where costs are small integers (the
+/// compiled tasks' actions cost 0 or 1; h^add counts steps), else a binary heap. Within one
+/// cost, the bucket gives the newest fact first, the heap the smallest.
+#[derive(Default)]
+struct FactQueue {
+    small: bool,
+    buckets: Vec<Vec<u32>>,
+    /// The bucket popped from: no cheaper bucket holds a fact.
+    at: usize,
+    heap: BinaryHeap<Reverse<(u64, u32)>>,
+}
+
+impl FactQueue {
+    fn reset(&mut self, small: bool) {
+        self.small = small;
+        for b in &mut self.buckets {
+            b.clear();
+        }
+        self.at = 0;
+        self.heap.clear();
+    }
+
+    /// `cost` is never below the cost last popped.
+    fn push(&mut self, cost: u64, fact: u32) {
+        if self.small {
+            let b = cost as usize;
+            if b >= self.buckets.len() {
+                self.buckets.resize_with(b + 1, Vec::new);
+            }
+            self.buckets[b].push(fact);
+        } else {
+            self.heap.push(Reverse((cost, fact)));
+        }
+    }
+
+    fn pop(&mut self) -> Option<(u64, u32)> {
+        if !self.small {
+            return self.heap.pop().map(|Reverse(e)| e);
+        }
+        while self.at < self.buckets.len() {
+            if let Some(f) = self.buckets[self.at].pop() {
+                return Some((self.at as u64, f));
+            }
+            self.at += 1;
+        }
+        None
+    }
 }
 
 /// The largest action cost for which h^max keeps its queue in buckets.
@@ -182,7 +229,7 @@ impl Relaxed {
             done: vec![false; facts],
             unsat: vec![0; n_ops],
             pcf: vec![u32::MAX; n_ops],
-            heap: BinaryHeap::new(),
+            queue: FactQueue::default(),
             cost: Vec::new(),
             goal_zone: vec![false; facts],
             before_goal: vec![false; facts],
@@ -190,7 +237,6 @@ impl Relaxed {
             cut_slots: Vec::new(),
             slot_in_cut: vec![false; n_actions + 1],
             op_sum: vec![0; n_ops],
-            buckets: Vec::new(),
             small_costs,
             ops,
         }
@@ -211,41 +257,12 @@ impl Relaxed {
         }
         let truth = self.vars as u32;
         let goal = self.goal();
-        let small = self.small_costs;
-        self.heap.clear();
-        for b in &mut self.buckets {
-            b.clear();
-        }
-        if self.buckets.is_empty() {
-            self.buckets.push(Vec::new());
-        }
+        self.queue.reset(self.small_costs);
         for f in bits_of(state).chain(std::iter::once(truth)) {
             self.fact_cost[f as usize] = 0;
-            if small {
-                self.buckets[0].push(f);
-            } else {
-                self.heap.push(Reverse((0, f)));
-            }
+            self.queue.push(0, f);
         }
-        // Small integer costs (every action's at most MAX_BUCKET_COST, as in the compiled
-        // tasks, whose actions cost 0 or 1): a bucket per cost instead of a heap.
-        let mut bucket = 0usize;
-        loop {
-            let (c, f) = if small {
-                match self.buckets[bucket].pop() {
-                    Some(f) => (bucket as u64, f),
-                    None if bucket + 1 < self.buckets.len() => {
-                        bucket += 1;
-                        continue;
-                    }
-                    None => break,
-                }
-            } else {
-                match self.heap.pop() {
-                    Some(Reverse(e)) => e,
-                    None => break,
-                }
-            };
+        while let Some((c, f)) = self.queue.pop() {
             let fi = f as usize;
             if self.done[fi] || self.fact_cost[fi] != c {
                 continue;
@@ -268,15 +285,7 @@ impl Relaxed {
                     let ei = e as usize;
                     if nc < self.fact_cost[ei] {
                         self.fact_cost[ei] = nc;
-                        if small {
-                            let b = nc as usize;
-                            if b >= self.buckets.len() {
-                                self.buckets.resize_with(b + 1, Vec::new);
-                            }
-                            self.buckets[b].push(e);
-                        } else {
-                            self.heap.push(Reverse((nc, e)));
-                        }
+                        self.queue.push(nc, e);
                     }
                 }
             }
@@ -294,28 +303,18 @@ impl Relaxed {
         for (u, op) in self.unsat.iter_mut().zip(&self.ops) {
             *u = op.pre.len() as u32;
         }
-        // Costs are small integers: a bucket per cost instead of a heap.
-        for b in &mut self.buckets {
-            b.clear();
-        }
         let truth = self.vars as u32;
-        if self.buckets.is_empty() {
-            self.buckets.push(Vec::new());
-        }
+        // Steps are small integers: buckets.
+        self.queue.reset(true);
         for f in bits_of(state).chain(std::iter::once(truth)) {
             self.fact_cost[f as usize] = 0;
-            self.buckets[0].push(f);
+            self.queue.push(0, f);
         }
         let goal = self.goal();
         let goal_slot = self.base_cost.len() as u32 - 1;
-        let mut c = 0usize;
-        while c < self.buckets.len() {
-            let Some(f) = self.buckets[c].pop() else {
-                c += 1;
-                continue;
-            };
+        while let Some((c, f)) = self.queue.pop() {
             let fi = f as usize;
-            if self.done[fi] || self.fact_cost[fi] != c as u64 {
+            if self.done[fi] || self.fact_cost[fi] != c {
                 continue;
             }
             self.done[fi] = true;
@@ -324,7 +323,7 @@ impl Relaxed {
             }
             for &o in &self.pre_of[fi] {
                 let oi = o as usize;
-                self.op_sum[oi] = self.op_sum[oi].saturating_add(c as u64);
+                self.op_sum[oi] = self.op_sum[oi].saturating_add(c);
                 self.unsat[oi] -= 1;
                 if self.unsat[oi] != 0 {
                     continue;
@@ -335,11 +334,7 @@ impl Relaxed {
                     let ei = e as usize;
                     if nc < self.fact_cost[ei] {
                         self.fact_cost[ei] = nc;
-                        let b = nc as usize;
-                        if b >= self.buckets.len() {
-                            self.buckets.resize_with(b + 1, Vec::new);
-                        }
-                        self.buckets[b].push(e);
+                        self.queue.push(nc, e);
                     }
                 }
             }
