@@ -843,11 +843,12 @@ impl ExplicitEngine {
             }
             Search::Symbolic(s, goals)
         } else {
+            // Its own buffer: `full` is still needed below while this closure lives.
+            let mut goal_full = base.clone();
             let mut keep_going = |w: &[u64]| {
                 within.is_none_or(|(other, k)| {
-                    let mut full = base.clone();
-                    to_full(w, &mut full);
-                    divergence::within(&full, other, k)
+                    to_full(w, &mut goal_full);
+                    divergence::within(&goal_full, other, k)
                 })
             };
             // Past `targeted_after` states the breadth-first search pauses for a targeted
@@ -919,17 +920,7 @@ impl ExplicitEngine {
         keep_going: &mut dyn FnMut(&[u64]) -> bool,
     ) -> Result<targeted::Outcome, Interrupt> {
         let g = &self.pair.grounding;
-        let groups: Vec<Vec<u32>> = self
-            .groups()
-            .groups
-            .iter()
-            .filter(|grp| grp.iter().filter(|a| init.binary_search(a).is_ok()).count() <= 1)
-            .map(|grp| {
-                grp.iter()
-                    .filter_map(|&a| g.table.var_of[a as usize])
-                    .collect()
-            })
-            .collect();
+        let groups = self.groups().vars_holding_in(&g.table, init);
         let targets = targeted::Invariants::new(task, g.table.num_vars(), &groups)
             .and_then(|mut inv| targeted::targets(task, &g.table, &mut inv))
             .map(|t| t.len());

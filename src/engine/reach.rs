@@ -138,23 +138,6 @@ impl Reach {
         })
     }
 
-    /// A breadth-first search until it expands `target` (a goal state), and `target`'s id;
-    /// `None` if it is not reachable. Enough for a shortest plan to it ([`Reach::path_to`]):
-    /// every layer above the target's is complete.
-    pub fn explore_to(
-        task: &StateTask,
-        budget: Budget,
-        target: &[u64],
-    ) -> Result<Option<(Reach, u32)>, Interrupt> {
-        let mut bfs = BreadthFirst::new(task, false);
-        let step = bfs.run(task, budget, &mut |s| s != target, usize::MAX)?;
-        let reach = bfs.finish();
-        Ok(match reach.goals.last() {
-            Some(&id) if step == Step::Stopped => Some((reach, id)),
-            _ => None,
-        })
-    }
-
     /// The goal states that `plans` keeps, by the cost of their cheapest plan, cheapest
     /// first; parent links give cheapest plans. The cost bound prunes the search: nothing
     /// costing more is expanded. `PlanSet::All` is no cost bound: use [`Reach::explore`].
@@ -271,16 +254,7 @@ impl Reach {
         let mut free: Vec<(usize, u32)> = Vec::new();
         for a in &task.actions {
             let w = target.len();
-            // The target must hold the adds and lack the deletes not re-added; the atoms the
-            // action leaves alone must already satisfy its precondition.
-            let fits = (0..w).all(|k| {
-                let touched = a.add[k] | a.del[k];
-                target[k] & a.add[k] == a.add[k]
-                    && target[k] & a.del[k] & !a.add[k] == 0
-                    && a.pre_pos[k] & !touched & !target[k] == 0
-                    && a.pre_neg[k] & !touched & target[k] == 0
-            });
-            if !fits {
+            if !a.may_lead_to(target) {
                 continue;
             }
             free.clear();

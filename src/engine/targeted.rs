@@ -3,8 +3,8 @@
 //! A breadth-first search stores every reachable state to find the few that satisfy the
 //! goal. Many goals leave only a handful of states that can satisfy them: the paper's goals
 //! name every block's place, every package's and every vehicle's location, and with the
-//! task's invariants (mutex groups, and groups of which every reachable state holds exactly
-//! one atom) one state is left. Those states are the goal's *completions*; the final states
+//! task's invariants (mutex groups, h² mutexes, and covers: sets of which every reachable
+//! state holds at least one atom) one state is left. Those states are the goal's *completions*; the final states
 //! are the completions that are reachable. A greedy best-first search guided by h^add
 //! reaches them after a few hundred states where breadth-first search stores hundreds of
 //! thousands.
@@ -430,20 +430,14 @@ impl H2 {
     }
 }
 
-/// Whether some action can lead to the full state `c` from another state: it adds nothing
-/// `c` lacks, deletes nothing `c` holds (unless it adds it back), and `c` holds what it
-/// requires and leaves alone. A completion with none, other than the initial state, is
-/// unreachable.
+/// Whether some action h² does not rule out can lead to the full state `c` from another
+/// state ([`super::task::MaskAction::may_lead_to`]). A completion with none, other than the
+/// initial state, is unreachable.
 fn has_predecessor(task: &StateTask, live: &[bool], c: &[u64]) -> bool {
-    task.actions.iter().zip(live).any(|(a, &l)| {
-        l && (0..c.len()).all(|k| {
-            let touched = a.add[k] | a.del[k];
-            c[k] & a.add[k] == a.add[k]
-                && c[k] & a.del[k] & !a.add[k] == 0
-                && a.pre_pos[k] & !touched & !c[k] == 0
-                && a.pre_neg[k] & !touched & c[k] == 0
-        })
-    })
+    task.actions
+        .iter()
+        .zip(live)
+        .any(|(a, &l)| l && a.may_lead_to(c))
 }
 
 /// Per state variable, its atom's families: for each argument, the variables whose atoms
@@ -692,15 +686,8 @@ mod tests {
     fn targets_of(domain: &str, problem: &str) -> Vec<Vec<u64>> {
         let (g, t) = task(domain, problem);
         let groups = crate::ground::mutex::MutexGroups::find(&g.table, &g.models);
-        let vars: Vec<Vec<u32>> = groups
-            .groups
-            .iter()
-            .map(|grp| {
-                grp.iter()
-                    .filter_map(|&a| g.table.var_of[a as usize])
-                    .collect()
-            })
-            .collect();
+        let init = &g.model(crate::ground::Side::Robot).init;
+        let vars = groups.vars_holding_in(&g.table, init);
         let mut inv = Invariants::new(&t, g.table.num_vars(), &vars).expect("small");
         targets(&t, &g.table, &mut inv).expect("few completions")
     }

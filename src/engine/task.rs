@@ -37,6 +37,21 @@ pub struct MaskAction {
     pub cond: Vec<MaskEffect>,
 }
 
+impl MaskAction {
+    /// Whether some state leads to `target` by this action's unconditional effects: `target`
+    /// holds its adds and lacks the deletes it does not add back, and the atoms it leaves
+    /// alone already satisfy its precondition.
+    pub fn may_lead_to(&self, target: &[u64]) -> bool {
+        (0..target.len()).all(|k| {
+            let touched = self.add[k] | self.del[k];
+            target[k] & self.add[k] == self.add[k]
+                && target[k] & self.del[k] & !self.add[k] == 0
+                && self.pre_pos[k] & !touched & !target[k] == 0
+                && self.pre_neg[k] & !touched & target[k] == 0
+        })
+    }
+}
+
 /// A derived-predicate rule over the state variables: `head` holds where `pos` hold and
 /// `neg` do not.
 #[derive(Clone, Debug)]

@@ -148,7 +148,27 @@ impl MutexGroups {
     /// Downward's translator covers the atoms. Groups left with fewer than two atoms are
     /// dropped; their atoms stay binary.
     pub fn partition(&self, init: &[AtomId]) -> Vec<Vec<AtomId>> {
-        self.partition_where(|g| g.iter().filter(|a| init.binary_search(a).is_ok()).count() <= 1)
+        self.partition_where(|g| Self::holds_in(g, init))
+    }
+
+    /// Whether `group` holds in the initial state `init` (sorted): at most one of its atoms.
+    pub fn holds_in(group: &[AtomId], init: &[AtomId]) -> bool {
+        group
+            .iter()
+            .filter(|a| init.binary_search(a).is_ok())
+            .count()
+            <= 1
+    }
+
+    /// Every group that holds from `init` (not a partition: groups overlap), over the table's
+    /// state variables.
+    pub fn vars_holding_in(
+        &self,
+        table: &crate::ground::FluentTable,
+        init: &[AtomId],
+    ) -> Vec<Vec<u32>> {
+        let holding = self.groups.iter().filter(|g| Self::holds_in(g, init));
+        to_vars(table, holding.cloned().collect())
     }
 
     /// A partition as [`MutexGroups::partition`] does it, over the groups `valid` keeps.
