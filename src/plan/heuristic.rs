@@ -246,22 +246,28 @@ impl Relaxed {
         self.vars + 1
     }
 
-    /// h^max of every fact from `state` under `self.cost` (per slot); fills `fact_cost` and
-    /// `pcf` (`u32::MAX` for an operator never reached). Returns h^max of `GOAL`.
-    fn hmax_pass(&mut self, state: &[u64]) -> u64 {
+    /// Every fact unreached and every operator waiting for all of its preconditions, then
+    /// `state`'s facts and `TRUE` queued at cost 0 (`small`: the queue in buckets).
+    fn start_pass(&mut self, state: &[u64], small: bool) {
         self.fact_cost.fill(INF);
         self.done.fill(false);
-        self.pcf.fill(u32::MAX);
         for (u, op) in self.unsat.iter_mut().zip(&self.ops) {
             *u = op.pre.len() as u32;
         }
+        self.queue.reset(small);
         let truth = self.vars as u32;
-        let goal = self.goal();
-        self.queue.reset(self.small_costs);
         for f in bits_of(state).chain(std::iter::once(truth)) {
             self.fact_cost[f as usize] = 0;
             self.queue.push(0, f);
         }
+    }
+
+    /// h^max of every fact from `state` under `self.cost` (per slot); fills `fact_cost` and
+    /// `pcf` (`u32::MAX` for an operator never reached). Returns h^max of `GOAL`.
+    fn hmax_pass(&mut self, state: &[u64]) -> u64 {
+        self.pcf.fill(u32::MAX);
+        self.start_pass(state, self.small_costs);
+        let goal = self.goal();
         while let Some((c, f)) = self.queue.pop() {
             let fi = f as usize;
             if self.done[fi] || self.fact_cost[fi] != c {
@@ -297,19 +303,9 @@ impl Relaxed {
     /// end): the summed depth of the goal's facts in the relaxed planning graph. Not
     /// admissible; a guide for greedy search, not for A*.
     pub fn hadd_steps(&mut self, state: &[u64]) -> u64 {
-        self.fact_cost.fill(INF);
-        self.done.fill(false);
         self.op_sum.fill(0);
-        for (u, op) in self.unsat.iter_mut().zip(&self.ops) {
-            *u = op.pre.len() as u32;
-        }
-        let truth = self.vars as u32;
         // Steps are small integers: buckets.
-        self.queue.reset(true);
-        for f in bits_of(state).chain(std::iter::once(truth)) {
-            self.fact_cost[f as usize] = 0;
-            self.queue.push(0, f);
-        }
+        self.start_pass(state, true);
         let goal = self.goal();
         let goal_slot = self.base_cost.len() as u32 - 1;
         while let Some((c, f)) = self.queue.pop() {
