@@ -1,19 +1,22 @@
 #!/usr/bin/env bash
 # The IPC scale table of docs/benchmarks.md: every problem of ../shared/ipc, the same problem on
 # both sides, `gsd bounds --json` with each binary given, run one after the other per problem.
-#   scripts/ipc-scale.sh [--max-memory SIZE] [--timeout SECONDS] [--only REGEX] NAME=BINARY...
-# (`--only` keeps the problems whose "domain problem" matches, e.g. 'depot p1|zenotravel').
+#   scripts/ipc-scale.sh [--max-memory SIZE] [--timeout SECONDS] [--only REGEX] [--exhaustive] NAME=BINARY...
+# (`--only` keeps the problems whose "domain problem" matches, e.g. 'depot p1|zenotravel';
+# `--exhaustive` passes gsd's flag of that name: every reachable state stored).
 # Prints one markdown row per problem and binary: exit code, states per model (stored, or
 # reached when a limit stopped it), seconds, peak resident MB (GNU time), peak bytes per state.
 set -euo pipefail
 mem=1G
 limit=120
 only=.
+extra=()
 while [[ $# -gt 0 && $1 == --* ]]; do
   case $1 in
     --max-memory) mem=$2; shift 2 ;;
     --timeout) limit=$2; shift 2 ;;
     --only) only=$2; shift 2 ;;
+    --exhaustive) extra+=(--exhaustive); shift ;;
     *) echo "unknown flag $1" >&2; exit 2 ;;
   esac
 done
@@ -29,7 +32,7 @@ for dom in blocksworld depot elevator logistics zenotravel; do
       set +e
       /usr/bin/time -f "%e %M" -o "$tm" timeout "$limit" "$bin" bounds --json --max-memory "$mem" \
         --robot-domain "$ipc/$dom/domain.pddl" --robot-problem "$ipc/$dom/$p" --human-problem "$ipc/$dom/$p" \
-        >"$out" 2>"$err"
+        "${extra[@]}" >"$out" 2>"$err"
       code=$?
       set -e
       read -r secs kb < <(tail -1 "$tm")

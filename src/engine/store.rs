@@ -2,35 +2,72 @@
 //!
 //! States live in an arena of fixed-size chunks (no doubling, so no buffer twice the size it
 //! needs and no copy of the old one while the new one fills). An open-addressing table finds
-//! them: linear probing over a 32-bit id and a one-byte tag per slot (7 bits of the hash the
-//! home slot does not use), so that a probe reads the arena only when the tags match. Slots
-//! come in groups of 12 that fill one cache line (tags, then ids), so a probe that finds its
-//! state touches two lines: the group and the arena. The table grows by half at 3/4 load. A
-//! state of one packed word then costs 8 bytes in the arena and 7.1 to 10.7 in the table.
+//! them: linear probing over 32-bit slots, each holding a state's id plus one and, in the bits
+//! the ids of this table size leave free, a tag taken from the hash bits the home slot does not
+//! use, so that a probe reads the arena only when the tags match. Sixteen slots fill one cache
+//! line, so a probe that finds its state touches two lines: the slots and the arena. The table
+//! grows by half at 4/5 load. A state of one packed word then costs 8 bytes in the arena and
+//! 5 to 7.5 in the table.
 
 use super::codec::Codec;
 use std::sync::Arc;
 
 /// States per arena chunk once chunks stop doubling (the first is 1,024 states).
-const CHUNK_STATES_LOG: u32 = 16;
+const CHUNK_STATES_LOG: u32 = 14;
 const FIRST_CHUNK_LOG: u32 = 10;
-/// The table grows when more than 3/4 of its slots hold states.
-const MAX_LOAD: (usize, usize) = (3, 4);
-const LANES: usize = 12;
+/// The table grows when more than 4/5 of its slots hold states.
+const MAX_LOAD: (usize, usize) = (4, 5);
+const LANES: usize = 16;
 
-/// Twelve slots in one cache line: a tag per slot (0 if empty, else `0x80 |` the hash's low
-/// 7 bits; the home slot comes from its high bits), then the ids.
+/// Sixteen slots in one cache line. A slot is 0 when empty, else `tag << id_bits | (id + 1)`.
 #[derive(Clone, Copy)]
 #[repr(C, align(64))]
 struct Group {
-    tags: [u8; LANES],
-    ids: [u32; LANES],
+    slots: [u32; LANES],
 }
 
-const EMPTY_GROUP: Group = Group {
-    tags: [0; LANES],
-    ids: [0; LANES],
-};
+const EMPTY_GROUP: Group = Group { slots: [0; LANES] };
+
+/// How a table of a given size splits its slots' 32 bits between the id and the tag.
+#[derive(Clone, Copy)]
+struct SlotBits {
+    id_bits: u32,
+    id_mask: u32,
+}
+
+impl SlotBits {
+    /// Ids plus one run up to the number of slots (the table is never full), so they need the
+    /// bits of `slots`; the rest hold the tag.
+    fn for_slots(slots: usize) -> SlotBits {
+        let id_bits = (usize::BITS - slots.leading_zeros()).min(32);
+        let id_mask = if id_bits == 32 {
+            u32::MAX
+        } else {
+            (1 << id_bits) - 1
+        };
+        SlotBits { id_bits, id_mask }
+    }
+
+    #[inline]
+    fn tag(self, h: u64) -> u32 {
+        // The home slot comes from the hash's high bits; the tag from its low ones.
+        if self.id_bits == 32 {
+            0
+        } else {
+            (h as u32) << self.id_bits
+        }
+    }
+
+    #[inline]
+    fn slot(self, h: u64, id: usize) -> u32 {
+        self.tag(h) | (id as u32 + 1)
+    }
+
+    #[inline]
+    fn id(self, slot: u32) -> u32 {
+        (slot & self.id_mask) - 1
+    }
+}
 
 pub struct StateStore {
     codec: Arc<Codec>,
@@ -39,8 +76,9 @@ pub struct StateStore {
     chunks: Vec<Vec<u64>>,
     len: usize,
     table: Vec<Group>,
-    /// Slots in the table (12 per group).
+    /// Slots in the table (16 per group).
     slots: usize,
+    bits: SlotBits,
     /// Scratch for packing the state being inserted, and a batch's hashes.
     scratch: Vec<u64>,
     hashes: Vec<u64>,
@@ -70,6 +108,7 @@ impl StateStore {
             len: 0,
             table: Vec::new(),
             slots: 0,
+            bits: SlotBits::for_slots(0),
             scratch: vec![0; words],
             hashes: Vec::new(),
         }
@@ -88,7 +127,7 @@ impl StateStore {
     }
 
     /// `(chunk, first state id in it, its capacity in states)` for chunk `c`: chunks double
-    /// from 1,024 states up to 65,536, then stay at that size.
+    /// from 1,024 states up to 16,384, then stay at that size.
     fn chunk_span(c: usize) -> (usize, usize) {
         let doubling = (CHUNK_STATES_LOG - FIRST_CHUNK_LOG + 1) as usize;
         if c < doubling {
@@ -158,11 +197,6 @@ impl StateStore {
         ((h as u128 * slots as u128) >> 64) as usize
     }
 
-    #[inline]
-    fn tag(h: u64) -> u8 {
-        0x80 | (h & 0x7f) as u8
-    }
-
     /// Whether state `id` is `packed`. States are a word or two: an inline loop beats a call
     /// to `memcmp`.
     #[inline]
@@ -174,17 +208,18 @@ impl StateStore {
     /// The slot holding `packed`, or the empty slot where it would go.
     #[inline]
     fn probe(&self, packed: &[u64], h: u64) -> (usize, bool) {
-        let tag = Self::tag(h);
+        let bits = self.bits;
+        let tag = bits.tag(h);
         let start = Self::home(h, self.slots);
         let (mut g, mut lane) = (start / LANES, start % LANES);
         loop {
             let group = &self.table[g];
             while lane < LANES {
-                let t = group.tags[lane];
-                if t == 0 {
+                let slot = group.slots[lane];
+                if slot == 0 {
                     return (g * LANES + lane, false);
                 }
-                if t == tag && self.is(group.ids[lane], packed) {
+                if slot & !bits.id_mask == tag && self.is(bits.id(slot), packed) {
                     return (g * LANES + lane, true);
                 }
                 lane += 1;
@@ -195,6 +230,12 @@ impl StateStore {
                 g = 0;
             }
         }
+    }
+
+    /// The id stored in table slot `slot` (which holds a state).
+    #[inline]
+    fn id_at(&self, slot: usize) -> u32 {
+        self.bits.id(self.table[slot / LANES].slots[slot % LANES])
     }
 
     fn table_full(&self) -> bool {
@@ -209,18 +250,19 @@ impl StateStore {
     fn grow_table(&mut self) {
         let groups = self.next_groups();
         let slots = groups * LANES;
+        let bits = SlotBits::for_slots(slots);
         let mut table = vec![EMPTY_GROUP; groups];
-        for id in 0..self.len as u32 {
-            let h = Self::hash(self.packed(id));
+        for id in 0..self.len {
+            let h = Self::hash(self.packed(id as u32));
             let mut i = Self::home(h, slots);
-            while table[i / LANES].tags[i % LANES] != 0 {
+            while table[i / LANES].slots[i % LANES] != 0 {
                 i = if i + 1 == slots { 0 } else { i + 1 };
             }
-            table[i / LANES].tags[i % LANES] = Self::tag(h);
-            table[i / LANES].ids[i % LANES] = id;
+            table[i / LANES].slots[i % LANES] = bits.slot(h, id);
         }
         self.table = table;
         self.slots = slots;
+        self.bits = bits;
     }
 
     /// The id of `state` (unpacked), and whether it is new.
@@ -243,7 +285,7 @@ impl StateStore {
     fn insert_hashed(&mut self, packed: &[u64], h: u64) -> (u32, bool) {
         let (slot, found) = self.probe(packed, h);
         if found {
-            return (self.table[slot / LANES].ids[slot % LANES], false);
+            return (self.id_at(slot), false);
         }
         let id = self.len;
         let (c, _) = Self::locate(id);
@@ -252,8 +294,7 @@ impl StateStore {
             self.chunks.push(Vec::with_capacity(cap * self.words));
         }
         self.chunks[c].extend_from_slice(packed);
-        self.table[slot / LANES].tags[slot % LANES] = Self::tag(h);
-        self.table[slot / LANES].ids[slot % LANES] = id as u32;
+        self.table[slot / LANES].slots[slot % LANES] = self.bits.slot(h, id);
         self.len += 1;
         (id as u32, true)
     }
@@ -289,7 +330,7 @@ impl StateStore {
         let mut packed = vec![0; self.words];
         self.codec.pack(state, &mut packed);
         let (slot, found) = self.probe(&packed, Self::hash(&packed));
-        found.then(|| self.table[slot / LANES].ids[slot % LANES])
+        found.then(|| self.id_at(slot))
     }
 
     /// The bytes the next insert of a new state allocates (0 when chunk and table have
@@ -325,7 +366,7 @@ impl StateStore {
         chunks + table
     }
 
-    /// The bytes the store holds: the arena's chunks and the table's slots and tags.
+    /// The bytes the store holds: the arena's chunks and the table's slots.
     pub fn bytes(&self) -> usize {
         let arena: usize = self.chunks.iter().map(|c| c.capacity() * 8).sum();
         arena + self.table.capacity() * std::mem::size_of::<Group>()
@@ -385,6 +426,23 @@ mod tests {
             }
             assert_eq!(store.len(), seen.len());
             assert_eq!(store.find(&[1 << 50, 0]), None);
+        }
+    }
+
+    /// A slot gives back its id at every table size, including the largest ones, where the
+    /// id takes all 32 bits and no tag is left; the tag never reaches the id's bits.
+    #[test]
+    fn slots_keep_their_ids_at_every_size() {
+        for slots in [128usize, 1 << 20, (1 << 31) - 16, 1 << 31, (1 << 32) - 16] {
+            let bits = SlotBits::for_slots(slots);
+            for id in [0usize, 1, slots / 2, slots * 4 / 5] {
+                for h in [0u64, u64::MAX, 0x9e37_79b9_7f4a_7c15] {
+                    let slot = bits.slot(h, id);
+                    assert_ne!(slot, 0, "slots {slots} id {id}");
+                    assert_eq!(bits.id(slot) as usize, id, "slots {slots} id {id}");
+                    assert_eq!(slot & !bits.id_mask, bits.tag(h));
+                }
+            }
         }
     }
 }
