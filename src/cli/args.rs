@@ -18,7 +18,8 @@ pub struct Cli {
     pub theme: Option<String>,
     #[command(flatten)]
     pub limits: SearchLimits,
-    /// The explorer's reachability search (`gsd PAIR`) [default: explicit; see docs/tui.md].
+    /// The explorer's reachability search (`gsd PAIR`) [default: explicit; see docs/tui.md];
+    /// written before a subcommand, that subcommand's, unless it names its own.
     #[arg(long, value_enum, value_name = "ENGINE")]
     pub engine: Option<EngineArg>,
     /// The explorer's cap on the BDD nodes of the fixpoint over every design (symbolic and
@@ -127,6 +128,22 @@ pub fn parse_limit(s: &str) -> Result<Limit, String> {
     Err(format!(
         "`{s}` is not a limit: expected a whole number ≥ 0 (such as 0 or 3) or `any`"
     ))
+}
+
+impl Command {
+    /// The pair flags of a subcommand that reads a pair (`plan` and `bench` read none).
+    pub fn pair_args_mut(&mut self) -> Option<&mut PairArgs> {
+        match self {
+            Command::Check { pair, .. }
+            | Command::Diff { pair, .. }
+            | Command::Bounds { pair, .. }
+            | Command::Tui { pair } => Some(pair),
+            Command::Design(a) => Some(&mut a.pair),
+            Command::Frontier(a) => Some(&mut a.pair),
+            Command::Compile(a) => Some(&mut a.pair),
+            Command::Plan(_) | Command::Bench(_) => None,
+        }
+    }
 }
 
 /// Where the pair comes from: a manifest, or the files directly.

@@ -54,7 +54,22 @@ impl From<EngineError> for Failure {
 }
 
 /// Runs a command, printing to a locked stdout; the exit code says how it ended.
-pub fn run(cli: Cli) -> ExitCode {
+pub fn run(mut cli: Cli) -> ExitCode {
+    // `gsd --engine X SUBCOMMAND`: the flag written before the subcommand applies to it
+    // unless the subcommand names its own.
+    if let (Some(engine), Some(command)) = (cli.engine, cli.command.as_mut()) {
+        match command.pair_args_mut() {
+            Some(pair) => {
+                pair.engine.get_or_insert(engine);
+            }
+            None => {
+                return exit_code(Err(Diagnostic::plain(
+                    "`--engine` applies to commands that read a pair; this one reads none",
+                )
+                .into()));
+            }
+        }
+    }
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     let limits = cli.limits;

@@ -1042,7 +1042,11 @@ impl Engine for ExplicitEngine {
             let g = &self.pair.grounding;
             let supported =
                 self.limits.plans == PlanSet::All && symbolic::supports(&g.table, g.model(side));
-            let pick = self.picks[side.index()].lock().ok().and_then(|p| *p);
+            let pick_of = |s: Side| self.picks[s.index()].lock().ok().and_then(|p| *p);
+            // With one model on both sides, a side whose initial state equals the other's is
+            // answered from the other's search (the cache), so it never picks for itself.
+            let pick =
+                pick_of(side).or_else(|| self.same_model.then(|| pick_of(side.other())).flatten());
             let joint = self.joint_status(side);
             match (self.limits.reachability, supported, pick, joint) {
                 (_, false, _, _) => "explicit (not supported symbolically)".into(),

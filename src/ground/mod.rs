@@ -39,6 +39,12 @@ impl Side {
     pub fn index(self) -> usize {
         self as usize
     }
+    pub fn other(self) -> Side {
+        match self {
+            Side::Robot => Side::Human,
+            Side::Human => Side::Robot,
+        }
+    }
     pub fn name(self) -> &'static str {
         match self {
             Side::Robot => "robot",

@@ -320,3 +320,53 @@ fn the_explorer_header_shows_the_states_stored() {
         "{line:?}"
     );
 }
+
+/// `gsd --engine auto bounds` on a problem against itself: `--engine` before the subcommand
+/// reaches it, and the one search that serves both sides (the same model and initial state)
+/// is described for both, not as "not searched yet" for the side that read it from the cache.
+/// A command that reads no pair refuses the flag (exit 2).
+#[test]
+fn one_search_serving_both_sides_is_described_for_both() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let problem = dir.path().join("tower.pddl");
+    std::fs::write(
+        &problem,
+        "(define (problem tower) (:domain bw) (:objects a b c)
+         (:init (ontable a) (ontable b) (ontable c) (clear a) (clear b) (clear c) (handempty))
+         (:goal (and (on a b) (on b c))))",
+    )
+    .expect("write");
+    let domain = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/blocksworld.pddl");
+    let v = common::gsd_json([
+        "--engine".as_ref(),
+        "auto".as_ref(),
+        "bounds".as_ref(),
+        "--json".as_ref(),
+        "--robot-domain".as_ref(),
+        domain.as_os_str(),
+        "--robot-problem".as_ref(),
+        problem.as_os_str(),
+        "--human-problem".as_ref(),
+        problem.as_os_str(),
+    ]);
+    let described = v["engine"].as_str().expect("engine string");
+    assert!(described.starts_with("auto:"), "{described}");
+    assert!(!described.contains("not searched yet"), "{described}");
+    assert_eq!(
+        described.matches("explicit (at most").count(),
+        2,
+        "{described}"
+    );
+    // 3 blocks: 22 states (13 with the hand empty, 9 holding a block).
+    assert_eq!(v["states"]["robot"], 22, "{v}");
+
+    let plan = assert_cmd::Command::cargo_bin("gsd")
+        .expect("binary")
+        .args(["--engine", "symbolic", "plan"])
+        .arg(&domain)
+        .arg(&problem)
+        .output()
+        .expect("runs");
+    assert_eq!(plan.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&plan.stderr).contains("--engine"));
+}
