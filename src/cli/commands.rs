@@ -63,10 +63,12 @@ pub fn run(mut cli: Cli) -> ExitCode {
                 pair.engine.get_or_insert(engine);
             }
             None => {
-                return exit_code(Err(Diagnostic::plain(
-                    "`--engine` applies to commands that read a pair; this one reads none",
-                )
-                .into()));
+                let why = if matches!(command, Command::Bench(_)) {
+                    "`--engine` before `bench`: write it after, as `gsd bench --engine …`"
+                } else {
+                    "`gsd plan` takes no `--engine`: it runs the built-in planner (`--heuristic`)"
+                };
+                return exit_code(Err(Diagnostic::plain(why).into()));
             }
         }
     }
