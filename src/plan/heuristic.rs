@@ -24,7 +24,9 @@
 //!
 //! Zero-cost actions are zero-cost edges. LM-cut stops as soon as h^max of the goal is 0; each
 //! round subtracts a cut's least positive cost, which sets at least one action's remaining
-//! cost to 0, so there are at most as many rounds as actions of positive cost.
+//! cost to 0, so there are at most as many rounds as actions of positive cost. After the
+//! first round, h^max is updated incrementally, as Fast Downward's LM-cut does: costs only
+//! fall, so only facts downstream of an operator whose cost fell are visited again.
 
 use crate::engine::task::StateTask;
 use std::cmp::Reverse;
@@ -67,6 +69,11 @@ pub struct Relaxed {
     unsat: Vec<u32>,
     /// The precondition choice function: the precondition reached last (an argmax of h^max).
     pcf: Vec<u32>,
+    /// Per operator, h^max of its `pcf` fact when chosen (the operator's h^max before cost).
+    supp_cost: Vec<u64>,
+    /// Per cost slot, the operators charged to it (an action's conditional effects share its
+    /// slot, so cutting one makes all of them cheaper).
+    ops_of_slot: Vec<Vec<u32>>,
     queue: FactQueue,
     cost: Vec<u64>,
     goal_zone: Vec<bool>,
@@ -219,6 +226,10 @@ impl Relaxed {
             }
         }
         let n_ops = ops.len();
+        let mut ops_of_slot = vec![Vec::new(); n_actions + 1];
+        for (o, op) in ops.iter().enumerate() {
+            ops_of_slot[op.slot as usize].push(o as u32);
+        }
         let small_costs = base_cost.iter().all(|&c| c <= MAX_BUCKET_COST);
         Relaxed {
             vars,
@@ -229,6 +240,8 @@ impl Relaxed {
             done: vec![false; facts],
             unsat: vec![0; n_ops],
             pcf: vec![u32::MAX; n_ops],
+            supp_cost: vec![INF; n_ops],
+            ops_of_slot,
             queue: FactQueue::default(),
             cost: Vec::new(),
             goal_zone: vec![false; facts],
@@ -264,9 +277,16 @@ impl Relaxed {
 
     /// h^max of every fact from `state` under `self.cost` (per slot); fills `fact_cost` and
     /// `pcf` (`u32::MAX` for an operator never reached). Returns h^max of `GOAL`.
-    fn hmax_pass(&mut self, state: &[u64]) -> u64 {
+    /// With `stop_at_goal`, the pass stops once `GOAL` leaves the queue: the facts still queued
+    /// keep upper bounds, and [`Relaxed::hmax_run`] can finish them.
+    fn hmax_pass(&mut self, state: &[u64], stop_at_goal: bool) -> u64 {
         self.pcf.fill(u32::MAX);
         self.start_pass(state, self.small_costs);
+        self.hmax_run(stop_at_goal)
+    }
+
+    /// The queue of an h^max pass run until empty, or until `GOAL` leaves it.
+    fn hmax_run(&mut self, stop_at_goal: bool) -> u64 {
         let goal = self.goal();
         while let Some((c, f)) = self.queue.pop() {
             let fi = f as usize;
@@ -275,7 +295,11 @@ impl Relaxed {
             }
             self.done[fi] = true;
             if fi == goal {
-                break; // nothing depends on GOAL
+                // Nothing depends on GOAL.
+                if stop_at_goal {
+                    break;
+                }
+                continue;
             }
             for &o in &self.pre_of[fi] {
                 let oi = o as usize;
@@ -285,6 +309,7 @@ impl Relaxed {
                 }
                 // Facts leave the queue in order of cost: `f` is a costliest precondition.
                 self.pcf[oi] = f;
+                self.supp_cost[oi] = c;
                 let op = &self.ops[oi];
                 let nc = c.saturating_add(self.cost[op.slot as usize]);
                 for &e in &op.add {
@@ -297,6 +322,64 @@ impl Relaxed {
             }
         }
         self.fact_cost[goal]
+    }
+
+    /// h^max again after the cost slots in `cut_slots` became cheaper, from the last pass's
+    /// values (Fast Downward's incremental exploration in LM-cut): costs only fall, so only the
+    /// facts downstream of a cheaper operator can change. Same fact costs as a full
+    /// [`Relaxed::hmax_pass`]; `pcf` is updated where an operator's costliest precondition
+    /// got cheaper. Returns h^max of `GOAL`.
+    fn hmax_incremental(&mut self) -> u64 {
+        self.queue.reset(self.small_costs);
+        for &slot in &self.cut_slots {
+            let cost = self.cost[slot as usize];
+            for &o in &self.ops_of_slot[slot as usize] {
+                let oi = o as usize;
+                if self.pcf[oi] == u32::MAX {
+                    continue;
+                }
+                let nc = self.supp_cost[oi].saturating_add(cost);
+                for &e in &self.ops[oi].add {
+                    if nc < self.fact_cost[e as usize] {
+                        self.fact_cost[e as usize] = nc;
+                        self.queue.push(nc, e);
+                    }
+                }
+            }
+        }
+        while let Some((c, f)) = self.queue.pop() {
+            if self.fact_cost[f as usize] != c {
+                continue;
+            }
+            for &o in &self.pre_of[f as usize] {
+                let oi = o as usize;
+                if self.pcf[oi] != f || self.supp_cost[oi] <= c {
+                    continue;
+                }
+                // Its costliest precondition got cheaper: choose again.
+                let op = &self.ops[oi];
+                let (mut best, mut best_cost) = (f, c);
+                for &p in &op.pre {
+                    let pc = self.fact_cost[p as usize];
+                    if pc > best_cost {
+                        (best, best_cost) = (p, pc);
+                    }
+                }
+                let old = self.supp_cost[oi];
+                self.pcf[oi] = best;
+                self.supp_cost[oi] = best_cost;
+                if best_cost < old {
+                    let nc = best_cost.saturating_add(self.cost[op.slot as usize]);
+                    for &e in &op.add {
+                        if nc < self.fact_cost[e as usize] {
+                            self.fact_cost[e as usize] = nc;
+                            self.queue.push(nc, e);
+                        }
+                    }
+                }
+            }
+        }
+        self.fact_cost[self.goal()]
     }
 
     /// h^add of `state` with every action counted as one step (`INF` for a relaxed dead
@@ -341,16 +424,18 @@ impl Relaxed {
     /// h^max of `state` (`INF` for a relaxed dead end).
     pub fn hmax(&mut self, state: &[u64]) -> u64 {
         self.cost.clone_from(&self.base_cost);
-        self.hmax_pass(state)
+        self.hmax_pass(state, true)
     }
 
     /// LM-cut of `state` (`INF` for a relaxed dead end).
     pub fn lmcut(&mut self, state: &[u64]) -> u64 {
         self.cost.clone_from(&self.base_cost);
-        let first = self.hmax_pass(state);
-        if first == INF {
-            return INF;
+        let first = self.hmax_pass(state, true);
+        if first == INF || first == 0 {
+            return first;
         }
+        // The cuts' incremental passes start from every fact's h^max: finish the pass.
+        self.hmax_run(false);
         let mut h = 0u64;
         let mut hg = first;
         let goal = self.goal();
@@ -425,13 +510,43 @@ impl Relaxed {
             for &s in &self.cut_slots {
                 self.cost[s as usize] -= least;
             }
-            hg = self.hmax_pass(state);
+            hg = self.hmax_incremental();
+            #[cfg(debug_assertions)]
+            self.check_incremental(state);
         }
         // Without conditional effects the cuts sum to at least h^max. With them, a cut's cost
         // also comes off the action's other effects, which can leave less than h^max (an
         // action whose second application fires an effect the first enabled); both values
         // are admissible, so their maximum is.
         h.max(first)
+    }
+
+    /// Debug builds: the incremental pass left every fact's h^max as a full pass computes it,
+    /// and each reached operator's `pcf` a costliest precondition. The full pass runs on the
+    /// side, so the cuts that follow are those a release build finds.
+    #[cfg(debug_assertions)]
+    fn check_incremental(&mut self, state: &[u64]) {
+        let (costs, pcf, supp) = (
+            self.fact_cost.clone(),
+            self.pcf.clone(),
+            self.supp_cost.clone(),
+        );
+        self.hmax_pass(state, false);
+        assert_eq!(
+            costs, self.fact_cost,
+            "incremental h^max differs from a full pass"
+        );
+        for (o, op) in self.ops.iter().enumerate() {
+            if pcf[o] != u32::MAX {
+                let most = op.pre.iter().map(|&p| costs[p as usize]).max();
+                assert_eq!(most, Some(supp[o]), "operator {o}'s supporter");
+                assert_eq!(
+                    costs[pcf[o] as usize], supp[o],
+                    "operator {o}'s supporter cost"
+                );
+            }
+        }
+        (self.fact_cost, self.pcf, self.supp_cost) = (costs, pcf, supp);
     }
 
     /// The heuristic value of `state` (0 for [`Heuristic::Blind`]).
