@@ -389,7 +389,7 @@ impl BreadthFirst {
             // Successors packed: from the packed state by masks where the action allows,
             // else applied unpacked and packed.
             let pw = task.codec.packed_words;
-            packed_cur.copy_from_slice(store.packed(*i as u32));
+            store.packed_into(*i as u32, &mut packed_cur);
             succ.resize(applicable.len() * pw, 0);
             for (k, &ai) in applicable.iter().enumerate() {
                 let out = &mut succ[k * pw..(k + 1) * pw];

@@ -1,13 +1,14 @@
 //! The state store: packed states kept once each, in insertion order.
 //!
 //! States live in an arena of fixed-size chunks (no doubling, so no buffer twice the size it
-//! needs and no copy of the old one while the new one fills). An open-addressing table finds
+//! needs and no copy of the old one while the new one fills), each state in as many bytes as
+//! its packed bits need (3 for a 24-bit state), read back with unaligned word loads. An open-addressing table finds
 //! them: linear probing over 32-bit slots, each holding a state's id plus one and, in the bits
 //! the ids of this table size leave free, a tag taken from the hash bits the home slot does not
 //! use, so that a probe reads the arena only when the tags match. Sixteen slots fill one cache
 //! line, so a probe that finds its state touches two lines: the slots and the arena. The table
-//! grows by half at 4/5 load. A state of one packed word then costs 8 bytes in the arena and
-//! 5 to 7.5 in the table.
+//! grows by half at 4/5 load. A state of `b` packed bits then costs `⌈b/8⌉` bytes in the
+//! arena and 5 to 7.5 in the table.
 
 use super::codec::Codec;
 use std::sync::Arc;
@@ -18,6 +19,7 @@ const FIRST_CHUNK_LOG: u32 = 10;
 /// The table grows when more than 4/5 of its slots hold states.
 const MAX_LOAD: (usize, usize) = (4, 5);
 const LANES: usize = 16;
+const PAD: usize = 8;
 
 /// Sixteen slots in one cache line. A slot is 0 when empty, else `tag << id_bits | (id + 1)`.
 #[derive(Clone, Copy)]
@@ -73,7 +75,13 @@ pub struct StateStore {
     codec: Arc<Codec>,
     /// Words per packed state.
     words: usize,
-    chunks: Vec<Vec<u64>>,
+    /// Bytes per state in the arena: the packed bits, rounded up to bytes.
+    state_bytes: usize,
+    /// The bits of a state's last packed word that the arena keeps (the others are 0).
+    last_mask: u64,
+    /// Each chunk ends in [`PAD`] spare bytes, so that a word load at a state's last word
+    /// stays inside it.
+    chunks: Vec<Vec<u8>>,
     len: usize,
     table: Vec<Group>,
     /// Slots in the table (16 per group).
@@ -101,9 +109,19 @@ fn prefetch(group: &Group) {
 impl StateStore {
     pub fn new(codec: Arc<Codec>) -> Self {
         let words = codec.packed_words;
+        let state_bytes = codec.packed_bits.div_ceil(8);
+        // state_bytes > 8 (words - 1): the last word keeps what is left of the bytes.
+        let last_bits = (state_bytes * 8).saturating_sub(64 * words.saturating_sub(1));
+        let last_mask = if last_bits >= 64 {
+            u64::MAX
+        } else {
+            (1u64 << last_bits) - 1
+        };
         StateStore {
             codec,
             words,
+            state_bytes,
+            last_mask,
             chunks: Vec::new(),
             len: 0,
             table: Vec::new(),
@@ -159,17 +177,40 @@ impl StateStore {
         }
     }
 
-    /// The packed words of state `id`.
+    /// The packed words of state `id`, written to `out` (`codec().packed_words` long).
     #[inline]
-    pub fn packed(&self, id: u32) -> &[u64] {
+    pub fn packed_into(&self, id: u32, out: &mut [u64]) {
         let (c, i) = Self::locate(id as usize);
-        &self.chunks[c][i * self.words..(i + 1) * self.words]
+        let bytes = &self.chunks[c][i * self.state_bytes..];
+        for (j, w) in out.iter_mut().enumerate() {
+            let mut b = [0u8; 8];
+            b.copy_from_slice(&bytes[8 * j..8 * j + 8]);
+            *w = u64::from_le_bytes(b);
+        }
+        if let Some(last) = out.last_mut() {
+            *last &= self.last_mask;
+        }
     }
 
     /// State `id`, unpacked into `out` (one bit per variable).
     #[inline]
     pub fn get_into(&self, id: u32, out: &mut [u64]) {
-        self.codec.unpack(self.packed(id), out);
+        self.with_packed(id, |p| self.codec.unpack(p, out));
+    }
+
+    /// Calls `f` with state `id`'s packed words, from a stack buffer for states of up to four
+    /// words.
+    #[inline]
+    fn with_packed<R>(&self, id: u32, f: impl FnOnce(&[u64]) -> R) -> R {
+        if self.words <= 4 {
+            let mut buf = [0u64; 4];
+            self.packed_into(id, &mut buf[..self.words]);
+            f(&buf[..self.words])
+        } else {
+            let mut buf = vec![0u64; self.words];
+            self.packed_into(id, &mut buf);
+            f(&buf)
+        }
     }
 
     /// State `id`, unpacked.
@@ -197,12 +238,19 @@ impl StateStore {
         ((h as u128 * slots as u128) >> 64) as usize
     }
 
-    /// Whether state `id` is `packed`. States are a word or two: an inline loop beats a call
-    /// to `memcmp`.
+    /// Whether state `id` is `packed`. States are a word or two: an inline loop of word loads
+    /// beats a call to `memcmp`.
     #[inline]
     fn is(&self, id: u32, packed: &[u64]) -> bool {
-        let stored = self.packed(id);
-        (0..self.words).all(|i| stored[i] == packed[i])
+        let (c, i) = Self::locate(id as usize);
+        let bytes = &self.chunks[c][i * self.state_bytes..];
+        let last = self.words.wrapping_sub(1);
+        (0..self.words).all(|j| {
+            let mut b = [0u8; 8];
+            b.copy_from_slice(&bytes[8 * j..8 * j + 8]);
+            let mask = if j == last { self.last_mask } else { u64::MAX };
+            u64::from_le_bytes(b) & mask == packed[j]
+        })
     }
 
     /// The slot holding `packed`, or the empty slot where it would go.
@@ -253,7 +301,7 @@ impl StateStore {
         let bits = SlotBits::for_slots(slots);
         let mut table = vec![EMPTY_GROUP; groups];
         for id in 0..self.len {
-            let h = Self::hash(self.packed(id as u32));
+            let h = self.with_packed(id as u32, Self::hash);
             let mut i = Self::home(h, slots);
             while table[i / LANES].slots[i % LANES] != 0 {
                 i = if i + 1 == slots { 0 } else { i + 1 };
@@ -291,9 +339,20 @@ impl StateStore {
         let (c, _) = Self::locate(id);
         if c == self.chunks.len() {
             let (_, cap) = Self::chunk_span(c);
-            self.chunks.push(Vec::with_capacity(cap * self.words));
+            self.chunks.push(vec![0; cap * self.state_bytes + PAD]);
         }
-        self.chunks[c].extend_from_slice(packed);
+        let (_, i) = Self::locate(id);
+        let at = i * self.state_bytes;
+        let dst = &mut self.chunks[c][at..at + self.state_bytes];
+        for (j, w) in packed.iter().enumerate() {
+            let b = w.to_le_bytes();
+            let n = (self.state_bytes - 8 * j).min(8);
+            dst[8 * j..8 * j + n].copy_from_slice(&b[..n]);
+        }
+        debug_assert!(
+            packed.last().is_none_or(|&w| w & !self.last_mask == 0),
+            "a packed state has bits past its packed width"
+        );
         self.table[slot / LANES].slots[slot % LANES] = self.bits.slot(h, id);
         self.len += 1;
         (id as u32, true)
@@ -338,7 +397,7 @@ impl StateStore {
     pub fn growth_bytes(&self) -> usize {
         let (c, _) = Self::locate(self.len);
         let chunk = if c == self.chunks.len() {
-            Self::chunk_span(c).1 * self.words * 8
+            Self::chunk_span(c).1 * self.state_bytes + PAD
         } else {
             0
         };
@@ -355,7 +414,7 @@ impl StateStore {
     pub fn growth_bytes_for(&self, n: usize) -> usize {
         let (last, _) = Self::locate(self.len + n);
         let chunks: usize = (self.chunks.len()..=last)
-            .map(|c| Self::chunk_span(c).1 * self.words * 8)
+            .map(|c| Self::chunk_span(c).1 * self.state_bytes + PAD)
             .sum();
         let mut groups = self.table.len();
         let mut table = 0;
@@ -368,7 +427,7 @@ impl StateStore {
 
     /// The bytes the store holds: the arena's chunks and the table's slots.
     pub fn bytes(&self) -> usize {
-        let arena: usize = self.chunks.iter().map(|c| c.capacity() * 8).sum();
+        let arena: usize = self.chunks.iter().map(|c| c.capacity()).sum();
         arena + self.table.capacity() * std::mem::size_of::<Group>()
     }
 }
@@ -442,6 +501,34 @@ mod tests {
                     assert_eq!(bits.id(slot) as usize, id, "slots {slots} id {id}");
                     assert_eq!(slot & !bits.id_mask, bits.tag(h));
                 }
+            }
+        }
+    }
+
+    /// States of 3, 8 and 9 bytes (24, 64 and 65 bits) come back as inserted, neighbours in
+    /// the arena do not leak into each other's words, and duplicates are found.
+    #[test]
+    fn states_of_any_byte_width_round_trip() {
+        let mut next = crate::engine::bits::xorshift(0x0ddb_a11c_afe5_eed5);
+        for bits in [24usize, 64, 65] {
+            let codec = Arc::new(Codec::identity(bits));
+            let mut store = StateStore::new(codec.clone());
+            let mut seen: std::collections::HashMap<Vec<u64>, u32> = Default::default();
+            for _ in 0..5_000 {
+                let mut s = vec![0u64; codec.words];
+                for v in 0..bits {
+                    // Few bits set, so that states repeat.
+                    if next().is_multiple_of(8) {
+                        crate::engine::bits::set(&mut s, v);
+                    }
+                }
+                let fresh = seen.len() as u32;
+                let want = *seen.entry(s.clone()).or_insert(fresh);
+                assert_eq!(store.insert(&s), (want, want == fresh), "{bits} bits");
+            }
+            for (s, &id) in &seen {
+                assert_eq!(&store.get(id), s, "{bits} bits");
+                assert_eq!(store.find(s), Some(id));
             }
         }
     }
