@@ -185,7 +185,7 @@ pub struct PairArgs {
 /// `--encoding`: how the explicit search stores states.
 #[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum EncodingArg {
-    /// A finite-domain variable per mutex group where that saves a word per state, no parent
+    /// A finite-domain variable per mutex group where that saves a byte per state, no parent
     /// links (the default).
     Fdr,
     /// The same, packed even where that saves nothing.

@@ -288,17 +288,17 @@ impl Codec {
 
     /// The packing a search from `init` (sorted atom ids) uses: the groups of `groups` that
     /// hold there ([`MutexGroups::partition`]), over the table's variables; a plain copy when
-    /// packing would not save a word (a copy is faster and stores as much).
+    /// packing would not save a byte of the store's arena (a copy is faster).
     pub fn for_init(table: &FluentTable, groups: &MutexGroups, init: &[AtomId]) -> Codec {
         let c = Codec::finite_domain(table, groups, init);
-        if c.packed_words == c.words {
+        if c.packed_bits.div_ceil(8) >= table.num_vars().div_ceil(8) {
             Codec::identity(table.num_vars())
         } else {
             c
         }
     }
 
-    /// The finite-domain packing from `init`, whether or not it saves a word.
+    /// The finite-domain packing from `init`, whether or not it saves anything.
     pub fn finite_domain(table: &FluentTable, groups: &MutexGroups, init: &[AtomId]) -> Codec {
         Codec::new(table.num_vars(), &groups.partition_vars(table, init))
     }

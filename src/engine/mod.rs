@@ -399,7 +399,7 @@ impl Reachability {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Encoding {
     /// A finite-domain variable per mutex group that holds from the design's initial state
-    /// ([`crate::ground::mutex`]), one bit per other atom, where that saves a word per state
+    /// ([`crate::ground::mutex`]), one bit per other atom, where that saves a byte per state
     /// (else a plain copy, which is faster); no parent links (plans are rebuilt from the
     /// breadth-first layers).
     #[default]
