@@ -291,7 +291,8 @@ impl Codec {
     /// packing would not save a byte of the store's arena (a copy is faster).
     pub fn for_init(table: &FluentTable, groups: &MutexGroups, init: &[AtomId]) -> Codec {
         let c = Codec::finite_domain(table, groups, init);
-        if c.packed_bits.div_ceil(8) >= table.num_vars().div_ceil(8) {
+        // A plain copy stores one bit per variable.
+        if c.packed_bytes() >= table.num_vars().div_ceil(8) {
             Codec::identity(table.num_vars())
         } else {
             c
@@ -301,6 +302,11 @@ impl Codec {
     /// The finite-domain packing from `init`, whether or not it saves anything.
     pub fn finite_domain(table: &FluentTable, groups: &MutexGroups, init: &[AtomId]) -> Codec {
         Codec::new(table.num_vars(), &groups.partition_vars(table, init))
+    }
+
+    /// Bytes of a packed state: what the state store keeps per state.
+    pub fn packed_bytes(&self) -> usize {
+        self.packed_bits.div_ceil(8)
     }
 
     /// Whether packing is a plain copy.

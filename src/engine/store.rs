@@ -2,12 +2,12 @@
 //!
 //! States live in an arena of fixed-size chunks (no doubling, so no buffer twice the size it
 //! needs and no copy of the old one while the new one fills), each state in as many bytes as
-//! its packed bits need (3 for a 24-bit state), read back with unaligned word loads. An open-addressing table finds
-//! them: linear probing over 32-bit slots, each holding a state's id plus one and, in the bits
-//! the ids of this table size leave free, a tag taken from the hash bits the home slot does not
-//! use, so that a probe reads the arena only when the tags match. Sixteen slots fill one cache
-//! line, so a probe that finds its state touches two lines: the slots and the arena. The table
-//! grows by half at 4/5 load. A state of `b` packed bits then costs `⌈b/8⌉` bytes in the
+//! its packed bits need (3 for a 24-bit state), read back with unaligned word loads. An
+//! open-addressing table finds them: linear probing over 32-bit slots, each holding a state's
+//! id plus one and, in the bits the ids of this table size leave free, a tag taken from the
+//! hash bits the home slot does not use, so that a probe reads the arena only when the tags
+//! match. Sixteen slots fill one cache line, so a probe that finds its state touches two lines:
+//! the slots and the arena. The table grows by half at 4/5 load. A state of `b` packed bits then costs `⌈b/8⌉` bytes in the
 //! arena and 5 to 7.5 in the table.
 
 use super::codec::Codec;
@@ -109,7 +109,7 @@ fn prefetch(group: &Group) {
 impl StateStore {
     pub fn new(codec: Arc<Codec>) -> Self {
         let words = codec.packed_words;
-        let state_bytes = codec.packed_bits.div_ceil(8);
+        let state_bytes = codec.packed_bytes();
         // state_bytes > 8 (words - 1): the last word keeps what is left of the bytes.
         let last_bits = (state_bytes * 8).saturating_sub(64 * words.saturating_sub(1));
         let last_mask = if last_bits >= 64 {
@@ -177,18 +177,33 @@ impl StateStore {
         }
     }
 
+    /// State `id`'s bytes in the arena, and the spare bytes after them.
+    #[inline]
+    fn stored(&self, id: u32) -> &[u8] {
+        let (c, i) = Self::locate(id as usize);
+        &self.chunks[c][i * self.state_bytes..]
+    }
+
+    /// Packed word `j` of the state whose bytes start `bytes` ([`StateStore::stored`]): an
+    /// unaligned load, with the bytes past the state masked off in the last word.
+    #[inline]
+    fn word(&self, bytes: &[u8], j: usize) -> u64 {
+        let mut b = [0u8; 8];
+        b.copy_from_slice(&bytes[8 * j..8 * j + 8]);
+        let w = u64::from_le_bytes(b);
+        if j + 1 == self.words {
+            w & self.last_mask
+        } else {
+            w
+        }
+    }
+
     /// The packed words of state `id`, written to `out` (`codec().packed_words` long).
     #[inline]
     pub fn packed_into(&self, id: u32, out: &mut [u64]) {
-        let (c, i) = Self::locate(id as usize);
-        let bytes = &self.chunks[c][i * self.state_bytes..];
+        let bytes = self.stored(id);
         for (j, w) in out.iter_mut().enumerate() {
-            let mut b = [0u8; 8];
-            b.copy_from_slice(&bytes[8 * j..8 * j + 8]);
-            *w = u64::from_le_bytes(b);
-        }
-        if let Some(last) = out.last_mut() {
-            *last &= self.last_mask;
+            *w = self.word(bytes, j);
         }
     }
 
@@ -242,15 +257,8 @@ impl StateStore {
     /// beats a call to `memcmp`.
     #[inline]
     fn is(&self, id: u32, packed: &[u64]) -> bool {
-        let (c, i) = Self::locate(id as usize);
-        let bytes = &self.chunks[c][i * self.state_bytes..];
-        let last = self.words.wrapping_sub(1);
-        (0..self.words).all(|j| {
-            let mut b = [0u8; 8];
-            b.copy_from_slice(&bytes[8 * j..8 * j + 8]);
-            let mask = if j == last { self.last_mask } else { u64::MAX };
-            u64::from_le_bytes(b) & mask == packed[j]
-        })
+        let bytes = self.stored(id);
+        (0..self.words).all(|j| self.word(bytes, j) == packed[j])
     }
 
     /// The slot holding `packed`, or the empty slot where it would go.
@@ -336,12 +344,11 @@ impl StateStore {
             return (self.id_at(slot), false);
         }
         let id = self.len;
-        let (c, _) = Self::locate(id);
+        let (c, i) = Self::locate(id);
         if c == self.chunks.len() {
             let (_, cap) = Self::chunk_span(c);
             self.chunks.push(vec![0; cap * self.state_bytes + PAD]);
         }
-        let (_, i) = Self::locate(id);
         let at = i * self.state_bytes;
         let dst = &mut self.chunks[c][at..at + self.state_bytes];
         for (j, w) in packed.iter().enumerate() {
