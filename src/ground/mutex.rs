@@ -131,12 +131,24 @@ impl MutexGroups {
                 Verdict::Unbalanced(_) => {}
             }
         }
-        // A group inside a larger one adds nothing.
+        // A group inside a larger one adds nothing where the larger one holds. Where it does
+        // not (two boxes' places and hands form a balanced set, but it starts with both
+        // boxes placed), the smaller one is kept: each box's place or hand alone holds.
         let mut groups: Vec<Vec<AtomId>> = found.into_iter().collect();
         groups.sort_by(|a, b| b.len().cmp(&a.len()).then_with(|| a.cmp(b)));
+        let inits: Vec<Vec<AtomId>> = models
+            .iter()
+            .map(|m| {
+                let mut i = m.init.clone();
+                i.sort_unstable();
+                i
+            })
+            .collect();
         let mut kept: Vec<Vec<AtomId>> = Vec::new();
         for g in groups {
-            if !kept.iter().any(|k| is_subset(&g, k)) {
+            let covered =
+                |k: &Vec<AtomId>| is_subset(&g, k) && inits.iter().all(|i| Self::holds_in(k, i));
+            if !kept.iter().any(covered) {
                 kept.push(g);
             }
         }
@@ -337,4 +349,51 @@ fn check(
         }
     }
     Verdict::Balanced
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::diag::Source;
+    use std::path::Path;
+
+    /// Two boxes, each on the floor of a room or in the hand. `(at ?o ?l)` over both boxes
+    /// with `(held ?o)` is balanced (no action adds two of its atoms), but the initial state
+    /// places both boxes, so it is no mutex group; each box's own places and hand are.
+    #[test]
+    fn a_balanced_set_that_does_not_hold_keeps_the_groups_inside_it() {
+        let domain = "(define (domain mover) (:requirements :strips :typing) (:types obj loc)
+            (:predicates (at ?o - obj ?l - loc) (held ?o - obj) (handfree) (robot-at ?l - loc))
+            (:action go :parameters (?a ?b - loc) :precondition (robot-at ?a)
+              :effect (and (not (robot-at ?a)) (robot-at ?b)))
+            (:action pick :parameters (?o - obj ?l - loc)
+              :precondition (and (at ?o ?l) (robot-at ?l) (handfree))
+              :effect (and (not (at ?o ?l)) (held ?o) (not (handfree))))
+            (:action drop :parameters (?o - obj ?l - loc) :precondition (and (held ?o) (robot-at ?l))
+              :effect (and (at ?o ?l) (not (held ?o)) (handfree))))";
+        let problem = "(define (problem p) (:domain mover) (:objects o1 o2 - obj l1 l2 - loc)
+            (:init (robot-at l1) (handfree) (at o1 l1) (at o2 l2)) (:goal (at o1 l2)))";
+        let d = crate::pddl::parse_domain(&Source::new(Path::new("d.pddl"), domain));
+        let p = crate::pddl::parse_problem(&Source::new(Path::new("p.pddl"), problem));
+        let g =
+            crate::plan::ground_task(&d.expect("domain"), &p.expect("problem")).expect("grounds");
+        let groups = super::MutexGroups::find(&g.table, &g.models);
+        let init = {
+            let mut i = g.models[0].init.clone();
+            i.sort_unstable();
+            i
+        };
+        let holding: Vec<Vec<String>> = groups
+            .partition(&init)
+            .iter()
+            .map(|grp| grp.iter().map(|&a| g.table.name(a).to_string()).collect())
+            .collect();
+        let box1 = ["(at o1 l1)", "(at o1 l2)", "(held o1)"]
+            .map(String::from)
+            .to_vec();
+        let box2 = ["(at o2 l1)", "(at o2 l2)", "(held o2)"]
+            .map(String::from)
+            .to_vec();
+        assert!(holding.contains(&box1), "{holding:?}");
+        assert!(holding.contains(&box2), "{holding:?}");
+    }
 }
