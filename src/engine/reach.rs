@@ -306,6 +306,93 @@ pub enum Step {
     Paused,
 }
 
+/// The packed successors of one state (`cur`, packed `packed_cur`) by each of `applicable`,
+/// appended to `out`: from the packed state by masks where the action allows, else applied
+/// unpacked and packed.
+fn packed_successors(
+    task: &StateTask,
+    cur: &[u64],
+    packed_cur: &[u64],
+    applicable: &[u32],
+    next: &mut [u64],
+    out: &mut Vec<u64>,
+) {
+    let pw = task.codec.packed_words;
+    let start = out.len();
+    out.resize(start + applicable.len() * pw, 0);
+    for (k, &ai) in applicable.iter().enumerate() {
+        let o = &mut out[start + k * pw..start + (k + 1) * pw];
+        match task.packed.get(ai as usize) {
+            Some((clear, set)) => {
+                for j in 0..pw {
+                    o[j] = (packed_cur[j] & !clear[j]) | set[j];
+                }
+            }
+            None => {
+                task.successor(&task.actions[ai as usize], cur, next);
+                debug_assert!(task.codec.respects(next), "a mutex group broken");
+                task.codec.pack(next, o);
+            }
+        }
+        #[cfg(debug_assertions)]
+        {
+            task.successor(&task.actions[ai as usize], cur, next);
+            let mut check = vec![0u64; pw];
+            task.codec.pack(next, &mut check);
+            debug_assert_eq!(o, &check[..], "packed successor");
+        }
+    }
+}
+
+/// Breadth-first searches running now, in any thread.
+static RUNNING: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
+/// States a breadth-first search stores before it hands successor generation to a second
+/// thread ([`BreadthFirst::run`]): below it, the thread costs more than it saves.
+pub const PARALLEL_AFTER: usize = 50_000;
+
+/// States per job of the second thread.
+const JOB_STATES: usize = 2_048;
+
+/// A slice of the states to expand, packed, for the second thread.
+struct Job {
+    start: usize,
+    states: Vec<u64>,
+}
+
+/// A job's successors: per state, whether it is a goal state and how many successors it has;
+/// the successors packed, one after the other, and their hashes.
+struct Expanded {
+    job: Job,
+    goal: Vec<bool>,
+    counts: Vec<u32>,
+    succ: Vec<u64>,
+    hashes: Vec<u64>,
+}
+
+fn expand_job(task: &StateTask, job: Job, mut out: Expanded) -> Expanded {
+    let pw = task.codec.packed_words;
+    let mut cur = vec![0u64; task.words];
+    let mut next = vec![0u64; task.words];
+    let mut applicable = Vec::new();
+    out.goal.clear();
+    out.counts.clear();
+    out.succ.clear();
+    out.hashes.clear();
+    for p in job.states.chunks_exact(pw) {
+        task.codec.unpack(p, &mut cur);
+        out.goal.push(task.is_goal(&cur));
+        task.applicable_actions(&cur, &mut applicable);
+        let from = out.succ.len();
+        packed_successors(task, &cur, p, &applicable, &mut next, &mut out.succ);
+        out.hashes
+            .extend(out.succ[from..].chunks_exact(pw).map(StateStore::hash));
+        out.counts.push(applicable.len() as u32);
+    }
+    out.job = job;
+    out
+}
+
 /// A breadth-first search that can pause and go on: the engine pauses it to try a targeted
 /// search, and resumes it, with nothing searched twice, if that gives up.
 pub struct BreadthFirst {
@@ -351,6 +438,37 @@ impl BreadthFirst {
         keep_going: &mut dyn FnMut(&[u64]) -> bool,
         pause_at: usize,
     ) -> Result<Step, Interrupt> {
+        struct Running;
+        impl Drop for Running {
+            fn drop(&mut self) {
+                RUNNING.fetch_sub(1, Ordering::Relaxed);
+            }
+        }
+        RUNNING.fetch_add(1, Ordering::Relaxed);
+        let _running = Running;
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let two_threads = self.parent.is_none() && cores > 1;
+        self.run_with(
+            task,
+            budget,
+            keep_going,
+            pause_at,
+            two_threads.then_some(cores),
+        )
+    }
+
+    /// [`BreadthFirst::run`], handing successor generation to a second thread past
+    /// [`PARALLEL_AFTER`] states where `cores` is given and fewer searches than that run (a
+    /// core for the second thread only where no other search holds it: the two models'
+    /// searches run side by side when they differ).
+    fn run_with(
+        &mut self,
+        task: &StateTask,
+        budget: Budget,
+        keep_going: &mut dyn FnMut(&[u64]) -> bool,
+        pause_at: usize,
+        cores: Option<usize>,
+    ) -> Result<Step, Interrupt> {
         if self.refuted {
             return Ok(Step::Done);
         }
@@ -368,9 +486,16 @@ impl BreadthFirst {
         let mut succ: Vec<u64> = Vec::new();
         let mut ids = Vec::new();
         let mut applicable = Vec::new();
+        let mut hand_over = false;
         while *i < store.len() {
             if store.len() > pause_at {
                 return Ok(Step::Paused);
+            }
+            if store.len() > PARALLEL_AFTER
+                && cores.is_some_and(|c| RUNNING.load(Ordering::Relaxed) < c)
+            {
+                hand_over = true;
+                break;
             }
             // What else grows (goals, successor lists) is checked here.
             budget.checkpoint(*i, store.len())?;
@@ -386,33 +511,9 @@ impl BreadthFirst {
                 }
             }
             task.applicable_actions(&cur, &mut applicable);
-            // Successors packed: from the packed state by masks where the action allows,
-            // else applied unpacked and packed.
-            let pw = task.codec.packed_words;
             store.packed_into(*i as u32, &mut packed_cur);
-            succ.resize(applicable.len() * pw, 0);
-            for (k, &ai) in applicable.iter().enumerate() {
-                let out = &mut succ[k * pw..(k + 1) * pw];
-                match task.packed.get(ai as usize) {
-                    Some((clear, set)) => {
-                        for j in 0..pw {
-                            out[j] = (packed_cur[j] & !clear[j]) | set[j];
-                        }
-                    }
-                    None => {
-                        task.successor(&task.actions[ai as usize], &cur, &mut next);
-                        debug_assert!(task.codec.respects(&next), "a mutex group broken");
-                        task.codec.pack(&next, out);
-                    }
-                }
-                #[cfg(debug_assertions)]
-                {
-                    task.successor(&task.actions[ai as usize], &cur, &mut next);
-                    let mut check = vec![0u64; pw];
-                    task.codec.pack(&next, &mut check);
-                    debug_assert_eq!(out, &check[..], "packed successor");
-                }
-            }
+            succ.clear();
+            packed_successors(task, &cur, &packed_cur, &applicable, &mut next, &mut succ);
             let growth = store.growth_bytes_for(applicable.len())
                 + parent
                     .as_ref()
@@ -431,7 +532,127 @@ impl BreadthFirst {
             }
             *i += 1;
         }
+        if hand_over {
+            return self.run_two_threads(task, budget, keep_going, pause_at);
+        }
         Ok(Step::Done)
+    }
+
+    /// [`BreadthFirst::run`] with a second thread: it expands the states (goal test,
+    /// applicable actions, packed successors and their hashes) a job ahead, while this one
+    /// inserts the successors of the job before, in the same order as one thread would, so
+    /// the states, their ids and the layers are the same.
+    fn run_two_threads(
+        &mut self,
+        task: &StateTask,
+        budget: Budget,
+        keep_going: &mut dyn FnMut(&[u64]) -> bool,
+        pause_at: usize,
+    ) -> Result<Step, Interrupt> {
+        use std::sync::mpsc::sync_channel;
+        let pw = task.codec.packed_words;
+        std::thread::scope(|scope| {
+            let (to_worker, jobs) = sync_channel::<(Job, Expanded)>(1);
+            let (to_main, done) = sync_channel::<Expanded>(1);
+            let worker = std::thread::Builder::new()
+                .name("gsd-expand".into())
+                .spawn_scoped(scope, move || {
+                    for (job, out) in jobs {
+                        if to_main.send(expand_job(task, job, out)).is_err() {
+                            break;
+                        }
+                    }
+                });
+            if worker.is_err() {
+                // No second thread: one does it all.
+                drop(to_worker);
+                return self.run_with(task, budget, keep_going, pause_at, None);
+            }
+            let blank = || Expanded {
+                job: Job {
+                    start: 0,
+                    states: Vec::new(),
+                },
+                goal: Vec::new(),
+                counts: Vec::new(),
+                succ: Vec::new(),
+                hashes: Vec::new(),
+            };
+            // The job of the states [from, to), packed, in a reused buffer.
+            let job_of = |store: &StateStore, from: usize, to: usize, mut states: Vec<u64>| {
+                states.clear();
+                states.resize((to - from) * pw, 0);
+                for (k, id) in (from..to).enumerate() {
+                    store.packed_into(id as u32, &mut states[k * pw..(k + 1) * pw]);
+                }
+                Job {
+                    start: from,
+                    states,
+                }
+            };
+            let mut spare = vec![blank(), blank()];
+            let mut sent = self.next;
+            let mut in_flight = 0usize;
+            let mut ids = Vec::new();
+            let mut cur = vec![0u64; task.words];
+            loop {
+                // Keep the worker a job ahead: send what is stored and not yet sent.
+                while in_flight < 2 && sent < self.store.len() {
+                    let to = (sent + JOB_STATES).min(self.store.len());
+                    let mut out = spare.pop().unwrap_or_else(blank);
+                    let states = std::mem::take(&mut out.job.states);
+                    let job = job_of(&self.store, sent, to, states);
+                    if to_worker.send((job, out)).is_err() {
+                        return Err(Interrupt::Cancelled);
+                    }
+                    sent = to;
+                    in_flight += 1;
+                }
+                if in_flight == 0 {
+                    return Ok(Step::Done);
+                }
+                let Ok(ex) = done.recv() else {
+                    return Err(Interrupt::Cancelled);
+                };
+                in_flight -= 1;
+                debug_assert_eq!(ex.job.start, self.next);
+                let mut at = 0usize;
+                for (j, (&goal, &count)) in ex.goal.iter().zip(&ex.counts).enumerate() {
+                    let id = ex.job.start + j;
+                    if self.store.len() > pause_at {
+                        return Ok(Step::Paused);
+                    }
+                    budget.checkpoint(id, self.store.len())?;
+                    if id > 0 && id as u32 == self.layers[self.layers.len() - 1] {
+                        self.layers.push(self.store.len() as u32);
+                    }
+                    if goal {
+                        self.goals.push(id as u32);
+                        task.codec
+                            .unpack(&ex.job.states[j * pw..(j + 1) * pw], &mut cur);
+                        if !keep_going(&cur) {
+                            return Ok(Step::Stopped);
+                        }
+                    }
+                    let n = count as usize;
+                    let growth = self.store.growth_bytes_for(n);
+                    if growth > 0 {
+                        budget.reserve(growth, self.store.len())?;
+                    }
+                    self.store.insert_packed_hashed_batch(
+                        &ex.succ[at * pw..(at + n) * pw],
+                        &ex.hashes[at..at + n],
+                        &mut ids,
+                    );
+                    at += n;
+                    if self.store.len() > budget.max_states {
+                        return Err(Interrupt::StateLimit(budget.max_states));
+                    }
+                    self.next = id + 1;
+                }
+                spare.push(ex);
+            }
+        })
     }
 
     /// The states stored, as a [`Reach`] (layers closed if the search ran to the end).
@@ -449,5 +670,91 @@ impl BreadthFirst {
             layers,
             goals: self.goals,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::diag::Source;
+    use crate::engine::codec::Codec;
+    use std::path::Path;
+
+    /// Seventeen switches, each on or off: 2^17 = 131,072 reachable states, past
+    /// [`PARALLEL_AFTER`], with a goal that 2^14 of them satisfy.
+    fn switches() -> StateTask {
+        let names: Vec<String> = (0..17).map(|i| format!("s{i}")).collect();
+        let domain = "(define (domain sw) (:predicates (on ?s) (off ?s))
+            (:action up :parameters (?s) :precondition (off ?s) :effect (and (on ?s) (not (off ?s))))
+            (:action down :parameters (?s) :precondition (on ?s) :effect (and (off ?s) (not (on ?s)))))";
+        let problem = format!(
+            "(define (problem p) (:domain sw) (:objects {}) (:init {}) (:goal (and (on s0) (on s5) (off s9))))",
+            names.join(" "),
+            names
+                .iter()
+                .map(|n| format!("(off {n})"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        );
+        let d = crate::pddl::parse_domain(&Source::new(Path::new("d.pddl"), domain));
+        let p = crate::pddl::parse_problem(&Source::new(Path::new("p.pddl"), &problem));
+        let g =
+            crate::plan::ground_task(&d.expect("domain"), &p.expect("problem")).expect("grounds");
+        let model = g.model(crate::ground::Side::Robot);
+        let groups = crate::ground::mutex::MutexGroups::find(&g.table, &g.models);
+        StateTask::new(&g.table, model, &model.init).with_codec(Codec::for_init(
+            &g.table,
+            &groups,
+            &model.init,
+        ))
+    }
+
+    fn contents(r: &BreadthFirst) -> (Vec<Vec<u64>>, Vec<u32>, Vec<u32>) {
+        let states = (0..r.store.len() as u32).map(|i| r.store.get(i)).collect();
+        (states, r.layers.clone(), r.goals.clone())
+    }
+
+    /// The second thread changes nothing: the same states under the same ids, the same
+    /// layers and goal states, whole or paused and resumed in the middle of a layer.
+    #[test]
+    fn two_threads_store_what_one_stores() {
+        let task = switches();
+        let budget = Budget::states(usize::MAX, None);
+        let mut one = BreadthFirst::new(&task, false);
+        let step = one.run_with(&task, budget, &mut |_| true, usize::MAX, None);
+        assert_eq!(step, Ok(Step::Done));
+        assert_eq!(one.len(), 1 << 17);
+        assert_eq!(one.goals.len(), 1 << 14);
+        let mut two = BreadthFirst::new(&task, false);
+        let step = two.run_with(&task, budget, &mut |_| true, usize::MAX, Some(usize::MAX));
+        assert_eq!(step, Ok(Step::Done));
+        assert_eq!(contents(&two), contents(&one));
+        let mut paused = BreadthFirst::new(&task, false);
+        let step = paused.run_with(&task, budget, &mut |_| true, 70_001, Some(usize::MAX));
+        assert_eq!(step, Ok(Step::Paused));
+        let step = paused.run_with(&task, budget, &mut |_| true, usize::MAX, Some(usize::MAX));
+        assert_eq!(step, Ok(Step::Done));
+        assert_eq!(contents(&paused), contents(&one));
+        // Stopped at the 100th goal state, as one thread stops.
+        let stop_at = |r: &mut BreadthFirst, threads: Option<usize>| {
+            let mut seen = 0;
+            let step = r.run_with(
+                &task,
+                budget,
+                &mut |_| {
+                    seen += 1;
+                    seen < 100 + 8_000
+                },
+                usize::MAX,
+                threads,
+            );
+            (step, r.len(), r.goals.clone())
+        };
+        let (a, b) = (
+            stop_at(&mut BreadthFirst::new(&task, false), None),
+            stop_at(&mut BreadthFirst::new(&task, false), Some(usize::MAX)),
+        );
+        assert_eq!(a.0, Ok(Step::Stopped));
+        assert_eq!(a, b);
     }
 }

@@ -236,7 +236,9 @@ impl StateStore {
     }
 
     #[inline]
-    fn hash(words: &[u64]) -> u64 {
+    /// The hash the store files a packed state under: computed apart from the store, it lets
+    /// another thread do that work ([`StateStore::insert_packed_hashed_batch`]).
+    pub fn hash(words: &[u64]) -> u64 {
         let mut h = 0x243f_6a88_85a3_08d3u64;
         for &w in words {
             h = (h ^ w).wrapping_mul(0x9e37_79b9_7f4a_7c15);
@@ -386,6 +388,28 @@ impl StateStore {
             out.push(self.insert_hashed(p, h));
         }
         self.hashes = hashes;
+    }
+
+    /// [`StateStore::insert_packed_batch`] with each state's [`StateStore::hash`] given.
+    pub fn insert_packed_hashed_batch(
+        &mut self,
+        packed: &[u64],
+        hashes: &[u64],
+        out: &mut Vec<(u32, bool)>,
+    ) {
+        let n = hashes.len();
+        debug_assert_eq!(packed.len(), n * self.words);
+        out.clear();
+        while (self.len + n + 1) * MAX_LOAD.1 > self.slots * MAX_LOAD.0 {
+            self.grow_table();
+        }
+        for &h in hashes {
+            prefetch(&self.table[Self::home(h, self.slots) / LANES]);
+        }
+        for (p, &h) in packed.chunks_exact(self.words).zip(hashes) {
+            debug_assert_eq!(h, Self::hash(p));
+            out.push(self.insert_hashed(p, h));
+        }
     }
 
     /// The id of `state` (unpacked), if stored.
