@@ -177,7 +177,8 @@ pub struct PairArgs {
     #[arg(long, value_enum, default_value_t = EncodingArg::Fdr)]
     pub encoding: EncodingArg,
     /// Store every reachable state: never turn to the targeted search, which stops once it
-    /// has reached every state a pinned-down goal allows (docs/concepts.md §12).
+    /// has reached every state a pinned-down goal allows (docs/concepts.md §12), nor squeeze
+    /// the bounds of a model past 500,000 states (§13).
     #[arg(long)]
     pub exhaustive: bool,
 }

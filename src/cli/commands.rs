@@ -280,6 +280,11 @@ pub fn engine_limits(args: &PairArgs, limits: &SearchLimits, plans: PlanSet) -> 
         } else {
             gsd::engine::TARGETED_AFTER
         },
+        squeeze_after: if args.exhaustive {
+            usize::MAX
+        } else {
+            gsd::engine::SQUEEZE_AFTER
+        },
         ..Limits::default()
     }
 }
@@ -570,8 +575,19 @@ fn bounds(
     writeln!(
         out,
         "fluents {}  final states: human {}, robot {}  (states explored: human {}, robot {})",
-        b.fluents, b.human_final_states, b.robot_final_states, b.human_states, b.robot_states
+        b.fluents,
+        count_or_unknown(b.human_final_states),
+        count_or_unknown(b.robot_final_states),
+        b.human_states,
+        b.robot_states
     )?;
+    if b.human_final_states.is_none() {
+        writeln!(
+            out,
+            "squeezed: too many states to store; a pair of final states meets the delete \
+             relaxation's bound (final states not counted)"
+        )?;
+    }
     if eng.describe() != "explicit" {
         writeln!(out, "engine {}", eng.describe())?;
     }
@@ -643,4 +659,9 @@ fn print_witness(
         }
     )?;
     Ok(())
+}
+
+/// A count, or "not counted".
+fn count_or_unknown(n: Option<usize>) -> String {
+    n.map_or_else(|| "not counted".into(), |n| n.to_string())
 }

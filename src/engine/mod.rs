@@ -9,6 +9,7 @@ pub mod cheapest;
 pub mod codec;
 pub mod divergence;
 pub mod reach;
+pub mod squeeze;
 pub mod store;
 pub mod successors;
 pub mod symbolic;
@@ -131,8 +132,10 @@ pub struct Witness {
 pub struct Bounds {
     pub status: Status,
     pub fluents: usize,
-    pub human_final_states: usize,
-    pub robot_final_states: usize,
+    /// Each side's final states, counted; `None` where the bounds were squeezed
+    /// ([`squeeze`]), which proves them without enumerating every final state.
+    pub human_final_states: Option<usize>,
+    pub robot_final_states: Option<usize>,
     /// States each model's search stored for this design ([`FinalStates::explored`]).
     pub human_states: usize,
     pub robot_states: usize,
@@ -316,56 +319,64 @@ pub trait Engine: Send + Sync {
     }
     /// Both bounds with witnesses.
     fn bounds(&self, design: &Design) -> Result<Bounds, EngineError> {
-        let (h, r) = self.final_states_both(design)?;
-        let fluents = self.pair().grounding.table.num_visible();
-        let status = Status::of(!h.is_empty(), !r.is_empty());
-        let mut out = Bounds {
-            status,
-            fluents,
-            human_final_states: h.len(),
-            robot_final_states: r.len(),
-            human_states: h.explored(),
-            robot_states: r.explored(),
-            lower: None,
-            upper: None,
-        };
-        if status != Status::Ok {
-            return Ok(out);
-        }
-        let witness = |(hi, ri, v): divergence::Extreme| -> Result<Witness, EngineError> {
-            let hs = h.atoms(hi);
-            let rs = r.atoms(ri);
-            let human_only = hs
-                .iter()
-                .filter(|a| rs.binary_search(a).is_err())
-                .copied()
-                .collect();
-            let robot_only = rs
-                .iter()
-                .filter(|a| hs.binary_search(a).is_err())
-                .copied()
-                .collect();
-            Ok(Witness {
-                value: v as usize,
-                human_plan: self.plan_to(Side::Human, design, hi)?,
-                robot_plan: self.plan_to(Side::Robot, design, ri)?,
-                human_state: hs,
-                robot_state: rs,
-                human_only,
-                robot_only,
-            })
-        };
-        // Both sets are non-empty (status Ok), so both extremes exist.
-        let (Some(lo), Some(hi)) = (
-            divergence::min_divergence(&h.set, &r.set),
-            divergence::max_divergence(&h.set, &r.set, fluents as u32),
-        ) else {
-            return Ok(out);
-        };
-        out.lower = Some(witness(lo)?);
-        out.upper = Some(witness(hi)?);
-        Ok(out)
+        bounds_of_final_states(self, design)
     }
+}
+
+/// Both bounds with witnesses, from both sides' final states.
+fn bounds_of_final_states<E: Engine + ?Sized>(
+    engine: &E,
+    design: &Design,
+) -> Result<Bounds, EngineError> {
+    let (h, r) = engine.final_states_both(design)?;
+    let fluents = engine.pair().grounding.table.num_visible();
+    let status = Status::of(!h.is_empty(), !r.is_empty());
+    let mut out = Bounds {
+        status,
+        fluents,
+        human_final_states: Some(h.len()),
+        robot_final_states: Some(r.len()),
+        human_states: h.explored(),
+        robot_states: r.explored(),
+        lower: None,
+        upper: None,
+    };
+    if status != Status::Ok {
+        return Ok(out);
+    }
+    let witness = |(hi, ri, v): divergence::Extreme| -> Result<Witness, EngineError> {
+        let hs = h.atoms(hi);
+        let rs = r.atoms(ri);
+        let human_only = hs
+            .iter()
+            .filter(|a| rs.binary_search(a).is_err())
+            .copied()
+            .collect();
+        let robot_only = rs
+            .iter()
+            .filter(|a| hs.binary_search(a).is_err())
+            .copied()
+            .collect();
+        Ok(Witness {
+            value: v as usize,
+            human_plan: engine.plan_to(Side::Human, design, hi)?,
+            robot_plan: engine.plan_to(Side::Robot, design, ri)?,
+            human_state: hs,
+            robot_state: rs,
+            human_only,
+            robot_only,
+        })
+    };
+    // Both sets are non-empty (status Ok), so both extremes exist.
+    let (Some(lo), Some(hi)) = (
+        divergence::min_divergence(&h.set, &r.set),
+        divergence::max_divergence(&h.set, &r.set, fluents as u32),
+    ) else {
+        return Ok(out);
+    };
+    out.lower = Some(witness(lo)?);
+    out.upper = Some(witness(hi)?);
+    Ok(out)
 }
 
 /// Which search finds the reachable states.
@@ -495,6 +506,10 @@ pub struct Limits {
     /// search instead, where the goal pins its final states down ([`targeted`],
     /// [`TARGETED_AFTER`]; `usize::MAX`: never, so every reachable state is stored).
     pub targeted_after: usize,
+    /// The states a model's breadth-first search may store, when `bounds` is asked for,
+    /// before the engine tries to squeeze the bounds instead ([`squeeze`],
+    /// [`SQUEEZE_AFTER`]; `usize::MAX`: never).
+    pub squeeze_after: usize,
 }
 
 impl Default for Limits {
@@ -510,6 +525,7 @@ impl Default for Limits {
             auto_probe_states: AUTO_PROBE_STATES,
             auto_joint_probes: AUTO_JOINT_PROBES,
             targeted_after: TARGETED_AFTER,
+            squeeze_after: SQUEEZE_AFTER,
         }
     }
 }
@@ -582,6 +598,15 @@ pub const AUTO_JOINT_PROBES: u32 = 20;
 /// States a breadth-first search stores before it pauses for a targeted search: below it,
 /// every reachable state is stored and counted.
 pub const TARGETED_AFTER: usize = 20_000;
+
+/// States a model's breadth-first search stores, when the bounds are asked for, before the
+/// engine tries to squeeze them ([`squeeze`]): below it, the bounds come from every final
+/// state, counted.
+pub const SQUEEZE_AFTER: usize = 500_000;
+
+/// States each of a squeeze's searches may store (greedy searches for the final states, A*
+/// for the plans to them).
+const SQUEEZE_MAX_STATES: usize = 100_000;
 
 /// Targeted searches of one side that may give up before the engine stops trying them.
 const TARGETED_MAX_FAILURES: usize = 2;
@@ -998,6 +1023,170 @@ impl ExplicitEngine {
         })
     }
 
+    /// Whether a model's breadth-first search passes [`Limits::squeeze_after`] states under
+    /// `design` (explicit search of every plan only; a side already searched is not). The
+    /// searches that finish are cached for the bounds; one that does not is dropped.
+    fn too_many_states(&self, design: &Design) -> Result<bool, EngineError> {
+        let cap = self.limits.squeeze_after;
+        if cap >= self.limits.max_states
+            || self.limits.plans != PlanSet::All
+            || self.limits.reachability != Reachability::Explicit
+        {
+            return Ok(false);
+        }
+        let probe = |side: Side| -> Result<bool, EngineError> {
+            let key = self.key(side, design);
+            if self.cached(&key)?.is_some() {
+                return Ok(false);
+            }
+            match self.search(side, &key, None, false, cap) {
+                Ok(Some(f)) => {
+                    self.remember(key, f)?;
+                    Ok(false)
+                }
+                Ok(None) => Err(EngineError::Cancelled),
+                Err(EngineError::Limit(hit)) if hit.resource == "states" => Ok(true),
+                Err(e) => Err(e),
+            }
+        };
+        // One model per core, as `final_states_both` searches.
+        let (hk, rk) = (self.key(Side::Human, design), self.key(Side::Robot, design));
+        let parallel = hk != rk && std::thread::available_parallelism().is_ok_and(|n| n.get() > 1);
+        if !parallel {
+            return Ok(probe(Side::Human)? || probe(Side::Robot)?);
+        }
+        let (h, r) = std::thread::scope(|scope| {
+            let robot = std::thread::Builder::new()
+                .name("gsd-robot-search".into())
+                .stack_size(16 << 20)
+                .spawn_scoped(scope, || probe(Side::Robot));
+            let h = probe(Side::Human);
+            let r = match robot {
+                Ok(t) => t.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
+                Err(_) => probe(Side::Robot),
+            };
+            (h, r)
+        });
+        Ok(h? || r?)
+    }
+
+    /// Both bounds squeezed between the delete relaxation and a pair of final states
+    /// ([`squeeze`]); `None` where no pair within the squeeze's caps meets the relaxation.
+    fn squeeze(&self, design: &Design) -> Result<Option<Bounds>, EngineError> {
+        let g = &self.pair.grounding;
+        let (hk, rk) = (self.key(Side::Human, design), self.key(Side::Robot, design));
+        let task = |side: Side, key: &CacheKey| {
+            StateTask::new(&g.table, g.model(side), &key.1)
+                .without_actions(g.table.num_vars(), &key.2)
+                .with_codec(Codec::for_init(&g.table, self.groups(), &key.1))
+        };
+        let (th, tr) = (task(Side::Human, &hk), task(Side::Robot, &rk));
+        let visible = |v: &u32| !g.table.hidden[g.table.atom_of_var[*v as usize] as usize];
+        let mut blocks: Vec<Vec<u32>> = self
+            .groups()
+            .partition_vars_where(&g.table, |grp| {
+                MutexGroups::holds_in(grp, &hk.1) && MutexGroups::holds_in(grp, &rk.1)
+            })
+            .into_iter()
+            .map(|b| b.into_iter().filter(visible).collect::<Vec<u32>>())
+            .filter(|b| !b.is_empty())
+            .collect();
+        let mut grouped = vec![false; g.table.num_vars()];
+        for &v in blocks.iter().flatten() {
+            grouped[v as usize] = true;
+        }
+        blocks.extend(
+            (0..g.table.num_vars() as u32)
+                .filter(|v| !grouped[*v as usize] && visible(v))
+                .map(|v| vec![v]),
+        );
+        let shown = |atoms: &[AtomId]| -> std::collections::BTreeSet<AtomId> {
+            atoms
+                .iter()
+                .copied()
+                .filter(|&a| !g.table.hidden[a as usize])
+                .collect()
+        };
+        let (sh, sr) = (shown(&th.static_true), shown(&tr.static_true));
+        let (gh, gr) = (
+            self.groups().vars_holding_in(&g.table, &hk.1),
+            self.groups().vars_holding_in(&g.table, &rk.1),
+        );
+        // The targeted search's invariants look into neither conditional effects nor rules.
+        let invariants = |task: &StateTask, groups: &[Vec<u32>]| {
+            if !task.axioms.is_empty() || task.actions.iter().any(|a| !a.cond.is_empty()) {
+                return None;
+            }
+            let mut inv = targeted::Invariants::new(task, g.table.num_vars(), groups)?;
+            inv.add_covers(task, &g.table);
+            Some(inv)
+        };
+        let ih = invariants(&th, &gh);
+        let ir = if hk == rk { None } else { invariants(&tr, &gr) };
+        let ir = if hk == rk { ih.as_ref() } else { ir.as_ref() };
+        let input = squeeze::Input {
+            tasks: [&th, &tr],
+            blocks: &blocks,
+            groups: [&gh, &gr],
+            invariants: [ih.as_ref(), ir],
+            static_difference: sh.symmetric_difference(&sr).count() as u32,
+            identical: hk == rk,
+            max_states: SQUEEZE_MAX_STATES,
+        };
+        let budget = Budget {
+            max_states: usize::MAX,
+            memory: self.limits.memory,
+            cancel: self.limits.cancel.as_deref(),
+        };
+        let Some(sq) = squeeze::squeeze(&input, budget)
+            .map_err(|e| interrupt_error("while squeezing the bounds", e))?
+        else {
+            return Ok(None);
+        };
+        let fw = bits::words_for(g.table.len());
+        let atoms_of = |task: &StateTask, w: &[u64]| -> Vec<AtomId> {
+            let base = bits::from_indices(fw, task.static_true.iter().map(|&a| a as usize));
+            let mut full = base.clone();
+            full_state(&g.table, &base, w, &mut full);
+            bits::ones(&full).map(|a| a as AtomId).collect()
+        };
+        let names = |side: Side, plan: &[u32]| -> Vec<String> {
+            let model = g.model(side);
+            plan.iter()
+                .map(|&a| model.actions[a as usize].name.clone())
+                .collect()
+        };
+        let witness = |w: &squeeze::WitnessPair| {
+            let hs = atoms_of(&th, &w.states[0]);
+            let rs = atoms_of(&tr, &w.states[1]);
+            let only = |a: &[AtomId], b: &[AtomId]| -> Vec<AtomId> {
+                a.iter()
+                    .filter(|x| b.binary_search(x).is_err())
+                    .copied()
+                    .collect()
+            };
+            Witness {
+                value: w.value as usize,
+                human_only: only(&hs, &rs),
+                robot_only: only(&rs, &hs),
+                human_plan: names(Side::Human, &w.plans[0]),
+                robot_plan: names(Side::Robot, &w.plans[1]),
+                human_state: hs,
+                robot_state: rs,
+            }
+        };
+        Ok(Some(Bounds {
+            status: Status::Ok,
+            fluents: g.table.num_visible(),
+            human_final_states: None,
+            robot_final_states: None,
+            human_states: sq.stored[0],
+            robot_states: sq.stored[1],
+            lower: Some(witness(&sq.lower)),
+            upper: Some(witness(&sq.upper)),
+        }))
+    }
+
     fn key(&self, side: Side, design: &Design) -> CacheKey {
         let init = self.pair.initial_state(side, design);
         let disabled = self.pair.disabled_actions(side, design);
@@ -1170,6 +1359,16 @@ impl Engine for ExplicitEngine {
             }
             None => Ok(None),
         }
+    }
+    /// From every final state, except for models past [`Limits::squeeze_after`] states,
+    /// whose bounds are first squeezed ([`squeeze`]).
+    fn bounds(&self, design: &Design) -> Result<Bounds, EngineError> {
+        if self.too_many_states(design)?
+            && let Some(b) = self.squeeze(design)?
+        {
+            return Ok(b);
+        }
+        bounds_of_final_states(self, design)
     }
     fn plan_to(
         &self,

@@ -200,9 +200,19 @@ impl Invariants {
         Some(found.into_iter().collect())
     }
 
+    /// Whether every reachable state holds an atom of `mask` or of `f` (false atoms, as in
+    /// a final state): some cover lies within them.
+    pub fn covered_by(&self, mask: &[u64], f: &[u64]) -> bool {
+        self.sets.iter().any(|s| {
+            s.at_least_one
+                && (0..self.words).all(|k| s.mask[k] & !(mask[k] | f[k]) == 0)
+                && meets(&s.mask, mask)
+        })
+    }
+
     /// Draws what the invariants imply from the true atoms `t` and false atoms `f`; `false`
     /// if they contradict each other or an invariant.
-    fn propagate(&self, t: &mut [u64], f: &mut [u64]) -> bool {
+    pub fn propagate(&self, t: &mut [u64], f: &mut [u64]) -> bool {
         for (x, u) in f.iter_mut().zip(&self.unreachable) {
             *x |= u;
         }
@@ -608,7 +618,7 @@ pub fn shortest_plans(
     budget: Budget,
 ) -> Result<Vec<Vec<u32>>, Interrupt> {
     if let [target] = targets
-        && let Some(plan) = astar_plan(task, target, budget)?
+        && let Some(plan) = astar_plan(task, target, budget, ASTAR_MAX_STATES)?
     {
         return Ok(vec![plan]);
     }
@@ -634,11 +644,12 @@ pub fn shortest_plans(
         .collect())
 }
 
-/// A* with LM-cut to `target` with unit costs; `None` past [`ASTAR_MAX_STATES`] states.
-fn astar_plan(
+/// A* with LM-cut to `target` with unit costs; `None` past `cap` states.
+pub fn astar_plan(
     task: &StateTask,
     target: &[u64],
     budget: Budget,
+    cap: usize,
 ) -> Result<Option<Vec<u32>>, Interrupt> {
     let mut to_target = task.clone();
     for a in &mut to_target.actions {
@@ -647,7 +658,7 @@ fn astar_plan(
     // Bits past the variables are 0 in every state, so "not set" holds for them.
     to_target.goal = vec![(target.to_vec(), target.iter().map(|x| !x).collect())];
     let capped = Budget {
-        max_states: budget.max_states.min(ASTAR_MAX_STATES),
+        max_states: budget.max_states.min(cap),
         ..budget
     };
     let found = match astar(&to_target, capped, Heuristic::Lmcut) {

@@ -386,6 +386,23 @@ impl Relaxed {
     /// end): the summed depth of the goal's facts in the relaxed planning graph. Not
     /// admissible; a guide for greedy search, not for A*.
     pub fn hadd_steps(&mut self, state: &[u64]) -> u64 {
+        self.hadd_steps_pass(state, true)
+    }
+
+    /// h^add in steps of every fact from `state` (`INF` where unreachable in the delete
+    /// relaxation): index `v` for state variable `v`, and [`Relaxed::goal_fact`] for the
+    /// goal. A guide for greedy searches with goals of their own.
+    pub fn hadd_steps_all(&mut self, state: &[u64]) -> &[u64] {
+        self.hadd_steps_pass(state, false);
+        &self.fact_cost
+    }
+
+    /// The index of the goal's fact in [`Relaxed::hadd_steps_all`]'s costs.
+    pub fn goal_fact(&self) -> usize {
+        self.goal()
+    }
+
+    fn hadd_steps_pass(&mut self, state: &[u64], stop_at_goal: bool) -> u64 {
         self.op_sum.fill(0);
         // Steps are small integers: buckets.
         self.start_pass(state, true);
@@ -397,7 +414,7 @@ impl Relaxed {
                 continue;
             }
             self.done[fi] = true;
-            if fi == goal {
+            if fi == goal && stop_at_goal {
                 break;
             }
             for &o in &self.pre_of[fi] {

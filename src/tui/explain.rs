@@ -32,18 +32,23 @@ pub fn paragraphs(app: &App) -> Vec<(String, String)> {
     ));
     let b = app.bounds();
     let finals = match b {
-        Some(b) => {
-            let pairs = b.human_final_states * b.robot_final_states;
-            format!(
-                "Under {dlabel} the human's model has {} final state{} and the robot's {}, so \
-                 there {} {pairs} pair{} (s, t) to compare.",
-                b.human_final_states,
-                if b.human_final_states == 1 { "" } else { "s" },
-                b.robot_final_states,
-                if pairs == 1 { "is" } else { "are" },
-                if pairs == 1 { "" } else { "s" },
-            )
-        }
+        Some(b) => match (b.human_final_states, b.robot_final_states) {
+            (Some(h), Some(r)) => {
+                let pairs = h * r;
+                format!(
+                    "Under {dlabel} the human's model has {h} final state{} and the robot's {r}, \
+                     so there {} {pairs} pair{} (s, t) to compare.",
+                    if h == 1 { "" } else { "s" },
+                    if pairs == 1 { "is" } else { "are" },
+                    if pairs == 1 { "" } else { "s" },
+                )
+            }
+            _ => format!(
+                "Under {dlabel} the models have too many states to store them all, and the \
+                 final states were not counted: the bounds were squeezed between the delete \
+                 relaxation and a pair of final states that meets it (docs/concepts.md §13)."
+            ),
+        },
         None => "(the bounds of the current design are still being computed)".into(),
     };
     out.push((

@@ -66,7 +66,7 @@ fn all_125_paper_pairs_get_a_status_and_restoring_everything_closes_the_gap() {
             .bounds(&Default::default())
             .unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!(
-            b.robot_final_states > 0,
+            b.robot_final_states > Some(0),
             "{name}: the robot's IPC problem is solvable"
         );
         if b.status == Status::HumanUnsolvable {
@@ -87,7 +87,7 @@ fn all_125_paper_pairs_get_a_status_and_restoring_everything_closes_the_gap() {
         assert_eq!(full.lower_value(), Some(0), "{name}");
         assert_eq!(
             full.upper_value() == Some(0),
-            full.robot_final_states == 1,
+            full.robot_final_states == Some(1),
             "{name}"
         );
     }

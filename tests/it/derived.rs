@@ -254,8 +254,18 @@ fn derived_predicates_give_the_bounds_of_a_naive_search() {
                 let got = (b.status == Status::Ok)
                     .then(|| (b.lower_value().unwrap_or(0), b.upper_value().unwrap_or(0)));
                 assert_eq!(got, want, "design {m:b}\n{:?}", mem.0);
-                assert_eq!(b.human_final_states, h.len(), "design {m:b}\n{:?}", mem.0);
-                assert_eq!(b.robot_final_states, r.len(), "design {m:b}\n{:?}", mem.0);
+                assert_eq!(
+                    b.human_final_states,
+                    Some(h.len()),
+                    "design {m:b}\n{:?}",
+                    mem.0
+                );
+                assert_eq!(
+                    b.robot_final_states,
+                    Some(r.len()),
+                    "design {m:b}\n{:?}",
+                    mem.0
+                );
             }
             solved += usize::from(want.is_some());
         }

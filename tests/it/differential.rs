@@ -464,7 +464,7 @@ fn engine_bounds_equal_naive_all_pairs_on_random_pairs() {
         );
         assert_eq!(
             (b.human_final_states, b.robot_final_states),
-            (h.len(), r.len()),
+            (Some(h.len()), Some(r.len())),
             "case {case_no}: final-state counts"
         );
         assert_eq!(
@@ -487,7 +487,7 @@ fn engine_bounds_equal_naive_all_pairs_on_random_pairs() {
         );
         assert_eq!(
             (sb.human_final_states, sb.robot_final_states),
-            (h.len(), r.len()),
+            (Some(h.len()), Some(r.len())),
             "case {case_no}: symbolic final states"
         );
         // Witness plans of both engines replay, with the naive semantics, to the witness states.

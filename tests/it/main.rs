@@ -35,6 +35,7 @@ mod parser_fuzz;
 mod plan_subsets;
 mod planner;
 mod samples;
+mod squeeze;
 mod states;
 mod targeted;
 #[cfg(feature = "tui")]

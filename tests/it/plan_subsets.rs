@@ -127,7 +127,10 @@ fn bounds_over_plan_subsets_equal_a_naive_dijkstra() {
             assert_eq!(got, want, "seed {seed}, plans {}", plans.name());
             assert_eq!(
                 (b.human_final_states, b.robot_final_states),
-                (keep(&finals[0], plans).len(), keep(&finals[1], plans).len()),
+                (
+                    Some(keep(&finals[0], plans).len()),
+                    Some(keep(&finals[1], plans).len())
+                ),
                 "seed {seed}, plans {}",
                 plans.name()
             );

@@ -136,7 +136,7 @@ fn every_design_of_every_sample_matches_the_hand_derived_table() {
             assert_eq!(b.fluents, row.fluents, "{what}: |F|");
             assert_eq!(
                 (b.human_final_states, b.robot_final_states),
-                (row.human_final, row.robot_final),
+                (Some(row.human_final), Some(row.robot_final)),
                 "{what}: final states"
             );
             assert_eq!(

@@ -15,7 +15,7 @@ use std::sync::Arc;
 /// Blocksworld (`tests/data/blocksworld.pddl`) over 3–5 blocks. The goal names every block's place, as the paper's do, or leaves one
 /// block free; the human's initial state lacks an atom or two of the robot's, and the
 /// candidates restore them or move a block.
-fn blocks_pair(rng: &mut Rng) -> Mem {
+pub fn blocks_pair(rng: &mut Rng) -> Mem {
     let n = 3 + rng.below(3);
     let blocks: Vec<String> = (0..n).map(|i| format!("b{i}")).collect();
     let domain = include_str!("../data/blocksworld.pddl");
@@ -116,7 +116,7 @@ fn blocks_pair(rng: &mut Rng) -> Mem {
 /// A robot that moves objects between 2–3 places, one at a time; the human's domain may lack
 /// `drop` (so a goal it names is unreachable there) or let it carry two objects. The goal
 /// names the robot's place and every object's, or leaves the robot's free.
-fn mover_pair(rng: &mut Rng) -> Mem {
+pub fn mover_pair(rng: &mut Rng) -> Mem {
     let objs: Vec<String> = (1..=1 + rng.below(3)).map(|i| format!("o{i}")).collect();
     let locs: Vec<String> = (1..=2 + rng.below(2)).map(|i| format!("l{i}")).collect();
     let go = "(:action go :parameters (?a ?b - loc) :precondition (robot-at ?a) :effect (and (not (robot-at ?a)) (robot-at ?b)))";

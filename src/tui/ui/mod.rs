@@ -165,8 +165,8 @@ fn counts_line(app: &App, width: u16) -> Vec<Span<'static>> {
         Some(b) => {
             let mut finals = per_model(
                 "final states",
-                b.robot_final_states.to_string(),
-                b.human_final_states.to_string(),
+                count_or_dash(b.robot_final_states),
+                count_or_dash(b.human_final_states),
             );
             if b.status != Status::Ok {
                 finals.push(Span::styled(format!(" · {}", b.status.name()), st.error));
@@ -394,4 +394,9 @@ pub(crate) fn fit(s: &str, w: usize) -> String {
 
 pub(crate) fn style_if(cond: bool, yes: Style, no: Style) -> Style {
     if cond { yes } else { no }
+}
+
+/// A count, or "–" where it was not counted.
+fn count_or_dash(n: Option<usize>) -> String {
+    n.map_or_else(|| "–".into(), |n| n.to_string())
 }

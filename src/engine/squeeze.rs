@@ -1,0 +1,483 @@
+//! Bounds squeezed between the delete relaxation and a pair of final states, for models too
+//! large to store every reachable state (docs/concepts.md §13).
+//!
+//! The state variables are split into *blocks*: the mutex groups that hold from both initial
+//! states (at most one of their atoms true in every state either model reaches), and every
+//! other visible variable on its own. A block's *value* in a state is its true atom, or
+//! [`NONE`]. Two values differ on no atom when equal and otherwise on one atom per value that
+//! is an atom, so a pair's distance (SPEC §2, counted in atoms of F as SPEC §8 asks) is the
+//! sum over blocks plus the static atoms on which the two initial states differ.
+//!
+//! From the delete relaxation, the goal's literals and the actions that can empty a group,
+//! each model gets a superset of the values each block takes in its final states. The
+//! largest (smallest) distance over those sets, block by block, is then an upper bound on
+//! MxGD (a lower bound on MnGD). Greedy searches look for a pair of final states that meets
+//! the bound, and such a pair proves the bound exact: first a final state of the human's
+//! model whose every block can still meet its share, then a final state of the robot's
+//! model whose every block meets it. Where the relaxation over-estimates, no such pair
+//! exists, the searches give up at their cap, and the caller searches every state instead.
+
+use super::bits;
+use super::reach::{Budget, Interrupt, heap_growth};
+use super::store::StateStore;
+use super::targeted::{Invariants, astar_plan};
+use super::task::{StateTask, covers};
+use crate::plan::heuristic::{INF, Relaxed};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+/// A block's value when none of its atoms holds.
+pub const NONE: u32 = u32::MAX;
+
+/// The atoms of F on which two values of one block differ.
+fn dist(x: u32, y: u32) -> u32 {
+    if x == y {
+        0
+    } else {
+        u32::from(x != NONE) + u32::from(y != NONE)
+    }
+}
+
+/// A block's value in `state`: its first variable that holds (a group holds at most one).
+fn value(block: &[u32], state: &[u64]) -> u32 {
+    block
+        .iter()
+        .copied()
+        .find(|&v| bits::get(state, v as usize))
+        .unwrap_or(NONE)
+}
+
+/// Per block, a superset of the values it takes in the task's final states (sorted, [`NONE`]
+/// last); `None` when some block can take none, so the goal is unreachable. `groups` are the
+/// mutex groups (overlapping) that hold from the task's initial state: they carry the goal's
+/// literals further (an atom the goal fixes rules out the rest of each group it is in, and
+/// a group that cannot become empty holds the one atom left to it).
+fn final_values(
+    task: &StateTask,
+    blocks: &[Vec<u32>],
+    groups: &[Vec<u32>],
+    invariants: Option<&Invariants>,
+) -> Option<Vec<Vec<u32>>> {
+    let words = task.words;
+    let reach = task.relaxed_reachable_atoms();
+    let mut fixed_true = vec![!0u64; words];
+    let mut fixed_false = vec![!0u64; words];
+    if task.goal.is_empty() {
+        return None;
+    }
+    for (p, n) in &task.goal {
+        for k in 0..words {
+            fixed_true[k] &= p[k];
+            fixed_false[k] &= n[k];
+        }
+    }
+    // A variable some reached action can make false; per block, whether some reached action
+    // deletes one of its atoms and surely adds none (so the group can become empty).
+    let mut deletable = vec![0u64; words];
+    let mut empties = vec![false; blocks.len()];
+    for a in task.actions.iter().filter(|a| covers(&reach, &a.pre_pos)) {
+        let mut del: Vec<u64> = (0..words).map(|k| a.del[k] & !a.add[k]).collect();
+        let mut any_del = a.del.clone();
+        for c in a.cond.iter().filter(|c| covers(&reach, &c.pos)) {
+            for k in 0..words {
+                del[k] |= c.del[k] & !(a.add[k] | c.add[k]);
+                any_del[k] |= c.del[k];
+            }
+        }
+        for k in 0..words {
+            deletable[k] |= del[k];
+        }
+        for (b, block) in blocks.iter().enumerate() {
+            if block.len() > 1
+                && !empties[b]
+                && block.iter().any(|&v| bits::get(&any_del, v as usize))
+                && !block.iter().any(|&v| bits::get(&a.add, v as usize))
+            {
+                empties[b] = true;
+            }
+        }
+    }
+    let get = |w: &[u64], v: u32| bits::get(w, v as usize);
+    // Whether a group can become empty: no atom of it holds initially, or a reached action
+    // deletes one and surely adds none.
+    let can_empty = |g: &[u32]| {
+        !g.iter().any(|&v| get(&task.init, v))
+            || task.actions.iter().any(|a| {
+                covers(&reach, &a.pre_pos)
+                    && !g.iter().any(|&v| get(&a.add, v))
+                    && g.iter().any(|&v| {
+                        get(&a.del, v)
+                            || a.cond
+                                .iter()
+                                .any(|c| covers(&reach, &c.pos) && get(&c.del, v))
+                    })
+            })
+    };
+    let exactly_one: Vec<bool> = groups.iter().map(|g| !can_empty(g)).collect();
+    for k in 0..words {
+        // Never reached: false in every state.
+        fixed_false[k] |= !reach[k];
+    }
+    loop {
+        let mut changed = false;
+        for (g, &one) in groups.iter().zip(&exactly_one) {
+            let fixed: Vec<u32> = g.iter().copied().filter(|&v| get(&fixed_true, v)).collect();
+            match fixed[..] {
+                [] if one => {
+                    let mut open = g.iter().copied().filter(|&v| !get(&fixed_false, v));
+                    match (open.next(), open.next()) {
+                        (None, _) => return None,
+                        (Some(v), None) => {
+                            bits::set(&mut fixed_true, v as usize);
+                            changed = true;
+                        }
+                        _ => {}
+                    }
+                }
+                [] => {}
+                [v] => {
+                    for &w in g {
+                        if w != v && !get(&fixed_false, w) {
+                            bits::set(&mut fixed_false, w as usize);
+                            changed = true;
+                        }
+                    }
+                }
+                _ => return None,
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    if (0..words).any(|k| fixed_true[k] & fixed_false[k] != 0) {
+        return None;
+    }
+    // h^2, covers and the groups, where the task has them, draw more.
+    if let Some(inv) = invariants
+        && !inv.propagate(&mut fixed_true, &mut fixed_false)
+    {
+        return None;
+    }
+    let can_hold = |v: u32| get(&reach, v) && !get(&fixed_false, v);
+    let mut out = Vec::with_capacity(blocks.len());
+    for (b, block) in blocks.iter().enumerate() {
+        let mut vals = Vec::new();
+        if let [v] = block[..] {
+            if can_hold(v) {
+                vals.push(v);
+            }
+            let mask = bits::from_indices(words, [v as usize]);
+            let covered = invariants.is_some_and(|i| i.covered_by(&mask, &fixed_false));
+            if !covered && (!get(&task.init, v) || get(&deletable, v)) && !get(&fixed_true, v) {
+                vals.push(NONE);
+            }
+        } else {
+            let fixed: Vec<u32> = block
+                .iter()
+                .copied()
+                .filter(|&v| get(&fixed_true, v))
+                .collect();
+            match fixed[..] {
+                [] => {
+                    vals.extend(block.iter().copied().filter(|&v| can_hold(v)));
+                    let mask = bits::from_indices(words, block.iter().map(|&v| v as usize));
+                    let covered = invariants.is_some_and(|i| i.covered_by(&mask, &fixed_false));
+                    if !covered && (empties[b] || !block.iter().any(|&v| get(&task.init, v))) {
+                        vals.push(NONE);
+                    }
+                }
+                [v] if can_hold(v) => vals.push(v),
+                _ => {}
+            }
+        }
+        if vals.is_empty() {
+            return None;
+        }
+        vals.sort_unstable();
+        out.push(vals);
+    }
+    Some(out)
+}
+
+/// A condition on one block's value.
+#[derive(Clone, Debug, PartialEq, Eq)]
+enum Cond {
+    /// One of these variables holds.
+    Any(Vec<u32>),
+    /// None of these variables holds.
+    NoneOf(Vec<u32>),
+}
+
+impl Cond {
+    /// The condition "the block's value is in `ok`" on a state whose value is one of
+    /// `possible`: `Ok(None)` where every possible value is in `ok`, `Err(())` where `ok` is
+    /// empty.
+    fn of(block: &[u32], ok: &[u32], possible: &[u32]) -> Result<Option<Cond>, ()> {
+        if ok.is_empty() {
+            return Err(());
+        }
+        if possible.iter().all(|v| ok.contains(v)) {
+            return Ok(None);
+        }
+        Ok(Some(if ok.contains(&NONE) {
+            Cond::NoneOf(block.iter().copied().filter(|v| !ok.contains(v)).collect())
+        } else {
+            Cond::Any(ok.to_vec())
+        }))
+    }
+
+    fn holds(&self, state: &[u64]) -> bool {
+        match self {
+            Cond::Any(vs) => vs.iter().any(|&v| bits::get(state, v as usize)),
+            Cond::NoneOf(vs) => !vs.iter().any(|&v| bits::get(state, v as usize)),
+        }
+    }
+
+    /// A guide's estimate of the steps to meet it: h^add of the cheapest variable, or the
+    /// variables still to be made false.
+    fn steps(&self, state: &[u64], cost: &[u64]) -> u64 {
+        match self {
+            Cond::Any(vs) => vs.iter().map(|&v| cost[v as usize]).min().unwrap_or(INF),
+            Cond::NoneOf(vs) => vs.iter().filter(|&&v| bits::get(state, v as usize)).count() as u64,
+        }
+    }
+}
+
+/// Greedy best-first search (h^add of the goal plus each condition's steps) for a final state
+/// of `task` that meets every condition, storing at most `max_states` states. Returns the
+/// state (if found) and the states stored.
+fn find(
+    task: &StateTask,
+    relaxed: &mut Relaxed,
+    conds: &[Cond],
+    max_states: usize,
+    budget: Budget,
+) -> Result<(Option<Vec<u64>>, usize), Interrupt> {
+    let wanted = |s: &[u64]| task.is_goal(s) && conds.iter().all(|c| c.holds(s));
+    if wanted(&task.init) {
+        return Ok((Some(task.init.clone()), 1));
+    }
+    let goal = relaxed.goal_fact();
+    let mut guide = |s: &[u64]| -> u64 {
+        let cost = relaxed.hadd_steps_all(s);
+        conds
+            .iter()
+            .map(|c| c.steps(s, cost))
+            .fold(cost[goal], u64::saturating_add)
+    };
+    let mut store = StateStore::new(task.codec.clone());
+    store.insert(&task.init);
+    let mut open: BinaryHeap<(Reverse<u64>, Reverse<u32>)> = BinaryHeap::new();
+    let h0 = guide(&task.init);
+    if h0 < INF {
+        open.push((Reverse(h0), Reverse(0)));
+    }
+    let (mut cur, mut next) = (vec![0u64; task.words], vec![0u64; task.words]);
+    let mut applicable = Vec::new();
+    let mut expanded = 0usize;
+    while let Some((_, Reverse(id))) = open.pop() {
+        budget.checkpoint(expanded, store.len())?;
+        expanded += 1;
+        store.get_into(id, &mut cur);
+        task.applicable_actions(&cur, &mut applicable);
+        for &ai in &applicable {
+            task.successor(&task.actions[ai as usize], &cur, &mut next);
+            let growth = store.growth_bytes() + heap_growth(&open);
+            if growth > 0 {
+                budget.reserve(growth, store.len())?;
+            }
+            let (nid, new) = store.insert(&next);
+            if !new {
+                continue;
+            }
+            if wanted(&next) {
+                return Ok((Some(next), store.len()));
+            }
+            if store.len() >= max_states {
+                return Ok((None, store.len()));
+            }
+            let h = guide(&next);
+            if h < INF {
+                open.push((Reverse(h), Reverse(nid)));
+            }
+        }
+    }
+    Ok((None, store.len()))
+}
+
+/// A pair of final states attaining a bound, with a shortest plan (ground action indices)
+/// to each: index 0 the human's, 1 the robot's.
+#[derive(Clone, Debug)]
+pub struct WitnessPair {
+    pub value: u32,
+    pub states: [Vec<u64>; 2],
+    pub plans: [Vec<u32>; 2],
+}
+
+/// Both bounds, proved by their witnesses, and the states each side's searches stored.
+#[derive(Clone, Debug)]
+pub struct Squeezed {
+    pub lower: WitnessPair,
+    pub upper: WitnessPair,
+    pub stored: [usize; 2],
+}
+
+/// What a squeeze gets: the two models from their initial states (human first), the blocks
+/// over their visible state variables, and the static atoms on which the initial states
+/// differ.
+pub struct Input<'a> {
+    pub tasks: [&'a StateTask; 2],
+    pub blocks: &'a [Vec<u32>],
+    /// Per side, the mutex groups (overlapping) that hold from its initial state.
+    pub groups: [&'a [Vec<u32>]; 2],
+    /// Per side, the invariants of the targeted search (h^2 mutexes, covers), where the task
+    /// has them.
+    pub invariants: [Option<&'a Invariants>; 2],
+    pub static_difference: u32,
+    /// The two tasks are the same (one model, equal initial states and actions).
+    pub identical: bool,
+    /// States each greedy search and each search for a shortest plan may store.
+    pub max_states: usize,
+}
+
+/// Both bounds, if pairs of final states meet the relaxation's bounds; `None` where they do
+/// not (or not within the caps), or for models with derived predicates (which the
+/// relaxation here does not cover).
+pub fn squeeze(input: &Input, budget: Budget) -> Result<Option<Squeezed>, Interrupt> {
+    let [th, tr] = input.tasks;
+    if !th.axioms.is_empty() || !tr.axioms.is_empty() {
+        return Ok(None);
+    }
+    let blocks = input.blocks;
+    let [gh, gr] = input.groups;
+    let [ih, ir] = input.invariants;
+    let (Some(vh), Some(vr)) = (
+        final_values(th, blocks, gh, ih),
+        final_values(tr, blocks, gr, ir),
+    ) else {
+        return Ok(None);
+    };
+    let extreme = |b: usize, upper: bool| -> u32 {
+        let ds = vh[b]
+            .iter()
+            .flat_map(|&x| vr[b].iter().map(move |&y| dist(x, y)));
+        if upper { ds.max() } else { ds.min() }.unwrap_or(0)
+    };
+    budget.reserve(Relaxed::estimate_bytes(th) + Relaxed::estimate_bytes(tr), 0)?;
+    let mut relaxed = [Relaxed::new(th), Relaxed::new(tr)];
+    let mut stored = [0usize; 2];
+    let mut found: Vec<Vec<u64>> = Vec::new();
+    let mut pairs = Vec::new();
+    for upper in [true, false] {
+        let target: Vec<u32> = (0..blocks.len()).map(|b| extreme(b, upper)).collect();
+        // The human's final state: each block at a value the robot's can meet.
+        let mut s_conds = Vec::new();
+        for (b, block) in blocks.iter().enumerate() {
+            let ok: Vec<u32> = vh[b]
+                .iter()
+                .copied()
+                .filter(|&x| vr[b].iter().any(|&y| dist(x, y) == target[b]))
+                .collect();
+            match Cond::of(block, &ok, &vh[b]) {
+                Ok(c) => s_conds.extend(c),
+                Err(()) => return Ok(None),
+            }
+        }
+        let s = match found.iter().find(|s| s_conds.iter().all(|c| c.holds(s))) {
+            Some(s) => s.clone(),
+            None => {
+                let (s, n) = find(th, &mut relaxed[0], &s_conds, input.max_states, budget)?;
+                stored[0] += n;
+                let Some(s) = s else { return Ok(None) };
+                found.push(s.clone());
+                s
+            }
+        };
+        let t = if input.identical && !upper {
+            // Every block's least distance is 0 (both sides have the same values): the
+            // human's final state is the robot's too.
+            s.clone()
+        } else {
+            let mut t_conds = Vec::new();
+            for (b, block) in blocks.iter().enumerate() {
+                let x = value(block, &s);
+                let ok: Vec<u32> = vr[b]
+                    .iter()
+                    .copied()
+                    .filter(|&y| dist(x, y) == target[b])
+                    .collect();
+                match Cond::of(block, &ok, &vr[b]) {
+                    Ok(c) => t_conds.extend(c),
+                    Err(()) => return Ok(None),
+                }
+            }
+            let (t, n) = find(tr, &mut relaxed[1], &t_conds, input.max_states, budget)?;
+            stored[1] += n;
+            let Some(t) = t else { return Ok(None) };
+            t
+        };
+        let bound = input.static_difference + target.iter().sum::<u32>();
+        let got = input.static_difference
+            + blocks
+                .iter()
+                .map(|b| dist(value(b, &s), value(b, &t)))
+                .sum::<u32>();
+        // The conditions make every block meet its share; a mismatch would be a bug in the
+        // value sets, and then the pair proves nothing.
+        debug_assert_eq!(got, bound, "squeezed pair off its bound");
+        if got != bound {
+            return Ok(None);
+        }
+        pairs.push((bound, s, t));
+    }
+    let plan =
+        |side: usize, state: &[u64]| astar_plan(input.tasks[side], state, budget, input.max_states);
+    let mut out = Vec::new();
+    for (value, s, t) in pairs {
+        let (Some(ps), Some(pt)) = (plan(0, &s)?, plan(1, &t)?) else {
+            return Ok(None);
+        };
+        out.push(WitnessPair {
+            value,
+            states: [s, t],
+            plans: [ps, pt],
+        });
+    }
+    let lower = out.pop();
+    let upper = out.pop();
+    Ok(lower.zip(upper).map(|(lower, upper)| Squeezed {
+        lower,
+        upper,
+        stored,
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_differ_by_their_atoms() {
+        assert_eq!(dist(3, 3), 0);
+        assert_eq!(dist(NONE, NONE), 0);
+        assert_eq!(dist(3, NONE), 1);
+        assert_eq!(dist(NONE, 4), 1);
+        assert_eq!(dist(3, 4), 2);
+    }
+
+    #[test]
+    fn a_condition_names_what_rules_out_the_other_values() {
+        let block = [1, 2, 3];
+        assert_eq!(Cond::of(&block, &[], &[1, 2]), Err(()));
+        assert_eq!(Cond::of(&block, &[1, 2, NONE], &[1, 2]), Ok(None));
+        assert_eq!(
+            Cond::of(&block, &[2, 3], &[1, 2, 3, NONE]),
+            Ok(Some(Cond::Any(vec![2, 3])))
+        );
+        assert_eq!(
+            Cond::of(&block, &[1, NONE], &[1, 2, NONE]),
+            Ok(Some(Cond::NoneOf(vec![2, 3])))
+        );
+    }
+}
