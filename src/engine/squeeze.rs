@@ -18,13 +18,10 @@
 //! exists, the searches give up at their cap, and the caller searches every state instead.
 
 use super::bits;
-use super::reach::{Budget, Interrupt, heap_growth};
-use super::store::StateStore;
-use super::targeted::{Invariants, astar_plan};
+use super::reach::{Budget, Interrupt};
+use super::targeted::{Invariants, astar_plan, greedy};
 use super::task::{StateTask, covers};
 use crate::plan::heuristic::{INF, Relaxed};
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
 
 /// A block's value when none of its atoms holds.
 pub const NONE: u32 = u32::MAX;
@@ -259,52 +256,53 @@ fn find(
         return Ok((Some(task.init.clone()), 1));
     }
     let goal = relaxed.goal_fact();
+    // Per fact, the `Any` conditions it is in: the pass may end once the goal and each of
+    // them has a fact out of the queue, since facts leave it cheapest first.
+    let mut any_of: Vec<Vec<u32>> = vec![Vec::new(); goal + 1];
+    let mut anys = 0u32;
+    for c in conds {
+        if let Cond::Any(vs) = c {
+            for &v in vs {
+                any_of[v as usize].push(anys);
+            }
+            anys += 1;
+        }
+    }
+    let mut met = vec![false; anys as usize];
     let mut guide = |s: &[u64]| -> u64 {
-        let cost = relaxed.hadd_steps_all(s);
+        met.fill(false);
+        let mut left = anys + 1;
+        let cost = relaxed.hadd_steps_until(s, |f| {
+            if f == goal {
+                left -= 1;
+            }
+            for &c in any_of.get(f).into_iter().flatten() {
+                if !met[c as usize] {
+                    met[c as usize] = true;
+                    left -= 1;
+                }
+            }
+            left == 0
+        });
         conds
             .iter()
             .map(|c| c.steps(s, cost))
             .fold(cost[goal], u64::saturating_add)
     };
-    let mut store = StateStore::new(task.codec.clone());
-    store.insert(&task.init);
-    let mut open: BinaryHeap<(Reverse<u64>, Reverse<u32>)> = BinaryHeap::new();
-    let h0 = guide(&task.init);
-    if h0 < INF {
-        open.push((Reverse(h0), Reverse(0)));
-    }
-    let (mut cur, mut next) = (vec![0u64; task.words], vec![0u64; task.words]);
-    let mut applicable = Vec::new();
-    let mut expanded = 0usize;
-    while let Some((_, Reverse(id))) = open.pop() {
-        budget.checkpoint(expanded, store.len())?;
-        expanded += 1;
-        store.get_into(id, &mut cur);
-        task.applicable_actions(&cur, &mut applicable);
-        for &ai in &applicable {
-            task.successor(&task.actions[ai as usize], &cur, &mut next);
-            let growth = store.growth_bytes() + heap_growth(&open);
-            if growth > 0 {
-                budget.reserve(growth, store.len())?;
-            }
-            let (nid, new) = store.insert(&next);
-            if !new {
-                continue;
-            }
-            if wanted(&next) {
-                return Ok((Some(next), store.len()));
-            }
-            if store.len() >= max_states {
-                return Ok((None, store.len()));
-            }
-            let h = guide(&next);
-            if h < INF {
-                open.push((Reverse(h), Reverse(nid)));
-            }
+    let mut got = None;
+    let (store, _) = greedy(task, budget, max_states, &mut guide, &mut |_, s| {
+        if wanted(s) {
+            got = Some(s.to_vec());
         }
-    }
-    Ok((None, store.len()))
+        got.is_none()
+    })?;
+    Ok((got, store.len()))
 }
+
+/// The relaxed operators and facts a squeeze's searches may visit per search, in all their
+/// evaluations: the states a search may store are this over one evaluation's size (at most
+/// [`Input::max_states`]), so a task with many actions gets fewer.
+const WORK_PER_SEARCH: usize = 100_000_000;
 
 /// A pair of final states attaining a bound, with a shortest plan (ground action indices)
 /// to each: index 0 the human's, 1 the robot's.
@@ -366,6 +364,9 @@ pub fn squeeze(input: &Input, budget: Budget) -> Result<Option<Squeezed>, Interr
     };
     budget.reserve(Relaxed::estimate_bytes(th) + Relaxed::estimate_bytes(tr), 0)?;
     let mut relaxed = [Relaxed::new(th), Relaxed::new(tr)];
+    let caps = relaxed
+        .each_ref()
+        .map(|r| input.max_states.min(WORK_PER_SEARCH / r.size().max(1)));
     let mut stored = [0usize; 2];
     let mut found: Vec<Vec<u64>> = Vec::new();
     let mut pairs = Vec::new();
@@ -387,7 +388,7 @@ pub fn squeeze(input: &Input, budget: Budget) -> Result<Option<Squeezed>, Interr
         let s = match found.iter().find(|s| s_conds.iter().all(|c| c.holds(s))) {
             Some(s) => s.clone(),
             None => {
-                let (s, n) = find(th, &mut relaxed[0], &s_conds, input.max_states, budget)?;
+                let (s, n) = find(th, &mut relaxed[0], &s_conds, caps[0], budget)?;
                 stored[0] += n;
                 let Some(s) = s else { return Ok(None) };
                 found.push(s.clone());
@@ -412,7 +413,7 @@ pub fn squeeze(input: &Input, budget: Budget) -> Result<Option<Squeezed>, Interr
                     Err(()) => return Ok(None),
                 }
             }
-            let (t, n) = find(tr, &mut relaxed[1], &t_conds, input.max_states, budget)?;
+            let (t, n) = find(tr, &mut relaxed[1], &t_conds, caps[1], budget)?;
             stored[1] += n;
             let Some(t) = t else { return Ok(None) };
             t
@@ -432,7 +433,7 @@ pub fn squeeze(input: &Input, budget: Budget) -> Result<Option<Squeezed>, Interr
         pairs.push((bound, s, t));
     }
     let plan =
-        |side: usize, state: &[u64]| astar_plan(input.tasks[side], state, budget, input.max_states);
+        |side: usize, state: &[u64]| astar_plan(input.tasks[side], state, budget, caps[side]);
     let mut out = Vec::new();
     for (value, s, t) in pairs {
         let (Some(ps), Some(pt)) = (plan(0, &s)?, plan(1, &t)?) else {

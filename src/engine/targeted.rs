@@ -536,34 +536,31 @@ pub enum Outcome {
     GaveUp,
 }
 
-/// Greedy best-first search with h^add from `task`'s initial state until it has stored
-/// `targets` goal states (every completion of the goal, [`targets`]; `None`: never) or has
-/// nothing left to expand; [`Outcome::GaveUp`] if it stores more than `max_states` states
-/// first. Each goal state is shown to `keep_going` when stored; when that returns false the
-/// search stops. Eager: a state is evaluated when first stored; ties go to the older state.
-pub fn search(
+/// How [`greedy`] ended.
+pub enum GreedyEnd {
+    /// `visit` said stop.
+    Stopped,
+    /// More than its cap on states stored.
+    Capped,
+    /// Nothing left to expand.
+    Exhausted,
+}
+
+/// Greedy best-first search from `task`'s initial state, guided by `guide` (`INF`: not
+/// expanded). Eager: a state is evaluated when first stored; ties go to the older state. Each
+/// new state but the initial one is shown to `visit` with its id when stored, and the search
+/// stops when that returns false, or past `max_states` states.
+pub fn greedy(
     task: &StateTask,
-    targets: Option<usize>,
-    max_states: usize,
     budget: Budget,
-    keep_going: &mut dyn FnMut(&[u64]) -> bool,
-) -> Result<Outcome, Interrupt> {
+    max_states: usize,
+    guide: &mut dyn FnMut(&[u64]) -> u64,
+    visit: &mut dyn FnMut(u32, &[u64]) -> bool,
+) -> Result<(StateStore, GreedyEnd), Interrupt> {
     let mut store = StateStore::new(task.codec.clone());
     store.insert(&task.init);
-    let mut goals = Vec::new();
-    if task.is_goal(&task.init) {
-        if !keep_going(&task.init) {
-            return Ok(Outcome::Stopped);
-        }
-        goals.push(0);
-    }
-    if Some(goals.len()) == targets {
-        return Ok(Outcome::Found(Targeted { store, goals }));
-    }
-    budget.reserve(Relaxed::estimate_bytes(task), 1)?;
-    let mut relaxed = Relaxed::new(task);
     let mut open: BinaryHeap<(Reverse<u64>, Reverse<u32>)> = BinaryHeap::new();
-    let h0 = relaxed.hadd_steps(&task.init);
+    let h0 = guide(&task.init);
     if h0 != INF {
         open.push((Reverse(h0), Reverse(0)));
     }
@@ -585,25 +582,70 @@ pub fn search(
             if !new {
                 continue;
             }
+            if !visit(nid, &next) {
+                return Ok((store, GreedyEnd::Stopped));
+            }
             if store.len() > max_states {
-                return Ok(Outcome::GaveUp);
+                return Ok((store, GreedyEnd::Capped));
             }
-            if task.is_goal(&next) {
-                if !keep_going(&next) {
-                    return Ok(Outcome::Stopped);
-                }
-                goals.push(nid);
-                if Some(goals.len()) == targets {
-                    return Ok(Outcome::Found(Targeted { store, goals }));
-                }
-            }
-            let h = relaxed.hadd_steps(&next);
+            let h = guide(&next);
             if h != INF {
                 open.push((Reverse(h), Reverse(nid)));
             }
         }
     }
-    Ok(Outcome::Found(Targeted { store, goals }))
+    Ok((store, GreedyEnd::Exhausted))
+}
+
+/// Greedy best-first search with h^add from `task`'s initial state until it has stored
+/// `targets` goal states (every completion of the goal, [`targets`]; `None`: never) or has
+/// nothing left to expand; [`Outcome::GaveUp`] if it stores more than `max_states` states
+/// first. Each goal state is shown to `keep_going` when stored; when that returns false the
+/// search stops.
+pub fn search(
+    task: &StateTask,
+    targets: Option<usize>,
+    max_states: usize,
+    budget: Budget,
+    keep_going: &mut dyn FnMut(&[u64]) -> bool,
+) -> Result<Outcome, Interrupt> {
+    let mut goals = Vec::new();
+    if task.is_goal(&task.init) {
+        if !keep_going(&task.init) {
+            return Ok(Outcome::Stopped);
+        }
+        goals.push(0);
+    }
+    if Some(goals.len()) == targets {
+        let mut store = StateStore::new(task.codec.clone());
+        store.insert(&task.init);
+        return Ok(Outcome::Found(Targeted { store, goals }));
+    }
+    budget.reserve(Relaxed::estimate_bytes(task), 1)?;
+    let mut relaxed = Relaxed::new(task);
+    let mut stopped = false;
+    let (store, end) = greedy(
+        task,
+        budget,
+        max_states,
+        &mut |s| relaxed.hadd_steps(s),
+        &mut |id, s| {
+            if !task.is_goal(s) {
+                return true;
+            }
+            if !keep_going(s) {
+                stopped = true;
+                return false;
+            }
+            goals.push(id);
+            Some(goals.len()) != targets
+        },
+    )?;
+    Ok(match end {
+        GreedyEnd::Stopped if stopped => Outcome::Stopped,
+        GreedyEnd::Capped => Outcome::GaveUp,
+        _ => Outcome::Found(Targeted { store, goals }),
+    })
 }
 
 /// Ground action indices of a shortest plan (fewest actions) from `task`'s initial state to

@@ -386,14 +386,17 @@ impl Relaxed {
     /// end): the summed depth of the goal's facts in the relaxed planning graph. Not
     /// admissible; a guide for greedy search, not for A*.
     pub fn hadd_steps(&mut self, state: &[u64]) -> u64 {
-        self.hadd_steps_pass(state, true)
+        let goal = self.goal();
+        self.hadd_steps_pass(state, |f| f == goal)
     }
 
-    /// h^add in steps of every fact from `state` (`INF` where unreachable in the delete
-    /// relaxation): index `v` for state variable `v`, and [`Relaxed::goal_fact`] for the
-    /// goal. A guide for greedy searches with goals of their own.
-    pub fn hadd_steps_all(&mut self, state: &[u64]) -> &[u64] {
-        self.hadd_steps_pass(state, false);
+    /// h^add in steps of the facts from `state`: index `v` for state variable `v`, and
+    /// [`Relaxed::goal_fact`] for the goal. Facts leave the queue cheapest first, and each is
+    /// shown to `stop` as it does; the pass ends when that returns true, and then only the
+    /// facts shown have their final cost (the others have an upper bound, or `INF`). A guide
+    /// for greedy searches with goals of their own.
+    pub fn hadd_steps_until(&mut self, state: &[u64], stop: impl FnMut(usize) -> bool) -> &[u64] {
+        self.hadd_steps_pass(state, stop);
         &self.fact_cost
     }
 
@@ -402,7 +405,12 @@ impl Relaxed {
         self.goal()
     }
 
-    fn hadd_steps_pass(&mut self, state: &[u64], stop_at_goal: bool) -> u64 {
+    /// Relaxed operators and facts: what one evaluation visits at most.
+    pub fn size(&self) -> usize {
+        self.ops.len() + self.fact_cost.len()
+    }
+
+    fn hadd_steps_pass(&mut self, state: &[u64], mut stop: impl FnMut(usize) -> bool) -> u64 {
         self.op_sum.fill(0);
         // Steps are small integers: buckets.
         self.start_pass(state, true);
@@ -414,7 +422,7 @@ impl Relaxed {
                 continue;
             }
             self.done[fi] = true;
-            if fi == goal && stop_at_goal {
+            if stop(fi) {
                 break;
             }
             for &o in &self.pre_of[fi] {
