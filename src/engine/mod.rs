@@ -555,6 +555,9 @@ pub struct ExplicitEngine {
     /// engine stops trying them for that side (their invariants leave targets no plan
     /// reaches, and each try costs its states).
     targeted_failures: [std::sync::atomic::AtomicUsize; 2],
+    /// Breadth-first searches paused at [`Limits::squeeze_after`] states while the bounds were
+    /// squeezed: the search of every state goes on from them if the squeeze gives up.
+    paused: Mutex<HashMap<CacheKey, reach::BreadthFirst>>,
 }
 
 /// A state over the variables, `w`, as a state over F into `full`: the static atoms `base`
@@ -641,6 +644,7 @@ impl ExplicitEngine {
             picks: [Mutex::new(None), Mutex::new(None)],
             probe_time: Mutex::new(None),
             targeted_failures: Default::default(),
+            paused: Mutex::new(HashMap::new()),
         }
     }
 
@@ -797,6 +801,21 @@ impl ExplicitEngine {
         symbolic: bool,
         max: usize,
     ) -> Result<Option<FinalStates>, EngineError> {
+        self.search_with(side, key, within, symbolic, max, usize::MAX)
+    }
+
+    /// [`ExplicitEngine::search`]; an explicit breadth-first search past `pause_at` states is
+    /// kept in `paused` and `None` returned (see [`ExplicitEngine::too_many_states`]). A
+    /// search without `within` goes on from a paused one for its key.
+    fn search_with(
+        &self,
+        side: Side,
+        key: &CacheKey,
+        within: Option<(&StateSet, u32)>,
+        symbolic: bool,
+        max: usize,
+        pause_at: usize,
+    ) -> Result<Option<FinalStates>, EngineError> {
         let g = &self.pair.grounding;
         let model = g.model(side);
         let what = format!("of the {}'s model", side.name());
@@ -886,11 +905,33 @@ impl ExplicitEngine {
             } else {
                 after
             };
-            let mut bfs = reach::BreadthFirst::new(&task, keep_parents);
-            let mut step = bfs
-                .run(&task, budget, &mut keep_going, pause)
-                .map_err(interrupt)?;
-            if step == reach::Step::Paused {
+            let resumed = match within {
+                None => self
+                    .paused
+                    .lock()
+                    .map_err(|_| EngineError::Cancelled)?
+                    .remove(key),
+                Some(_) => None,
+            };
+            // Paused for the targeted search, not at `pause_at`.
+            let for_targeted = resumed.is_none() && pause <= pause_at;
+            let (mut bfs, mut step) = match resumed {
+                // Its targeted search was tried before it paused.
+                Some(mut bfs) => {
+                    let step = bfs
+                        .run(&task, budget, &mut keep_going, pause_at)
+                        .map_err(interrupt)?;
+                    (bfs, step)
+                }
+                None => {
+                    let mut bfs = reach::BreadthFirst::new(&task, keep_parents);
+                    let step = bfs
+                        .run(&task, budget, &mut keep_going, pause.min(pause_at))
+                        .map_err(interrupt)?;
+                    (bfs, step)
+                }
+            };
+            if step == reach::Step::Paused && for_targeted {
                 match self
                     .targeted(&task, &key.1, budget, within.is_some(), &mut keep_going)
                     .map_err(interrupt)?
@@ -917,10 +958,17 @@ impl ExplicitEngine {
                     targeted::Outcome::GaveUp => {
                         failures.fetch_add(1, Ordering::Relaxed);
                         step = bfs
-                            .run(&task, budget, &mut keep_going, usize::MAX)
+                            .run(&task, budget, &mut keep_going, pause_at)
                             .map_err(interrupt)?;
                     }
                 }
+            }
+            if step == reach::Step::Paused {
+                self.paused
+                    .lock()
+                    .map_err(|_| EngineError::Cancelled)?
+                    .insert(key.clone(), bfs);
+                return Ok(None);
             }
             if step == reach::Step::Stopped {
                 return Ok(None);
@@ -1039,14 +1087,13 @@ impl ExplicitEngine {
             if self.cached(&key)?.is_some() {
                 return Ok(false);
             }
-            match self.search(side, &key, None, false, cap) {
-                Ok(Some(f)) => {
+            // Paused past `cap` (`None`), it goes on later if the squeeze gives up.
+            match self.search_with(side, &key, None, false, self.limits.max_states, cap)? {
+                Some(f) => {
                     self.remember(key, f)?;
                     Ok(false)
                 }
-                Ok(None) => Err(EngineError::Cancelled),
-                Err(EngineError::Limit(hit)) if hit.resource == "states" => Ok(true),
-                Err(e) => Err(e),
+                None => Ok(true),
             }
         };
         // One model per core, as `final_states_both` searches.
@@ -1143,6 +1190,11 @@ impl ExplicitEngine {
         else {
             return Ok(None);
         };
+        // Their searches are not needed now.
+        let mut paused = self.paused.lock().map_err(|_| EngineError::Cancelled)?;
+        paused.remove(&hk);
+        paused.remove(&rk);
+        drop(paused);
         let fw = bits::words_for(g.table.len());
         let atoms_of = |task: &StateTask, w: &[u64]| -> Vec<AtomId> {
             let base = bits::from_indices(fw, task.static_true.iter().map(|&a| a as usize));
