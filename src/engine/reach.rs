@@ -446,7 +446,11 @@ impl BreadthFirst {
         }
         RUNNING.fetch_add(1, Ordering::Relaxed);
         let _running = Running;
-        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        // Asked once: the answer comes from the system (cgroup files on Linux), which costs
+        // more than a small search.
+        static CORES: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+        let cores =
+            *CORES.get_or_init(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
         let two_threads = self.parent.is_none() && cores > 1;
         self.run_with(
             task,
