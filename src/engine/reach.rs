@@ -597,6 +597,9 @@ impl BreadthFirst {
             let mut spare = vec![blank(), blank()];
             let mut sent = self.next;
             let mut in_flight = 0usize;
+            // The jobs sent or expanded here, in order: `None` for the worker's (its results
+            // come back in order), the result for one expanded here.
+            let mut order: std::collections::VecDeque<Option<Expanded>> = Default::default();
             let mut ids = Vec::new();
             let mut cur = vec![0u64; task.words];
             loop {
@@ -611,14 +614,39 @@ impl BreadthFirst {
                     }
                     sent = to;
                     in_flight += 1;
+                    order.push_back(None);
                 }
-                if in_flight == 0 {
-                    return Ok(Step::Done);
-                }
-                let Ok(ex) = done.recv() else {
-                    return Err(Interrupt::Cancelled);
+                let ex = match order.pop_front() {
+                    None => return Ok(Step::Done),
+                    Some(Some(ex)) => ex,
+                    Some(None) => match done.try_recv() {
+                        Ok(ex) => {
+                            in_flight -= 1;
+                            ex
+                        }
+                        Err(std::sync::mpsc::TryRecvError::Empty)
+                            if sent < self.store.len() && order.len() < 2 =>
+                        {
+                            // The worker is still busy (expansion is the costly part here):
+                            // expand the next job on this thread meanwhile.
+                            order.push_front(None);
+                            let to = (sent + JOB_STATES).min(self.store.len());
+                            let mut out = spare.pop().unwrap_or_else(blank);
+                            let states = std::mem::take(&mut out.job.states);
+                            let job = job_of(&self.store, sent, to, states);
+                            sent = to;
+                            order.push_back(Some(expand_job(task, job, out)));
+                            continue;
+                        }
+                        Err(_) => {
+                            let Ok(ex) = done.recv() else {
+                                return Err(Interrupt::Cancelled);
+                            };
+                            in_flight -= 1;
+                            ex
+                        }
+                    },
                 };
-                in_flight -= 1;
                 debug_assert_eq!(ex.job.start, self.next);
                 let mut at = 0usize;
                 for (j, (&goal, &count)) in ex.goal.iter().zip(&ex.counts).enumerate() {
