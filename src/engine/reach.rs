@@ -355,6 +355,7 @@ pub const PARALLEL_AFTER: usize = 50_000;
 const JOB_STATES: usize = 2_048;
 
 /// A slice of the states to expand, packed, for the second thread.
+#[derive(Default)]
 struct Job {
     start: usize,
     states: Vec<u64>,
@@ -362,6 +363,7 @@ struct Job {
 
 /// A job's successors: per state, whether it is a goal state and how many successors it has;
 /// the successors packed, one after the other, and their hashes.
+#[derive(Default)]
 struct Expanded {
     job: Job,
     goal: Vec<bool>,
@@ -391,6 +393,28 @@ fn expand_job(task: &StateTask, job: Job, mut out: Expanded) -> Expanded {
     }
     out.job = job;
     out
+}
+
+/// The job of the stored states from `sent` on (at most [`JOB_STATES`]), packed, with a spare
+/// result's buffers to fill; `sent` moves past it.
+fn next_job(store: &StateStore, sent: &mut usize, spare: &mut Vec<Expanded>) -> (Job, Expanded) {
+    let pw = store.codec().packed_words;
+    let (from, to) = (*sent, (*sent + JOB_STATES).min(store.len()));
+    let mut out = spare.pop().unwrap_or_default();
+    let mut states = std::mem::take(&mut out.job.states);
+    states.clear();
+    states.resize((to - from) * pw, 0);
+    for (k, id) in (from..to).enumerate() {
+        store.packed_into(id as u32, &mut states[k * pw..(k + 1) * pw]);
+    }
+    *sent = to;
+    (
+        Job {
+            start: from,
+            states,
+        },
+        out,
+    )
 }
 
 /// A breadth-first search that can pause and go on: the engine pauses it to try a targeted
@@ -476,70 +500,68 @@ impl BreadthFirst {
         if self.refuted {
             return Ok(Step::Done);
         }
-        let BreadthFirst {
-            store,
-            parent,
-            layers,
-            goals,
-            next: i,
-            ..
-        } = self;
         let mut cur = vec![0u64; task.words];
         let mut next = vec![0u64; task.words];
         let mut packed_cur = vec![0u64; task.codec.packed_words];
         let mut succ: Vec<u64> = Vec::new();
         let mut ids = Vec::new();
         let mut applicable = Vec::new();
-        let mut hand_over = false;
-        while *i < store.len() {
-            if store.len() > pause_at {
+        while self.next < self.store.len() {
+            let i = self.next;
+            if self.store.len() > pause_at {
                 return Ok(Step::Paused);
             }
-            if store.len() > PARALLEL_AFTER
+            if self.store.len() > PARALLEL_AFTER
                 && cores.is_some_and(|c| RUNNING.load(Ordering::Relaxed) < c)
             {
-                hand_over = true;
-                break;
+                return self.run_two_threads(task, budget, keep_going, pause_at);
             }
-            // What else grows (goals, successor lists) is checked here.
-            budget.checkpoint(*i, store.len())?;
-            if *i > 0 && *i as u32 == layers[layers.len() - 1] {
-                // Layer d is complete when its first state is expanded.
-                layers.push(store.len() as u32);
-            }
-            store.get_into(*i as u32, &mut cur);
+            self.before_expanding(i, budget)?;
+            self.store.get_into(i as u32, &mut cur);
             if task.is_goal(&cur) {
-                goals.push(*i as u32);
+                self.goals.push(i as u32);
                 if !keep_going(&cur) {
                     return Ok(Step::Stopped);
                 }
             }
             task.applicable_actions(&cur, &mut applicable);
-            store.packed_into(*i as u32, &mut packed_cur);
+            self.store.packed_into(i as u32, &mut packed_cur);
             succ.clear();
             packed_successors(task, &cur, &packed_cur, &applicable, &mut next, &mut succ);
-            let growth = store.growth_bytes_for(applicable.len())
-                + parent
+            let growth = self.store.growth_bytes_for(applicable.len())
+                + self
+                    .parent
                     .as_ref()
                     .map_or(0, |p| vec_growth(p, applicable.len()));
             if growth > 0 {
-                budget.reserve(growth, store.len())?;
+                budget.reserve(growth, self.store.len())?;
             }
-            store.insert_packed_batch(&succ, &mut ids);
-            for (&ai, &(_, new)) in applicable.iter().zip(&ids) {
-                if new && let Some(p) = parent {
-                    p.push((*i as u32, task.actions[ai as usize].index));
+            self.store.insert_packed_batch(&succ, &mut ids);
+            if let Some(p) = &mut self.parent {
+                for (&ai, &(_, new)) in applicable.iter().zip(&ids) {
+                    if new {
+                        p.push((i as u32, task.actions[ai as usize].index));
+                    }
                 }
             }
-            if store.len() > budget.max_states {
+            if self.store.len() > budget.max_states {
                 return Err(Interrupt::StateLimit(budget.max_states));
             }
-            *i += 1;
-        }
-        if hand_over {
-            return self.run_two_threads(task, budget, keep_going, pause_at);
+            self.next = i + 1;
         }
         Ok(Step::Done)
+    }
+
+    /// What comes before state `id` is expanded, with one thread or two: the budget's
+    /// checkpoint (what else grows, goals and successor lists, is checked here), and a layer
+    /// closed when its first state's turn comes (layer d is complete when its first state is
+    /// expanded).
+    fn before_expanding(&mut self, id: usize, budget: Budget) -> Result<(), Interrupt> {
+        budget.checkpoint(id, self.store.len())?;
+        if id > 0 && id as u32 == self.layers[self.layers.len() - 1] {
+            self.layers.push(self.store.len() as u32);
+        }
+        Ok(())
     }
 
     /// [`BreadthFirst::run`] with a second thread: it expands the states (goal test,
@@ -572,29 +594,7 @@ impl BreadthFirst {
                 drop(to_worker);
                 return self.run_with(task, budget, keep_going, pause_at, None);
             }
-            let blank = || Expanded {
-                job: Job {
-                    start: 0,
-                    states: Vec::new(),
-                },
-                goal: Vec::new(),
-                counts: Vec::new(),
-                succ: Vec::new(),
-                hashes: Vec::new(),
-            };
-            // The job of the states [from, to), packed, in a reused buffer.
-            let job_of = |store: &StateStore, from: usize, to: usize, mut states: Vec<u64>| {
-                states.clear();
-                states.resize((to - from) * pw, 0);
-                for (k, id) in (from..to).enumerate() {
-                    store.packed_into(id as u32, &mut states[k * pw..(k + 1) * pw]);
-                }
-                Job {
-                    start: from,
-                    states,
-                }
-            };
-            let mut spare = vec![blank(), blank()];
+            let mut spare: Vec<Expanded> = Vec::new();
             let mut sent = self.next;
             let mut in_flight = 0usize;
             // The jobs sent or expanded here, in order: `None` for the worker's (its results
@@ -605,14 +605,12 @@ impl BreadthFirst {
             loop {
                 // Keep the worker a job ahead: send what is stored and not yet sent.
                 while in_flight < 2 && sent < self.store.len() {
-                    let to = (sent + JOB_STATES).min(self.store.len());
-                    let mut out = spare.pop().unwrap_or_else(blank);
-                    let states = std::mem::take(&mut out.job.states);
-                    let job = job_of(&self.store, sent, to, states);
-                    if to_worker.send((job, out)).is_err() {
+                    if to_worker
+                        .send(next_job(&self.store, &mut sent, &mut spare))
+                        .is_err()
+                    {
                         return Err(Interrupt::Cancelled);
                     }
-                    sent = to;
                     in_flight += 1;
                     order.push_back(None);
                 }
@@ -630,11 +628,7 @@ impl BreadthFirst {
                             // The worker is still busy (expansion is the costly part here):
                             // expand the next job on this thread meanwhile.
                             order.push_front(None);
-                            let to = (sent + JOB_STATES).min(self.store.len());
-                            let mut out = spare.pop().unwrap_or_else(blank);
-                            let states = std::mem::take(&mut out.job.states);
-                            let job = job_of(&self.store, sent, to, states);
-                            sent = to;
+                            let (job, out) = next_job(&self.store, &mut sent, &mut spare);
                             order.push_back(Some(expand_job(task, job, out)));
                             continue;
                         }
@@ -654,10 +648,7 @@ impl BreadthFirst {
                     if self.store.len() > pause_at {
                         return Ok(Step::Paused);
                     }
-                    budget.checkpoint(id, self.store.len())?;
-                    if id > 0 && id as u32 == self.layers[self.layers.len() - 1] {
-                        self.layers.push(self.store.len() as u32);
-                    }
+                    self.before_expanding(id, budget)?;
                     if goal {
                         self.goals.push(id as u32);
                         task.codec
