@@ -68,29 +68,15 @@ fn final_values(
             fixed_false[k] &= n[k];
         }
     }
-    // A variable some reached action can make false; per block, whether some reached action
-    // deletes one of its atoms and surely adds none (so the group can become empty).
+    // A variable some reached action can make false.
     let mut deletable = vec![0u64; words];
-    let mut empties = vec![false; blocks.len()];
     for a in task.actions.iter().filter(|a| covers(&reach, &a.pre_pos)) {
-        let mut del: Vec<u64> = (0..words).map(|k| a.del[k] & !a.add[k]).collect();
-        let mut any_del = a.del.clone();
+        for (k, d) in deletable.iter_mut().enumerate() {
+            *d |= a.del[k] & !a.add[k];
+        }
         for c in a.cond.iter().filter(|c| covers(&reach, &c.pos)) {
-            for k in 0..words {
-                del[k] |= c.del[k] & !(a.add[k] | c.add[k]);
-                any_del[k] |= c.del[k];
-            }
-        }
-        for k in 0..words {
-            deletable[k] |= del[k];
-        }
-        for (b, block) in blocks.iter().enumerate() {
-            if block.len() > 1
-                && !empties[b]
-                && block.iter().any(|&v| bits::get(&any_del, v as usize))
-                && !block.iter().any(|&v| bits::get(&a.add, v as usize))
-            {
-                empties[b] = true;
+            for (k, d) in deletable.iter_mut().enumerate() {
+                *d |= c.del[k] & !(a.add[k] | c.add[k]);
             }
         }
     }
@@ -158,7 +144,7 @@ fn final_values(
     }
     let can_hold = |v: u32| get(&reach, v) && !get(&fixed_false, v);
     let mut out = Vec::with_capacity(blocks.len());
-    for (b, block) in blocks.iter().enumerate() {
+    for block in blocks {
         let mut vals = Vec::new();
         if let [v] = block[..] {
             if can_hold(v) {
@@ -180,7 +166,7 @@ fn final_values(
                     vals.extend(block.iter().copied().filter(|&v| can_hold(v)));
                     let mask = bits::from_indices(words, block.iter().map(|&v| v as usize));
                     let covered = invariants.is_some_and(|i| i.covered_by(&mask, &fixed_false));
-                    if !covered && (empties[b] || !block.iter().any(|&v| get(&task.init, v))) {
+                    if !covered && can_empty(block) {
                         vals.push(NONE);
                     }
                 }
@@ -239,6 +225,21 @@ impl Cond {
             Cond::NoneOf(vs) => vs.iter().filter(|&&v| bits::get(state, v as usize)).count() as u64,
         }
     }
+}
+
+/// The conditions that keep each block at the values of `possible` (per block) that `ok`
+/// keeps; `None` where it keeps none of a block's.
+fn conditions(
+    blocks: &[Vec<u32>],
+    possible: &[Vec<u32>],
+    ok: impl Fn(usize, u32) -> bool,
+) -> Option<Vec<Cond>> {
+    let mut out = Vec::new();
+    for (b, block) in blocks.iter().enumerate() {
+        let kept: Vec<u32> = possible[b].iter().copied().filter(|&v| ok(b, v)).collect();
+        out.extend(Cond::of(block, &kept, &possible[b]).ok()?);
+    }
+    Some(out)
 }
 
 /// Greedy best-first search (h^add of the goal plus each condition's steps) for a final state
@@ -362,29 +363,29 @@ pub fn squeeze(input: &Input, budget: Budget) -> Result<Option<Squeezed>, Interr
             .flat_map(|&x| vr[b].iter().map(move |&y| dist(x, y)));
         if upper { ds.max() } else { ds.min() }.unwrap_or(0)
     };
-    budget.reserve(Relaxed::estimate_bytes(th) + Relaxed::estimate_bytes(tr), 0)?;
-    let mut relaxed = [Relaxed::new(th), Relaxed::new(tr)];
-    let caps = relaxed
-        .each_ref()
-        .map(|r| input.max_states.min(WORK_PER_SEARCH / r.size().max(1)));
+    // One relaxation serves both sides when their tasks are the same.
+    let robot = usize::from(!input.identical);
+    let mut relaxed = Vec::with_capacity(2);
+    for task in &input.tasks[..=robot] {
+        budget.reserve(Relaxed::estimate_bytes(task), 0)?;
+        relaxed.push(Relaxed::new(task));
+    }
+    let caps = [0, robot].map(|r| {
+        input
+            .max_states
+            .min(WORK_PER_SEARCH / relaxed[r].size().max(1))
+    });
     let mut stored = [0usize; 2];
     let mut found: Vec<Vec<u64>> = Vec::new();
     let mut pairs = Vec::new();
     for upper in [true, false] {
         let target: Vec<u32> = (0..blocks.len()).map(|b| extreme(b, upper)).collect();
         // The human's final state: each block at a value the robot's can meet.
-        let mut s_conds = Vec::new();
-        for (b, block) in blocks.iter().enumerate() {
-            let ok: Vec<u32> = vh[b]
-                .iter()
-                .copied()
-                .filter(|&x| vr[b].iter().any(|&y| dist(x, y) == target[b]))
-                .collect();
-            match Cond::of(block, &ok, &vh[b]) {
-                Ok(c) => s_conds.extend(c),
-                Err(()) => return Ok(None),
-            }
-        }
+        let Some(s_conds) = conditions(blocks, &vh, |b, x| {
+            vr[b].iter().any(|&y| dist(x, y) == target[b])
+        }) else {
+            return Ok(None);
+        };
         let s = match found.iter().find(|s| s_conds.iter().all(|c| c.holds(s))) {
             Some(s) => s.clone(),
             None => {
@@ -400,20 +401,12 @@ pub fn squeeze(input: &Input, budget: Budget) -> Result<Option<Squeezed>, Interr
             // human's final state is the robot's too.
             s.clone()
         } else {
-            let mut t_conds = Vec::new();
-            for (b, block) in blocks.iter().enumerate() {
-                let x = value(block, &s);
-                let ok: Vec<u32> = vr[b]
-                    .iter()
-                    .copied()
-                    .filter(|&y| dist(x, y) == target[b])
-                    .collect();
-                match Cond::of(block, &ok, &vr[b]) {
-                    Ok(c) => t_conds.extend(c),
-                    Err(()) => return Ok(None),
-                }
-            }
-            let (t, n) = find(tr, &mut relaxed[1], &t_conds, caps[1], budget)?;
+            let at_s: Vec<u32> = blocks.iter().map(|b| value(b, &s)).collect();
+            let Some(t_conds) = conditions(blocks, &vr, |b, y| dist(at_s[b], y) == target[b])
+            else {
+                return Ok(None);
+            };
+            let (t, n) = find(tr, &mut relaxed[robot], &t_conds, caps[1], budget)?;
             stored[1] += n;
             let Some(t) = t else { return Ok(None) };
             t
@@ -432,8 +425,20 @@ pub fn squeeze(input: &Input, budget: Budget) -> Result<Option<Squeezed>, Interr
         }
         pairs.push((bound, s, t));
     }
-    let plan =
-        |side: usize, state: &[u64]| astar_plan(input.tasks[side], state, budget, caps[side]);
+    // A state's plan is searched for once: the two pairs may share the human's state, and
+    // with identical tasks the lower pair is one state twice.
+    let mut planned: Vec<(usize, Vec<u64>, Vec<u32>)> = Vec::new();
+    let mut plan = |side: usize, state: &[u64]| -> Result<Option<Vec<u32>>, Interrupt> {
+        let task = if input.identical { 0 } else { side };
+        if let Some((_, _, p)) = planned.iter().find(|(t, s, _)| *t == task && s == state) {
+            return Ok(Some(p.clone()));
+        }
+        let found = astar_plan(input.tasks[side], state, budget, caps[side])?;
+        if let Some(p) = &found {
+            planned.push((task, state.to_vec(), p.clone()));
+        }
+        Ok(found)
+    };
     let mut out = Vec::new();
     for (value, s, t) in pairs {
         let (Some(ps), Some(pt)) = (plan(0, &s)?, plan(1, &t)?) else {
