@@ -127,6 +127,34 @@ pub struct Witness {
     pub robot_plan: Vec<String>,
 }
 
+impl Witness {
+    /// The witness of `value` between the human's final state `human_state` and the robot's
+    /// `robot_state` (sorted atom ids), with the plans to them.
+    fn new(
+        value: usize,
+        human_state: Vec<AtomId>,
+        robot_state: Vec<AtomId>,
+        human_plan: Vec<String>,
+        robot_plan: Vec<String>,
+    ) -> Witness {
+        let only = |a: &[AtomId], b: &[AtomId]| -> Vec<AtomId> {
+            a.iter()
+                .filter(|x| b.binary_search(x).is_err())
+                .copied()
+                .collect()
+        };
+        Witness {
+            value,
+            human_only: only(&human_state, &robot_state),
+            robot_only: only(&robot_state, &human_state),
+            human_state,
+            robot_state,
+            human_plan,
+            robot_plan,
+        }
+    }
+}
+
 /// The bounds for one design.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Bounds {
@@ -345,27 +373,13 @@ fn bounds_of_final_states<E: Engine + ?Sized>(
         return Ok(out);
     }
     let witness = |(hi, ri, v): divergence::Extreme| -> Result<Witness, EngineError> {
-        let hs = h.atoms(hi);
-        let rs = r.atoms(ri);
-        let human_only = hs
-            .iter()
-            .filter(|a| rs.binary_search(a).is_err())
-            .copied()
-            .collect();
-        let robot_only = rs
-            .iter()
-            .filter(|a| hs.binary_search(a).is_err())
-            .copied()
-            .collect();
-        Ok(Witness {
-            value: v as usize,
-            human_plan: engine.plan_to(Side::Human, design, hi)?,
-            robot_plan: engine.plan_to(Side::Robot, design, ri)?,
-            human_state: hs,
-            robot_state: rs,
-            human_only,
-            robot_only,
-        })
+        Ok(Witness::new(
+            v as usize,
+            h.atoms(hi),
+            r.atoms(ri),
+            engine.plan_to(Side::Human, design, hi)?,
+            engine.plan_to(Side::Robot, design, ri)?,
+        ))
     };
     // Both sets are non-empty (status Ok), so both extremes exist.
     let (Some(lo), Some(hi)) = (
@@ -571,6 +585,23 @@ fn full_state(table: &crate::ground::FluentTable, base: &[u64], w: &[u64], full:
             bits::set(full, atom);
         }
     }
+}
+
+/// `f` for the human's side on this thread and for the robot's on another, at once (one
+/// model per core); both on this thread if no thread can be started.
+fn on_two_threads<T: Send>(f: impl Fn(Side) -> T + Sync) -> (T, T) {
+    std::thread::scope(|scope| {
+        let robot = std::thread::Builder::new()
+            .name("gsd-robot-search".into())
+            .stack_size(16 << 20)
+            .spawn_scoped(scope, || f(Side::Robot));
+        let h = f(Side::Human);
+        let r = match robot {
+            Ok(t) => t.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
+            Err(_) => f(Side::Robot),
+        };
+        (h, r)
+    })
 }
 
 fn timed<T>(f: impl FnOnce() -> T) -> (T, Duration) {
@@ -1102,18 +1133,7 @@ impl ExplicitEngine {
         if !parallel {
             return Ok(probe(Side::Human)? || probe(Side::Robot)?);
         }
-        let (h, r) = std::thread::scope(|scope| {
-            let robot = std::thread::Builder::new()
-                .name("gsd-robot-search".into())
-                .stack_size(16 << 20)
-                .spawn_scoped(scope, || probe(Side::Robot));
-            let h = probe(Side::Human);
-            let r = match robot {
-                Ok(t) => t.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
-                Err(_) => probe(Side::Robot),
-            };
-            (h, r)
-        });
+        let (h, r) = on_two_threads(probe);
         Ok(h? || r?)
     }
 
@@ -1127,7 +1147,11 @@ impl ExplicitEngine {
                 .without_actions(g.table.num_vars(), &key.2)
                 .with_codec(Codec::for_init(&g.table, self.groups(), &key.1))
         };
-        let (th, tr) = (task(Side::Human, &hk), task(Side::Robot, &rk));
+        // Equal keys: the same task, groups and invariants on both sides.
+        let same = hk == rk;
+        let th = task(Side::Human, &hk);
+        let tr_own = (!same).then(|| task(Side::Robot, &rk));
+        let tr = tr_own.as_ref().unwrap_or(&th);
         let visible = |v: &u32| !g.table.hidden[g.table.atom_of_var[*v as usize] as usize];
         let mut blocks: Vec<Vec<u32>> = self
             .groups()
@@ -1155,29 +1179,24 @@ impl ExplicitEngine {
                 .collect()
         };
         let (sh, sr) = (shown(&th.static_true), shown(&tr.static_true));
-        let (gh, gr) = (
-            self.groups().vars_holding_in(&g.table, &hk.1),
-            self.groups().vars_holding_in(&g.table, &rk.1),
-        );
-        // The targeted search's invariants look into neither conditional effects nor rules.
+        let gh = self.groups().vars_holding_in(&g.table, &hk.1);
+        let gr_own = (!same).then(|| self.groups().vars_holding_in(&g.table, &rk.1));
+        let gr = gr_own.as_ref().unwrap_or(&gh);
         let invariants = |task: &StateTask, groups: &[Vec<u32>]| {
-            if !task.axioms.is_empty() || task.actions.iter().any(|a| !a.cond.is_empty()) {
-                return None;
-            }
             let mut inv = targeted::Invariants::new(task, g.table.num_vars(), groups)?;
             inv.add_covers(task, &g.table);
             Some(inv)
         };
         let ih = invariants(&th, &gh);
-        let ir = if hk == rk { None } else { invariants(&tr, &gr) };
-        let ir = if hk == rk { ih.as_ref() } else { ir.as_ref() };
+        let ir_own = if same { None } else { invariants(tr, gr) };
+        let ir = if same { ih.as_ref() } else { ir_own.as_ref() };
         let input = squeeze::Input {
-            tasks: [&th, &tr],
+            tasks: [&th, tr],
             blocks: &blocks,
-            groups: [&gh, &gr],
+            groups: [&gh, gr],
             invariants: [ih.as_ref(), ir],
             static_difference: sh.symmetric_difference(&sr).count() as u32,
-            identical: hk == rk,
+            identical: same,
             max_states: SQUEEZE_MAX_STATES,
         };
         let budget = Budget {
@@ -1209,23 +1228,13 @@ impl ExplicitEngine {
                 .collect()
         };
         let witness = |w: &squeeze::WitnessPair| {
-            let hs = atoms_of(&th, &w.states[0]);
-            let rs = atoms_of(&tr, &w.states[1]);
-            let only = |a: &[AtomId], b: &[AtomId]| -> Vec<AtomId> {
-                a.iter()
-                    .filter(|x| b.binary_search(x).is_err())
-                    .copied()
-                    .collect()
-            };
-            Witness {
-                value: w.value as usize,
-                human_only: only(&hs, &rs),
-                robot_only: only(&rs, &hs),
-                human_plan: names(Side::Human, &w.plans[0]),
-                robot_plan: names(Side::Robot, &w.plans[1]),
-                human_state: hs,
-                robot_state: rs,
-            }
+            Witness::new(
+                w.value as usize,
+                atoms_of(&th, &w.states[0]),
+                atoms_of(tr, &w.states[1]),
+                names(Side::Human, &w.plans[0]),
+                names(Side::Robot, &w.plans[1]),
+            )
         };
         Ok(Some(Bounds {
             status: Status::Ok,
@@ -1378,18 +1387,7 @@ impl Engine for ExplicitEngine {
                 self.final_states(Side::Robot, design)?,
             ));
         }
-        let (h, r) = std::thread::scope(|scope| {
-            let robot = std::thread::Builder::new()
-                .name("gsd-robot-search".into())
-                .stack_size(16 << 20)
-                .spawn_scoped(scope, || self.final_states(Side::Robot, design));
-            let h = self.final_states(Side::Human, design);
-            let r = match robot {
-                Ok(t) => t.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
-                Err(_) => self.final_states(Side::Robot, design),
-            };
-            (h, r)
-        });
+        let (h, r) = on_two_threads(|side| self.final_states(side, design));
         Ok((h?, r?))
     }
     fn final_states_within(

@@ -82,9 +82,13 @@ impl Invariants {
     /// `groups` (over the task's variables) must hold in the task's initial state (at most
     /// one atom each) and be balanced for its actions, as [`crate::ground::mutex`]'s are. A
     /// set is a cover when the initial state holds one of its atoms and every action that
-    /// deletes one surely adds one or requires one it keeps. Conditional effects are not
-    /// looked into: the caller leaves such tasks out.
+    /// deletes one surely adds one or requires one it keeps. `None` for tasks with
+    /// conditional effects or derived predicates, which these invariants do not look into,
+    /// and for tasks too large for h^2.
     pub fn new(task: &StateTask, num_vars: usize, groups: &[Vec<u32>]) -> Option<Invariants> {
+        if !task.axioms.is_empty() || task.actions.iter().any(|a| !a.cond.is_empty()) {
+            return None;
+        }
         let words = task.words;
         let h2 = H2::new(task, num_vars)?;
         let sets = groups
@@ -500,16 +504,13 @@ enum Branch {
 }
 
 /// The goal's completions that some action can lead to: every reachable goal state is one of
-/// them. `None` for tasks with derived predicates or conditional effects (the invariants here
-/// do not look into them), or with too many completions.
+/// them. `None` with too many completions. (Tasks with derived predicates or conditional
+/// effects have no [`Invariants`].)
 pub fn targets(
     task: &StateTask,
     table: &FluentTable,
     invariants: &mut Invariants,
 ) -> Option<Vec<Vec<u64>>> {
-    if !task.axioms.is_empty() || task.actions.iter().any(|a| !a.cond.is_empty()) {
-        return None;
-    }
     invariants.add_covers(task, table);
     let all = invariants.completions(task, MAX_COMPLETIONS)?;
     Some(

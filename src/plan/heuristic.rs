@@ -400,7 +400,7 @@ impl Relaxed {
         &self.fact_cost
     }
 
-    /// The index of the goal's fact in [`Relaxed::hadd_steps_all`]'s costs.
+    /// The index of the goal's fact in [`Relaxed::hadd_steps_until`]'s costs.
     pub fn goal_fact(&self) -> usize {
         self.goal()
     }
