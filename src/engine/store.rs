@@ -13,9 +13,11 @@
 use super::codec::Codec;
 use std::sync::Arc;
 
-/// States per arena chunk once chunks stop doubling (the first is 1,024 states).
+/// States per arena chunk once chunks stop doubling. The first holds 64 states, so that the
+/// many small searches (a paper pair's Elevator model has a few dozen states) hold little more
+/// than their states.
 const CHUNK_STATES_LOG: u32 = 14;
-const FIRST_CHUNK_LOG: u32 = 10;
+const FIRST_CHUNK_LOG: u32 = 6;
 /// The table grows when more than 4/5 of its slots hold states.
 const MAX_LOAD: (usize, usize) = (4, 5);
 const LANES: usize = 16;
@@ -145,7 +147,7 @@ impl StateStore {
     }
 
     /// `(chunk, first state id in it, its capacity in states)` for chunk `c`: chunks double
-    /// from 1,024 states up to 16,384, then stay at that size.
+    /// from 64 states up to 16,384, then stay at that size.
     fn chunk_span(c: usize) -> (usize, usize) {
         let doubling = (CHUNK_STATES_LOG - FIRST_CHUNK_LOG + 1) as usize;
         if c < doubling {
@@ -300,15 +302,24 @@ impl StateStore {
         (self.len + 1) * MAX_LOAD.1 > self.slots * MAX_LOAD.0
     }
 
-    /// Groups of the next table.
-    fn next_groups(&self) -> usize {
-        (self.table.len() + self.table.len() / 2).max(8)
+    /// Groups of the table after one of `groups` groups: one to start (16 slots), then half
+    /// as many again each time.
+    fn grown(groups: usize) -> usize {
+        (groups + groups / 2).max(groups + 1)
     }
 
+    fn next_groups(&self) -> usize {
+        Self::grown(self.table.len())
+    }
+
+    /// A table half as large again, filled from the arena. The old table is freed first (the
+    /// states' hashes come from the arena, not from it), so a growth never holds both: the
+    /// peak is the new table, not the two together (2.5 times the old one).
     fn grow_table(&mut self) {
         let groups = self.next_groups();
         let slots = groups * LANES;
         let bits = SlotBits::for_slots(slots);
+        self.table = Vec::new();
         let mut table = vec![EMPTY_GROUP; groups];
         for id in 0..self.len {
             let h = self.with_packed(id as u32, Self::hash);
@@ -423,8 +434,8 @@ impl StateStore {
         found.then(|| self.id_at(slot))
     }
 
-    /// The bytes the next insert of a new state allocates (0 when chunk and table have
-    /// room). While the table grows, the old one is live too.
+    /// The bytes the next insert of a new state adds to what is live (0 when chunk and table
+    /// have room). A growing table frees the old one before it allocates the new one.
     pub fn growth_bytes(&self) -> usize {
         let (c, _) = Self::locate(self.len);
         let chunk = if c == self.chunks.len() {
@@ -433,27 +444,25 @@ impl StateStore {
             0
         };
         let table = if self.table_full() {
-            self.next_groups() * std::mem::size_of::<Group>()
+            (self.next_groups() - self.table.len()) * std::mem::size_of::<Group>()
         } else {
             0
         };
         chunk + table
     }
 
-    /// The bytes inserting `n` new states allocates at most: the arena's next chunks and the
-    /// table's growth (the old table is live while the new one fills).
+    /// The bytes inserting `n` new states adds to what is live at most: the arena's next
+    /// chunks and the table's growth (the largest table's size over the present one's).
     pub fn growth_bytes_for(&self, n: usize) -> usize {
         let (last, _) = Self::locate(self.len + n);
         let chunks: usize = (self.chunks.len()..=last)
             .map(|c| Self::chunk_span(c).1 * self.state_bytes + PAD)
             .sum();
         let mut groups = self.table.len();
-        let mut table = 0;
         while (self.len + n + 1) * MAX_LOAD.1 > groups * LANES * MAX_LOAD.0 {
-            groups = (groups + groups / 2).max(8);
-            table = table.max(groups * std::mem::size_of::<Group>());
+            groups = Self::grown(groups);
         }
-        chunks + table
+        chunks + (groups - self.table.len()) * std::mem::size_of::<Group>()
     }
 
     /// The bytes the store holds: the arena's chunks and the table's slots.
@@ -562,5 +571,37 @@ mod tests {
                 assert_eq!(store.find(s), Some(id));
             }
         }
+    }
+
+    /// What the memory limit is checked against: `growth_bytes` is exactly what the next
+    /// insert adds to the store's bytes (the old table freed before the new one is made), and
+    /// `growth_bytes_for(n)` at least what the next `n` inserts add, through many growths.
+    #[test]
+    fn growth_bytes_are_what_inserts_add() {
+        let codec = Arc::new(Codec::identity(40));
+        let mut store = StateStore::new(codec.clone());
+        let state = |i: u64| vec![(i * 0x9e37_79b9) & ((1 << 40) - 1)];
+        let mut ahead: Vec<(usize, usize, usize)> = Vec::new();
+        for i in 0..200_000u64 {
+            if i % 9_973 == 0 {
+                ahead.push((
+                    store.len() + 30_000,
+                    store.bytes(),
+                    store.growth_bytes_for(30_000),
+                ));
+            }
+            let (before, growth) = (store.bytes(), store.growth_bytes());
+            assert!(store.insert(&state(i)).1);
+            assert_eq!(store.bytes() - before, growth, "insert {i}");
+            for &(at, bytes, predicted) in &ahead {
+                if store.len() == at {
+                    assert!(
+                        store.bytes() - bytes <= predicted,
+                        "30,000 inserts before {at}"
+                    );
+                }
+            }
+        }
+        assert!(store.table.len() > 100, "the table grew many times");
     }
 }
