@@ -484,7 +484,13 @@ impl Relaxed {
                     }
                 }
             }
-            // Facts reached from the state without entering the goal zone, and the cut.
+            // The facts reached from the state through operators that add no goal-zone fact,
+            // and the cut: the operators reached that add one. A relaxed plan without a cut
+            // operator makes only such facts true (each of its operators has its costliest
+            // precondition among them, so it is not in the cut and adds only such facts), so
+            // it never reaches GOAL: the cut is a landmark. Helmert & Domshlak also reach
+            // the other effects of a cut operator; Fast Downward does not, and neither does
+            // this: smaller cuts, so usually higher values.
             self.before_goal.fill(false);
             self.stack.clear();
             let truth = self.vars as u32;
@@ -503,22 +509,21 @@ impl Relaxed {
                         continue;
                     }
                     let op = &self.ops[oi];
-                    let mut in_cut = false;
-                    for &e in &op.add {
-                        let ei = e as usize;
-                        if self.goal_zone[ei] {
-                            in_cut = true;
-                        } else if !self.before_goal[ei] {
-                            self.before_goal[ei] = true;
-                            self.stack.push(e);
-                        }
-                    }
-                    if in_cut {
+                    if op.add.iter().any(|&e| self.goal_zone[e as usize]) {
+                        // In the cut. Its other effects are not reached through it (as in
+                        // Fast Downward): a smaller cut, still a landmark.
                         let s = op.slot as usize;
                         least = least.min(self.cost[s]);
                         if !self.slot_in_cut[s] {
                             self.slot_in_cut[s] = true;
                             self.cut_slots.push(op.slot);
+                        }
+                    } else {
+                        for &e in &op.add {
+                            if !self.before_goal[e as usize] {
+                                self.before_goal[e as usize] = true;
+                                self.stack.push(e);
+                            }
                         }
                     }
                 }
