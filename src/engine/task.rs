@@ -243,6 +243,33 @@ impl StateTask {
         self
     }
 
+    /// The same task without the actions whose precondition holds two atoms of one of
+    /// `groups` (state-variable indices; each must hold in every state reachable from
+    /// `init`): they apply in no reachable state, so every search is the same, but a delete
+    /// relaxation no longer uses them (Fast Downward's translator drops them too: IPC depot's
+    /// `(drop h c c p)`, which needs `(lifting h c)` and `(at c p)`).
+    pub fn without_mutex_preconditions(
+        mut self,
+        num_vars: usize,
+        groups: &[Vec<u32>],
+    ) -> StateTask {
+        let two_of_one = |pre: &[u64]| {
+            groups.iter().any(|g| {
+                g.iter()
+                    .filter(|&&v| pre[v as usize / 64] >> (v % 64) & 1 == 1)
+                    .nth(1)
+                    .is_some()
+            })
+        };
+        let before = self.actions.len();
+        self.actions.retain(|a| !two_of_one(&a.pre_pos));
+        if self.actions.len() != before {
+            self.successors = SuccessorGenerator::new(num_vars, &self.actions);
+            self.packed = self.packed_actions(&self.codec.clone());
+        }
+        self
+    }
+
     /// Successors computed on packed states need the action to say everything that changes:
     /// derived atoms change through their rules, so a task with rules packs nothing.
     fn packed_actions(&self, codec: &Codec) -> PackedActions {

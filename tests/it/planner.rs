@@ -479,3 +479,102 @@ fn cli_plan_heuristic_flag() {
         .assert()
         .code(2);
 }
+
+/// A hoist that lifts a crate off a surface (a pallet or a crate) and drops it on a clear
+/// surface at the crate's place. `(drop c c p)` needs `(lifting c)` and `(at c p)`, two
+/// places of one crate: a mutex group.
+const HOIST: &str = "(define (domain hoist) (:requirements :strips)
+ (:predicates (at ?c ?p) (on ?c ?s) (clear ?s) (lifting ?c) (free))
+ (:action lift :parameters (?c ?s ?p)
+  :precondition (and (at ?c ?p) (on ?c ?s) (clear ?c) (free))
+  :effect (and (lifting ?c) (clear ?s) (not (at ?c ?p)) (not (on ?c ?s)) (not (clear ?c)) (not (free))))
+ (:action drop :parameters (?c ?s ?p)
+  :precondition (and (lifting ?c) (clear ?s) (at ?s ?p))
+  :effect (and (not (lifting ?c)) (at ?c ?p) (on ?c ?s) (clear ?c) (free) (not (clear ?s)))))";
+
+/// Dropping the actions whose precondition holds two atoms of one mutex group (as Fast
+/// Downward's translator does; `gsd plan` and `main` plan on such tasks) changes no search: on
+/// random hoist tasks ([`HOIST`]), no dropped action applies in any state reachable from the
+/// initial state (explored here with every action), blind search stores and expands the same
+/// states to the same cost, and each heuristic finds that cost on the smaller task.
+#[test]
+fn dropping_mutex_preconditions_changes_no_search() {
+    let d = gsd::pddl::parse_domain(&Source::new("hoist.pddl", HOIST.to_string())).expect("domain");
+    let mut dropped = 0;
+    common::for_random_cases(60, |rng| {
+        let (places, crates) = (1 + rng.below(2), 2 + rng.below(3));
+        // Each crate on a pallet (one per place) or on a crate still clear at that place.
+        let stacks = |rng: &mut Rng| -> Vec<String> {
+            let mut clear: Vec<(String, usize)> =
+                (0..places).map(|p| (format!("q{p}"), p)).collect();
+            let mut atoms = Vec::new();
+            for c in 0..crates {
+                let (under, p) = clear.remove(rng.below(clear.len()));
+                atoms.push(format!("(on c{c} {under})"));
+                atoms.push(format!("(at c{c} l{p})"));
+                clear.push((format!("c{c}"), p));
+            }
+            atoms.extend(clear.iter().map(|(s, _)| format!("(clear {s})")));
+            atoms
+        };
+        let mut init = stacks(rng);
+        init.extend((0..places).map(|p| format!("(at q{p} l{p})")));
+        init.push("(free)".into());
+        let goal: Vec<String> = stacks(rng)
+            .into_iter()
+            .filter(|a| a.starts_with("(on") && rng.chance(60))
+            .collect();
+        let objects: Vec<String> = (0..places)
+            .flat_map(|p| [format!("q{p}"), format!("l{p}")])
+            .chain((0..crates).map(|c| format!("c{c}")))
+            .collect();
+        let text = format!(
+            "(define (problem p) (:domain hoist) (:objects {}) (:init {}) (:goal (and {})))",
+            objects.join(" "),
+            init.join(" "),
+            goal.join(" ")
+        );
+        let p = gsd::pddl::parse_problem(&Source::new("p.pddl", text.clone())).expect("problem");
+        let g = plan::ground_task(&d, &p).expect("grounds");
+        let model = &g.models[0];
+        let groups = gsd::ground::mutex::MutexGroups::find(&g.table, &g.models);
+        let holding = groups.holding_vars(&g.table, &model.init);
+        let full = StateTask::new(&g.table, model, &model.init);
+        let pruned = StateTask::new(&g.table, model, &model.init)
+            .without_mutex_preconditions(g.table.num_vars(), &holding);
+        let kept: Vec<u32> = pruned.actions.iter().map(|a| a.index).collect();
+        let gone: Vec<_> = full
+            .actions
+            .iter()
+            .filter(|a| !kept.contains(&a.index))
+            .collect();
+        dropped += gone.len();
+        let graph = explore(&full);
+        for s in 0..graph.edges.len() {
+            let state = graph.store.get(s as u32);
+            for a in &gone {
+                assert!(
+                    !StateTask::applicable(a, &state),
+                    "{text}: dropped {} applies in a reachable state",
+                    model.actions[a.index as usize].name
+                );
+            }
+        }
+        let (a, b) = (
+            plan::search_with(&full, model, budget(), Heuristic::Blind).expect("full"),
+            plan::search_with(&pruned, model, budget(), Heuristic::Blind).expect("pruned"),
+        );
+        let cost = a.solution.as_ref().map(|s| s.cost);
+        assert_eq!(
+            (cost, a.expanded, a.states),
+            (b.solution.as_ref().map(|s| s.cost), b.expanded, b.states),
+            "{text}"
+        );
+        for h in [Heuristic::Hmax, Heuristic::Lmcut] {
+            let s = plan::search_with(&pruned, model, budget(), h).expect("search");
+            assert_eq!(s.solution.as_ref().map(|s| s.cost), cost, "{text}: {h:?}");
+        }
+    });
+    // (drop c c p) for every crate of every task, at least.
+    assert!(dropped >= 2 * 60, "only {dropped} actions dropped");
+}
