@@ -223,16 +223,6 @@ impl MutexGroups {
         to_vars(table, self.partition(init))
     }
 
-    /// Every group that holds in `init` (overlapping), over the table's state variables.
-    pub fn holding_vars(
-        &self,
-        table: &crate::ground::FluentTable,
-        init: &[AtomId],
-    ) -> Vec<Vec<u32>> {
-        let holding = self.groups.iter().filter(|g| Self::holds_in(g, init));
-        to_vars(table, holding.cloned().collect())
-    }
-
     /// A partition as [`MutexGroups::partition_where`] makes it, over the table's state
     /// variables.
     pub fn partition_vars_where(

@@ -182,7 +182,7 @@ pub fn search_grounding_with(
     budget.reserve(StateTask::mask_bytes(&g.table, model), 0)?;
     let groups = crate::ground::mutex::MutexGroups::find(&g.table, &g.models);
     let codec = crate::engine::codec::Codec::for_init(&g.table, &groups, &model.init);
-    let holding = groups.holding_vars(&g.table, &model.init);
+    let holding = groups.vars_holding_in(&g.table, &model.init);
     let task = StateTask::new(&g.table, model, &model.init)
         .without_mutex_preconditions(g.table.num_vars(), &holding)
         .with_codec(codec);

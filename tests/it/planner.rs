@@ -538,7 +538,7 @@ fn dropping_mutex_preconditions_changes_no_search() {
         let g = plan::ground_task(&d, &p).expect("grounds");
         let model = &g.models[0];
         let groups = gsd::ground::mutex::MutexGroups::find(&g.table, &g.models);
-        let holding = groups.holding_vars(&g.table, &model.init);
+        let holding = groups.vars_holding_in(&g.table, &model.init);
         let full = StateTask::new(&g.table, model, &model.init);
         let pruned = StateTask::new(&g.table, model, &model.init)
             .without_mutex_preconditions(g.table.num_vars(), &holding);
