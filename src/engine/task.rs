@@ -233,14 +233,11 @@ impl StateTask {
 
     /// The same task without the ground actions in `disabled` (sorted indices into the
     /// ground model's actions): a design that takes actions away.
-    pub fn without_actions(mut self, num_vars: usize, disabled: &[u32]) -> StateTask {
-        if !disabled.is_empty() {
-            self.actions
-                .retain(|a| disabled.binary_search(&a.index).is_err());
-            self.successors = SuccessorGenerator::new(num_vars, &self.actions);
-            self.packed = self.packed_actions(&self.codec.clone());
+    pub fn without_actions(self, num_vars: usize, disabled: &[u32]) -> StateTask {
+        if disabled.is_empty() {
+            return self;
         }
-        self
+        self.keeping_actions(num_vars, |a| disabled.binary_search(&a.index).is_err())
     }
 
     /// The same task without the actions whose precondition holds two atoms of one of
@@ -248,21 +245,22 @@ impl StateTask {
     /// `init`): they apply in no reachable state, so every search is the same, but a delete
     /// relaxation no longer uses them (Fast Downward's translator drops them too: IPC depot's
     /// `(drop h c c p)`, which needs `(lifting h c)` and `(at c p)`).
-    pub fn without_mutex_preconditions(
-        mut self,
-        num_vars: usize,
-        groups: &[Vec<u32>],
-    ) -> StateTask {
-        let two_of_one = |pre: &[u64]| {
-            groups.iter().any(|g| {
+    pub fn without_mutex_preconditions(self, num_vars: usize, groups: &[Vec<u32>]) -> StateTask {
+        self.keeping_actions(num_vars, |a| {
+            !groups.iter().any(|g| {
                 g.iter()
-                    .filter(|&&v| pre[v as usize / 64] >> (v % 64) & 1 == 1)
+                    .filter(|&&v| bits::get(&a.pre_pos, v as usize))
                     .nth(1)
                     .is_some()
             })
-        };
+        })
+    }
+
+    /// The same task with the actions `keep` keeps, its successor generator and packed
+    /// actions rebuilt where it dropped any.
+    fn keeping_actions(mut self, num_vars: usize, keep: impl Fn(&MaskAction) -> bool) -> StateTask {
         let before = self.actions.len();
-        self.actions.retain(|a| !two_of_one(&a.pre_pos));
+        self.actions.retain(|a| keep(a));
         if self.actions.len() != before {
             self.successors = SuccessorGenerator::new(num_vars, &self.actions);
             self.packed = self.packed_actions(&self.codec.clone());
