@@ -90,49 +90,59 @@ pub struct Relaxed {
 /// The facts reached, cheapest first: a bucket per cost where costs are small integers (the
 /// compiled tasks' actions cost 0 or 1; h^add counts steps), else a binary heap. Within one
 /// cost, the bucket gives the newest fact first, the heap the smallest.
+///
+/// Costs from [`MAX_BUCKETS`] up go to the heap even in bucket mode: h^add sums the steps of
+/// every precondition, so its costs can grow far past the number of facts, and a bucket per
+/// cost would then be walked (and cleared) on every evaluation. Only the buckets a pass used
+/// are cleared.
 #[derive(Default)]
 struct FactQueue {
     small: bool,
     buckets: Vec<Vec<u32>>,
     /// The bucket popped from: no cheaper bucket holds a fact.
     at: usize,
+    /// One past the costliest bucket pushed to since the last reset.
+    top: usize,
     heap: BinaryHeap<Reverse<(u64, u32)>>,
 }
+
+/// Buckets at most; costlier facts wait in the heap.
+const MAX_BUCKETS: u64 = 1024;
 
 impl FactQueue {
     fn reset(&mut self, small: bool) {
         self.small = small;
-        for b in &mut self.buckets {
+        for b in &mut self.buckets[..self.top] {
             b.clear();
         }
         self.at = 0;
+        self.top = 0;
         self.heap.clear();
     }
 
     /// `cost` is never below the cost last popped.
     fn push(&mut self, cost: u64, fact: u32) {
-        if self.small {
+        if self.small && cost < MAX_BUCKETS {
             let b = cost as usize;
             if b >= self.buckets.len() {
                 self.buckets.resize_with(b + 1, Vec::new);
             }
             self.buckets[b].push(fact);
+            self.top = self.top.max(b + 1);
         } else {
             self.heap.push(Reverse((cost, fact)));
         }
     }
 
     fn pop(&mut self) -> Option<(u64, u32)> {
-        if !self.small {
-            return self.heap.pop().map(|Reverse(e)| e);
-        }
-        while self.at < self.buckets.len() {
+        // Every bucket's cost is below every cost in the heap.
+        while self.at < self.top {
             if let Some(f) = self.buckets[self.at].pop() {
                 return Some((self.at as u64, f));
             }
             self.at += 1;
         }
-        None
+        self.heap.pop().map(|Reverse(e)| e)
     }
 }
 
@@ -586,5 +596,44 @@ impl Relaxed {
             Heuristic::Hmax => self.hmax(state),
             Heuristic::Lmcut => self.lmcut(state),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Bucket mode with costs on both sides of [`MAX_BUCKETS`], pushed as a pass pushes them
+    /// (never below the cost last popped): every fact comes out, cheapest first, and a reset
+    /// leaves nothing behind.
+    #[test]
+    fn the_queue_pops_cheapest_first_across_buckets_and_heap() {
+        let mut q = FactQueue::default();
+        q.reset(true);
+        let mut pushed = Vec::new();
+        for (i, c) in [0, 3, MAX_BUCKETS + 5, 3, MAX_BUCKETS - 1, 7 * MAX_BUCKETS]
+            .into_iter()
+            .enumerate()
+        {
+            q.push(c, i as u32);
+            pushed.push((c, i as u32));
+        }
+        let mut popped = Vec::new();
+        while let Some((c, f)) = q.pop() {
+            if f == 1 {
+                // Pushed after a pop, at the cost just popped and above the heap's least.
+                q.push(MAX_BUCKETS + 2, 9);
+                pushed.push((MAX_BUCKETS + 2, 9));
+            }
+            popped.push((c, f));
+        }
+        let costs: Vec<u64> = popped.iter().map(|p| p.0).collect();
+        assert!(costs.windows(2).all(|w| w[0] <= w[1]), "{popped:?}");
+        popped.sort_unstable();
+        pushed.sort_unstable();
+        assert_eq!(popped, pushed);
+        q.push(2, 4);
+        q.reset(true);
+        assert_eq!(q.pop(), None);
     }
 }
