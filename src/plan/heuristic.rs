@@ -77,6 +77,8 @@ pub struct Relaxed {
     queue: FactQueue,
     cost: Vec<u64>,
     goal_zone: Vec<bool>,
+    /// The goal zone's depth-first marking: a fact and the next of its adders to follow.
+    frames: Vec<(u32, u32)>,
     before_goal: Vec<bool>,
     stack: Vec<u32>,
     cut_slots: Vec<u32>,
@@ -255,6 +257,7 @@ impl Relaxed {
             queue: FactQueue::default(),
             cost: Vec::new(),
             goal_zone: vec![false; facts],
+            frames: Vec::new(),
             before_goal: vec![false; facts],
             stack: Vec::new(),
             cut_slots: Vec::new(),
@@ -462,6 +465,64 @@ impl Relaxed {
         self.hmax_pass(state, true)
     }
 
+    /// The goal zone: the facts from which GOAL is reached along zero-cost edges of the
+    /// justification graph (an operator's supporter → each of its adds), marked depth first
+    /// from GOAL as Helmert & Domshlak's recursive definition reads.
+    ///
+    /// Before following a zero-cost operator to its supporter, ties are broken as Fast
+    /// Downward's LM-cut does by default (Fickert 2020, "Beating LM-cut with LM-cut"): among
+    /// the preconditions as costly as the supporter, the first that is already in the zone or
+    /// that no zero-cost operator adds (it is on the zone's border) becomes the supporter.
+    /// The zone then stops there, and the cut is found in front of it. Any costliest
+    /// precondition is a valid supporter, so h^max and the incremental passes are unchanged.
+    /// On visit-all grids this is the difference between cutting one cell per round and
+    /// letting one cut pay for several cells: 8 instead of 4 on a 3×3 grid.
+    fn mark_goal_zone(&mut self) {
+        self.goal_zone.fill(false);
+        self.frames.clear();
+        let goal = self.goal() as u32;
+        self.goal_zone[goal as usize] = true;
+        self.frames.push((goal, 0));
+        while let Some(&mut (f, ref mut next)) = self.frames.last_mut() {
+            let Some(&o) = self.add_of[f as usize].get(*next as usize) else {
+                self.frames.pop();
+                continue;
+            };
+            *next += 1;
+            let oi = o as usize;
+            if self.pcf[oi] == u32::MAX || self.cost[self.ops[oi].slot as usize] != 0 {
+                continue;
+            }
+            self.break_supporter_ties(oi);
+            let p = self.pcf[oi];
+            if !self.goal_zone[p as usize] {
+                self.goal_zone[p as usize] = true;
+                self.frames.push((p, 0));
+            }
+        }
+    }
+
+    /// Operator `oi`'s supporter, among its costliest preconditions: the first already in the
+    /// goal zone or added by no zero-cost operator, if any (see [`Relaxed::mark_goal_zone`]).
+    fn break_supporter_ties(&mut self, oi: usize) {
+        let supp = self.supp_cost[oi];
+        for &q in &self.ops[oi].pre {
+            let qi = q as usize;
+            if self.fact_cost[qi] != supp {
+                continue;
+            }
+            let border = || {
+                self.add_of[qi]
+                    .iter()
+                    .all(|&a| self.cost[self.ops[a as usize].slot as usize] != 0)
+            };
+            if self.goal_zone[qi] || border() {
+                self.pcf[oi] = q;
+                return;
+            }
+        }
+    }
+
     /// LM-cut of `state` (`INF` for a relaxed dead end).
     pub fn lmcut(&mut self, state: &[u64]) -> u64 {
         self.cost.clone_from(&self.base_cost);
@@ -473,27 +534,8 @@ impl Relaxed {
         self.hmax_run(false);
         let mut h = 0u64;
         let mut hg = first;
-        let goal = self.goal();
         while hg != 0 {
-            // Goal zone: facts from which GOAL is reached along zero-cost edges of the
-            // justification graph (pcf(o) → each add of o).
-            self.goal_zone.fill(false);
-            self.goal_zone[goal] = true;
-            self.stack.clear();
-            self.stack.push(goal as u32);
-            while let Some(f) = self.stack.pop() {
-                for &o in &self.add_of[f as usize] {
-                    let oi = o as usize;
-                    let p = self.pcf[oi];
-                    if p == u32::MAX || self.cost[self.ops[oi].slot as usize] != 0 {
-                        continue;
-                    }
-                    if !self.goal_zone[p as usize] {
-                        self.goal_zone[p as usize] = true;
-                        self.stack.push(p);
-                    }
-                }
-            }
+            self.mark_goal_zone();
             // The facts reached from the state through operators that add no goal-zone fact,
             // and the cut: the operators reached that add one. A relaxed plan without a cut
             // operator makes only such facts true (each of its operators has its costliest

@@ -326,6 +326,46 @@ fn lmcut_with_zero_cost_actions() {
     assert_eq!((s.solution, s.expanded), (None, 0));
 }
 
+/// A robot on a 3×3 grid that marks each cell it steps on, with every cell marked as the
+/// goal. Each of the 8 unmarked cells needs a step of its own, and a snake path takes 8
+/// steps, so h* = h+ = 8; the farthest cell is 4 steps away, so h^max = 4. LM-cut reaches 8
+/// only if each round cuts the steps into one cell: with the supporter ties broken towards the
+/// goal zone's border (as Fast Downward does), the round after a cell's steps became free
+/// cuts another cell's steps, not the steps into the cells next to it, which would also pay
+/// for those cells (classic tie-breaking gives 4 here).
+#[test]
+fn lmcut_cuts_each_cell_of_a_grid_tour_once() {
+    let domain = "(define (domain tour) (:requirements :strips)
+  (:predicates (at ?c) (seen ?c) (adj ?a ?b))
+  (:action step :parameters (?a ?b) :precondition (and (at ?a) (adj ?a ?b))
+    :effect (and (at ?b) (not (at ?a)) (seen ?b))))";
+    let cells: Vec<(i32, i32)> = (0..3).flat_map(|x| (0..3).map(move |y| (x, y))).collect();
+    let name = |(x, y): (i32, i32)| format!("c{x}{y}");
+    let mut adj = String::new();
+    for &(x, y) in &cells {
+        for (a, b) in [(x + 1, y), (x - 1, y), (x, y + 1), (x, y - 1)] {
+            if (0..3).contains(&a) && (0..3).contains(&b) {
+                adj += &format!("(adj {} {}) ", name((x, y)), name((a, b)));
+            }
+        }
+    }
+    let objects: Vec<String> = cells.iter().map(|&c| name(c)).collect();
+    let goal: Vec<String> = objects.iter().map(|c| format!("(seen {c})")).collect();
+    let problem = format!(
+        "(define (problem p) (:domain tour) (:objects {}) (:init (at c00) (seen c00) {adj}) (:goal (and {})))",
+        objects.join(" "),
+        goal.join(" ")
+    );
+    let (g, task) = task_of(domain, &problem);
+    let mut r = Relaxed::new(&task);
+    assert_eq!(r.hmax(&task.init), 4);
+    assert_eq!(r.lmcut(&task.init), 8);
+    for h in ALL {
+        let s = plan::search_with(&task, &g.models[0], budget(), h).expect("search");
+        assert_eq!(s.solution.map(|s| s.cost), Some(8), "{h:?}");
+    }
+}
+
 #[test]
 fn astar_stops_at_the_memory_limit() {
     let domain = "(define (domain d) (:requirements :strips)
