@@ -19,7 +19,7 @@
 
 use super::bits;
 use super::reach::{Budget, Interrupt};
-use super::targeted::{Invariants, astar_plan, greedy};
+use super::targeted::{Invariants, Planned, astar_plan, astar_plan_until, greedy};
 use super::task::{StateTask, covers};
 use crate::plan::heuristic::{INF, Relaxed};
 
@@ -423,7 +423,7 @@ pub fn squeeze(input: &Input, budget: Budget) -> Result<Option<Squeezed>, Interr
         if got != bound {
             return Ok(None);
         }
-        pairs.push((bound, s, t));
+        pairs.push((upper, target, s_conds, bound, s, t));
     }
     // A state's plan is searched for once: the two pairs may share the human's state, and
     // with identical tasks the lower pair is one state twice.
@@ -439,13 +439,59 @@ pub fn squeeze(input: &Input, budget: Budget) -> Result<Option<Squeezed>, Interr
         }
         Ok(found)
     };
+    // Shortest plans to any final states that meet the same conditions come first: the
+    // first such state A* expands has a shortest plan, and A* there is often far cheaper than
+    // to the one state the greedy search happened to reach (on visit-all, that state fixes
+    // where the robot ends). The pair the greedy searches found proved the bound attainable;
+    // where the conditions' A* passes its cap, the plans to that pair are searched instead.
+    let mut shortest: Vec<(usize, Vec<u64>, Vec<u32>)> = Vec::new();
+    let mut reach = |side: usize, conds: &[Cond]| -> Result<Option<Planned>, Interrupt> {
+        let task = input.tasks[side];
+        let key = if input.identical { 0 } else { side };
+        let wanted = |x: &[u64]| task.is_goal(x) && conds.iter().all(|c| c.holds(x));
+        if let Some((_, st, p)) = shortest.iter().find(|(k, st, _)| *k == key && wanted(st)) {
+            return Ok(Some((st.clone(), p.clone())));
+        }
+        let found = astar_plan_until(task, budget, caps[side], &wanted)?;
+        if let Some((st, p)) = &found {
+            shortest.push((key, st.clone(), p.clone()));
+        }
+        Ok(found)
+    };
     let mut out = Vec::new();
-    for (value, s, t) in pairs {
+    for (upper, target, s_conds, bound, s, t) in pairs {
+        if let Some((s2, ps)) = reach(0, &s_conds)? {
+            let at_s: Vec<u32> = blocks.iter().map(|b| value(b, &s2)).collect();
+            let t2 = if input.identical && !upper {
+                Some((s2.clone(), ps.clone()))
+            } else {
+                match conditions(blocks, &vr, |b, y| dist(at_s[b], y) == target[b]) {
+                    Some(t_conds) => reach(1, &t_conds)?,
+                    None => None,
+                }
+            };
+            if let Some((t2, pt)) = t2 {
+                let got = input.static_difference
+                    + blocks
+                        .iter()
+                        .map(|b| dist(value(b, &s2), value(b, &t2)))
+                        .sum::<u32>();
+                debug_assert_eq!(got, bound, "shortest pair off its bound");
+                if got == bound {
+                    out.push(WitnessPair {
+                        value: bound,
+                        states: [s2, t2],
+                        plans: [ps, pt],
+                    });
+                    continue;
+                }
+            }
+        }
         let (Some(ps), Some(pt)) = (plan(0, &s)?, plan(1, &t)?) else {
             return Ok(None);
         };
         out.push(WitnessPair {
-            value,
+            value: bound,
             states: [s, t],
             plans: [ps, pt],
         });

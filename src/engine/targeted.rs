@@ -22,7 +22,7 @@ use super::bits;
 use super::reach::{BreadthFirst, Budget, Interrupt, StateStore, heap_growth};
 use super::task::{StateTask, covers};
 use crate::ground::FluentTable;
-use crate::plan::astar::astar;
+use crate::plan::astar::astar_until;
 use crate::plan::heuristic::Heuristic;
 use crate::plan::heuristic::{INF, Relaxed};
 use std::cmp::Reverse;
@@ -695,30 +695,49 @@ pub fn astar_plan(
     cap: usize,
 ) -> Result<Option<Vec<u32>>, Interrupt> {
     let mut to_target = task.clone();
-    for a in &mut to_target.actions {
-        a.cost = 1;
-    }
     // Bits past the variables are 0 in every state, so "not set" holds for them.
     to_target.goal = vec![(target.to_vec(), target.iter().map(|x| !x).collect())];
+    Ok(astar_plan_until(&to_target, budget, cap, &|s| s == target)?.map(|(_, plan)| plan))
+}
+
+/// A state and a shortest plan (ground action indices) from the initial state to it.
+pub type Planned = (Vec<u64>, Vec<u32>);
+
+/// A* with LM-cut (of `task`'s goal) and unit costs, to the first state expanded that is
+/// `wanted` (each wanted state satisfies the goal): that state and a shortest plan to it;
+/// `None` past `cap` states, or where no wanted state is reachable.
+pub fn astar_plan_until(
+    task: &StateTask,
+    budget: Budget,
+    cap: usize,
+    wanted: &dyn Fn(&[u64]) -> bool,
+) -> Result<Option<Planned>, Interrupt> {
+    let mut unit = task.clone();
+    for a in &mut unit.actions {
+        a.cost = 1;
+    }
     let capped = Budget {
         max_states: budget.max_states.min(cap),
         ..budget
     };
-    let found = match astar(&to_target, capped, Heuristic::Lmcut) {
+    let found = match astar_until(&unit, capped, Heuristic::Lmcut, wanted) {
         Err(Interrupt::StateLimit(_)) => return Ok(None),
         r => r?,
     };
-    let Some((mut id, _)) = found.goal else {
+    let Some((end, _)) = found.goal else {
         return Ok(None);
     };
     let mut plan = Vec::new();
+    let mut id = end;
     while id != 0 {
         let (p, a) = found.parent[id as usize];
         plan.push(a);
         id = p;
     }
     plan.reverse();
-    Ok(Some(plan))
+    let mut state = vec![0u64; task.words];
+    found.store.get_into(end, &mut state);
+    Ok(Some((state, plan)))
 }
 
 #[cfg(test)]

@@ -30,6 +30,19 @@ pub struct Found {
 type Entry = (Reverse<u64>, Reverse<u64>, u32);
 
 pub fn astar(task: &StateTask, budget: Budget, which: Heuristic) -> Result<Found, Interrupt> {
+    astar_until(task, budget, which, &|s| task.is_goal(s))
+}
+
+/// A* to the first expanded state that is `wanted`, guided by the heuristic of `task`'s goal.
+/// Every wanted state must satisfy that goal (a stronger goal: the heuristic stays
+/// admissible for it), so the path found is a cheapest path to any wanted state, and so also
+/// a cheapest path to the state it ends in.
+pub fn astar_until(
+    task: &StateTask,
+    budget: Budget,
+    which: Heuristic,
+    wanted: &dyn Fn(&[u64]) -> bool,
+) -> Result<Found, Interrupt> {
     // The relaxation knows actions, not derived-predicate rules: with rules, A* runs blind.
     let mut relaxed = if which == Heuristic::Blind || !task.axioms.is_empty() {
         None
@@ -66,7 +79,7 @@ pub fn astar(task: &StateTask, budget: Budget, which: Heuristic) -> Result<Found
         budget.checkpoint(expanded, store.len())?;
         expanded += 1;
         store.get_into(id, &mut cur);
-        if task.is_goal(&cur) {
+        if wanted(&cur) {
             goal = Some((id, g));
             break;
         }
