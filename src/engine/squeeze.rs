@@ -340,6 +340,16 @@ pub struct Input<'a> {
     pub max_states: usize,
 }
 
+/// The atoms of F on which the human's state `s` and the robot's `t` differ.
+fn distance(input: &Input, s: &[u64], t: &[u64]) -> u32 {
+    input.static_difference
+        + input
+            .blocks
+            .iter()
+            .map(|b| dist(value(b, s), value(b, t)))
+            .sum::<u32>()
+}
+
 /// Both bounds, if pairs of final states meet the relaxation's bounds; `None` where they do
 /// not (or not within the caps), or for models with derived predicates (which the
 /// relaxation here does not cover).
@@ -412,11 +422,7 @@ pub fn squeeze(input: &Input, budget: Budget) -> Result<Option<Squeezed>, Interr
             t
         };
         let bound = input.static_difference + target.iter().sum::<u32>();
-        let got = input.static_difference
-            + blocks
-                .iter()
-                .map(|b| dist(value(b, &s), value(b, &t)))
-                .sum::<u32>();
+        let got = distance(input, &s, &t);
         // The conditions make every block meet its share; a mismatch would be a bug in the
         // value sets, and then the pair proves nothing.
         debug_assert_eq!(got, bound, "squeezed pair off its bound");
@@ -471,11 +477,7 @@ pub fn squeeze(input: &Input, budget: Budget) -> Result<Option<Squeezed>, Interr
                 }
             };
             if let Some((t2, pt)) = t2 {
-                let got = input.static_difference
-                    + blocks
-                        .iter()
-                        .map(|b| dist(value(b, &s2), value(b, &t2)))
-                        .sum::<u32>();
+                let got = distance(input, &s2, &t2);
                 debug_assert_eq!(got, bound, "shortest pair off its bound");
                 if got == bound {
                     out.push(WitnessPair {
