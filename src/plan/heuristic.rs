@@ -67,7 +67,8 @@ pub struct Relaxed {
     fact_cost: Vec<u64>,
     done: Vec<bool>,
     unsat: Vec<u32>,
-    /// The precondition choice function: the precondition reached last (an argmax of h^max).
+    /// The precondition choice function, an argmax of h^max: the precondition reached last,
+    /// or another as costly one where the goal zone's marking broke a tie.
     pcf: Vec<u32>,
     /// Per operator, h^max of its `pcf` fact when chosen (the operator's h^max before cost).
     supp_cost: Vec<u64>,
