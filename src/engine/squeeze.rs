@@ -252,7 +252,7 @@ fn find(
     max_states: usize,
     budget: Budget,
 ) -> Result<(Option<Vec<u64>>, usize), Interrupt> {
-    let wanted = |s: &[u64]| task.is_goal(s) && conds.iter().all(|c| c.holds(s));
+    let wanted = final_meeting(task, conds);
     if wanted(&task.init) {
         return Ok((Some(task.init.clone()), 1));
     }
@@ -338,6 +338,11 @@ pub struct Input<'a> {
     pub identical: bool,
     /// States each greedy search and each search for a shortest plan may store.
     pub max_states: usize,
+}
+
+/// Whether a state is a final state of `task` that meets every condition.
+fn final_meeting<'a>(task: &'a StateTask, conds: &'a [Cond]) -> impl Fn(&[u64]) -> bool + 'a {
+    move |x| task.is_goal(x) && conds.iter().all(|c| c.holds(x))
 }
 
 /// The atoms of F on which the human's state `s` and the robot's `t` differ.
@@ -431,48 +436,45 @@ pub fn squeeze(input: &Input, budget: Budget) -> Result<Option<Squeezed>, Interr
         }
         pairs.push((upper, target, s_conds, bound, s, t));
     }
-    // A state's plan is searched for once: the two pairs may share the human's state, and
-    // with identical tasks the lower pair is one state twice.
-    let mut planned: Vec<(usize, Vec<u64>, Vec<u32>)> = Vec::new();
-    let mut plan = |side: usize, state: &[u64]| -> Result<Option<Vec<u32>>, Interrupt> {
-        let task = if input.identical { 0 } else { side };
-        if let Some((_, _, p)) = planned.iter().find(|(t, s, _)| *t == task && s == state) {
-            return Ok(Some(p.clone()));
-        }
-        let found = astar_plan(input.tasks[side], state, budget, caps[side])?;
-        if let Some(p) = &found {
-            planned.push((task, state.to_vec(), p.clone()));
-        }
-        Ok(found)
-    };
     // Shortest plans to any final states that meet the same conditions come first: the
     // first such state A* expands has a shortest plan, and A* there is often far cheaper than
     // to the one state the greedy search happened to reach (on visit-all, that state fixes
     // where the robot ends). The pair the greedy searches found proved the bound attainable;
     // where the conditions' A* passes its cap, the plans to that pair are searched instead.
-    let mut shortest: Vec<(usize, Vec<u64>, Vec<u32>)> = Vec::new();
-    let mut reach = |side: usize, conds: &[Cond]| -> Result<Option<Planned>, Interrupt> {
-        let task = input.tasks[side];
+    //
+    // Every state planned is kept with its shortest plan, so no state is planned twice: the
+    // two pairs may share the human's state, and with identical tasks the lower pair is one
+    // state twice. `exact`: A* to that one state (its own goal), else to any `wanted` state.
+    let mut known: Vec<(usize, Planned)> = Vec::new();
+    let mut shortest = |side: usize,
+                        wanted: &dyn Fn(&[u64]) -> bool,
+                        exact: Option<&[u64]>|
+     -> Result<Option<Planned>, Interrupt> {
         let key = if input.identical { 0 } else { side };
-        let wanted = |x: &[u64]| task.is_goal(x) && conds.iter().all(|c| c.holds(x));
-        if let Some((_, st, p)) = shortest.iter().find(|(k, st, _)| *k == key && wanted(st)) {
-            return Ok(Some((st.clone(), p.clone())));
+        if let Some((_, found)) = known.iter().find(|(k, (st, _))| *k == key && wanted(st)) {
+            return Ok(Some(found.clone()));
         }
-        let found = astar_plan_until(task, budget, caps[side], &wanted)?;
-        if let Some((st, p)) = &found {
-            shortest.push((key, st.clone(), p.clone()));
+        let task = input.tasks[side];
+        let found = match exact {
+            Some(state) => {
+                astar_plan(task, state, budget, caps[side])?.map(|p| (state.to_vec(), p))
+            }
+            None => astar_plan_until(task, budget, caps[side], wanted)?,
+        };
+        if let Some(f) = &found {
+            known.push((key, f.clone()));
         }
         Ok(found)
     };
     let mut out = Vec::new();
     for (upper, target, s_conds, bound, s, t) in pairs {
-        if let Some((s2, ps)) = reach(0, &s_conds)? {
+        if let Some((s2, ps)) = shortest(0, &final_meeting(th, &s_conds), None)? {
             let at_s: Vec<u32> = blocks.iter().map(|b| value(b, &s2)).collect();
             let t2 = if input.identical && !upper {
                 Some((s2.clone(), ps.clone()))
             } else {
                 match conditions(blocks, &vr, |b, y| dist(at_s[b], y) == target[b]) {
-                    Some(t_conds) => reach(1, &t_conds)?,
+                    Some(t_conds) => shortest(1, &final_meeting(tr, &t_conds), None)?,
                     None => None,
                 }
             };
@@ -489,7 +491,10 @@ pub fn squeeze(input: &Input, budget: Budget) -> Result<Option<Squeezed>, Interr
                 }
             }
         }
-        let (Some(ps), Some(pt)) = (plan(0, &s)?, plan(1, &t)?) else {
+        let (Some((_, ps)), Some((_, pt))) = (
+            shortest(0, &|x| x == &s[..], Some(&s))?,
+            shortest(1, &|x| x == &t[..], Some(&t))?,
+        ) else {
             return Ok(None);
         };
         out.push(WitnessPair {
