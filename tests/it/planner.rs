@@ -269,6 +269,14 @@ fn task_of(domain: &str, problem: &str) -> (gsd::ground::Grounding, StateTask) {
     (g, task)
 }
 
+/// Blind search, h^max and LM-cut each find a plan of cost `cost`.
+fn solves_to_cost_with_every_heuristic(task: &StateTask, model: &GroundModel, cost: u64) {
+    for h in ALL {
+        let s = plan::search_with(task, model, budget(), h).expect("search");
+        assert_eq!(s.solution.map(|s| s.cost), Some(cost), "{h:?}");
+    }
+}
+
 /// One action of cost 1 whose two conditional effects give both goal atoms: LM-cut must
 /// charge the action once (h = 1 = h*), not once per effect (2).
 #[test]
@@ -308,10 +316,7 @@ fn lmcut_with_zero_cost_actions() {
     let mut r = Relaxed::new(&task);
     assert_eq!(r.hmax(&task.init), 1);
     assert_eq!(r.lmcut(&task.init), 2);
-    for h in ALL {
-        let s = plan::search_with(&task, &g.models[0], budget(), h).expect("search");
-        assert_eq!(s.solution.map(|s| s.cost), Some(2), "{h:?}");
-    }
+    solves_to_cost_with_every_heuristic(&task, &g.models[0], 2);
     let (_, task) = task_of(domain, &problem("(free)"));
     let mut r = Relaxed::new(&task);
     assert_eq!((r.hmax(&task.init), r.lmcut(&task.init)), (0, 0));
@@ -360,10 +365,7 @@ fn lmcut_cuts_each_cell_of_a_grid_tour_once() {
     let mut r = Relaxed::new(&task);
     assert_eq!(r.hmax(&task.init), 4);
     assert_eq!(r.lmcut(&task.init), 8);
-    for h in ALL {
-        let s = plan::search_with(&task, &g.models[0], budget(), h).expect("search");
-        assert_eq!(s.solution.map(|s| s.cost), Some(8), "{h:?}");
-    }
+    solves_to_cost_with_every_heuristic(&task, &g.models[0], 8);
 }
 
 #[test]
