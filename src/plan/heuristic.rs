@@ -48,6 +48,7 @@ pub enum Heuristic {
     Lmcut,
 }
 
+/// A relaxed operator while [`Relaxed::new`] builds the tables.
 struct Op {
     pre: Vec<u32>,
     add: Vec<u32>,
@@ -55,14 +56,46 @@ struct Op {
     slot: u32,
 }
 
+/// Rows of indices in one buffer (compressed sparse rows): row `i` is
+/// `items[at[i]..at[i + 1]]`. The passes walk operators' preconditions and adds and facts'
+/// operators in random order; one buffer instead of a vector per row saves a pointer chase
+/// and a cache miss on each.
+struct Rows {
+    at: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Rows {
+    fn new<'a>(rows: impl Iterator<Item = &'a [u32]>) -> Rows {
+        let mut at = vec![0u32];
+        let mut items = Vec::new();
+        for r in rows {
+            items.extend_from_slice(r);
+            at.push(items.len() as u32);
+        }
+        Rows { at, items }
+    }
+
+    #[inline]
+    fn row(&self, i: usize) -> &[u32] {
+        &self.items[self.at[i] as usize..self.at[i + 1] as usize]
+    }
+}
+
 /// The delete relaxation of one task, with scratch space for evaluating it.
 pub struct Relaxed {
     /// State variables (`words * 64`); fact `vars` is `TRUE`, `vars + 1` is `GOAL`.
     vars: usize,
-    ops: Vec<Op>,
+    /// Per operator: its preconditions, its adds and its cost slot (the index of the action
+    /// in the task, or the goal slot, of cost 0).
+    pre: Rows,
+    add: Rows,
+    slot: Vec<u32>,
+    pre_count: Vec<u32>,
     base_cost: Vec<u64>,
-    pre_of: Vec<Vec<u32>>,
-    add_of: Vec<Vec<u32>>,
+    /// Per fact, the operators it is a precondition of and those that add it.
+    pre_of: Rows,
+    add_of: Rows,
     // Scratch, reused between evaluations.
     fact_cost: Vec<u64>,
     done: Vec<bool>,
@@ -78,6 +111,10 @@ pub struct Relaxed {
     queue: FactQueue,
     cost: Vec<u64>,
     goal_zone: Vec<bool>,
+    /// Per operator, the last goal zone (numbered by `zone`) one of its adds is in: the cut
+    /// search's test, which would otherwise read every add of every operator it reaches.
+    adds_zone: Vec<u32>,
+    zone: u32,
     /// The goal zone's depth-first marking: a fact and the next of its adders to follow.
     frames: Vec<(u32, u32)>,
     before_goal: Vec<bool>,
@@ -184,7 +221,7 @@ impl Relaxed {
                     + a.cond.iter().map(|c| n(&c.pos) + n(&c.add)).sum::<usize>()
             })
             .sum();
-        ops * (std::mem::size_of::<Op>() + 4 * 8 + 16)
+        ops * (std::mem::size_of::<Op>() + 4 * 8 + 16 + 4)
             + bits * 4 * 3
             + vars * (8 + 2 + 2 * std::mem::size_of::<Vec<u32>>() + 8)
     }
@@ -246,9 +283,13 @@ impl Relaxed {
         let small_costs = base_cost.iter().all(|&c| c <= MAX_BUCKET_COST);
         Relaxed {
             vars,
+            pre: Rows::new(ops.iter().map(|op| &op.pre[..])),
+            add: Rows::new(ops.iter().map(|op| &op.add[..])),
+            slot: ops.iter().map(|op| op.slot).collect(),
+            pre_count: ops.iter().map(|op| op.pre.len() as u32).collect(),
             base_cost,
-            pre_of,
-            add_of,
+            pre_of: Rows::new(pre_of.iter().map(|r| &r[..])),
+            add_of: Rows::new(add_of.iter().map(|r| &r[..])),
             fact_cost: vec![INF; facts],
             done: vec![false; facts],
             unsat: vec![0; n_ops],
@@ -258,6 +299,8 @@ impl Relaxed {
             queue: FactQueue::default(),
             cost: Vec::new(),
             goal_zone: vec![false; facts],
+            adds_zone: vec![0; n_ops],
+            zone: 0,
             frames: Vec::new(),
             before_goal: vec![false; facts],
             stack: Vec::new(),
@@ -265,7 +308,6 @@ impl Relaxed {
             slot_in_cut: vec![false; n_actions + 1],
             op_sum: vec![0; n_ops],
             small_costs,
-            ops,
         }
     }
 
@@ -278,9 +320,7 @@ impl Relaxed {
     fn start_pass(&mut self, state: &[u64], small: bool) {
         self.fact_cost.fill(INF);
         self.done.fill(false);
-        for (u, op) in self.unsat.iter_mut().zip(&self.ops) {
-            *u = op.pre.len() as u32;
-        }
+        self.unsat.copy_from_slice(&self.pre_count);
         self.queue.reset(small);
         let truth = self.vars as u32;
         for f in bits_of(state).chain(std::iter::once(truth)) {
@@ -315,7 +355,7 @@ impl Relaxed {
                 }
                 continue;
             }
-            for &o in &self.pre_of[fi] {
+            for &o in self.pre_of.row(fi) {
                 let oi = o as usize;
                 self.unsat[oi] -= 1;
                 if self.unsat[oi] != 0 {
@@ -324,9 +364,8 @@ impl Relaxed {
                 // Facts leave the queue in order of cost: `f` is a costliest precondition.
                 self.pcf[oi] = f;
                 self.supp_cost[oi] = c;
-                let op = &self.ops[oi];
-                let nc = c.saturating_add(self.cost[op.slot as usize]);
-                for &e in &op.add {
+                let nc = c.saturating_add(self.cost[self.slot[oi] as usize]);
+                for &e in self.add.row(oi) {
                     let ei = e as usize;
                     if nc < self.fact_cost[ei] {
                         self.fact_cost[ei] = nc;
@@ -353,7 +392,7 @@ impl Relaxed {
                     continue;
                 }
                 let nc = self.supp_cost[oi].saturating_add(cost);
-                for &e in &self.ops[oi].add {
+                for &e in self.add.row(oi) {
                     if nc < self.fact_cost[e as usize] {
                         self.fact_cost[e as usize] = nc;
                         self.queue.push(nc, e);
@@ -365,15 +404,14 @@ impl Relaxed {
             if self.fact_cost[f as usize] != c {
                 continue;
             }
-            for &o in &self.pre_of[f as usize] {
+            for &o in self.pre_of.row(f as usize) {
                 let oi = o as usize;
                 if self.pcf[oi] != f || self.supp_cost[oi] <= c {
                     continue;
                 }
                 // Its costliest precondition got cheaper: choose again.
-                let op = &self.ops[oi];
                 let (mut best, mut best_cost) = (f, c);
-                for &p in &op.pre {
+                for &p in self.pre.row(oi) {
                     let pc = self.fact_cost[p as usize];
                     if pc > best_cost {
                         (best, best_cost) = (p, pc);
@@ -383,8 +421,8 @@ impl Relaxed {
                 self.pcf[oi] = best;
                 self.supp_cost[oi] = best_cost;
                 if best_cost < old {
-                    let nc = best_cost.saturating_add(self.cost[op.slot as usize]);
-                    for &e in &op.add {
+                    let nc = best_cost.saturating_add(self.cost[self.slot[oi] as usize]);
+                    for &e in self.add.row(oi) {
                         if nc < self.fact_cost[e as usize] {
                             self.fact_cost[e as usize] = nc;
                             self.queue.push(nc, e);
@@ -421,7 +459,7 @@ impl Relaxed {
 
     /// Relaxed operators and facts: what one evaluation visits at most.
     pub fn size(&self) -> usize {
-        self.ops.len() + self.fact_cost.len()
+        self.slot.len() + self.fact_cost.len()
     }
 
     fn hadd_steps_pass(&mut self, state: &[u64], mut stop: impl FnMut(usize) -> bool) -> u64 {
@@ -439,16 +477,15 @@ impl Relaxed {
             if stop(fi) {
                 break;
             }
-            for &o in &self.pre_of[fi] {
+            for &o in self.pre_of.row(fi) {
                 let oi = o as usize;
                 self.op_sum[oi] = self.op_sum[oi].saturating_add(c);
                 self.unsat[oi] -= 1;
                 if self.unsat[oi] != 0 {
                     continue;
                 }
-                let op = &self.ops[oi];
-                let nc = self.op_sum[oi].saturating_add(u64::from(op.slot != goal_slot));
-                for &e in &op.add {
+                let nc = self.op_sum[oi].saturating_add(u64::from(self.slot[oi] != goal_slot));
+                for &e in self.add.row(oi) {
                     let ei = e as usize;
                     if nc < self.fact_cost[ei] {
                         self.fact_cost[ei] = nc;
@@ -480,18 +517,27 @@ impl Relaxed {
     /// letting one cut pay for several cells: 8 instead of 4 on a 3×3 grid.
     fn mark_goal_zone(&mut self) {
         self.goal_zone.fill(false);
+        self.zone = match self.zone.checked_add(1) {
+            Some(z) => z,
+            None => {
+                self.adds_zone.fill(0);
+                1
+            }
+        };
         self.frames.clear();
         let goal = self.goal() as u32;
         self.goal_zone[goal as usize] = true;
         self.frames.push((goal, 0));
         while let Some(&mut (f, ref mut next)) = self.frames.last_mut() {
-            let Some(&o) = self.add_of[f as usize].get(*next as usize) else {
+            let Some(&o) = self.add_of.row(f as usize).get(*next as usize) else {
                 self.frames.pop();
                 continue;
             };
             *next += 1;
             let oi = o as usize;
-            if self.pcf[oi] == u32::MAX || self.cost[self.ops[oi].slot as usize] != 0 {
+            // Every adder of every zone fact passes here.
+            self.adds_zone[oi] = self.zone;
+            if self.pcf[oi] == u32::MAX || self.cost[self.slot[oi] as usize] != 0 {
                 continue;
             }
             self.break_supporter_ties(oi);
@@ -507,15 +553,16 @@ impl Relaxed {
     /// goal zone or added by no zero-cost operator, if any (see [`Relaxed::mark_goal_zone`]).
     fn break_supporter_ties(&mut self, oi: usize) {
         let supp = self.supp_cost[oi];
-        for &q in &self.ops[oi].pre {
+        for &q in self.pre.row(oi) {
             let qi = q as usize;
             if self.fact_cost[qi] != supp {
                 continue;
             }
             let border = || {
-                self.add_of[qi]
+                self.add_of
+                    .row(qi)
                     .iter()
-                    .all(|&a| self.cost[self.ops[a as usize].slot as usize] != 0)
+                    .all(|&a| self.cost[self.slot[a as usize] as usize] != 0)
             };
             if self.goal_zone[qi] || border() {
                 self.pcf[oi] = q;
@@ -556,23 +603,22 @@ impl Relaxed {
             self.cut_slots.clear();
             let mut least = INF;
             while let Some(f) = self.stack.pop() {
-                for &o in &self.pre_of[f as usize] {
+                for &o in self.pre_of.row(f as usize) {
                     let oi = o as usize;
                     if self.pcf[oi] != f {
                         continue;
                     }
-                    let op = &self.ops[oi];
-                    if op.add.iter().any(|&e| self.goal_zone[e as usize]) {
+                    if self.adds_zone[oi] == self.zone {
                         // In the cut. Its other effects are not reached through it (as in
                         // Fast Downward): a smaller cut, still a landmark.
-                        let s = op.slot as usize;
+                        let s = self.slot[oi] as usize;
                         least = least.min(self.cost[s]);
                         if !self.slot_in_cut[s] {
                             self.slot_in_cut[s] = true;
-                            self.cut_slots.push(op.slot);
+                            self.cut_slots.push(self.slot[oi]);
                         }
                     } else {
-                        for &e in &op.add {
+                        for &e in self.add.row(oi) {
                             if !self.before_goal[e as usize] {
                                 self.before_goal[e as usize] = true;
                                 self.stack.push(e);
@@ -619,9 +665,9 @@ impl Relaxed {
             costs, self.fact_cost,
             "incremental h^max differs from a full pass"
         );
-        for (o, op) in self.ops.iter().enumerate() {
+        for o in 0..self.slot.len() {
             if pcf[o] != u32::MAX {
-                let most = op.pre.iter().map(|&p| costs[p as usize]).max();
+                let most = self.pre.row(o).iter().map(|&p| costs[p as usize]).max();
                 assert_eq!(most, Some(supp[o]), "operator {o}'s supporter");
                 assert_eq!(
                     costs[pcf[o] as usize], supp[o],
