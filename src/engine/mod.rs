@@ -8,6 +8,7 @@ pub mod bits;
 pub mod cheapest;
 pub mod codec;
 pub mod divergence;
+pub mod lazy;
 pub mod reach;
 pub mod squeeze;
 pub mod store;

@@ -18,8 +18,9 @@
 //! exists, the searches give up at their cap, and the caller searches every state instead.
 
 use super::bits;
+use super::lazy::lazy_greedy;
 use super::reach::{Budget, Interrupt};
-use super::targeted::{Invariants, Planned, astar_plan, astar_plan_until, greedy};
+use super::targeted::{Invariants, Planned, astar_plan, astar_plan_until};
 use super::task::{StateTask, covers};
 use crate::plan::heuristic::{INF, Relaxed};
 
@@ -242,14 +243,17 @@ fn conditions(
     Some(out)
 }
 
-/// Greedy best-first search (h^add of the goal plus each condition's steps) for a final state
-/// of `task` that meets every condition, storing at most `max_states` states. Returns the
-/// state (if found) and the states stored.
+/// Lazy greedy best-first search ([`lazy_greedy`]: h^add of the goal plus each condition's
+/// steps, preferred actions from h^add's relaxed plan for the goal and the cheapest variable
+/// of each `Any` condition) for a final state of `task` that meets every condition,
+/// evaluating at most `max_evaluations` states and storing at most
+/// [`STORED_PER_EVALUATION`] times as many. Returns the state (if found) and the states
+/// stored.
 fn find(
     task: &StateTask,
     relaxed: &mut Relaxed,
     conds: &[Cond],
-    max_states: usize,
+    max_evaluations: usize,
     budget: Budget,
 ) -> Result<(Option<Vec<u64>>, usize), Interrupt> {
     let wanted = final_meeting(task, conds);
@@ -270,8 +274,11 @@ fn find(
         }
     }
     let mut met = vec![false; anys as usize];
-    let mut guide = |s: &[u64]| -> u64 {
+    let mut targets = Vec::new();
+    let mut guide = |s: &[u64], preferred: &mut Vec<u32>| -> u64 {
         met.fill(false);
+        targets.clear();
+        targets.push(goal);
         let mut left = anys + 1;
         let cost = relaxed.hadd_steps_until(s, |f| {
             if f == goal {
@@ -281,28 +288,46 @@ fn find(
                 if !met[c as usize] {
                     met[c as usize] = true;
                     left -= 1;
+                    // The condition's cheapest variable: the first of them out of the queue.
+                    targets.push(f);
                 }
             }
             left == 0
         });
-        conds
+        let h = conds
             .iter()
             .map(|c| c.steps(s, cost))
-            .fold(cost[goal], u64::saturating_add)
+            .fold(cost[goal], u64::saturating_add);
+        if h != INF {
+            relaxed.helpful_actions(&targets, preferred);
+        }
+        h
     };
     let mut got = None;
-    let (store, _) = greedy(task, budget, max_states, &mut guide, &mut |_, s| {
-        if wanted(s) {
-            got = Some(s.to_vec());
-        }
-        got.is_none()
-    })?;
+    let (store, _) = lazy_greedy(
+        task,
+        budget,
+        max_evaluations.saturating_mul(STORED_PER_EVALUATION),
+        max_evaluations,
+        &mut guide,
+        &mut |_, s| {
+            if wanted(s) {
+                got = Some(s.to_vec());
+            }
+            got.is_none()
+        },
+    )?;
     Ok((got, store.len()))
 }
 
+/// States a squeeze's lazy search may store per state it may evaluate: successors are stored
+/// when generated and evaluated only when expanded.
+const STORED_PER_EVALUATION: usize = 10;
+
 /// The relaxed operators and facts a squeeze's searches may visit per search, in all their
-/// evaluations: the states a search may store are this over one evaluation's size (at most
-/// [`Input::max_states`]), so a task with many actions gets fewer.
+/// evaluations: the states a greedy search may evaluate, and an A* search store, are this
+/// over one evaluation's size (at most [`Input::max_states`]), so a task with many actions
+/// gets fewer.
 const WORK_PER_SEARCH: usize = 100_000_000;
 
 /// A pair of final states attaining a bound, with a shortest plan (ground action indices)

@@ -123,6 +123,12 @@ pub struct Relaxed {
     slot_in_cut: Vec<bool>,
     /// Per operator, the summed cost of its preconditions reached so far (h^add).
     op_sum: Vec<u64>,
+    /// Per fact, the operator that gave it its cost in the last h^add pass (read only for
+    /// facts of finite, non-zero cost).
+    hadd_supporter: Vec<u32>,
+    /// Per fact and per operator, whether [`Relaxed::helpful_actions`] has been there.
+    fact_seen: Vec<bool>,
+    op_seen: Vec<bool>,
     /// Every action costs at most [`MAX_BUCKET_COST`].
     small_costs: bool,
 }
@@ -221,9 +227,9 @@ impl Relaxed {
                     + a.cond.iter().map(|c| n(&c.pos) + n(&c.add)).sum::<usize>()
             })
             .sum();
-        ops * (std::mem::size_of::<Op>() + 4 * 8 + 16 + 4)
+        ops * (std::mem::size_of::<Op>() + 4 * 8 + 16 + 5)
             + bits * 4 * 3
-            + vars * (8 + 2 + 2 * std::mem::size_of::<Vec<u32>>() + 8)
+            + vars * (8 + 2 + 2 * std::mem::size_of::<Vec<u32>>() + 8 + 4 + 1)
     }
 
     pub fn new(task: &StateTask) -> Relaxed {
@@ -307,6 +313,9 @@ impl Relaxed {
             cut_slots: Vec::new(),
             slot_in_cut: vec![false; n_actions + 1],
             op_sum: vec![0; n_ops],
+            hadd_supporter: vec![u32::MAX; facts],
+            fact_seen: vec![false; facts],
+            op_seen: vec![false; n_ops],
             small_costs,
         }
     }
@@ -489,12 +498,55 @@ impl Relaxed {
                     let ei = e as usize;
                     if nc < self.fact_cost[ei] {
                         self.fact_cost[ei] = nc;
+                        self.hadd_supporter[ei] = o;
                         self.queue.push(nc, e);
                     }
                 }
             }
         }
         self.fact_cost[goal]
+    }
+
+    /// After [`Relaxed::hadd_steps_until`] from a state: the actions (task indices, each once)
+    /// of the relaxed plan that h^add's supporters give for `targets`, whose preconditions
+    /// all hold in that state. These are FF's helpful actions, the preferred operators of a
+    /// greedy search. `targets` are facts the pass gave a finite cost; others are skipped.
+    pub fn helpful_actions(&mut self, targets: &[usize], out: &mut Vec<u32>) {
+        out.clear();
+        let goal_slot = self.base_cost.len() as u32 - 1;
+        let mut stack: Vec<u32> = targets.iter().map(|&f| f as u32).collect();
+        let mut seen_facts = Vec::new();
+        let mut seen_ops = Vec::new();
+        while let Some(f) = stack.pop() {
+            let fi = f as usize;
+            if self.fact_seen[fi] || !self.done[fi] || self.fact_cost[fi] == 0 {
+                continue;
+            }
+            self.fact_seen[fi] = true;
+            seen_facts.push(f);
+            let o = self.hadd_supporter[fi];
+            let oi = o as usize;
+            if self.op_seen[oi] {
+                continue;
+            }
+            self.op_seen[oi] = true;
+            seen_ops.push(o);
+            if self.op_sum[oi] == 0 {
+                if self.slot[oi] != goal_slot {
+                    out.push(self.slot[oi]);
+                }
+            } else {
+                stack.extend(self.pre.row(oi).iter().copied());
+            }
+        }
+        for f in seen_facts {
+            self.fact_seen[f as usize] = false;
+        }
+        for o in seen_ops {
+            self.op_seen[o as usize] = false;
+        }
+        out.sort_unstable();
+        out.dedup();
     }
 
     /// h^max of `state` (`INF` for a relaxed dead end).

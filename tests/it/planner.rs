@@ -620,3 +620,40 @@ fn dropping_mutex_preconditions_changes_no_search() {
     // (drop c c p) for every crate of every task, at least.
     assert!(dropped >= 2 * 60, "only {dropped} actions dropped");
 }
+
+/// FF's helpful actions from h^add's supporters: the goal `door` needs `key` (grabbed at
+/// `b`) and the robot at `c`. From `a` the relaxed plan starts with both walks; the
+/// distraction is in no relaxed plan. From `b` it is grabbing the key and walking back
+/// towards `c`. With the key already held, only the walk towards `c` is left.
+#[test]
+fn helpful_actions_start_the_relaxed_plan() {
+    let domain = "(define (domain keys) (:requirements :strips)
+  (:predicates (at-a) (at-b) (at-c) (key) (door) (junk))
+  (:action walk-ab :parameters () :precondition (at-a) :effect (and (at-b) (not (at-a))))
+  (:action walk-ba :parameters () :precondition (at-b) :effect (and (at-a) (not (at-b))))
+  (:action walk-ac :parameters () :precondition (at-a) :effect (and (at-c) (not (at-a))))
+  (:action grab :parameters () :precondition (at-b) :effect (key))
+  (:action open :parameters () :precondition (and (key) (at-c)) :effect (door))
+  (:action distract :parameters () :precondition (at-a) :effect (junk)))";
+    let problem =
+        |init: &str| format!("(define (problem p) (:domain keys) (:init {init}) (:goal (door)))");
+    for (init, want) in [
+        ("(at-a)", vec!["(walk-ab)", "(walk-ac)"]),
+        ("(at-b)", vec!["(grab)", "(walk-ba)"]),
+        ("(at-b) (key)", vec!["(walk-ba)"]),
+    ] {
+        let (g, task) = task_of(domain, &problem(init));
+        let mut r = Relaxed::new(&task);
+        let goal = r.goal_fact();
+        let h = r.hadd_steps_until(&task.init, |f| f == goal)[goal];
+        assert_ne!(h, INF, "{init}");
+        let mut helpful = Vec::new();
+        r.helpful_actions(&[goal], &mut helpful);
+        let mut names: Vec<&str> = helpful
+            .iter()
+            .map(|&a| g.models[0].actions[a as usize].name.as_str())
+            .collect();
+        names.sort_unstable();
+        assert_eq!(names, want, "from {init}");
+    }
+}
