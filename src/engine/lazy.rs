@@ -14,7 +14,7 @@
 //! States are stored (and shown to `visit`) when generated, so duplicates are dropped at once
 //! and a goal is seen as soon as it is reached.
 
-use super::reach::{Budget, Interrupt, StateStore, heap_growth};
+use super::reach::{Budget, Interrupt, StateStore, heap_growth, vec_growth};
 use super::targeted::GreedyEnd;
 use super::task::StateTask;
 use crate::plan::heuristic::INF;
@@ -85,7 +85,10 @@ pub fn lazy_greedy(
         task.applicable_actions(&cur, &mut applicable);
         for &ai in &applicable {
             task.successor(&task.actions[ai as usize], &cur, &mut next);
-            let growth = store.growth_bytes() + heap_growth(&open[0]) + heap_growth(&open[1]);
+            let growth = store.growth_bytes()
+                + heap_growth(&open[0])
+                + heap_growth(&open[1])
+                + vec_growth(&closed, 1);
             if growth > 0 {
                 budget.reserve(growth, store.len())?;
             }

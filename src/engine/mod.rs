@@ -639,8 +639,8 @@ pub const TARGETED_AFTER: usize = 20_000;
 /// state, counted.
 pub const SQUEEZE_AFTER: usize = 500_000;
 
-/// States each of a squeeze's searches may store (greedy searches for the final states, A*
-/// for the plans to them).
+/// States each of a squeeze's A* searches may store (for the plans to the final states), and
+/// states each of its greedy searches for those states may evaluate.
 const SQUEEZE_MAX_STATES: usize = 100_000;
 
 /// Targeted searches of one side that may give up before the engine stops trying them.

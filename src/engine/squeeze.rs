@@ -361,7 +361,8 @@ pub struct Input<'a> {
     pub static_difference: u32,
     /// The two tasks are the same (one model, equal initial states and actions).
     pub identical: bool,
-    /// States each greedy search and each search for a shortest plan may store.
+    /// Evaluations each greedy search may make (it may store [`STORED_PER_EVALUATION`] times
+    /// as many states), and states each search for a shortest plan may store.
     pub max_states: usize,
 }
 
