@@ -657,3 +657,63 @@ fn helpful_actions_start_the_relaxed_plan() {
         assert_eq!(names, want, "from {init}");
     }
 }
+
+/// The lazy greedy search's preferred queue. A robot on a line of eight cells must reach the
+/// last, and six one-way switches it may flip anywhere give 64 states per cell. The guide is
+/// flat (1 everywhere), so without preferred actions the search takes states first in, first
+/// out: breadth-first, through every switch setting of every cell before the goal, far more
+/// than 50 evaluations. With the step forward preferred, the preferred queue (1,000 turns in a
+/// row after the first value) follows the steps: one evaluation per cell before the last, 7,
+/// and the goal is seen when the seventh step generates it.
+#[test]
+fn lazy_greedy_follows_its_preferred_actions() {
+    use gsd::engine::lazy::lazy_greedy;
+    use gsd::engine::targeted::GreedyEnd;
+    let domain = "(define (domain line) (:requirements :strips)
+  (:predicates (at ?c) (next ?a ?b) (off ?w) (on ?w))
+  (:action step :parameters (?a ?b) :precondition (and (at ?a) (next ?a ?b))
+    :effect (and (at ?b) (not (at ?a))))
+  (:action flip :parameters (?w) :precondition (off ?w) :effect (and (on ?w) (not (off ?w)))))";
+    let cells: Vec<String> = (0..8).map(|i| format!("c{i}")).collect();
+    let switches: Vec<String> = (0..6).map(|i| format!("w{i}")).collect();
+    let next: String = cells
+        .windows(2)
+        .map(|w| format!("(next {} {}) ", w[0], w[1]))
+        .collect();
+    let off: String = switches.iter().map(|w| format!("(off {w}) ")).collect();
+    let problem = format!(
+        "(define (problem p) (:domain line) (:objects {} {}) (:init (at c0) {next}{off}) (:goal (at c7)))",
+        cells.join(" "),
+        switches.join(" ")
+    );
+    let (g, task) = task_of(domain, &problem);
+    let model = &g.models[0];
+    let mut applicable = Vec::new();
+    for prefer in [true, false] {
+        let mut evaluations = 0;
+        let mut guide = |s: &[u64], preferred: &mut Vec<u32>| {
+            evaluations += 1;
+            preferred.clear();
+            if prefer {
+                task.applicable_actions(s, &mut applicable);
+                preferred.extend(applicable.iter().copied().filter(|&ai| {
+                    let a = &task.actions[ai as usize];
+                    model.actions[a.index as usize].name.starts_with("(step")
+                }));
+            }
+            1
+        };
+        let mut reached = false;
+        let (_, end) = lazy_greedy(&task, budget(), 10_000, 50, &mut guide, &mut |_, s| {
+            reached = task.is_goal(s);
+            !reached
+        })
+        .expect("search");
+        if prefer {
+            assert!(matches!(end, GreedyEnd::Stopped) && reached);
+            assert_eq!(evaluations, 7, "one evaluation per cell before the last");
+        } else {
+            assert!(matches!(end, GreedyEnd::Capped) && !reached);
+        }
+    }
+}
