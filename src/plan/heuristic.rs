@@ -91,6 +91,7 @@ pub struct Relaxed {
     pre: Rows,
     add: Rows,
     slot: Vec<u32>,
+    /// Per operator, how many preconditions it has: each pass's starting `unsat`.
     pre_count: Vec<u32>,
     base_cost: Vec<u64>,
     /// Per fact, the operators it is a precondition of and those that add it.
