@@ -127,9 +127,9 @@ pub struct Relaxed {
     /// Per fact, the operator that gave it its cost in the last h^add pass (read only for
     /// facts of finite, non-zero cost).
     hadd_supporter: Vec<u32>,
-    /// Per fact and per operator, whether [`Relaxed::helpful_actions`] has been there.
-    fact_seen: Vec<bool>,
+    /// Per operator, whether [`Relaxed::helpful_actions`] has been there, and those it has.
     op_seen: Vec<bool>,
+    seen_ops: Vec<u32>,
     /// Every action costs at most [`MAX_BUCKET_COST`].
     small_costs: bool,
 }
@@ -228,9 +228,9 @@ impl Relaxed {
                     + a.cond.iter().map(|c| n(&c.pos) + n(&c.add)).sum::<usize>()
             })
             .sum();
-        ops * (std::mem::size_of::<Op>() + 4 * 8 + 16 + 5)
+        ops * (std::mem::size_of::<Op>() + 4 * 8 + 16 + 9)
             + bits * 4 * 3
-            + vars * (8 + 2 + 2 * std::mem::size_of::<Vec<u32>>() + 8 + 4 + 1)
+            + vars * (8 + 2 + 2 * std::mem::size_of::<Vec<u32>>() + 8 + 4)
     }
 
     pub fn new(task: &StateTask) -> Relaxed {
@@ -315,8 +315,8 @@ impl Relaxed {
             slot_in_cut: vec![false; n_actions + 1],
             op_sum: vec![0; n_ops],
             hadd_supporter: vec![u32::MAX; facts],
-            fact_seen: vec![false; facts],
             op_seen: vec![false; n_ops],
+            seen_ops: Vec::new(),
             small_costs,
         }
     }
@@ -515,35 +515,31 @@ impl Relaxed {
     pub fn helpful_actions(&mut self, targets: &[usize], out: &mut Vec<u32>) {
         out.clear();
         let goal_slot = self.base_cost.len() as u32 - 1;
-        let mut stack: Vec<u32> = targets.iter().map(|&f| f as u32).collect();
-        let mut seen_facts = Vec::new();
-        let mut seen_ops = Vec::new();
-        while let Some(f) = stack.pop() {
+        // `stack` is LM-cut's scratch, free between evaluations. A fact met again has its
+        // supporter seen already, so marking operators alone keeps the walk linear.
+        self.stack.clear();
+        self.stack.extend(targets.iter().map(|&f| f as u32));
+        while let Some(f) = self.stack.pop() {
             let fi = f as usize;
-            if self.fact_seen[fi] || !self.done[fi] || self.fact_cost[fi] == 0 {
+            if !self.done[fi] || self.fact_cost[fi] == 0 {
                 continue;
             }
-            self.fact_seen[fi] = true;
-            seen_facts.push(f);
             let o = self.hadd_supporter[fi];
             let oi = o as usize;
             if self.op_seen[oi] {
                 continue;
             }
             self.op_seen[oi] = true;
-            seen_ops.push(o);
+            self.seen_ops.push(o);
             if self.op_sum[oi] == 0 {
                 if self.slot[oi] != goal_slot {
                     out.push(self.slot[oi]);
                 }
             } else {
-                stack.extend(self.pre.row(oi).iter().copied());
+                self.stack.extend_from_slice(self.pre.row(oi));
             }
         }
-        for f in seen_facts {
-            self.fact_seen[f as usize] = false;
-        }
-        for o in seen_ops {
+        for o in self.seen_ops.drain(..) {
             self.op_seen[o as usize] = false;
         }
         out.sort_unstable();
