@@ -9,6 +9,7 @@ pub mod cheapest;
 pub mod codec;
 pub mod divergence;
 pub mod lazy;
+pub mod potential;
 pub mod reach;
 pub mod squeeze;
 pub mod store;

@@ -19,6 +19,7 @@
 
 use super::bits;
 use super::lazy::lazy_greedy;
+use super::potential;
 use super::reach::{Budget, Interrupt};
 use super::targeted::{Invariants, Planned, astar_plan, astar_plan_until};
 use super::task::{StateTask, covers};
@@ -98,6 +99,22 @@ fn final_values(
             })
     };
     let exactly_one: Vec<bool> = groups.iter().map(|g| !can_empty(g)).collect();
+    // An atom every plan makes true (a landmark: without it the goal is out of the delete
+    // relaxation's reach) and no reached action makes false holds in every final state.
+    let mut work = 0;
+    for v in bits::ones(&reach) {
+        if work > MAX_LANDMARK_WORK {
+            break;
+        }
+        if get(&task.init, v as u32) || get(&deletable, v as u32) || get(&fixed_true, v as u32) {
+            continue;
+        }
+        let never = bits::from_indices(words, [v]);
+        let without = task.relaxed_reachable_without(&never, &mut work);
+        if !task.goal.iter().any(|(p, _)| covers(&without, p)) {
+            bits::set(&mut fixed_true, v);
+        }
+    }
     for k in 0..words {
         // Never reached: false in every state.
         fixed_false[k] |= !reach[k];
@@ -320,6 +337,10 @@ fn find(
     Ok((got, store.len()))
 }
 
+/// Actions visited by the landmark tests of one model's value sets, in all: each test is a
+/// delete-relaxed reachability pass without one atom.
+const MAX_LANDMARK_WORK: usize = 50_000_000;
+
 /// States a squeeze's lazy search may store per state it may evaluate: successors are stored
 /// when generated and evaluated only when expanded.
 const STORED_PER_EVALUATION: usize = 10;
@@ -392,11 +413,18 @@ pub fn squeeze(input: &Input, budget: Budget) -> Result<Option<Squeezed>, Interr
     let blocks = input.blocks;
     let [gh, gr] = input.groups;
     let [ih, ir] = input.invariants;
-    let (Some(vh), Some(vr)) = (
-        final_values(th, blocks, gh, ih),
-        final_values(tr, blocks, gr, ir),
-    ) else {
+    let Some(mut vh) = final_values(th, blocks, gh, ih) else {
         return Ok(None);
+    };
+    potential::prune(th, blocks, gh, ih, &mut vh, budget)?;
+    let vr = if input.identical {
+        vh.clone()
+    } else {
+        let Some(mut vr) = final_values(tr, blocks, gr, ir) else {
+            return Ok(None);
+        };
+        potential::prune(tr, blocks, gr, ir, &mut vr, budget)?;
+        vr
     };
     let extreme = |b: usize, upper: bool| -> u32 {
         let ds = vh[b]

@@ -204,6 +204,16 @@ impl Invariants {
         Some(found.into_iter().collect())
     }
 
+    /// The variables no reachable state holds together with `v` (h^2), where known.
+    pub fn mutex_with(&self, v: usize) -> Option<&[u64]> {
+        self.mutex.get(v).map(Vec::as_slice)
+    }
+
+    /// Whether h^2 leaves the task's action `i` applicable in some reachable state.
+    pub fn live(&self, i: usize) -> bool {
+        self.live.get(i).copied().unwrap_or(true)
+    }
+
     /// Whether every reachable state holds an atom of `mask` or of `f` (false atoms, as in
     /// a final state): some cover lies within them.
     pub fn covered_by(&self, mask: &[u64], f: &[u64]) -> bool {

@@ -333,8 +333,16 @@ impl StateTask {
     /// The atoms reachable from the initial state in the delete relaxation (negative
     /// preconditions ignored): a superset of the atoms of every reachable state.
     pub fn relaxed_reachable_atoms(&self) -> Vec<u64> {
+        self.relaxed_reachable_without(&vec![0; self.words], &mut 0)
+    }
+
+    /// [`StateTask::relaxed_reachable_atoms`] where no effect or axiom makes the atoms of
+    /// `never` true (they hold only where the initial state holds them); `work` counts the
+    /// actions and axioms visited.
+    pub fn relaxed_reachable_without(&self, never: &[u64], work: &mut usize) -> Vec<u64> {
         let mut have = self.init.clone();
         loop {
+            *work += self.actions.len() + self.axioms.len();
             let before = have.clone();
             for a in self.actions.iter().filter(|a| covers(&before, &a.pre_pos)) {
                 let effects = std::iter::once(&a.add).chain(
@@ -344,13 +352,15 @@ impl StateTask {
                         .map(|c| &c.add),
                 );
                 for add in effects {
-                    for (h, x) in have.iter_mut().zip(add) {
-                        *h |= x;
+                    for ((h, x), n) in have.iter_mut().zip(add).zip(never) {
+                        *h |= x & !n;
                     }
                 }
             }
             for x in self.axioms.iter().filter(|x| covers(&before, &x.pos)) {
-                bits::set(&mut have, x.head as usize);
+                if !bits::get(never, x.head as usize) {
+                    bits::set(&mut have, x.head as usize);
+                }
             }
             if have == before {
                 break;

@@ -152,3 +152,159 @@ fn a_free_robot_is_two_atoms_apart() {
         (Some(3), Some(3))
     );
 }
+
+/// One lift over floors, a load counter, passengers: with `all_goal` every passenger has a
+/// goal floor, so every final state has the lift empty, which the delete relaxation cannot
+/// see and the potential (the load less the passengers aboard never changes) proves.
+fn lift_files(
+    floors: usize,
+    passengers: &[(usize, Option<usize>)],
+    lift_at: usize,
+) -> (String, String) {
+    let domain = "(define (domain lift) (:requirements :strips :typing)\n(:types pass floor count)\n(:predicates (lift-at ?f - floor) (at ?p - pass ?f - floor) (in ?p - pass) (load ?n - count) (next ?n ?m - count))\n(:action move :parameters (?f ?g - floor) :precondition (lift-at ?f) :effect (and (not (lift-at ?f)) (lift-at ?g)))\n(:action board :parameters (?p - pass ?f - floor ?n ?m - count) :precondition (and (at ?p ?f) (lift-at ?f) (load ?n) (next ?n ?m)) :effect (and (not (at ?p ?f)) (in ?p) (not (load ?n)) (load ?m)))\n(:action leave :parameters (?p - pass ?f - floor ?n ?m - count) :precondition (and (in ?p) (lift-at ?f) (load ?m) (next ?n ?m)) :effect (and (at ?p ?f) (not (in ?p)) (not (load ?m)) (load ?n))))\n";
+    let fl: Vec<String> = (1..=floors).map(|i| format!("f{i}")).collect();
+    let ps: Vec<String> = (1..=passengers.len()).map(|i| format!("p{i}")).collect();
+    let counts: Vec<String> = (0..=passengers.len()).map(|i| format!("c{i}")).collect();
+    let mut init = vec![format!("(lift-at f{lift_at})"), "(load c0)".to_string()];
+    for i in 0..passengers.len() {
+        init.push(format!("(next c{i} c{})", i + 1));
+    }
+    let mut goal = Vec::new();
+    for (p, &(from, to)) in ps.iter().zip(passengers) {
+        init.push(format!("(at {p} f{from})"));
+        if let Some(to) = to {
+            goal.push(format!("(at {p} f{to})"));
+        }
+    }
+    let problem = format!(
+        "(define (problem p) (:domain lift)\n(:objects {} - pass {} - floor {} - count)\n(:init {})\n(:goal (and {})))\n",
+        ps.join(" "),
+        fl.join(" "),
+        counts.join(" "),
+        init.join(" "),
+        goal.join(" ")
+    );
+    (domain.to_string(), problem)
+}
+
+/// By hand: both passengers must end on f2, so the lift ends empty, anywhere of three floors;
+/// MnGD = 0 and MxGD = 2 (two `lift-at` atoms). The relaxation alone lets the load end at 1
+/// or 2 as well (bound 4, which no pair attains), so without the potential the squeeze gives
+/// up and every final state is counted.
+#[test]
+fn a_delivered_lift_is_empty_by_its_counter() {
+    let (domain, problem) = lift_files(3, &[(1, Some(2)), (3, Some(2))], 1);
+    let manifest = "name = \"lift\"\n[robot]\ndomain = \"d.pddl\"\nproblem = \"r.pddl\"\n[human]\nproblem = \"h.pddl\"\n";
+    let mem = common::mem_pair(manifest.into(), domain, None, problem.clone(), problem);
+    let pair = Arc::new(common::load_random(&mem));
+    let b = engine(&pair, 0).bounds(&Design::default()).expect("small");
+    assert_eq!((b.lower_value(), b.upper_value()), (Some(0), Some(2)));
+    assert_eq!(
+        (b.human_final_states, b.robot_final_states),
+        (None, None),
+        "the squeeze should answer"
+    );
+    let full = engine(&pair, usize::MAX)
+        .bounds(&Design::default())
+        .expect("small");
+    assert_eq!(full.upper_value(), Some(2));
+    assert_eq!(full.human_final_states, Some(3));
+}
+
+/// Random lift pairs (some passengers without a goal floor, so loads above 0 stay possible
+/// in some final states; human copies with passengers or the lift elsewhere; candidates
+/// that move them), compared design by design with the bounds from every final state.
+#[test]
+fn squeezed_lift_bounds_equal_the_bounds_from_every_final_state() {
+    let (mut cases, mut squeezed) = (0, 0);
+    common::for_random_cases(120, |rng: &mut Rng| {
+        let floors = 2 + rng.below(2);
+        let n = 1 + rng.below(3);
+        let mut passengers: Vec<(usize, Option<usize>)> = (0..n)
+            .map(|_| {
+                let to = if rng.chance(75) {
+                    Some(1 + rng.below(floors))
+                } else {
+                    None
+                };
+                (1 + rng.below(floors), to)
+            })
+            .collect();
+        if passengers.iter().all(|p| p.1.is_none()) {
+            passengers[0].1 = Some(1);
+        }
+        let lift = 1 + rng.below(floors);
+        let (domain, r_problem) = lift_files(floors, &passengers, lift);
+        let h_problem = if rng.chance(50) {
+            r_problem.clone()
+        } else {
+            let mut moved = passengers.clone();
+            let k = rng.below(n);
+            moved[k].0 = 1 + rng.below(floors);
+            lift_files(floors, &moved, 1 + rng.below(floors)).1
+        };
+        let mut manifest = String::from(
+            "name = \"lift\"\n[robot]\ndomain = \"d.pddl\"\nproblem = \"r.pddl\"\n[human]\nproblem = \"h.pddl\"\n",
+        );
+        for m in 0..rng.below(3) {
+            let f = 1 + rng.below(floors);
+            let (add, remove) = if rng.chance(50) {
+                (
+                    format!("\"(at p1 f{f})\""),
+                    format!("\"(at p1 f{})\"", passengers[0].0),
+                )
+            } else {
+                (
+                    format!("\"(lift-at f{f})\""),
+                    format!("\"(lift-at f{lift})\""),
+                )
+            };
+            let target = ["both", "robot", "human"][rng.below(3)];
+            manifest.push_str(&format!(
+                "[[modification]]\nname = \"m{m}\"\ncost = 1\nadd = [{add}]\nremove = [{remove}]\ntarget = \"{target}\"\n"
+            ));
+        }
+        let mem = common::mem_pair(manifest, domain, None, r_problem, h_problem);
+        let pair = common::load_random(&mem);
+        squeezed += usize::from(compare(pair, &format!("{:?}", mem.0)) > 0);
+        cases += 1;
+    });
+    println!("{cases} lift pairs; the squeeze answered some design of {squeezed}");
+    assert!(
+        squeezed * 4 >= cases,
+        "squeezed in only {squeezed} of {cases}"
+    );
+}
+
+/// By hand: shipping needs both products made, and nothing unmakes a product, so every final
+/// state has both made (and shipped), with the robot in any of three rooms: MnGD = 0, MxGD = 2.
+/// The relaxation alone keeps "not made" possible at the end (`(made p)` is false initially),
+/// so each product's atom counts one and the bound is 4; h^2 cannot help (it pairs true
+/// atoms, and here the product's atom would have to be false). The landmark test (no plan
+/// without `(made p)`, and no action deletes it) brings the bound to 2.
+#[test]
+fn products_every_plan_makes_stay_made() {
+    let domain = "(define (domain factory) (:requirements :strips :typing :negative-preconditions)\n(:types prod loc)\n(:constants p1 p2 - prod l1 - loc)\n(:predicates (made ?p - prod) (shipped) (robot-at ?l - loc))\n(:action go :parameters (?a ?b - loc) :precondition (robot-at ?a) :effect (and (not (robot-at ?a)) (robot-at ?b)))\n(:action make :parameters (?p - prod) :precondition (and (not (made ?p)) (robot-at l1)) :effect (made ?p))\n(:action ship :parameters () :precondition (and (made p1) (made p2)) :effect (shipped)))\n";
+    let problem = "(define (problem p) (:domain factory)\n(:objects l2 l3 - loc)\n(:init (robot-at l1))\n(:goal (shipped)))\n";
+    let manifest = "name = \"factory\"\n[robot]\ndomain = \"d.pddl\"\nproblem = \"r.pddl\"\n[human]\nproblem = \"h.pddl\"\n";
+    let mem = common::mem_pair(
+        manifest.into(),
+        domain.into(),
+        None,
+        problem.into(),
+        problem.into(),
+    );
+    let pair = Arc::new(common::load_random(&mem));
+    let b = engine(&pair, 0).bounds(&Design::default()).expect("small");
+    assert_eq!((b.lower_value(), b.upper_value()), (Some(0), Some(2)));
+    assert_eq!(
+        (b.human_final_states, b.robot_final_states),
+        (None, None),
+        "the squeeze should answer"
+    );
+    let full = engine(&pair, usize::MAX)
+        .bounds(&Design::default())
+        .expect("small");
+    assert_eq!(full.upper_value(), Some(2));
+    assert_eq!(full.human_final_states, Some(3));
+}
