@@ -339,7 +339,7 @@ fn find(
 
 /// Actions visited by the landmark tests of one model's value sets, in all: each test is a
 /// delete-relaxed reachability pass without one atom.
-const MAX_LANDMARK_WORK: usize = 50_000_000;
+const MAX_LANDMARK_WORK: usize = 20_000_000;
 
 /// States a squeeze's lazy search may store per state it may evaluate: successors are stored
 /// when generated and evaluated only when expanded.
