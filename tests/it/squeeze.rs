@@ -92,25 +92,68 @@ fn compare(pair: Pair, what: &str) -> usize {
     squeezed
 }
 
-#[test]
-fn squeezed_bounds_equal_the_bounds_from_every_final_state() {
-    let (mut cases, mut squeezed) = (0, 0);
-    common::for_random_cases(400, |rng: &mut Rng| {
-        let mem = match rng.below(3) {
-            0 => common::random_pair(rng, None),
-            1 => blocks_pair(rng),
-            _ => mover_pair(rng),
-        };
+/// [`compare`] on `cases` random pairs from `make`; fails if the squeeze answers some design
+/// of fewer than a quarter of them (a squeeze that never answers would make it vacuous).
+fn compare_random(cases: u32, what: &str, mut make: impl FnMut(&mut Rng) -> common::Mem) {
+    let (mut seen, mut squeezed) = (0, 0);
+    common::for_random_cases(cases, |rng: &mut Rng| {
+        let mem = make(rng);
         let pair = common::load_random(&mem);
         squeezed += usize::from(compare(pair, &format!("{:?}", mem.0)) > 0);
-        cases += 1;
+        seen += 1;
     });
-    println!("{cases} pairs; the squeeze answered some design of {squeezed}");
-    // A squeeze that never answers would make this test vacuous.
+    println!("{seen} {what}; the squeeze answered some design of {squeezed}");
     assert!(
-        squeezed * 4 >= cases,
-        "squeezed in only {squeezed} of {cases}"
+        squeezed * 4 >= seen,
+        "squeezed in only {squeezed} of {seen}"
     );
+}
+
+/// One model on both sides, which the squeeze must answer with MnGD 0 and MxGD `upper`
+/// without counting final states, where the search of every state counts `finals`.
+fn squeezed_by_hand(
+    name: &str,
+    domain: &str,
+    problem: &str,
+    upper: usize,
+    finals: usize,
+) -> (Arc<Pair>, Bounds) {
+    let manifest = format!(
+        "name = \"{name}\"\n[robot]\ndomain = \"d.pddl\"\nproblem = \"r.pddl\"\n[human]\nproblem = \"h.pddl\"\n"
+    );
+    let mem = common::mem_pair(
+        manifest,
+        domain.into(),
+        None,
+        problem.into(),
+        problem.into(),
+    );
+    let pair = Arc::new(common::load_random(&mem));
+    let b = engine(&pair, 0).bounds(&Design::default()).expect("small");
+    assert_eq!((b.lower_value(), b.upper_value()), (Some(0), Some(upper)));
+    assert_eq!(
+        (b.human_final_states, b.robot_final_states),
+        (None, None),
+        "the squeeze should answer"
+    );
+    let full = engine(&pair, usize::MAX)
+        .bounds(&Design::default())
+        .expect("small");
+    assert_eq!(full.upper_value(), Some(upper));
+    assert_eq!(
+        (full.human_final_states, full.robot_final_states),
+        (Some(finals), Some(finals))
+    );
+    (pair, b)
+}
+
+#[test]
+fn squeezed_bounds_equal_the_bounds_from_every_final_state() {
+    compare_random(400, "pairs", |rng| match rng.below(3) {
+        0 => common::random_pair(rng, None),
+        1 => blocks_pair(rng),
+        _ => mover_pair(rng),
+    });
 }
 
 /// A robot in three rooms must leave two boxes in the second; where the robot ends is free.
@@ -123,18 +166,7 @@ fn squeezed_bounds_equal_the_bounds_from_every_final_state() {
 fn a_free_robot_is_two_atoms_apart() {
     let domain = "(define (domain mover) (:requirements :strips :typing)\n(:types obj loc)\n(:predicates (at ?o - obj ?l - loc) (held ?o - obj) (handfree) (robot-at ?l - loc))\n(:action go :parameters (?a ?b - loc) :precondition (robot-at ?a) :effect (and (not (robot-at ?a)) (robot-at ?b)))\n(:action pick :parameters (?o - obj ?l - loc) :precondition (and (at ?o ?l) (robot-at ?l) (handfree)) :effect (and (not (at ?o ?l)) (held ?o) (not (handfree))))\n(:action drop :parameters (?o - obj ?l - loc) :precondition (and (held ?o) (robot-at ?l)) :effect (and (at ?o ?l) (not (held ?o)) (handfree))))\n";
     let problem = "(define (problem p) (:domain mover)\n(:objects o1 o2 - obj l1 l2 l3 - loc)\n(:init (robot-at l1) (handfree) (at o1 l1) (at o2 l3))\n(:goal (and (at o1 l2) (at o2 l2))))\n";
-    let manifest = "name = \"free\"\n[robot]\ndomain = \"d.pddl\"\nproblem = \"r.pddl\"\n[human]\nproblem = \"h.pddl\"\n";
-    let mem = common::mem_pair(
-        manifest.into(),
-        domain.into(),
-        None,
-        problem.into(),
-        problem.into(),
-    );
-    let pair = Arc::new(common::load_random(&mem));
-    let b = engine(&pair, 0).bounds(&Design::default()).expect("small");
-    assert_eq!((b.lower_value(), b.upper_value()), (Some(0), Some(2)));
-    assert_eq!((b.human_final_states, b.robot_final_states), (None, None));
+    let (pair, b) = squeezed_by_hand("free", domain, problem, 2, 3);
     let w = b.upper.expect("witness");
     let names = |v: &[u32]| -> Vec<String> {
         v.iter()
@@ -144,13 +176,6 @@ fn a_free_robot_is_two_atoms_apart() {
     let (hs, rs) = (names(&w.human_only), names(&w.robot_only));
     assert!(hs.len() == 1 && hs[0].starts_with("(robot-at"), "{hs:?}");
     assert!(rs.len() == 1 && rs[0].starts_with("(robot-at"), "{rs:?}");
-    let full = engine(&pair, usize::MAX)
-        .bounds(&Design::default())
-        .expect("small");
-    assert_eq!(
-        (full.human_final_states, full.robot_final_states),
-        (Some(3), Some(3))
-    );
 }
 
 /// One lift over floors, a load counter, passengers: with `all_goal` every passenger has a
@@ -194,21 +219,7 @@ fn lift_files(
 #[test]
 fn a_delivered_lift_is_empty_by_its_counter() {
     let (domain, problem) = lift_files(3, &[(1, Some(2)), (3, Some(2))], 1);
-    let manifest = "name = \"lift\"\n[robot]\ndomain = \"d.pddl\"\nproblem = \"r.pddl\"\n[human]\nproblem = \"h.pddl\"\n";
-    let mem = common::mem_pair(manifest.into(), domain, None, problem.clone(), problem);
-    let pair = Arc::new(common::load_random(&mem));
-    let b = engine(&pair, 0).bounds(&Design::default()).expect("small");
-    assert_eq!((b.lower_value(), b.upper_value()), (Some(0), Some(2)));
-    assert_eq!(
-        (b.human_final_states, b.robot_final_states),
-        (None, None),
-        "the squeeze should answer"
-    );
-    let full = engine(&pair, usize::MAX)
-        .bounds(&Design::default())
-        .expect("small");
-    assert_eq!(full.upper_value(), Some(2));
-    assert_eq!(full.human_final_states, Some(3));
+    squeezed_by_hand("lift", &domain, &problem, 2, 3);
 }
 
 /// Random lift pairs (some passengers without a goal floor, so loads above 0 stay possible
@@ -216,8 +227,7 @@ fn a_delivered_lift_is_empty_by_its_counter() {
 /// that move them), compared design by design with the bounds from every final state.
 #[test]
 fn squeezed_lift_bounds_equal_the_bounds_from_every_final_state() {
-    let (mut cases, mut squeezed) = (0, 0);
-    common::for_random_cases(120, |rng: &mut Rng| {
+    compare_random(120, "lift pairs", |rng| {
         let floors = 2 + rng.below(2);
         let n = 1 + rng.below(3);
         let mut passengers: Vec<(usize, Option<usize>)> = (0..n)
@@ -264,16 +274,8 @@ fn squeezed_lift_bounds_equal_the_bounds_from_every_final_state() {
                 "[[modification]]\nname = \"m{m}\"\ncost = 1\nadd = [{add}]\nremove = [{remove}]\ntarget = \"{target}\"\n"
             ));
         }
-        let mem = common::mem_pair(manifest, domain, None, r_problem, h_problem);
-        let pair = common::load_random(&mem);
-        squeezed += usize::from(compare(pair, &format!("{:?}", mem.0)) > 0);
-        cases += 1;
+        common::mem_pair(manifest, domain, None, r_problem, h_problem)
     });
-    println!("{cases} lift pairs; the squeeze answered some design of {squeezed}");
-    assert!(
-        squeezed * 4 >= cases,
-        "squeezed in only {squeezed} of {cases}"
-    );
 }
 
 /// By hand: shipping needs both products made, and nothing unmakes a product, so every final
@@ -286,25 +288,5 @@ fn squeezed_lift_bounds_equal_the_bounds_from_every_final_state() {
 fn products_every_plan_makes_stay_made() {
     let domain = "(define (domain factory) (:requirements :strips :typing :negative-preconditions)\n(:types prod loc)\n(:constants p1 p2 - prod l1 - loc)\n(:predicates (made ?p - prod) (shipped) (robot-at ?l - loc))\n(:action go :parameters (?a ?b - loc) :precondition (robot-at ?a) :effect (and (not (robot-at ?a)) (robot-at ?b)))\n(:action make :parameters (?p - prod) :precondition (and (not (made ?p)) (robot-at l1)) :effect (made ?p))\n(:action ship :parameters () :precondition (and (made p1) (made p2)) :effect (shipped)))\n";
     let problem = "(define (problem p) (:domain factory)\n(:objects l2 l3 - loc)\n(:init (robot-at l1))\n(:goal (shipped)))\n";
-    let manifest = "name = \"factory\"\n[robot]\ndomain = \"d.pddl\"\nproblem = \"r.pddl\"\n[human]\nproblem = \"h.pddl\"\n";
-    let mem = common::mem_pair(
-        manifest.into(),
-        domain.into(),
-        None,
-        problem.into(),
-        problem.into(),
-    );
-    let pair = Arc::new(common::load_random(&mem));
-    let b = engine(&pair, 0).bounds(&Design::default()).expect("small");
-    assert_eq!((b.lower_value(), b.upper_value()), (Some(0), Some(2)));
-    assert_eq!(
-        (b.human_final_states, b.robot_final_states),
-        (None, None),
-        "the squeeze should answer"
-    );
-    let full = engine(&pair, usize::MAX)
-        .bounds(&Design::default())
-        .expect("small");
-    assert_eq!(full.upper_value(), Some(2));
-    assert_eq!(full.human_final_states, Some(3));
+    squeezed_by_hand("factory", domain, problem, 2, 3);
 }
