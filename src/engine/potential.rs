@@ -29,6 +29,7 @@ use super::squeeze::NONE;
 use super::targeted::Invariants;
 use super::task::{MaskAction, StateTask, covers};
 use microlp::{ComparisonOp, LinearExpr, OptimizationDirection, Problem, Variable};
+use std::collections::{HashMap, HashSet};
 use std::time::{Duration, Instant};
 
 /// Rows up to which a test that fails on a block's own rows is tried again on all rows.
@@ -59,8 +60,8 @@ fn least_change(row: &[(u32, Change)], w: impl Fn(u32) -> i64) -> i64 {
         .sum()
 }
 
-/// The LPs are the price: per task, the `(block, value)` tests stop once their LPs' sizes
-/// (rows plus atoms, summed over the tests) pass [`MAX_WORK`], and a task with more than
+/// The LPs are the price: per task, the tests stop once the task's rows plus atoms, counted
+/// once per test whatever its LPs' supports, pass [`MAX_WORK`], and a task with more than
 /// [`MAX_ROWS`] distinct action rows or [`MAX_ATOMS`] atoms gets none. Where values stay
 /// loose, the squeeze falls back to a full search as before.
 const MAX_WORK: usize = 4_000_000;
@@ -80,6 +81,9 @@ struct Rows {
     place: Vec<Option<usize>>,
     /// Per place, the rows that change its atom.
     rows_of: Vec<Vec<usize>>,
+    /// Per atom, the atoms the rows that change only it and one other move it to (a truck's
+    /// drive): what [`Rows::tied`] walks.
+    moves: HashMap<u32, Vec<u32>>,
 }
 
 /// The atoms a potential may weigh (the others weigh 0) and the rows that change them: an
@@ -186,11 +190,21 @@ impl Rows {
                 }
             }
         }
+        let mut moves: HashMap<u32, Vec<u32>> = HashMap::new();
+        for row in &rows {
+            match row[..] {
+                [(u, Change::Down), (v, Change::Up)] | [(v, Change::Up), (u, Change::Down)] => {
+                    moves.entry(u).or_default().push(v)
+                }
+                _ => {}
+            }
+        }
         Some(Rows {
             rows,
             atoms,
             place,
             rows_of,
+            moves,
         })
     }
 
@@ -234,21 +248,11 @@ impl Rows {
         if atoms.len() < 2 {
             return false;
         }
-        let mut next: std::collections::HashMap<u32, Vec<u32>> = Default::default();
-        for row in &self.rows {
-            if let [(u, cu), (v, cv)] = row[..] {
-                match (cu, cv) {
-                    (Change::Down, Change::Up) => next.entry(u).or_default().push(v),
-                    (Change::Up, Change::Down) => next.entry(v).or_default().push(u),
-                    _ => {}
-                }
-            }
-        }
         let reached_from = |start: u32| {
-            let mut seen = std::collections::HashSet::from([start]);
+            let mut seen = HashSet::from([start]);
             let mut stack = vec![start];
             while let Some(x) = stack.pop() {
-                for &y in next.get(&x).into_iter().flatten() {
+                for &y in self.moves.get(&x).into_iter().flatten() {
                     if seen.insert(y) {
                         stack.push(y);
                     }
@@ -365,10 +369,7 @@ fn impossible(task: &StateTask, rows: &Rows, support: &Support, allowed: &[Vec<u
     // find one that makes them integers, then check the proof in integers.
     (1..=64i64).any(|k| {
         let scaled: Vec<f64> = w.iter().map(|&x| x * k as f64).collect();
-        if scaled
-            .iter()
-            .any(|s| (s - s.round()).abs() > 1e-6 || s.abs() > 1e12)
-        {
+        if scaled.iter().any(|s| (s - s.round()).abs() > 1e-6) {
             return false;
         }
         let ints: Vec<i64> = scaled.iter().map(|s| s.round() as i64).collect();
