@@ -260,9 +260,9 @@ fn conditions(
     Some(out)
 }
 
-/// Lazy greedy best-first search ([`lazy_greedy`]: h^add of the goal plus each condition's
-/// steps, preferred actions from h^add's relaxed plan for the goal and the cheapest variable
-/// of each `Any` condition) for a final state of `task` that meets every condition,
+/// Lazy greedy best-first search ([`lazy_greedy`]: the length of h^add's relaxed plan for
+/// the goal and the cheapest variable of each `Any` condition, FF's heuristic, plus the
+/// variables `NoneOf` conditions still need false; preferred actions from that plan) for a final state of `task` that meets every condition,
 /// evaluating at most `max_evaluations` states and storing at most
 /// [`STORED_PER_EVALUATION`] times as many. Returns the state (if found) and the states
 /// stored.
@@ -311,14 +311,17 @@ fn find(
             }
             left == 0
         });
-        let h = conds
-            .iter()
-            .map(|c| c.steps(s, cost))
-            .fold(cost[goal], u64::saturating_add);
-        if h != INF {
-            relaxed.helpful_actions(&targets, preferred);
+        // Every target reached: the relaxed plan to all of them, plus the atoms still to be
+        // made false.
+        if cost[goal] == INF || conds.iter().any(|c| c.steps(s, cost) == INF) {
+            return INF;
         }
-        h
+        let rest: u64 = conds
+            .iter()
+            .filter(|c| matches!(c, Cond::NoneOf(_)))
+            .map(|c| c.steps(s, cost))
+            .sum();
+        relaxed.relaxed_plan(&targets, preferred) + rest
     };
     let mut got = None;
     let (store, _) = lazy_greedy(

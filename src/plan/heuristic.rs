@@ -130,6 +130,8 @@ pub struct Relaxed {
     /// Per operator, whether [`Relaxed::helpful_actions`] has been there, and those it has.
     op_seen: Vec<bool>,
     seen_ops: Vec<u32>,
+    /// The cost slots of the relaxed plan [`Relaxed::relaxed_plan`] walks.
+    plan_slots: Vec<u32>,
     /// Every action costs at most [`MAX_BUCKET_COST`].
     small_costs: bool,
 }
@@ -317,6 +319,7 @@ impl Relaxed {
             hadd_supporter: vec![u32::MAX; facts],
             op_seen: vec![false; n_ops],
             seen_ops: Vec::new(),
+            plan_slots: Vec::new(),
             small_costs,
         }
     }
@@ -508,12 +511,15 @@ impl Relaxed {
         self.fact_cost[goal]
     }
 
-    /// After [`Relaxed::hadd_steps_until`] from a state: the actions (task indices, each once)
-    /// of the relaxed plan that h^add's supporters give for `targets`, whose preconditions
-    /// all hold in that state. These are FF's helpful actions, the preferred operators of a
-    /// greedy search. `targets` are facts the pass gave a finite cost; others are skipped.
-    pub fn helpful_actions(&mut self, targets: &[usize], out: &mut Vec<u32>) {
+    /// After [`Relaxed::hadd_steps_until`] from a state: the relaxed plan that h^add's
+    /// supporters give for `targets` (facts the pass gave a finite cost; others are skipped).
+    /// Returns its length in actions, each counted once: FF's heuristic (Hoffmann & Nebel
+    /// 2001), which unlike h^add does not count an action again for each fact that needs it.
+    /// Fills `out` with its actions (task indices, each once) whose preconditions all hold
+    /// in that state: FF's helpful actions, the preferred operators of a greedy search.
+    pub fn relaxed_plan(&mut self, targets: &[usize], out: &mut Vec<u32>) -> u64 {
         out.clear();
+        self.plan_slots.clear();
         let goal_slot = self.base_cost.len() as u32 - 1;
         // `stack` is LM-cut's scratch, free between evaluations. A fact met again has its
         // supporter seen already, so marking operators alone keeps the walk linear.
@@ -531,6 +537,9 @@ impl Relaxed {
             }
             self.op_seen[oi] = true;
             self.seen_ops.push(o);
+            if self.slot[oi] != goal_slot {
+                self.plan_slots.push(self.slot[oi]);
+            }
             if self.op_sum[oi] == 0 {
                 if self.slot[oi] != goal_slot {
                     out.push(self.slot[oi]);
@@ -544,6 +553,10 @@ impl Relaxed {
         }
         out.sort_unstable();
         out.dedup();
+        // An action's conditional effects are operators of their own, sharing its slot.
+        self.plan_slots.sort_unstable();
+        self.plan_slots.dedup();
+        self.plan_slots.len() as u64
     }
 
     /// h^max of `state` (`INF` for a relaxed dead end).

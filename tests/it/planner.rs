@@ -621,34 +621,46 @@ fn dropping_mutex_preconditions_changes_no_search() {
     assert!(dropped >= 2 * 60, "only {dropped} actions dropped");
 }
 
-/// FF's helpful actions from h^add's supporters: the goal `door` needs `key` (grabbed at
-/// `b`) and the robot at `c`. From `a` the relaxed plan starts with both walks; the
-/// distraction is in no relaxed plan. From `b` it is grabbing the key and walking back
-/// towards `c`. With the key already held, only the walk towards `c` is left.
+/// FF's relaxed plan from h^add's supporters, and its helpful actions: the goal `door` needs
+/// `key` (grabbed at `b`) and the robot at `c`. From `a` the relaxed plan is both walks, the
+/// grab and the opening (4 actions), and starts with both walks; the distraction is in no
+/// relaxed plan. From `b` it starts with grabbing the key and walking back towards `c`. With
+/// the key already held, only the walks and the opening are left (3). With `lamp` in the goal
+/// too, which needs the key again, FF counts the grab once (5 actions) where h^add counts it
+/// for both facts: 4 for `door` plus 3 for `lamp`.
 #[test]
-fn helpful_actions_start_the_relaxed_plan() {
+fn relaxed_plans_count_each_action_once_and_start_with_helpful_actions() {
     let domain = "(define (domain keys) (:requirements :strips)
-  (:predicates (at-a) (at-b) (at-c) (key) (door) (junk))
+  (:predicates (at-a) (at-b) (at-c) (key) (door) (lamp) (junk))
   (:action walk-ab :parameters () :precondition (at-a) :effect (and (at-b) (not (at-a))))
   (:action walk-ba :parameters () :precondition (at-b) :effect (and (at-a) (not (at-b))))
   (:action walk-ac :parameters () :precondition (at-a) :effect (and (at-c) (not (at-a))))
   (:action grab :parameters () :precondition (at-b) :effect (key))
   (:action open :parameters () :precondition (and (key) (at-c)) :effect (door))
+  (:action light :parameters () :precondition (key) :effect (lamp))
   (:action distract :parameters () :precondition (at-a) :effect (junk)))";
-    let problem =
-        |init: &str| format!("(define (problem p) (:domain keys) (:init {init}) (:goal (door)))");
-    for (init, want) in [
-        ("(at-a)", vec!["(walk-ab)", "(walk-ac)"]),
-        ("(at-b)", vec!["(grab)", "(walk-ba)"]),
-        ("(at-b) (key)", vec!["(walk-ba)"]),
+    let problem = |init: &str, goal: &str| {
+        format!("(define (problem p) (:domain keys) (:init {init}) (:goal {goal}))")
+    };
+    for (init, goal, want, length, hadd) in [
+        ("(at-a)", "(door)", vec!["(walk-ab)", "(walk-ac)"], 4, 4),
+        ("(at-b)", "(door)", vec!["(grab)", "(walk-ba)"], 4, 4),
+        ("(at-b) (key)", "(door)", vec!["(walk-ba)"], 3, 3),
+        (
+            "(at-a)",
+            "(and (door) (lamp))",
+            vec!["(walk-ab)", "(walk-ac)"],
+            5,
+            7,
+        ),
     ] {
-        let (g, task) = task_of(domain, &problem(init));
+        let (g, task) = task_of(domain, &problem(init, goal));
         let mut r = Relaxed::new(&task);
         let goal = r.goal_fact();
         let h = r.hadd_steps_until(&task.init, |f| f == goal)[goal];
-        assert_ne!(h, INF, "{init}");
+        assert_eq!(h, hadd, "h^add from {init}");
         let mut helpful = Vec::new();
-        r.helpful_actions(&[goal], &mut helpful);
+        assert_eq!(r.relaxed_plan(&[goal], &mut helpful), length, "from {init}");
         let mut names: Vec<&str> = helpful
             .iter()
             .map(|&a| g.models[0].actions[a as usize].name.as_str())
