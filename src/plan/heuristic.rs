@@ -127,7 +127,7 @@ pub struct Relaxed {
     /// Per fact, the operator that gave it its cost in the last h^add pass (read only for
     /// facts of finite, non-zero cost).
     hadd_supporter: Vec<u32>,
-    /// Per operator, whether [`Relaxed::helpful_actions`] has been there, and those it has.
+    /// Per operator, whether [`Relaxed::relaxed_plan`] has been there, and those it has.
     op_seen: Vec<bool>,
     seen_ops: Vec<u32>,
     /// The cost slots of the relaxed plan [`Relaxed::relaxed_plan`] walks.
