@@ -98,6 +98,7 @@ impl Rows {
     /// over the size caps.
     fn new(
         task: &StateTask,
+        reach: &[u64],
         blocks: &[Vec<u32>],
         groups: &[Vec<u32>],
         invariants: Option<&Invariants>,
@@ -121,11 +122,10 @@ impl Rows {
                 groups_of[v as usize].push(g as u32);
             }
         }
-        let reach = task.relaxed_reachable_atoms();
         let mut rows = Vec::new();
         let mut known_false = vec![0u64; task.words];
         let applicable = |(i, a): &(usize, &MaskAction)| {
-            covers(&reach, &a.pre_pos) && invariants.is_none_or(|inv| inv.live(*i))
+            covers(reach, &a.pre_pos) && invariants.is_none_or(|inv| inv.live(*i))
         };
         for (_, a) in task.actions.iter().enumerate().filter(applicable) {
             if !a.cond.is_empty() {
@@ -271,7 +271,8 @@ impl Rows {
 
 /// Removes from `values` (per block, [`super::squeeze`]'s supersets of the values each
 /// block takes in a final state; [`NONE`] for none of its atoms) each value that a checked
-/// potential proves no final state of `task` holds. `blocks` split the visible atoms, each
+/// potential proves no final state of `task` holds. `reach`: the atoms `task`'s delete
+/// relaxation reaches (only actions it reaches count). `blocks` split the visible atoms, each
 /// with at most one atom true in every state `task` reaches; `groups` are mutex groups that
 /// hold in every such state, and `invariants` (h^2 mutexes) too, where given. Returns the
 /// number of values removed.
@@ -281,13 +282,14 @@ impl Rows {
 /// fails, one per value.
 pub fn prune(
     task: &StateTask,
+    reach: &[u64],
     blocks: &[Vec<u32>],
     groups: &[Vec<u32>],
     invariants: Option<&Invariants>,
     values: &mut [Vec<u32>],
     budget: Budget,
 ) -> Result<usize, Interrupt> {
-    let Some(rows) = Rows::new(task, blocks, groups, invariants) else {
+    let Some(rows) = Rows::new(task, reach, blocks, groups, invariants) else {
         return Ok(0);
     };
     let full = rows.full();

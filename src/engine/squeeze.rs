@@ -47,18 +47,20 @@ fn value(block: &[u32], state: &[u64]) -> u32 {
 }
 
 /// Per block, a superset of the values it takes in the task's final states (sorted, [`NONE`]
-/// last); `None` when some block can take none, so the goal is unreachable. `groups` are the
-/// mutex groups (overlapping) that hold from the task's initial state: they carry the goal's
-/// literals further (an atom the goal fixes rules out the rest of each group it is in, and
-/// a group that cannot become empty holds the one atom left to it).
+/// last); `None` when some block can take none, so the goal is unreachable. `reach`: the
+/// atoms the task's delete relaxation reaches (the others are false in every state, and only
+/// actions it reaches count). `groups` are the mutex groups (overlapping) that hold from the
+/// task's initial state: they carry the goal's literals further (an atom the goal fixes rules
+/// out the rest of each group it is in, and a group that cannot become empty holds the one
+/// atom left to it).
 fn final_values(
     task: &StateTask,
+    reach: &[u64],
     blocks: &[Vec<u32>],
     groups: &[Vec<u32>],
     invariants: Option<&Invariants>,
 ) -> Option<Vec<Vec<u32>>> {
     let words = task.words;
-    let reach = task.relaxed_reachable_atoms();
     let mut fixed_true = vec![!0u64; words];
     let mut fixed_false = vec![!0u64; words];
     if task.goal.is_empty() {
@@ -72,11 +74,11 @@ fn final_values(
     }
     // A variable some reached action can make false.
     let mut deletable = vec![0u64; words];
-    for a in task.actions.iter().filter(|a| covers(&reach, &a.pre_pos)) {
+    for a in task.actions.iter().filter(|a| covers(reach, &a.pre_pos)) {
         for (k, d) in deletable.iter_mut().enumerate() {
             *d |= a.del[k] & !a.add[k];
         }
-        for c in a.cond.iter().filter(|c| covers(&reach, &c.pos)) {
+        for c in a.cond.iter().filter(|c| covers(reach, &c.pos)) {
             for (k, d) in deletable.iter_mut().enumerate() {
                 *d |= c.del[k] & !(a.add[k] | c.add[k]);
             }
@@ -88,13 +90,13 @@ fn final_values(
     let can_empty = |g: &[u32]| {
         !g.iter().any(|&v| get(&task.init, v))
             || task.actions.iter().any(|a| {
-                covers(&reach, &a.pre_pos)
+                covers(reach, &a.pre_pos)
                     && !g.iter().any(|&v| get(&a.add, v))
                     && g.iter().any(|&v| {
                         get(&a.del, v)
                             || a.cond
                                 .iter()
-                                .any(|c| covers(&reach, &c.pos) && get(&c.del, v))
+                                .any(|c| covers(reach, &c.pos) && get(&c.del, v))
                     })
             })
     };
@@ -102,7 +104,7 @@ fn final_values(
     // An atom every plan makes true (a landmark: without it the goal is out of the delete
     // relaxation's reach) and no reached action makes false holds in every final state.
     let mut work = 0;
-    for v in bits::ones(&reach) {
+    for v in bits::ones(reach) {
         if work > MAX_LANDMARK_WORK {
             break;
         }
@@ -160,7 +162,7 @@ fn final_values(
     {
         return None;
     }
-    let can_hold = |v: u32| get(&reach, v) && !get(&fixed_false, v);
+    let can_hold = |v: u32| get(reach, v) && !get(&fixed_false, v);
     let mut out = Vec::with_capacity(blocks.len());
     for block in blocks {
         let mut vals = Vec::new();
@@ -416,17 +418,21 @@ pub fn squeeze(input: &Input, budget: Budget) -> Result<Option<Squeezed>, Interr
     let blocks = input.blocks;
     let [gh, gr] = input.groups;
     let [ih, ir] = input.invariants;
-    let Some(mut vh) = final_values(th, blocks, gh, ih) else {
+    // Delete-relaxed reachability, once per task: both the value sets and the potentials
+    // consider only the actions it reaches.
+    let reach_h = th.relaxed_reachable_atoms();
+    let Some(mut vh) = final_values(th, &reach_h, blocks, gh, ih) else {
         return Ok(None);
     };
-    potential::prune(th, blocks, gh, ih, &mut vh, budget)?;
+    potential::prune(th, &reach_h, blocks, gh, ih, &mut vh, budget)?;
     let vr = if input.identical {
         vh.clone()
     } else {
-        let Some(mut vr) = final_values(tr, blocks, gr, ir) else {
+        let reach_r = tr.relaxed_reachable_atoms();
+        let Some(mut vr) = final_values(tr, &reach_r, blocks, gr, ir) else {
             return Ok(None);
         };
-        potential::prune(tr, blocks, gr, ir, &mut vr, budget)?;
+        potential::prune(tr, &reach_r, blocks, gr, ir, &mut vr, budget)?;
         vr
     };
     let extreme = |b: usize, upper: bool| -> u32 {
