@@ -266,8 +266,8 @@ fn conditions(
 /// the goal and the cheapest variable of each `Any` condition, FF's heuristic, plus the
 /// variables `NoneOf` conditions still need false; preferred actions from that plan) for a
 /// final state of `task` that meets every condition, evaluating at most `max_evaluations`
-/// states and storing at most [`STORED_PER_EVALUATION`] times as many. Returns the state (if found) and the states
-/// stored.
+/// states and storing at most [`STORED_PER_EVALUATION`] times as many. Returns the state (if
+/// found) and the states stored.
 fn find(
     task: &StateTask,
     relaxed: &mut Relaxed,
