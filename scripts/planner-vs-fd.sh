@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
 # The planner tables of docs/benchmarks.md, solved by `gsd plan` with each heuristic and by
-# Fast Downward's astar(lmcut()), one after the other per task. Fast Downward runs from the
-# environment ../shared/tools/fd-check installs (run it once first), called directly so that
-# its log gives the expansions.
+# Fast Downward's astar(lmcut()), one after the other per task (Fast Downward: see
+# scripts/fd-lib.sh).
 #   scripts/planner-vs-fd.sh [--ipc] [BINARY]
 # Tasks: the paper's compiled tasks (`gsd compile --bound lower|upper`) for some of the
 # paper's problems against themselves (robot and human the same problem; the paper's human
@@ -10,38 +9,23 @@
 # ../shared/ipc themselves (unit costs, where a heuristic has something to count).
 # Columns: task, then per planner: cost, expansions, wall seconds.
 set -euo pipefail
+source "$(dirname "$0")/fd-lib.sh"
 ipc=false
 if [[ ${1:-} == --ipc ]]; then ipc=true; shift; fi
 bin=${1:-target/release/gsd}
 shared=$(cd "$(dirname "$0")/../../shared" 2>/dev/null && pwd) || { echo "../shared not found" >&2; exit 2; }
-work=$(mktemp -d)
-venv=${GSD_FD_VENV:-$HOME/.cache/gsd-fd-venv}
-driver=$(ls "$venv"/lib/python3*/site-packages/up_fast_downward/downward/fast-downward.py 2>/dev/null | head -n1)
-[[ -n $driver ]] || { echo "Fast Downward not installed: run ../shared/tools/fd-check once" >&2; exit 2; }
+fd_setup
+work=$FD_WORK
 echo "| task | blind cost | blind exp | blind s | lmcut cost | lmcut exp | lmcut s | FD cost | FD exp | FD s | lmcut/FD time |"
 echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
 # One row: label, domain, problem.
 row() {
-  local row c e t lt fd ratio j start
-  row="| $1"
-  for h in blind lmcut; do
-    start=$(date +%s.%N)
-    j=$(timeout 60 "$bin" plan "$2" "$3" --heuristic $h --json 2>/dev/null || echo '{}')
-    t=$(python3 -c "print(f'{$(date +%s.%N)-$start:.2f}')")
-    read -r c e < <(python3 -c 'import json,sys; t=sys.stdin.read().strip(); d=json.loads(t or "{}"); print(d.get("cost","–"), d.get("expanded","–"))' <<<"$j")
-    row="$row | $c | $e | $t"
-    if [[ $h == lmcut ]]; then lt=$t; fi
-  done
-  start=$(date +%s.%N)
-  fd=$(cd "$work" && timeout 60 "$venv/bin/python" "$driver" --plan-file "$work/plan" \
-    "$2" "$3" --search "astar(lmcut())" 2>&1 || true)
-  t=$(python3 -c "print(f'{$(date +%s.%N)-$start:.2f}')")
-  c=$( (grep -m1 -o 'Plan cost: [0-9]*' <<<"$fd" || true) | cut -d' ' -f3)
-  grep -q 'provably unsolvable\|Completely explored' <<<"$fd" && c=none
-  c=${c:-–}
-  e=$( (grep -o 'Expanded [0-9]* state' <<<"$fd" || true) | tail -1 | cut -d' ' -f2); e=${e:-–}
-  ratio=$(python3 -c "print(f'{$lt/$t:.2f}')")
-  echo "$row | $c | $e | $t | $ratio |"
+  local blind lmcut fd
+  blind=$(gsd_plan_cells "$bin" "$2" "$3" blind)
+  lmcut=$(gsd_plan_cells "$bin" "$2" "$3" lmcut)
+  fd=$(fd_cells "$2" "$3")
+  # The last cell of each is its seconds.
+  echo "| $1 | $blind | $lmcut | $fd | $(python3 -c "print(f'{${lmcut##*| }/${fd##*| }:.2f}')") |"
 }
 if $ipc; then
   for task in blocksworld:probBLOCKS-5-0 blocksworld:probBLOCKS-6-0 blocksworld:probBLOCKS-7-0 \
