@@ -25,7 +25,7 @@
 
 use super::bits;
 use super::reach::{Budget, Interrupt};
-use super::squeeze::NONE;
+use super::squeeze::{self, NONE};
 use super::targeted::Invariants;
 use super::task::{MaskAction, StateTask, covers};
 use microlp::{ComparisonOp, LinearExpr, OptimizationDirection, Problem, Variable};
@@ -318,11 +318,7 @@ pub fn prune(
             impossible(task, &rows, &around, only)
                 || (rows.rows.len() <= FULL_ROWS && impossible(task, &rows, &full, only))
         };
-        let initial = blocks[b]
-            .iter()
-            .copied()
-            .find(|&v| bits::get(&task.init, v as usize))
-            .unwrap_or(NONE);
+        let initial = squeeze::value(&blocks[b], &task.init);
         if values[b].contains(&initial) {
             if !spend()? {
                 return Ok(removed);

@@ -38,7 +38,7 @@ fn dist(x: u32, y: u32) -> u32 {
 }
 
 /// A block's value in `state`: its first variable that holds (a group holds at most one).
-fn value(block: &[u32], state: &[u64]) -> u32 {
+pub(super) fn value(block: &[u32], state: &[u64]) -> u32 {
     block
         .iter()
         .copied()
