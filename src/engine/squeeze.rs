@@ -313,16 +313,19 @@ fn find(
             }
             left == 0
         });
-        // Every target reached: the relaxed plan to all of them, plus the atoms still to be
-        // made false.
-        if cost[goal] == INF || conds.iter().any(|c| c.steps(s, cost) == INF) {
+        // Every target reached: the relaxed plan to all of them (the `Any` conditions'
+        // cheapest atoms are among its targets), plus the atoms still to be made false.
+        if cost[goal] == INF {
             return INF;
         }
-        let rest: u64 = conds
-            .iter()
-            .filter(|c| matches!(c, Cond::NoneOf(_)))
-            .map(|c| c.steps(s, cost))
-            .sum();
+        let mut rest = 0;
+        for c in conds {
+            match (c, c.steps(s, cost)) {
+                (_, INF) => return INF,
+                (Cond::NoneOf(_), steps) => rest += steps,
+                (Cond::Any(_), _) => {}
+            }
+        }
         relaxed.relaxed_plan(&targets, preferred) + rest
     };
     let mut got = None;
