@@ -8,7 +8,7 @@ use super::{MEMORY_CHECK_EVERY, memory_hit};
 use crate::diag::Diagnostic;
 use crate::limits::{MemoryLimit, thousands};
 use crate::pddl::{CostValue, Effect};
-use std::collections::HashMap;
+use hashbrown::HashMap;
 
 pub(super) fn ground_atom(a: &LAtom, b: &[Option<u32>]) -> GroundAtom {
     GroundAtom {

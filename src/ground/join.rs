@@ -5,8 +5,9 @@
 //! wide input, not deep input, and must not cost a stack frame per atom or variable.
 
 use super::formula::{LAtom, LTerm};
+use hashbrown::{HashMap, HashSet};
 use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashMap, HashSet};
+use std::collections::BinaryHeap;
 
 /// One disjunct of a lifted precondition, ready to be joined against reachable facts.
 pub(super) struct Variant {

@@ -22,9 +22,10 @@ use crate::limits::{LimitHit, MemoryLimit, human_bytes, live_bytes, thousands};
 use crate::pddl::{Domain, Problem};
 use effect::{EffLit, EffectCtx, ground_atom, ground_effect};
 use formula::{Converter, LTerm, Lit, Scope, dnf};
+use hashbrown::{HashMap, HashSet};
 use join::{FactIndex, Trigger, Variant, bind, enumerate, fire, triggers};
 use raw::RawAction;
-use std::collections::{HashMap, HashSet, VecDeque};
+use std::collections::VecDeque;
 use std::sync::Arc;
 
 /// Which model of the pair.
@@ -447,6 +448,8 @@ fn ground_with(
         .map(|e| &e.atom)
         .collect();
     let table = FluentTable::new(&u.symbols, all, |a| changed_atoms.contains(a));
+    // It borrows `raw`, which the loop below takes apart.
+    drop(changed_atoms);
     let id = |a: &GroundAtom| {
         table
             .id(a)

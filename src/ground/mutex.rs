@@ -18,7 +18,8 @@
 //! check, not the guess, is what makes a group valid.
 
 use super::{AtomId, FluentTable, GroundAction, GroundModel};
-use std::collections::{BTreeSet, HashMap};
+use hashbrown::HashMap;
+use std::collections::BTreeSet;
 
 /// Balanced groups of the pair's state variables (atoms some action changes).
 #[derive(Clone, Debug, Default, PartialEq, Eq)]

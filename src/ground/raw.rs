@@ -2,7 +2,7 @@
 
 use super::effect::EffLit;
 use super::task::{AtomId, CondEffect, GroundAction, GroundAtom};
-use std::collections::HashSet;
+use hashbrown::HashSet;
 
 /// A ground action before the table fixes atom ids.
 pub(super) struct RawAction {

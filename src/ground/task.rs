@@ -1,6 +1,6 @@
 //! The grounded pair: one table of ground atoms shared by both models.
 
-use std::collections::HashMap;
+use hashbrown::HashMap;
 
 /// Index of a ground atom in the shared [`FluentTable`].
 pub type AtomId = u32;

@@ -3,7 +3,8 @@
 use super::task::{GroundAtom, Symbols};
 use crate::diag::{Diagnostic, Diagnostics, Source, did_you_mean};
 use crate::pddl::{AtomExpr, Domain, Problem, Term, TypeRef};
-use std::collections::{BTreeSet, HashMap};
+use hashbrown::HashMap;
+use std::collections::BTreeSet;
 use std::sync::Arc;
 
 /// Union of both models' objects (problem objects and domain constants), types and predicates.

@@ -2,7 +2,7 @@
 
 use super::ast::*;
 use crate::diag::{Diagnostic, Source, Span, did_you_mean};
-use std::collections::{HashMap, HashSet};
+use hashbrown::{HashMap, HashSet};
 use std::sync::Arc;
 
 /// Where the checks put their diagnostics.
