@@ -7,14 +7,16 @@
 //!   plans in the design compilation `M^λ_U` (see [`paper`]);
 //! - [`Method::Auto`] is the same cost-ordered walk as naive, but the inner test is
 //!   decomposed (MnGD = 0 iff the two final-state sets intersect, and no MxGD is computed
-//!   for a design whose MnGD already fails), the human's search stops at its first final
-//!   state that breaks a finite MxGD limit, and reachable sets are shared across designs
-//!   through the engine's cache keyed by initial state.
+//!   for a design whose MnGD already fails), a finite MxGD limit is first tried against
+//!   a few final states that greedy searches reach ([`Engine::probe_apart`]), the human's
+//!   search stops at its first final state that breaks it, and reachable sets are shared
+//!   across designs through the engine's cache keyed by initial state.
 
 pub mod frontier;
 mod order;
 pub mod paper;
 
+use crate::engine::apart::Probe;
 use crate::engine::{Engine, EngineError, PlanSet, Status};
 use crate::ground::Side;
 use crate::limits::{LimitHit, MemoryLimit, thousands};
@@ -295,6 +297,22 @@ fn qualifies(
         // MxGD only for a design whose MnGD passes. With a finite `k`, the human's search
         // stops at its first final state farther than `k` from one of the robot's: the
         // design fails whatever the rest of the set holds.
+        if let Limit::AtMost(k) = cfg.max_upper {
+            let t0 = std::time::Instant::now();
+            let pr = engine.probe_apart(d, u32::try_from(k).unwrap_or(u32::MAX - 1))?;
+            if std::env::var_os("GSD_TRACE_PROBE").is_some() {
+                eprintln!("TRACE probe {:?} {:?} {:?}", d, pr, t0.elapsed());
+            }
+            match pr {
+                Probe::Apart => {
+                    // A final state of each model, farther apart than `k`: both have a plan.
+                    *solvable = true;
+                    return Ok(None);
+                }
+                Probe::NoPlan => return Ok(None),
+                Probe::Unknown => {}
+            }
+        }
         let r = engine.final_states(Side::Robot, d)?;
         if r.is_empty() {
             return Ok(None);

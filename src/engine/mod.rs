@@ -4,6 +4,7 @@
 //! is exact explicit-state search with a cache of reachable sets keyed by initial state, so
 //! designs that lead to the same initial state share one search.
 
+pub mod apart;
 pub mod bits;
 pub mod cheapest;
 pub mod codec;
@@ -312,6 +313,13 @@ pub trait Engine: Send + Sync {
         let f = self.final_states(side, design)?;
         Ok(divergence::all_within(&f.set, other, max_upper).then_some(f))
     }
+    /// Whether a final state of each model more than `max_upper` apart (then MxGD >
+    /// `max_upper` after `design`), or a model without a plan, was found quickly. The design
+    /// search asks this before it searches for every final state.
+    fn probe_apart(&self, design: &Design, max_upper: u32) -> Result<apart::Probe, EngineError> {
+        let _ = (design, max_upper);
+        Ok(apart::Probe::Unknown)
+    }
     /// `(final_states(Human, design), final_states(Robot, design))`; an engine may compute
     /// the two at once.
     fn final_states_both(
@@ -574,6 +582,11 @@ pub struct ExplicitEngine {
     /// Breadth-first searches paused at [`Limits::squeeze_after`] states while the bounds were
     /// squeezed: the search of every state goes on from them if the squeeze gives up.
     paused: Mutex<HashMap<CacheKey, reach::BreadthFirst>>,
+    /// Per side, the most states a breadth-first search of every reachable state stored
+    /// (0 before any): [`apart`]'s probe is not worth its states below [`TARGETED_AFTER`].
+    bfs_most: [std::sync::atomic::AtomicUsize; 2],
+    /// Per side, whether its goal pins its final states down ([`apart`]), once asked.
+    pinned: [std::sync::OnceLock<bool>; 2],
 }
 
 /// A state over the variables, `w`, as a state over F into `full`: the static atoms `base`
@@ -678,6 +691,8 @@ impl ExplicitEngine {
             probe_time: Mutex::new(None),
             targeted_failures: Default::default(),
             paused: Mutex::new(HashMap::new()),
+            bfs_most: Default::default(),
+            pinned: Default::default(),
         }
     }
 
@@ -837,6 +852,34 @@ impl ExplicitEngine {
         self.search_with(side, key, within, symbolic, max, usize::MAX)
     }
 
+    /// One side's task for the design `key` stands for, its states in the engine's encoding.
+    fn state_task(&self, side: Side, key: &CacheKey) -> Result<StateTask, EngineError> {
+        let g = &self.pair.grounding;
+        let model = g.model(side);
+        let masks = StateTask::mask_bytes(&g.table, model);
+        if !self.limits.memory.allows(masks) {
+            return Err(EngineError::Limit(memory_hit(
+                crate::limits::live_bytes() as u64,
+                &format!(
+                    "{} ground actions of the {}'s model still to be laid out as bit masks ({} more)",
+                    thousands(model.actions.len() as u64),
+                    side.name(),
+                    human_bytes(masks as u64)
+                ),
+                self.limits.memory,
+            )));
+        }
+        let task =
+            StateTask::new(&g.table, model, &key.1).without_actions(g.table.num_vars(), &key.2);
+        Ok(match self.limits.encoding {
+            Encoding::Atoms => task,
+            Encoding::Packed => {
+                task.with_codec(Codec::finite_domain(&g.table, self.groups(), &key.1))
+            }
+            _ => task.with_codec(Codec::for_init(&g.table, self.groups(), &key.1)),
+        })
+    }
+
     /// [`ExplicitEngine::search`]; an explicit breadth-first search past `pause_at` states is
     /// kept in `paused` and `None` returned (see [`ExplicitEngine::too_many_states`]). A
     /// search without `within` goes on from a paused one for its key.
@@ -850,31 +893,9 @@ impl ExplicitEngine {
         pause_at: usize,
     ) -> Result<Option<FinalStates>, EngineError> {
         let g = &self.pair.grounding;
-        let model = g.model(side);
         let what = format!("of the {}'s model", side.name());
-        let masks = StateTask::mask_bytes(&g.table, model);
-        if !self.limits.memory.allows(masks) {
-            return Err(EngineError::Limit(memory_hit(
-                crate::limits::live_bytes() as u64,
-                &format!(
-                    "{} ground actions {what} still to be laid out as bit masks ({} more)",
-                    thousands(model.actions.len() as u64),
-                    human_bytes(masks as u64)
-                ),
-                self.limits.memory,
-            )));
-        }
-        let mut task =
-            StateTask::new(&g.table, model, &key.1).without_actions(g.table.num_vars(), &key.2);
         let keep_parents = self.limits.encoding == Encoding::Atoms;
-        if !keep_parents {
-            let groups = self.groups();
-            task = task.with_codec(match self.limits.encoding {
-                Encoding::Packed => Codec::finite_domain(&g.table, groups, &key.1),
-                _ => Codec::for_init(&g.table, groups, &key.1),
-            });
-        }
-        let task = Arc::new(task);
+        let task = Arc::new(self.state_task(side, key)?);
         let interrupt = |e| interrupt_error(&what, e);
         let budget = Budget {
             max_states: max,
@@ -971,22 +992,7 @@ impl ExplicitEngine {
                 {
                     targeted::Outcome::Stopped => return Ok(None),
                     targeted::Outcome::Found(t) => {
-                        let mut w = vec![0u64; task.words];
-                        for &id in &t.goals {
-                            t.store.get_into(id, &mut w);
-                            to_full(&w, &mut full);
-                            set.push(&full);
-                        }
-                        let search = Search::Targeted(Box::new(TargetedSearch {
-                            found: t,
-                            task,
-                            // The engine's cap, not `max`: `auto`'s probe passes a lower one,
-                            // which the plans' search must not inherit.
-                            max_states: self.limits.max_states,
-                            memory: self.limits.memory,
-                            plans: Mutex::new(None),
-                        }));
-                        return Ok(Some(FinalStates { set, search }));
+                        return Ok(Some(self.targeted_final_states(task, t)));
                     }
                     targeted::Outcome::GaveUp => {
                         failures.fetch_add(1, Ordering::Relaxed);
@@ -1011,6 +1017,32 @@ impl ExplicitEngine {
             Search::Explicit(r, task.clone())
         };
         Ok(Some(FinalStates { set, search }))
+    }
+
+    /// The final states of a search that stored every reachable goal state (`t.goals`).
+    fn targeted_final_states(&self, task: Arc<StateTask>, t: targeted::Targeted) -> FinalStates {
+        let g = &self.pair.grounding;
+        let base = bits::from_indices(
+            bits::words_for(g.table.len()),
+            task.static_true.iter().map(|&a| a as usize),
+        );
+        let mut set = StateSet::new(base.len());
+        let (mut w, mut full) = (vec![0u64; task.words], base.clone());
+        for &id in &t.goals {
+            t.store.get_into(id, &mut w);
+            full_state(&g.table, &base, &w, &mut full);
+            set.push(&full);
+        }
+        let search = Search::Targeted(Box::new(TargetedSearch {
+            found: t,
+            task,
+            // The engine's cap, not the search's: `Reachability::Auto`'s probe passes a lower
+            // one, which the plans' search must not inherit.
+            max_states: self.limits.max_states,
+            memory: self.limits.memory,
+            plans: Mutex::new(None),
+        }));
+        FinalStates { set, search }
     }
 
     /// The targeted search ([`targeted`]) for a task whose breadth-first search paused at
@@ -1123,7 +1155,7 @@ impl ExplicitEngine {
             // Paused past `cap` (`None`), it goes on later if the squeeze gives up.
             match self.search_with(side, &key, None, false, self.limits.max_states, cap)? {
                 Some(f) => {
-                    self.remember(key, f)?;
+                    self.remember(side, key, f)?;
                     Ok(false)
                 }
                 None => Ok(true),
@@ -1265,8 +1297,18 @@ impl ExplicitEngine {
         Ok(cache.get(key).cloned())
     }
 
-    fn remember(&self, key: CacheKey, f: FinalStates) -> Result<Arc<FinalStates>, EngineError> {
+    fn remember(
+        &self,
+        side: Side,
+        key: CacheKey,
+        f: FinalStates,
+    ) -> Result<Arc<FinalStates>, EngineError> {
         let f = Arc::new(f);
+        // A model whose goal the delete relaxation refutes stores its initial state alone,
+        // and a targeted search fewer states than are reachable: neither tells its size.
+        if f.explored() > 1 && matches!(f.search, Search::Explicit(..)) {
+            self.bfs_most[side.index()].fetch_max(f.explored(), Ordering::Relaxed);
+        }
         let mut cache = self.cache.lock().map_err(|_| EngineError::Cancelled)?;
         let held: usize = cache.values().map(|f| f.explored()).sum();
         // Past half the memory limit the cache gives way, so the next search has room.
@@ -1366,7 +1408,7 @@ impl Engine for ExplicitEngine {
             return Ok(f);
         }
         match self.compute(side, design, &key, None)? {
-            Some(f) => self.remember(key, f),
+            Some(f) => self.remember(side, key, f),
             // A search without `within` runs to the end or stops with an error.
             None => Err(EngineError::Cancelled),
         }
@@ -1406,11 +1448,14 @@ impl Engine for ExplicitEngine {
         // A search stopped early is not cached: its set is incomplete.
         match self.compute(side, design, &key, Some((other, max_upper)))? {
             Some(f) => {
-                let f = self.remember(key, f)?;
+                let f = self.remember(side, key, f)?;
                 Ok(divergence::all_within(&f.set, other, max_upper).then_some(f))
             }
             None => Ok(None),
         }
+    }
+    fn probe_apart(&self, design: &Design, max_upper: u32) -> Result<apart::Probe, EngineError> {
+        self.greedy_apart(design, max_upper)
     }
     /// From every final state, except for models past [`Limits::squeeze_after`] states,
     /// whose bounds are first squeezed ([`squeeze`]).

@@ -14,6 +14,7 @@
 static ALLOC: gsd::limits::CountingAlloc = gsd::limits::CountingAlloc;
 
 mod action_designs;
+mod apart;
 mod benchmarks;
 mod common;
 mod compile_loop;
