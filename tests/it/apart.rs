@@ -59,7 +59,11 @@ fn check(pair: Pair, what: &str) -> (usize, usize) {
                     b.robot_final_states,
                 )
             };
-            assert_eq!(values(&got), values(&want), "{what}: bounds after the probe");
+            assert_eq!(
+                values(&got),
+                values(&want),
+                "{what}: bounds after the probe"
+            );
         }
     }
     (apart, no_plan)
