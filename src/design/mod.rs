@@ -298,12 +298,7 @@ fn qualifies(
         // stops at its first final state farther than `k` from one of the robot's: the
         // design fails whatever the rest of the set holds.
         if let Limit::AtMost(k) = cfg.max_upper {
-            let t0 = std::time::Instant::now();
-            let pr = engine.probe_apart(d, u32::try_from(k).unwrap_or(u32::MAX - 1))?;
-            if std::env::var_os("GSD_TRACE_PROBE").is_some() {
-                eprintln!("TRACE probe {:?} {:?} {:?}", d, pr, t0.elapsed());
-            }
-            match pr {
+            match engine.probe_apart(d, u32::try_from(k).unwrap_or(u32::MAX - 1))? {
                 Probe::Apart => {
                     // A final state of each model, farther apart than `k`: both have a plan.
                     *solvable = true;
