@@ -16,8 +16,10 @@
 //! finds them after a few hundred states) unless a targeted search of that model gave up.
 
 use super::divergence::{self, StateSet};
-use super::reach::{Budget, StateStore};
-use super::{CacheKey, EngineError, ExplicitEngine, PlanSet, bits, full_state, interrupt_error};
+use super::reach::Budget;
+use super::{
+    CacheKey, EngineError, ExplicitEngine, PlanSet, bits, full_state, interrupt_error, static_base,
+};
 use super::{Side, TARGETED_AFTER, targeted};
 use crate::pair::Design;
 use crate::plan::heuristic::Relaxed;
@@ -143,12 +145,8 @@ impl ExplicitEngine {
         if let Some(&p) = self.pinned[side.index()].get() {
             return Ok(p);
         }
-        let g = &self.pair.grounding;
         let task = self.state_task(side, key)?;
-        let groups = self.groups().vars_holding_in(&g.table, &key.1);
-        let pinned = targeted::Invariants::new(&task, g.table.num_vars(), &groups)
-            .and_then(|mut inv| targeted::targets(&task, &g.table, &mut inv))
-            .is_some();
+        let pinned = self.goal_targets(&task, &key.1).is_some();
         Ok(*self.pinned[side.index()].get_or_init(|| pinned))
     }
 
@@ -168,10 +166,7 @@ impl ExplicitEngine {
         let what = format!("of the {}'s model", side.name());
         let interrupt = |e| interrupt_error(&what, e);
         let task = Arc::new(self.state_task(side, key)?);
-        let base = bits::from_indices(
-            bits::words_for(g.table.len()),
-            task.static_true.iter().map(|&a| a as usize),
-        );
+        let base = static_base(&g.table, &task);
         let mut full = base.clone();
         let mut show = |w: &[u64]| {
             full_state(&g.table, &base, w, &mut full);
@@ -183,14 +178,6 @@ impl ExplicitEngine {
                 return Ok(false);
             }
             goals.push(0);
-        }
-        if !task.goal_relaxed_reachable() {
-            // As a breadth-first search would: the initial state alone, and no final state.
-            let mut store = StateStore::new(task.codec.clone());
-            store.insert(&task.init);
-            let found = targeted::Targeted { store, goals };
-            self.remember(side, key.clone(), self.targeted_final_states(task, found))?;
-            return Ok(true);
         }
         let budget = Budget {
             max_states: PROBE_STATES,

@@ -602,6 +602,15 @@ fn full_state(table: &crate::ground::FluentTable, base: &[u64], w: &[u64], full:
     }
 }
 
+/// The static atoms of `task`'s initial state, as a state over F: what [`full_state`]
+/// starts each state from.
+fn static_base(table: &crate::ground::FluentTable, task: &StateTask) -> Vec<u64> {
+    bits::from_indices(
+        bits::words_for(table.len()),
+        task.static_true.iter().map(|&a| a as usize),
+    )
+}
+
 /// `f` for the human's side on this thread and for the robot's on another, at once (one
 /// model per core); both on this thread if no thread can be started.
 fn on_two_threads<T: Send>(f: impl Fn(Side) -> T + Sync) -> (T, T) {
@@ -903,7 +912,7 @@ impl ExplicitEngine {
             cancel: self.limits.cancel.as_deref(),
         };
         let fw = bits::words_for(g.table.len());
-        let base = bits::from_indices(fw, task.static_true.iter().map(|&a| a as usize));
+        let base = static_base(&g.table, &task);
         let to_full = |w: &[u64], full: &mut Vec<u64>| full_state(&g.table, &base, w, full);
         let mut set = StateSet::new(fw);
         let mut full = base.clone();
@@ -1022,10 +1031,7 @@ impl ExplicitEngine {
     /// The final states of a search that stored every reachable goal state (`t.goals`).
     fn targeted_final_states(&self, task: Arc<StateTask>, t: targeted::Targeted) -> FinalStates {
         let g = &self.pair.grounding;
-        let base = bits::from_indices(
-            bits::words_for(g.table.len()),
-            task.static_true.iter().map(|&a| a as usize),
-        );
+        let base = static_base(&g.table, &task);
         let mut set = StateSet::new(base.len());
         let (mut w, mut full) = (vec![0u64; task.words], base.clone());
         for &id in &t.goals {
@@ -1045,6 +1051,15 @@ impl ExplicitEngine {
         FinalStates { set, search }
     }
 
+    /// The completions of `task`'s goal that some action can lead to ([`targeted::targets`],
+    /// with the mutex groups that hold from `init`); `None` where there are too many.
+    fn goal_targets(&self, task: &StateTask, init: &[AtomId]) -> Option<Vec<Vec<u64>>> {
+        let g = &self.pair.grounding;
+        let groups = self.groups().vars_holding_in(&g.table, init);
+        targeted::Invariants::new(task, g.table.num_vars(), &groups)
+            .and_then(|mut inv| targeted::targets(task, &g.table, &mut inv))
+    }
+
     /// The targeted search ([`targeted`]) for a task whose breadth-first search paused at
     /// [`Limits::targeted_after`] states: where the goal pins its final states down, or where
     /// `keep_going` may stop it at a final state (`stops`). [`targeted::Outcome::GaveUp`]
@@ -1057,11 +1072,7 @@ impl ExplicitEngine {
         stops: bool,
         keep_going: &mut dyn FnMut(&[u64]) -> bool,
     ) -> Result<targeted::Outcome, Interrupt> {
-        let g = &self.pair.grounding;
-        let groups = self.groups().vars_holding_in(&g.table, init);
-        let targets = targeted::Invariants::new(task, g.table.num_vars(), &groups)
-            .and_then(|mut inv| targeted::targets(task, &g.table, &mut inv))
-            .map(|t| t.len());
+        let targets = self.goal_targets(task, init).map(|t| t.len());
         // Without targets the search cannot stop early unless a final state stops it.
         if targets.is_none() && !stops {
             return Ok(targeted::Outcome::GaveUp);
@@ -1248,9 +1259,8 @@ impl ExplicitEngine {
         paused.remove(&hk);
         paused.remove(&rk);
         drop(paused);
-        let fw = bits::words_for(g.table.len());
         let atoms_of = |task: &StateTask, w: &[u64]| -> Vec<AtomId> {
-            let base = bits::from_indices(fw, task.static_true.iter().map(|&a| a as usize));
+            let base = static_base(&g.table, task);
             let mut full = base.clone();
             full_state(&g.table, &base, w, &mut full);
             bits::ones(&full).map(|a| a as AtomId).collect()
