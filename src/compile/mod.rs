@@ -24,10 +24,14 @@
 //! The output is deterministic: everything follows the table's and the pair's order.
 
 mod build;
+mod direct;
 mod ir;
 
 use crate::diag::Diagnostic;
+use crate::engine::reach::{Budget, Interrupt};
+use crate::engine::task::StateTask;
 use crate::pair::{Design, Modification, Pair};
+use crate::plan;
 
 /// Which bound the optimal cost gives.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -104,9 +108,32 @@ pub struct Compiled {
     pub check_cost: u64,
     /// Design action name (lower case, no parentheses) to modification index, sorted.
     design_actions: Vec<(String, u32)>,
+    /// What the text says, before it is written.
+    task: ir::Task,
 }
 
 impl Compiled {
+    /// The task's atom table and its one model, as grounding [`Compiled::domain`] and
+    /// [`Compiled::problem`] would give them, without the text (`compile/direct.rs`).
+    pub fn ground(&self) -> (crate::ground::FluentTable, crate::ground::GroundModel) {
+        direct::ground(&self.task)
+    }
+
+    /// The built-in optimal planner on [`Compiled::ground`]'s task. Its states stay one bit
+    /// per atom: packing them by mutex groups, as `gsd plan` does, made `main` slower on the
+    /// paper's pairs (the groups are found anew for every task, and these searches are
+    /// small), and would only save memory.
+    pub fn search(
+        &self,
+        budget: Budget,
+        heuristic: plan::Heuristic,
+    ) -> Result<plan::Search, Interrupt> {
+        let (table, model) = self.ground();
+        budget.reserve(StateTask::mask_bytes(&table, &model), 0)?;
+        let task = StateTask::new(&table, &model, &model.init);
+        plan::search_with(&task, &model, budget, heuristic)
+    }
+
     /// The bound an optimal plan of this cost shows; `None` for a cost no optimal plan has.
     /// For the design task a plan means MnGD = 0.
     pub fn bound_from_cost(&self, cost: u64) -> Option<usize> {
@@ -282,6 +309,7 @@ fn finish(pair: &Pair, job: build::Job) -> Compiled {
         costs: job.costs,
         check_cost: job.check_cost,
         design_actions,
+        task: built.task,
     }
 }
 

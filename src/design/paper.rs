@@ -3,8 +3,9 @@
 //! For each budget τ (in cost units; with unit costs the paper's design size), the inner
 //! step plans in `M^λ_U` with the designs already found excluded; every design a plan
 //! chooses is then checked for MxGD ≤ k by planning in `M^λ` (upper bound) for that design.
-//! Both planning steps use the built-in optimal planner on the PDDL text the compiler writes,
-//! so this is the paper's pipeline end to end.
+//! Both planning steps use the built-in optimal planner on the tasks the compiler builds, as
+//! grounding the PDDL text it writes would give them (`compile/direct.rs`), so this is the
+//! paper's pipeline end to end but for writing and reading that text back.
 //!
 //! Generalised beyond the paper: budgets count cost units, so non-unit costs work; for
 //! l > 0 the design task keeps the disagreement checks at cost 1, its optimal cost is the
@@ -17,8 +18,7 @@ use crate::engine::reach::{Budget, Interrupt};
 use crate::engine::{DEFAULT_MAX_STATES, Engine, EngineError, interrupt_error};
 use crate::ground::Side;
 use crate::pair::{Design, Limit};
-use crate::plan::{self, PlanError};
-use std::path::Path;
+use crate::plan;
 
 /// The heuristic of the design tasks (`M^λ_U`): blind, as for the upper-bound tasks. h^max
 /// was measured here (with l = 0 every action costs 0, so h^max is 0 or ∞ and A* is blind
@@ -39,18 +39,13 @@ fn solve(
         memory: cfg.memory,
         cancel: cfg.cancel.as_deref(),
     };
-    let names = (
-        Path::new("compiled/domain.pddl"),
-        Path::new("compiled/problem.pddl"),
-    );
-    match plan::solve_text_with(&c.domain, &c.problem, names, budget, heuristic) {
+    match c.search(budget, heuristic) {
         Ok(s) => Ok(s.solution),
-        Err(PlanError::Interrupted(Interrupt::Cancelled)) => Err(EngineError::Cancelled.into()),
-        Err(PlanError::Interrupted(i)) => Err(SearchError::Engine(interrupt_error(
+        Err(Interrupt::Cancelled) => Err(EngineError::Cancelled.into()),
+        Err(i) => Err(SearchError::Engine(interrupt_error(
             "by the planner on a compiled task",
             i,
         ))),
-        Err(PlanError::Input(d)) => Err(SearchError::Compile(d.to_string())),
     }
 }
 

@@ -37,15 +37,28 @@ fn engine(pair: Pair) -> ExplicitEngine {
     ExplicitEngine::new(Arc::new(pair), Limits::default())
 }
 
-/// The built-in planner's optimal cost on a compiled task, `None` when it has no plan.
+/// The built-in planner's optimal cost on a compiled task, `None` when it has no plan: on the
+/// PDDL text, parsed and grounded, and on the task built without the text
+/// ([`Compiled::search`], what `main` plans on), which must agree.
 fn solve(c: &Compiled) -> Option<(u64, Vec<String>)> {
+    let budget = gsd::engine::reach::Budget::states(MAX_STATES, None);
     let s = gsd::plan::solve_text(
         &c.domain,
         &c.problem,
         (Path::new("domain.pddl"), Path::new("problem.pddl")),
-        gsd::engine::reach::Budget::states(MAX_STATES, None),
+        budget,
     )
     .unwrap_or_else(|e| panic!("the compiled task does not solve: {e}\n{}", c.domain));
+    let direct = c
+        .search(budget, gsd::plan::DEFAULT_HEURISTIC)
+        .unwrap_or_else(|e| panic!("the task built without text does not solve: {e:?}"));
+    assert_eq!(
+        direct.solution.as_ref().map(|d| d.cost),
+        s.solution.as_ref().map(|t| t.cost),
+        "built without text and from the text, the optimal costs differ\n{}{}",
+        c.domain,
+        c.problem
+    );
     s.solution.map(|s| (s.cost, s.plan))
 }
 
