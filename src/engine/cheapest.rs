@@ -2,7 +2,7 @@
 //! built-in planner's search and the engine's search for final states of cheap plans.
 
 use super::reach::{Budget, Interrupt, StateStore, heap_growth, vec_growth};
-use super::task::StateTask;
+use super::task::{StateTask, goal_stuck};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -25,13 +25,22 @@ type Entry = (Reverse<u64>, u32);
 /// goal state expanded and returns the bound from then on, or `None` to stop. Stops with
 /// [`Interrupt::StateLimit`] once more than `budget.max_states` states are stored, with
 /// [`Interrupt::MemoryLimit`] before a growth that would pass `budget.memory`, and with
-/// [`Interrupt::Cancelled`] soon after `budget.cancel` is set.
+/// [`Interrupt::Cancelled`] soon after `budget.cancel` is set. With `prune`, a successor that
+/// fails a goal literal no action can restore ([`StateTask::stuck_goal_literals`]) is not
+/// stored: a planner wants that, a search that counts the reachable states does not.
 pub fn uniform_cost(
     task: &StateTask,
     budget: Budget,
     mut bound: u64,
+    prune: bool,
     at_goal: &mut dyn FnMut(u32, u64) -> Option<u64>,
 ) -> Result<Cheapest, Interrupt> {
+    let stuck = if prune {
+        task.stuck_goal_literals()
+    } else {
+        Vec::new()
+    };
+    let pruned = |s: &[u64]| prune && goal_stuck(&stuck, s);
     let mut store = StateStore::new(task.codec.clone());
     store.insert(&task.init);
     let mut parent = vec![(0u32, u32::MAX)];
@@ -64,7 +73,7 @@ pub fn uniform_cost(
             let a = &task.actions[ai as usize];
             task.successor(a, &cur, &mut next);
             let ng = g.saturating_add(a.cost);
-            if ng > bound {
+            if ng > bound || pruned(&next) {
                 continue;
             }
             // Per new state: the store, three parallel vectors, and an open-list entry.

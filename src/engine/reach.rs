@@ -163,7 +163,7 @@ impl Reach {
         }
         // The first goal expanded is an optimal one: its cost fixes a relative bound.
         let mut optimum = None;
-        let found = uniform_cost(task, budget, fixed, &mut |id, cost| {
+        let found = uniform_cost(task, budget, fixed, false, &mut |id, cost| {
             let o = *optimum.get_or_insert(cost);
             goals.push(id);
             Some(match plans {

@@ -372,6 +372,47 @@ impl StateTask {
     pub fn is_goal(&self, s: &[u64]) -> bool {
         self.goal.iter().any(|(p, n)| bits::holds(s, p, n))
     }
+
+    /// Per goal disjunct, the literals no action can make hold once they fail: atoms it
+    /// needs that no action adds (unconditionally or not), atoms it forbids that no action
+    /// deletes. Derived atoms are left out: rules, not actions, set them.
+    pub fn stuck_goal_literals(&self) -> Vec<(Vec<u64>, Vec<u64>)> {
+        let w = self.words;
+        let (mut adds, mut dels) = (vec![0u64; w], vec![0u64; w]);
+        for a in &self.actions {
+            for k in 0..w {
+                adds[k] |= a.add[k];
+                dels[k] |= a.del[k];
+            }
+            for c in &a.cond {
+                for k in 0..w {
+                    adds[k] |= c.add[k];
+                    dels[k] |= c.del[k];
+                }
+            }
+        }
+        let derived = |k: usize| self.derived.get(k).copied().unwrap_or(0);
+        self.goal
+            .iter()
+            .map(|(p, n)| {
+                (
+                    (0..w).map(|k| p[k] & !adds[k] & !derived(k)).collect(),
+                    (0..w).map(|k| n[k] & !dels[k] & !derived(k)).collect(),
+                )
+            })
+            .collect()
+    }
+}
+
+/// Whether `s` fails a literal of [`StateTask::stuck_goal_literals`] in every disjunct: no
+/// path from it reaches the goal.
+pub fn goal_stuck(stuck: &[(Vec<u64>, Vec<u64>)], s: &[u64]) -> bool {
+    stuck.iter().all(|(p, n)| {
+        p.iter()
+            .zip(n)
+            .zip(s)
+            .any(|((p, n), s)| p & !s != 0 || n & s != 0)
+    })
 }
 
 /// Whether `have` holds every atom of `need`.

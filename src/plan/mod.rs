@@ -89,8 +89,9 @@ pub fn search(task: &StateTask, model: &GroundModel, budget: Budget) -> Result<S
 }
 
 /// An optimal search from `task.init` to its first goal state: uniform-cost for
-/// [`Heuristic::Blind`] (after a relaxed-reachability test of the initial state only), A*
-/// otherwise (which tests every state it generates). `model` is the ground model `task` was built from (it
+/// [`Heuristic::Blind`] (after a relaxed-reachability test of the initial state, and
+/// skipping states that fail a goal literal no action restores), A* otherwise (which tests
+/// every state it generates). `model` is the ground model `task` was built from (it
 /// names the actions of the plan). Stops with an [`Interrupt`] at the budget's state cap or
 /// memory limit, or soon after its cancel flag is set.
 pub fn search_with(
@@ -102,7 +103,9 @@ pub fn search_with(
     let (goal, parent, expanded, states) = if heuristic == Heuristic::Blind {
         // The one relaxed dead-end test blind search makes: at the root, where it is cheap
         // (one fixpoint) and where the compiled tasks' dead ends mostly are (a model whose
-        // goal needs an atom it lacks).
+        // goal needs an atom it lacks). Per state it only tests the goal's literals no action
+        // restores: one mask, which in a design task cuts off every design found before at
+        // the end of its design phase (`unseen_design` is deleted there, never added).
         if budget.cancelled() {
             return Err(Interrupt::Cancelled);
         }
@@ -114,7 +117,7 @@ pub fn search_with(
             });
         }
         let mut goal = None;
-        let found = uniform_cost(task, budget, u64::MAX, &mut |id, cost| {
+        let found = uniform_cost(task, budget, u64::MAX, true, &mut |id, cost| {
             goal = Some((id, cost));
             None
         })?;
