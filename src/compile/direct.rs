@@ -6,7 +6,7 @@
 //! reading its own compiled text back. The text stays what `gsd compile` writes and what Fast
 //! Downward checks; the tests check that both routes give the same optimal costs.
 
-use super::ir::{Lit, Task};
+use super::ir::{Action, Lit, Task};
 use crate::ground::{
     AtomId, CondEffect, FluentTable, Goal, GroundAction, GroundAtom, GroundModel, Symbols,
 };
@@ -65,34 +65,74 @@ fn ids(table: &FluentTable, atoms: &Atoms, lits: &[Lit], pos: bool) -> Vec<AtomI
     out
 }
 
-/// The task's atom table and its one model (actions in the order the text declares them,
-/// named as a plan prints them).
-pub(super) fn ground(task: &Task) -> (FluentTable, GroundModel) {
-    let mut atoms = Atoms::default();
-    let mut changed: HashSet<&str> = HashSet::new();
-    for a in task.blocks.iter().flat_map(|b| &b.actions) {
-        for l in &a.pre {
-            atoms.note(&l.atom);
-        }
-        for l in &a.eff {
-            atoms.note(&l.atom);
-            changed.insert(&l.atom);
-        }
-        for w in &a.when {
-            for l in &w.cond {
-                atoms.note(&l.atom);
+/// The atoms the delete relaxation reaches from the initial state: an action counts once its
+/// positive preconditions are reached, a conditional effect once its positive conditions
+/// are too (negative literals ignored), as in the grounder.
+fn reached(task: &Task) -> HashSet<&str> {
+    let mut have: HashSet<&str> = task
+        .init
+        .iter()
+        .flat_map(|g| &g.items)
+        .map(String::as_str)
+        .collect();
+    let holds = |have: &HashSet<&str>, lits: &[Lit]| {
+        lits.iter()
+            .all(|l| !l.pos || have.contains(l.atom.as_str()))
+    };
+    loop {
+        let before = have.len();
+        for a in task.blocks.iter().flat_map(|b| &b.actions) {
+            if !holds(&have, &a.pre) {
+                continue;
             }
-            for l in &w.eff {
-                atoms.note(&l.atom);
-                changed.insert(&l.atom);
-            }
+            let whens = a.when.iter().filter(|w| holds(&have, &w.cond));
+            let adds: Vec<&str> = a
+                .eff
+                .iter()
+                .chain(whens.flat_map(|w| &w.eff))
+                .filter(|l| l.pos)
+                .map(|l| l.atom.as_str())
+                .collect();
+            have.extend(adds);
+        }
+        if have.len() == before {
+            return have;
         }
     }
-    for a in task.init.iter().flat_map(|g| &g.items) {
+}
+
+/// The task's atom table and its one model, by the grounder's rules: the table holds the
+/// atoms the relaxation reaches and the goal's; an action whose positive precondition is
+/// out of reach is dropped, literals on unreached atoms are dropped (negated, they always
+/// hold), and so are effects on unreached atoms or under an unreachable condition; an atom
+/// is static unless a kept action changes it. Actions are sorted by name and named as a plan
+/// prints them.
+pub(super) fn ground(task: &Task) -> (FluentTable, GroundModel) {
+    let reached = reached(task);
+    let kept: Vec<&Action> = task
+        .blocks
+        .iter()
+        .flat_map(|b| &b.actions)
+        .filter(|a| {
+            a.pre
+                .iter()
+                .all(|l| !l.pos || reached.contains(l.atom.as_str()))
+        })
+        .collect();
+    let mut atoms = Atoms::default();
+    let mut changed: HashSet<&str> = HashSet::new();
+    for &a in &reached {
         atoms.note(a);
     }
     for l in task.goal.iter().flat_map(|g| &g.items) {
         atoms.note(&l.atom);
+    }
+    for a in &kept {
+        for l in a.eff.iter().chain(a.when.iter().flat_map(|w| &w.eff)) {
+            if reached.contains(l.atom.as_str()) {
+                changed.insert(&l.atom);
+            }
+        }
     }
     let changed: HashSet<GroundAtom> = changed
         .iter()
@@ -103,29 +143,45 @@ pub(super) fn ground(task: &Task) -> (FluentTable, GroundModel) {
         atoms.parsed.values().cloned().collect(),
         |a| changed.contains(a),
     );
-    let actions = task
-        .blocks
+    let ids = |lits: &[Lit], pos: bool| ids(&table, &atoms, lits, pos);
+    let mut actions: Vec<GroundAction> = kept
         .iter()
-        .flat_map(|b| &b.actions)
-        .map(|a| GroundAction {
-            name: format!("({})", a.name),
-            cost: a.cost,
-            pre_pos: ids(&table, &atoms, &a.pre, true),
-            pre_neg: ids(&table, &atoms, &a.pre, false),
-            add: ids(&table, &atoms, &a.eff, true),
-            del: ids(&table, &atoms, &a.eff, false),
-            cond: a
+        .filter_map(|a| {
+            let (pre_pos, pre_neg) = (ids(&a.pre, true), ids(&a.pre, false));
+            if pre_pos.iter().any(|x| pre_neg.contains(x)) {
+                return None;
+            }
+            let cond = a
                 .when
                 .iter()
-                .map(|w| CondEffect {
-                    pos: ids(&table, &atoms, &w.cond, true),
-                    neg: ids(&table, &atoms, &w.cond, false),
-                    add: ids(&table, &atoms, &w.eff, true),
-                    del: ids(&table, &atoms, &w.eff, false),
+                .filter(|w| {
+                    w.cond
+                        .iter()
+                        .all(|l| !l.pos || reached.contains(l.atom.as_str()))
                 })
-                .collect(),
+                .map(|w| CondEffect {
+                    pos: ids(&w.cond, true),
+                    neg: ids(&w.cond, false),
+                    add: ids(&w.eff, true),
+                    del: ids(&w.eff, false),
+                })
+                .filter(|c| !c.pos.iter().any(|x| c.neg.contains(x)))
+                .filter(|c| !c.add.is_empty() || !c.del.is_empty())
+                .collect();
+            Some(GroundAction {
+                name: format!("({})", a.name),
+                cost: a.cost,
+                pre_pos,
+                pre_neg,
+                add: ids(&a.eff, true),
+                del: ids(&a.eff, false),
+                cond,
+            })
         })
         .collect();
+    // In the grounder's order (by name), which is the order a search tries them in: on a
+    // design task's plateau of zero-cost actions that decides how soon it meets a plan.
+    actions.sort_by(|a, b| a.name.cmp(&b.name));
     let mut init: Vec<AtomId> = task
         .init
         .iter()
@@ -141,10 +197,7 @@ pub(super) fn ground(task: &Task) -> (FluentTable, GroundModel) {
         .flat_map(|g| g.items.iter().cloned())
         .collect();
     let goal = Goal {
-        disjuncts: vec![(
-            ids(&table, &atoms, &goal, true),
-            ids(&table, &atoms, &goal, false),
-        )],
+        disjuncts: vec![(ids(&goal, true), ids(&goal, false))],
     };
     let model = GroundModel {
         init,

@@ -39,7 +39,7 @@ fn engine(pair: Pair) -> ExplicitEngine {
 
 /// The built-in planner's optimal cost on a compiled task, `None` when it has no plan: on the
 /// PDDL text, parsed and grounded, and on the task built without the text
-/// ([`Compiled::search`], what `main` plans on), which must agree.
+/// ([`Compiled::search`], what `main` plans on), which must agree (cost and states expanded).
 fn solve(c: &Compiled) -> Option<(u64, Vec<String>)> {
     let budget = gsd::engine::reach::Budget::states(MAX_STATES, None);
     let s = gsd::plan::solve_text(
@@ -52,10 +52,11 @@ fn solve(c: &Compiled) -> Option<(u64, Vec<String>)> {
     let direct = c
         .search(budget, gsd::plan::DEFAULT_HEURISTIC)
         .unwrap_or_else(|e| panic!("the task built without text does not solve: {e:?}"));
+    // The same task with its actions in the same order: the same search, state for state.
     assert_eq!(
-        direct.solution.as_ref().map(|d| d.cost),
-        s.solution.as_ref().map(|t| t.cost),
-        "built without text and from the text, the optimal costs differ\n{}{}",
+        (direct.solution.as_ref().map(|d| d.cost), direct.expanded),
+        (s.solution.as_ref().map(|t| t.cost), s.expanded),
+        "built without text and from the text, the optimal costs or the searches differ\n{}{}",
         c.domain,
         c.problem
     );
