@@ -134,6 +134,15 @@ impl Compiled {
         plan::search_with(&task, &model, budget, heuristic)
     }
 
+    /// [`Compiled::search`] for a plan costing at most `bound`, not necessarily a cheapest
+    /// one ([`plan::search_within`]).
+    pub fn search_within(&self, budget: Budget, bound: u64) -> Result<plan::Search, Interrupt> {
+        let (table, model) = self.ground();
+        budget.reserve(StateTask::mask_bytes(&table, &model), 0)?;
+        let task = StateTask::new(&table, &model, &model.init);
+        plan::search_within(&task, &model, budget, bound)
+    }
+
     /// The bound an optimal plan of this cost shows; `None` for a cost no optimal plan has.
     /// For the design task a plan means MnGD = 0.
     pub fn bound_from_cost(&self, cost: u64) -> Option<usize> {

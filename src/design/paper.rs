@@ -5,7 +5,11 @@
 //! chooses is then checked for MxGD ≤ k by planning in `M^λ` (upper bound) for that design.
 //! Both planning steps use the built-in optimal planner on the tasks the compiler builds, as
 //! grounding the PDDL text it writes would give them (`compile/direct.rs`), so this is the
-//! paper's pipeline end to end but for writing and reading that text back.
+//! paper's pipeline end to end but for writing and reading that text back. One question is
+//! put to the planner more narrowly than the paper does: for a finite k, whether `M^λ` has a
+//! plan counting at most `|F| − k − 1` agreements (then MxGD > k, and the design is out),
+//! asked of a guided search that may stop at the first such plan; the optimal search runs
+//! only for the designs that pass, whose MxGD is reported.
 //!
 //! Generalised beyond the paper: budgets count cost units, so non-unit costs work; for
 //! l > 0 the design task keeps the disagreement checks at cost 1, its optimal cost is the
@@ -29,17 +33,23 @@ use crate::plan;
 /// the median rose from 415 to 638 ms on Blocksworld and from 27 to 48 ms on Elevator.
 const DESIGN_HEURISTIC: plan::Heuristic = plan::Heuristic::Blind;
 
+/// An optimal plan of `c` with `heuristic`, or with `within`, any plan costing at most that.
 fn solve(
     c: &Compiled,
     cfg: &SearchConfig,
     heuristic: plan::Heuristic,
+    within: Option<u64>,
 ) -> Result<Option<plan::Solution>, SearchError> {
     let budget = Budget {
         max_states: DEFAULT_MAX_STATES,
         memory: cfg.memory,
         cancel: cfg.cancel.as_deref(),
     };
-    match c.search(budget, heuristic) {
+    let searched = match within {
+        Some(bound) => c.search_within(budget, bound),
+        None => c.search(budget, heuristic),
+    };
+    match searched {
         Ok(s) => Ok(s.solution),
         Err(Interrupt::Cancelled) => Err(EngineError::Cancelled.into()),
         Err(i) => Err(SearchError::Engine(interrupt_error(
@@ -47,6 +57,19 @@ fn solve(
             i,
         ))),
     }
+}
+
+/// Whether the upper-bound task `up` has a plan cheap enough to show MxGD > k: counted
+/// agreements at most `|F| − k − 1`. A guided search for such a plan
+/// ([`plan::search_within`]) usually ends long before the optimal search has expanded every
+/// state cheaper than the optimum, which with the models' actions at cost 0 is every state of
+/// both models' phases; only a design that passes needs its exact MxGD.
+fn upper_beyond(up: &Compiled, cfg: &SearchConfig, k: usize) -> Result<bool, SearchError> {
+    let Some(count) = up.fluents.checked_sub(k.saturating_add(1)) else {
+        return Ok(false); // k ≥ |F|: every design passes
+    };
+    let bound = (count as u64).saturating_mul(up.check_cost);
+    Ok(solve(up, cfg, plan::Heuristic::Blind, Some(bound))?.is_some())
 }
 
 /// Every total cost some subset of the candidates has, in increasing order. With many
@@ -89,7 +112,7 @@ pub(crate) fn main(
                 _ => compile::design_task_counting(pair, tau, &found, flat),
             }
             .map_err(compile_err)?;
-            let Some(sol) = solve(&task, cfg, DESIGN_HEURISTIC)? else {
+            let Some(sol) = solve(&task, cfg, DESIGN_HEURISTIC, None)? else {
                 break;
             };
             let lower = match cfg.max_lower {
@@ -105,7 +128,12 @@ pub(crate) fn main(
             found.push(design.clone());
             let up = compile::bound_task(pair, &design, Bound::Upper, flat, Costs::Exact)
                 .map_err(compile_err)?;
-            let Some(up_sol) = solve(&up, cfg, plan::DEFAULT_HEURISTIC)? else {
+            if let Limit::AtMost(k) = cfg.max_upper
+                && upper_beyond(&up, cfg, k)?
+            {
+                continue;
+            }
+            let Some(up_sol) = solve(&up, cfg, plan::DEFAULT_HEURISTIC, None)? else {
                 return Err(SearchError::Compile(format!(
                     "the upper-bound task has no plan for a design whose design task had one: {:?}",
                     pair.design_names(&design)

@@ -131,3 +131,105 @@ pub fn astar_until(
         goal,
     })
 }
+
+/// Open-list entry of [`greedy_within`]: least h^add first, then least cost, then newest.
+type GreedyEntry = (Reverse<u64>, Reverse<u64>, u32);
+
+/// A plan costing at most `bound`, if there is one: greedy best-first search on h^add in
+/// steps (goal-directed, not admissible, so it says nothing of the cheapest cost), that
+/// stores no state costing more than `bound` and reopens a state reached more cheaply, so
+/// that when it ends without a goal every state within `bound` has been expanded and no plan
+/// costs `bound` or less. `goal` in the result is the first goal state expanded and its cost.
+/// This answers "is the cheapest cost at most `bound`?" without the cheapest cost: where the
+/// answer is yes, a guided search usually meets such a plan long before A* has expanded
+/// every state cheaper than the optimum.
+pub fn greedy_within(task: &StateTask, budget: Budget, bound: u64) -> Result<Found, Interrupt> {
+    let mut relaxed = if task.axioms.is_empty() {
+        budget.reserve(Relaxed::estimate_bytes(task), 0)?;
+        Some(Relaxed::new(task))
+    } else {
+        None
+    };
+    let mut eval = |s: &[u64]| match relaxed.as_mut() {
+        Some(r) => r.hadd_steps(s),
+        None => 0,
+    };
+    let mut store = StateStore::new(task.codec.clone());
+    store.insert(&task.init);
+    let mut parent = vec![(0u32, u32::MAX)];
+    let mut cost = vec![0u64];
+    let h0 = eval(&task.init);
+    let mut hval = vec![h0];
+    let mut closed = vec![false];
+    let mut open: BinaryHeap<GreedyEntry> = BinaryHeap::new();
+    if h0 != INF {
+        open.push((Reverse(h0), Reverse(0), 0));
+    }
+    let (mut cur, mut next) = (vec![0u64; task.words], vec![0u64; task.words]);
+    let mut applicable = Vec::new();
+    let mut expanded = 0usize;
+    let mut goal = None;
+    while let Some((_, Reverse(g), id)) = open.pop() {
+        let i = id as usize;
+        if closed[i] || g > cost[i] {
+            continue; // a stale entry: reached more cheaply since, or expanded
+        }
+        closed[i] = true;
+        budget.checkpoint(expanded, store.len())?;
+        expanded += 1;
+        store.get_into(id, &mut cur);
+        if task.is_goal(&cur) {
+            goal = Some((id, g));
+            break;
+        }
+        task.applicable_actions(&cur, &mut applicable);
+        for &ai in &applicable {
+            let a = &task.actions[ai as usize];
+            let ng = g.saturating_add(a.cost);
+            if ng > bound {
+                continue;
+            }
+            task.successor(a, &cur, &mut next);
+            let growth = store.growth_bytes()
+                + vec_growth(&parent, 1)
+                + vec_growth(&cost, 1)
+                + vec_growth(&hval, 1)
+                + vec_growth(&closed, 1)
+                + heap_growth(&open);
+            if growth > 0 {
+                budget.reserve(growth, store.len())?;
+            }
+            let (nid, new) = store.insert(&next);
+            let n = nid as usize;
+            let h = if new {
+                if store.len() > budget.max_states {
+                    return Err(Interrupt::StateLimit(budget.max_states));
+                }
+                let h = eval(&next);
+                cost.push(ng);
+                parent.push((id, a.index));
+                hval.push(h);
+                closed.push(false);
+                h
+            } else if ng >= cost[n] {
+                continue;
+            } else {
+                // Cheaper than before: its successors may now be within the bound.
+                cost[n] = ng;
+                parent[n] = (id, a.index);
+                closed[n] = false;
+                hval[n]
+            };
+            if h == INF {
+                continue; // a relaxed dead end
+            }
+            open.push((Reverse(h), Reverse(ng), nid));
+        }
+    }
+    Ok(Found {
+        store,
+        parent,
+        expanded,
+        goal,
+    })
+}

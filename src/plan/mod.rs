@@ -126,18 +126,46 @@ pub fn search_with(
         let found = astar::astar(task, budget, heuristic)?;
         (found.goal, found.parent, found.expanded, found.store.len())
     };
+    Ok(finished(model, goal, &parent, expanded, states))
+}
+
+fn finished(
+    model: &GroundModel,
+    goal: Option<(u32, u64)>,
+    parent: &[(u32, u32)],
+    expanded: usize,
+    states: usize,
+) -> Search {
     let solution = goal.map(|(id, cost)| Solution {
         cost,
-        plan: path_to(&parent, id)
+        plan: path_to(parent, id)
             .into_iter()
             .map(|a| model.actions[a as usize].name.clone())
             .collect(),
     });
-    Ok(Search {
+    Search {
         solution,
         expanded,
         states,
-    })
+    }
+}
+
+/// A plan costing at most `bound`, not necessarily a cheapest one, or `None` when no plan
+/// costs that little ([`astar::greedy_within`]).
+pub fn search_within(
+    task: &StateTask,
+    model: &GroundModel,
+    budget: Budget,
+    bound: u64,
+) -> Result<Search, Interrupt> {
+    let found = astar::greedy_within(task, budget, bound)?;
+    Ok(finished(
+        model,
+        found.goal,
+        &found.parent,
+        found.expanded,
+        found.store.len(),
+    ))
 }
 
 /// [`search`], keeping only the answer.

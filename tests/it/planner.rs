@@ -226,6 +226,37 @@ fn astar_is_optimal_and_heuristics_admissible_on_random_tasks() {
                 seen.expanded_lmcut += s.expanded;
             }
         }
+        // A plan within a bound exists exactly when the bound reaches h*; the plan found
+        // may cost more than h*, never more than the bound.
+        if let Some(best) = want {
+            let bounds = [best.checked_sub(1), Some(best), Some(best + 2)];
+            for bound in bounds.into_iter().flatten() {
+                let s = plan::search_within(&task, model, budget(), bound).expect("within");
+                assert_eq!(
+                    s.solution.is_some(),
+                    bound >= best,
+                    "{what}: within {bound}"
+                );
+                if let Some(sol) = &s.solution {
+                    assert!(
+                        sol.cost <= bound,
+                        "{what}: within {bound}, cost {}",
+                        sol.cost
+                    );
+                    replay(
+                        &task,
+                        model,
+                        &sol.plan,
+                        sol.cost,
+                        &format!("{what}: within"),
+                    );
+                    seen.within_above += usize::from(sol.cost > best);
+                }
+            }
+        } else {
+            let s = plan::search_within(&task, model, budget(), u64::MAX).expect("within");
+            assert!(s.solution.is_none(), "{what}: within, with no plan");
+        }
         seen.solved += usize::from(want.is_some());
         seen.positive += usize::from(want.is_some_and(|c| c > 0));
     });
@@ -241,6 +272,8 @@ fn astar_is_optimal_and_heuristics_admissible_on_random_tasks() {
         "{seen:?}"
     );
     assert!(seen.dead_found > 0, "{seen:?}");
+    // Some bounded searches end at a plan dearer than the cheapest: they are not A*.
+    assert!(seen.within_above > 0, "{seen:?}");
 }
 
 #[derive(Debug, Default)]
@@ -258,6 +291,7 @@ struct Counts {
     dead_found: usize,
     expanded_blind: usize,
     expanded_lmcut: usize,
+    within_above: usize,
 }
 
 fn task_of(domain: &str, problem: &str) -> (gsd::ground::Grounding, StateTask) {
