@@ -26,6 +26,7 @@ pub fn run(out: &mut dyn Write, args: &DesignArgs, limits: &SearchLimits) -> Res
         cancel: None,
         max_designs: args.max_designs,
         memory: limits.memory(),
+        ..SearchConfig::default()
     };
     let engine = ExplicitEngine::new(
         Arc::new(pair),

@@ -80,6 +80,10 @@ pub struct SearchConfig {
     /// Cap on the process's live heap for the walk's own structures and the planner's
     /// searches (the engine's searches have their own, in its `Limits`).
     pub memory: MemoryLimit,
+    /// `main`: the states a design task's search stores past which the upper-bound task is
+    /// first searched within a bound (`usize::MAX`: never; tests set 0 to check that path on
+    /// small pairs).
+    pub bounded_upper_after: usize,
 }
 
 /// Designs checked before the walk gives up, unless `--max-designs` says otherwise.
@@ -95,6 +99,7 @@ impl Default for SearchConfig {
             cancel: None,
             max_designs: DEFAULT_MAX_DESIGNS,
             memory: MemoryLimit::process_default(),
+            bounded_upper_after: paper::BOUNDED_UPPER_AFTER,
         }
     }
 }

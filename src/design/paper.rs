@@ -33,31 +33,39 @@ use crate::plan;
 /// the median rose from 415 to 638 ms on Blocksworld and from 27 to 48 ms on Elevator.
 const DESIGN_HEURISTIC: plan::Heuristic = plan::Heuristic::Blind;
 
-/// An optimal plan of `c` with `heuristic`, or with `within`, any plan costing at most that.
+/// An optimal plan of `c` with `heuristic`, and the search's effort.
 fn solve(
     c: &Compiled,
     cfg: &SearchConfig,
     heuristic: plan::Heuristic,
-    within: Option<u64>,
-) -> Result<Option<plan::Solution>, SearchError> {
+) -> Result<plan::Search, SearchError> {
     let budget = Budget {
         max_states: DEFAULT_MAX_STATES,
         memory: cfg.memory,
         cancel: cfg.cancel.as_deref(),
     };
-    let searched = match within {
-        Some(bound) => c.search_within(budget, bound),
-        None => c.search(budget, heuristic),
-    };
-    match searched {
-        Ok(s) => Ok(s.solution),
-        Err(Interrupt::Cancelled) => Err(EngineError::Cancelled.into()),
-        Err(i) => Err(SearchError::Engine(interrupt_error(
-            "by the planner on a compiled task",
-            i,
-        ))),
+    c.search(budget, heuristic).map_err(planner_error)
+}
+
+fn planner_error(i: Interrupt) -> SearchError {
+    match i {
+        Interrupt::Cancelled => EngineError::Cancelled.into(),
+        i => SearchError::Engine(interrupt_error("by the planner on a compiled task", i)),
     }
 }
+
+/// The default of [`SearchConfig::bounded_upper_after`]: the states a design task's search
+/// stores past which an upper-bound task is first searched within a bound ([`upper_beyond`]).
+/// The upper-bound task's model phases are the same two models, so a small design task means
+/// a small optimal search, where the check would cost more than it saves.
+pub const BOUNDED_UPPER_AFTER: usize = 1_000;
+
+/// The states the search within a bound may store before `main` leaves the question to the
+/// optimal search. On the generated IPC pairs (depot p01, zenotravel p02) it met a cheap
+/// enough plan after storing 111–245 states, where the optimal search stores up to 1.8 M; on
+/// the paper's pairs the first design found usually passes, and then these states are spent
+/// for nothing (with 2,000 that cost Depot's pairs about 10 ms of 20).
+const WITHIN_STATES: usize = 300;
 
 /// Whether the upper-bound task `up` has a plan cheap enough to show MxGD > k: counted
 /// agreements at most `|F| − k − 1`. A guided search for such a plan
@@ -69,7 +77,17 @@ fn upper_beyond(up: &Compiled, cfg: &SearchConfig, k: usize) -> Result<bool, Sea
         return Ok(false); // k ≥ |F|: every design passes
     };
     let bound = (count as u64).saturating_mul(up.check_cost);
-    Ok(solve(up, cfg, plan::Heuristic::Blind, Some(bound))?.is_some())
+    let budget = Budget {
+        max_states: WITHIN_STATES,
+        memory: cfg.memory,
+        cancel: cfg.cancel.as_deref(),
+    };
+    match up.search_within(budget, bound) {
+        Ok(s) => Ok(s.solution.is_some()),
+        // Not settled within its states: the optimal search answers.
+        Err(Interrupt::StateLimit(_)) => Ok(false),
+        Err(i) => Err(planner_error(i)),
+    }
 }
 
 /// Every total cost some subset of the candidates has, in increasing order. With many
@@ -112,7 +130,8 @@ pub(crate) fn main(
                 _ => compile::design_task_counting(pair, tau, &found, flat),
             }
             .map_err(compile_err)?;
-            let Some(sol) = solve(&task, cfg, DESIGN_HEURISTIC, None)? else {
+            let searched = solve(&task, cfg, DESIGN_HEURISTIC)?;
+            let Some(sol) = searched.solution else {
                 break;
             };
             let lower = match cfg.max_lower {
@@ -129,11 +148,12 @@ pub(crate) fn main(
             let up = compile::bound_task(pair, &design, Bound::Upper, flat, Costs::Exact)
                 .map_err(compile_err)?;
             if let Limit::AtMost(k) = cfg.max_upper
+                && searched.states >= cfg.bounded_upper_after
                 && upper_beyond(&up, cfg, k)?
             {
                 continue;
             }
-            let Some(up_sol) = solve(&up, cfg, plan::DEFAULT_HEURISTIC, None)? else {
+            let Some(up_sol) = solve(&up, cfg, plan::DEFAULT_HEURISTIC)?.solution else {
                 return Err(SearchError::Compile(format!(
                     "the upper-bound task has no plan for a design whose design task had one: {:?}",
                     pair.design_names(&design)

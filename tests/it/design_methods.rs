@@ -78,7 +78,14 @@ fn all_methods_agree_with_brute_force_on_random_design_problems() {
             Err(NoneReason::Bounds) => none_bounds += 1,
             Err(NoneReason::Unsolvable) => none_unsolvable += 1,
         }
-        for method in Method::ALL {
+        // `main` twice: as configured, and with every upper-bound task first searched within
+        // its bound (by default only past a design task of 1,000 states, which these small
+        // pairs never reach).
+        let runs = Method::ALL
+            .into_iter()
+            .map(|m| (m, SearchConfig::default().bounded_upper_after))
+            .chain([(Method::Main, 0), (Method::MainFl, 0)]);
+        for (method, bounded_upper_after) in runs {
             // A fresh engine per method: a cache filled by another method would hide how
             // this one searches (auto's searches that stop early are never cached).
             let engine = ExplicitEngine::new(pair.clone(), Limits::default());
@@ -87,6 +94,7 @@ fn all_methods_agree_with_brute_force_on_random_design_problems() {
                 max_upper: k,
                 method,
                 all: true,
+                bounded_upper_after,
                 ..Default::default()
             };
             let r = match design::search(&engine, &cfg, &mut |_| {}) {
