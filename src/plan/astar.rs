@@ -29,6 +29,95 @@ pub struct Found {
 /// Open-list entry: least f first, then least h, then newest (depth-first on plateaus).
 type Entry = (Reverse<u64>, Reverse<u64>, u32);
 
+/// The states a search stored, with the cheapest known path to each and its heuristic value.
+struct Tables {
+    store: StateStore,
+    parent: Vec<(u32, u32)>,
+    cost: Vec<u64>,
+    hval: Vec<u64>,
+    closed: Vec<bool>,
+}
+
+impl Tables {
+    fn new(task: &StateTask, h0: u64) -> Tables {
+        let mut store = StateStore::new(task.codec.clone());
+        store.insert(&task.init);
+        Tables {
+            store,
+            parent: vec![(0u32, u32::MAX)],
+            cost: vec![0],
+            hval: vec![h0],
+            closed: vec![false],
+        }
+    }
+
+    /// `next`, reached from `from` by the ground action `index` at cost `g`: its id and
+    /// heuristic value when it is new or reached more cheaply than before (reopened: only an
+    /// inconsistent heuristic, or a search that is not A*, needs that), so that it goes on
+    /// the open list; `None` otherwise. `open_growth` is the open list's next growth in
+    /// bytes: per new state the store, four parallel vectors and an entry there.
+    #[allow(clippy::too_many_arguments)]
+    fn reach(
+        &mut self,
+        budget: &Budget,
+        open_growth: usize,
+        next: &[u64],
+        from: u32,
+        index: u32,
+        g: u64,
+        eval: &mut dyn FnMut(&[u64]) -> u64,
+    ) -> Result<Option<(u32, u64)>, Interrupt> {
+        let growth = self.store.growth_bytes()
+            + vec_growth(&self.parent, 1)
+            + vec_growth(&self.cost, 1)
+            + vec_growth(&self.hval, 1)
+            + vec_growth(&self.closed, 1)
+            + open_growth;
+        if growth > 0 {
+            budget.reserve(growth, self.store.len())?;
+        }
+        let (nid, new) = self.store.insert(next);
+        let n = nid as usize;
+        if new {
+            if self.store.len() > budget.max_states {
+                return Err(Interrupt::StateLimit(budget.max_states));
+            }
+            let h = eval(next);
+            self.cost.push(g);
+            self.parent.push((from, index));
+            self.hval.push(h);
+            self.closed.push(false);
+            Ok(Some((nid, h)))
+        } else if g >= self.cost[n] {
+            Ok(None)
+        } else {
+            self.cost[n] = g;
+            self.parent[n] = (from, index);
+            self.closed[n] = false;
+            Ok(Some((nid, self.hval[n])))
+        }
+    }
+
+    fn found(self, expanded: usize, goal: Option<(u32, u64)>) -> Found {
+        Found {
+            store: self.store,
+            parent: self.parent,
+            expanded,
+            goal,
+        }
+    }
+}
+
+/// The delete relaxation of `task` where `used` (and the task has no derived-predicate
+/// rules, which it does not know), its bytes checked against the budget first.
+fn relaxation(task: &StateTask, budget: &Budget, used: bool) -> Result<Option<Relaxed>, Interrupt> {
+    if !used || !task.axioms.is_empty() {
+        return Ok(None);
+    }
+    budget.reserve(Relaxed::estimate_bytes(task), 0)?;
+    Ok(Some(Relaxed::new(task)))
+}
+
 pub fn astar(task: &StateTask, budget: Budget, which: Heuristic) -> Result<Found, Interrupt> {
     astar_until(task, budget, which, &|s| task.is_goal(s))
 }
@@ -43,24 +132,14 @@ pub fn astar_until(
     which: Heuristic,
     wanted: &dyn Fn(&[u64]) -> bool,
 ) -> Result<Found, Interrupt> {
-    // The relaxation knows actions, not derived-predicate rules: with rules, A* runs blind.
-    let mut relaxed = if which == Heuristic::Blind || !task.axioms.is_empty() {
-        None
-    } else {
-        budget.reserve(Relaxed::estimate_bytes(task), 0)?;
-        Some(Relaxed::new(task))
-    };
+    // With derived-predicate rules, A* runs blind.
+    let mut relaxed = relaxation(task, &budget, which != Heuristic::Blind)?;
     let mut eval = |s: &[u64]| match relaxed.as_mut() {
         Some(r) => r.eval(which, s),
         None => 0,
     };
-    let mut store = StateStore::new(task.codec.clone());
-    store.insert(&task.init);
-    let mut parent = vec![(0u32, u32::MAX)];
-    let mut cost = vec![0u64];
     let h0 = eval(&task.init);
-    let mut hval = vec![h0];
-    let mut closed = vec![false];
+    let mut t = Tables::new(task, h0);
     let mut open: BinaryHeap<Entry> = BinaryHeap::new();
     if h0 != INF {
         open.push((Reverse(h0), Reverse(h0), 0));
@@ -71,14 +150,14 @@ pub fn astar_until(
     let mut goal = None;
     while let Some((_, _, id)) = open.pop() {
         let i = id as usize;
-        if closed[i] {
+        if t.closed[i] {
             continue; // a stale entry: expanded since at this cost or less
         }
-        let g = cost[i];
-        closed[i] = true;
-        budget.checkpoint(expanded, store.len())?;
+        let g = t.cost[i];
+        t.closed[i] = true;
+        budget.checkpoint(expanded, t.store.len())?;
         expanded += 1;
-        store.get_into(id, &mut cur);
+        t.store.get_into(id, &mut cur);
         if wanted(&cur) {
             goal = Some((id, g));
             break;
@@ -88,48 +167,24 @@ pub fn astar_until(
             let a = &task.actions[ai as usize];
             task.successor(a, &cur, &mut next);
             let ng = g.saturating_add(a.cost);
-            // Per new state: the store, four parallel vectors, and an open-list entry.
-            let growth = store.growth_bytes()
-                + vec_growth(&parent, 1)
-                + vec_growth(&cost, 1)
-                + vec_growth(&hval, 1)
-                + vec_growth(&closed, 1)
-                + heap_growth(&open);
-            if growth > 0 {
-                budget.reserve(growth, store.len())?;
-            }
-            let (nid, new) = store.insert(&next);
-            let n = nid as usize;
-            let h = if new {
-                if store.len() > budget.max_states {
-                    return Err(Interrupt::StateLimit(budget.max_states));
+            let reached = t.reach(
+                &budget,
+                heap_growth(&open),
+                &next,
+                id,
+                a.index,
+                ng,
+                &mut eval,
+            )?;
+            match reached {
+                Some((nid, h)) if h != INF => {
+                    open.push((Reverse(ng.saturating_add(h)), Reverse(h), nid));
                 }
-                let h = eval(&next);
-                cost.push(ng);
-                parent.push((id, a.index));
-                hval.push(h);
-                closed.push(false);
-                h
-            } else if ng >= cost[n] {
-                continue;
-            } else {
-                cost[n] = ng;
-                parent[n] = (id, a.index);
-                closed[n] = false; // reopened (only an inconsistent heuristic needs it)
-                hval[n]
-            };
-            if h == INF {
-                continue; // a relaxed dead end
+                _ => {} // known as cheaply, or a relaxed dead end
             }
-            open.push((Reverse(ng.saturating_add(h)), Reverse(h), nid));
         }
     }
-    Ok(Found {
-        store,
-        parent,
-        expanded,
-        goal,
-    })
+    Ok(t.found(expanded, goal))
 }
 
 /// Open-list entry of [`greedy_within`]: least h^add first, then least cost, then newest.
@@ -144,23 +199,13 @@ type GreedyEntry = (Reverse<u64>, Reverse<u64>, u32);
 /// answer is yes, a guided search usually meets such a plan long before A* has expanded
 /// every state cheaper than the optimum.
 pub fn greedy_within(task: &StateTask, budget: Budget, bound: u64) -> Result<Found, Interrupt> {
-    let mut relaxed = if task.axioms.is_empty() {
-        budget.reserve(Relaxed::estimate_bytes(task), 0)?;
-        Some(Relaxed::new(task))
-    } else {
-        None
-    };
+    let mut relaxed = relaxation(task, &budget, true)?;
     let mut eval = |s: &[u64]| match relaxed.as_mut() {
         Some(r) => r.hadd_steps(s),
         None => 0,
     };
-    let mut store = StateStore::new(task.codec.clone());
-    store.insert(&task.init);
-    let mut parent = vec![(0u32, u32::MAX)];
-    let mut cost = vec![0u64];
     let h0 = eval(&task.init);
-    let mut hval = vec![h0];
-    let mut closed = vec![false];
+    let mut t = Tables::new(task, h0);
     let mut open: BinaryHeap<GreedyEntry> = BinaryHeap::new();
     if h0 != INF {
         open.push((Reverse(h0), Reverse(0), 0));
@@ -171,13 +216,13 @@ pub fn greedy_within(task: &StateTask, budget: Budget, bound: u64) -> Result<Fou
     let mut goal = None;
     while let Some((_, Reverse(g), id)) = open.pop() {
         let i = id as usize;
-        if closed[i] || g > cost[i] {
+        if t.closed[i] || g > t.cost[i] {
             continue; // a stale entry: reached more cheaply since, or expanded
         }
-        closed[i] = true;
-        budget.checkpoint(expanded, store.len())?;
+        t.closed[i] = true;
+        budget.checkpoint(expanded, t.store.len())?;
         expanded += 1;
-        store.get_into(id, &mut cur);
+        t.store.get_into(id, &mut cur);
         if task.is_goal(&cur) {
             goal = Some((id, g));
             break;
@@ -190,46 +235,20 @@ pub fn greedy_within(task: &StateTask, budget: Budget, bound: u64) -> Result<Fou
                 continue;
             }
             task.successor(a, &cur, &mut next);
-            let growth = store.growth_bytes()
-                + vec_growth(&parent, 1)
-                + vec_growth(&cost, 1)
-                + vec_growth(&hval, 1)
-                + vec_growth(&closed, 1)
-                + heap_growth(&open);
-            if growth > 0 {
-                budget.reserve(growth, store.len())?;
+            let reached = t.reach(
+                &budget,
+                heap_growth(&open),
+                &next,
+                id,
+                a.index,
+                ng,
+                &mut eval,
+            )?;
+            match reached {
+                Some((nid, h)) if h != INF => open.push((Reverse(h), Reverse(ng), nid)),
+                _ => {}
             }
-            let (nid, new) = store.insert(&next);
-            let n = nid as usize;
-            let h = if new {
-                if store.len() > budget.max_states {
-                    return Err(Interrupt::StateLimit(budget.max_states));
-                }
-                let h = eval(&next);
-                cost.push(ng);
-                parent.push((id, a.index));
-                hval.push(h);
-                closed.push(false);
-                h
-            } else if ng >= cost[n] {
-                continue;
-            } else {
-                // Cheaper than before: its successors may now be within the bound.
-                cost[n] = ng;
-                parent[n] = (id, a.index);
-                closed[n] = false;
-                hval[n]
-            };
-            if h == INF {
-                continue; // a relaxed dead end
-            }
-            open.push((Reverse(h), Reverse(ng), nid));
         }
     }
-    Ok(Found {
-        store,
-        parent,
-        expanded,
-        goal,
-    })
+    Ok(t.found(expanded, goal))
 }
