@@ -4,7 +4,8 @@
 //!
 //! `Main` plans on tasks built this way: on the paper's smaller pairs most of its time went to
 //! reading its own compiled text back. The text stays what `gsd compile` writes and what Fast
-//! Downward checks; the tests check that both routes give the same optimal costs.
+//! Downward checks; the closed-loop tests check that both routes give the same optimal cost
+//! after expanding the same number of states.
 
 use super::ir::{Action, Lit, Task};
 use crate::ground::{
@@ -13,8 +14,8 @@ use crate::ground::{
 use hashbrown::{HashMap, HashSet};
 
 /// The atoms a task's literals name, parsed into predicates and objects as the grounder
-/// would, so that the atom table (and the mutex groups found over it) come out as they do
-/// from the text.
+/// would, so that the atom table comes out as it does from the text: the same atoms, in the
+/// same order.
 #[derive(Default)]
 struct Atoms<'a> {
     symbols: Symbols,
