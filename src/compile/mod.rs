@@ -30,8 +30,10 @@ mod ir;
 use crate::diag::Diagnostic;
 use crate::engine::reach::{Budget, Interrupt};
 use crate::engine::task::StateTask;
+use crate::ground::{FluentTable, GroundModel};
 use crate::pair::{Design, Modification, Pair};
 use crate::plan;
+use std::sync::OnceLock;
 
 /// Which bound the optimal cost gives.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -110,37 +112,48 @@ pub struct Compiled {
     design_actions: Vec<(String, u32)>,
     /// What the text says, before it is written.
     task: ir::Task,
+    /// [`Compiled::planning_task`], once a search has asked for it.
+    planning: OnceLock<(GroundModel, StateTask)>,
 }
 
 impl Compiled {
     /// The task's atom table and its one model, as grounding [`Compiled::domain`] and
     /// [`Compiled::problem`] would give them, without the text (`compile/direct.rs`).
-    pub fn ground(&self) -> (crate::ground::FluentTable, crate::ground::GroundModel) {
+    pub fn ground(&self) -> (FluentTable, GroundModel) {
         direct::ground(&self.task)
     }
 
-    /// The built-in optimal planner on [`Compiled::ground`]'s task. Its states stay one bit
-    /// per atom: packing them by mutex groups, as `gsd plan` does, made `main` slower on the
+    /// [`Compiled::ground`]'s model and its state task, built on the first search and kept
+    /// for the next (`main` may search an upper-bound task within a bound, then optimally),
+    /// the task's bit masks checked against the budget first. Its states stay one bit per
+    /// atom: packing them by mutex groups, as `gsd plan` does, made `main` slower on the
     /// paper's pairs (the groups are found anew for every task, and these searches are
     /// small), and would only save memory.
+    fn planning_task(&self, budget: &Budget) -> Result<&(GroundModel, StateTask), Interrupt> {
+        if let Some(t) = self.planning.get() {
+            return Ok(t);
+        }
+        let (table, model) = self.ground();
+        budget.reserve(StateTask::mask_bytes(&table, &model), 0)?;
+        let task = StateTask::new(&table, &model, &model.init);
+        Ok(self.planning.get_or_init(|| (model, task)))
+    }
+
+    /// The built-in optimal planner on [`Compiled::ground`]'s task.
     pub fn search(
         &self,
         budget: Budget,
         heuristic: plan::Heuristic,
     ) -> Result<plan::Search, Interrupt> {
-        let (table, model) = self.ground();
-        budget.reserve(StateTask::mask_bytes(&table, &model), 0)?;
-        let task = StateTask::new(&table, &model, &model.init);
-        plan::search_with(&task, &model, budget, heuristic)
+        let (model, task) = self.planning_task(&budget)?;
+        plan::search_with(task, model, budget, heuristic)
     }
 
     /// [`Compiled::search`] for a plan costing at most `bound`, not necessarily a cheapest
     /// one ([`plan::search_within`]).
     pub fn search_within(&self, budget: Budget, bound: u64) -> Result<plan::Search, Interrupt> {
-        let (table, model) = self.ground();
-        budget.reserve(StateTask::mask_bytes(&table, &model), 0)?;
-        let task = StateTask::new(&table, &model, &model.init);
-        plan::search_within(&task, &model, budget, bound)
+        let (model, task) = self.planning_task(&budget)?;
+        plan::search_within(task, model, budget, bound)
     }
 
     /// The bound an optimal plan of this cost shows; `None` for a cost no optimal plan has.
@@ -319,6 +332,7 @@ fn finish(pair: &Pair, job: build::Job) -> Compiled {
         check_cost: job.check_cost,
         design_actions,
         task: built.task,
+        planning: OnceLock::new(),
     }
 }
 

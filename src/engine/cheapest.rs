@@ -40,6 +40,12 @@ pub fn uniform_cost(
     } else {
         Vec::new()
     };
+    // A disjunct with no such literal is never failed for good: then no state is pruned, and
+    // the successors need no test.
+    let prune = prune
+        && stuck
+            .iter()
+            .all(|(p, n)| p.iter().chain(n).any(|&w| w != 0));
     let pruned = |s: &[u64]| prune && goal_stuck(&stuck, s);
     let mut store = StateStore::new(task.codec.clone());
     store.insert(&task.init);
