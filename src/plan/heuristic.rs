@@ -86,6 +86,9 @@ impl Rows {
 pub struct Relaxed {
     /// State variables (`words * 64`); fact `vars` is `TRUE`, `vars + 1` is `GOAL`.
     vars: usize,
+    /// With [`Relaxed::with_negations`]: the state variables that have a complement fact,
+    /// "variable `negated[j]` is false", fact `vars + 2 + j`; empty otherwise.
+    negated: Vec<u32>,
     /// Per operator: its preconditions, its adds and its cost slot (the index of the action
     /// in the task, or the goal slot, of cost 0).
     pre: Rows,
@@ -213,9 +216,11 @@ fn bits_of(mask: &[u64]) -> impl Iterator<Item = u32> + '_ {
 }
 
 impl Relaxed {
-    /// The bytes [`Relaxed::new`] allocates for `task`, roughly (an upper estimate).
+    /// The bytes [`Relaxed::new`] or [`Relaxed::with_negations`] allocates for `task`,
+    /// roughly (an upper estimate: every variable counted with a complement, every negative
+    /// condition and delete as a fact of an operator).
     pub fn estimate_bytes(task: &StateTask) -> usize {
-        let vars = task.words * 64 + 2;
+        let vars = 2 * task.words * 64 + 2;
         let ops: usize =
             task.actions.iter().map(|a| 1 + a.cond.len()).sum::<usize>() + task.goal.len();
         // Per op: the struct, at most `vars` precondition and add entries (4 bytes each,
@@ -225,9 +230,13 @@ impl Relaxed {
             .iter()
             .map(|a| {
                 let n = |m: &[u64]| m.iter().map(|w| w.count_ones() as usize).sum::<usize>();
-                (1 + a.cond.len()) * n(&a.pre_pos)
+                (1 + a.cond.len()) * (n(&a.pre_pos) + n(&a.pre_neg))
                     + n(&a.add)
-                    + a.cond.iter().map(|c| n(&c.pos) + n(&c.add)).sum::<usize>()
+                    + n(&a.del)
+                    + a.cond
+                        .iter()
+                        .map(|c| n(&c.pos) + n(&c.neg) + n(&c.add) + n(&c.del))
+                        .sum::<usize>()
             })
             .sum();
         ops * (std::mem::size_of::<Op>() + 4 * 8 + 16 + 9)
@@ -235,17 +244,65 @@ impl Relaxed {
             + vars * (8 + 2 + 2 * std::mem::size_of::<Vec<u32>>() + 8 + 4)
     }
 
+    /// The delete relaxation that drops negative conditions (see the module's doc).
     pub fn new(task: &StateTask) -> Relaxed {
+        Relaxed::build(task, false)
+    }
+
+    /// The delete relaxation of the task in which every variable that some precondition,
+    /// effect condition or goal requires false has a second, positive fact for "false": true
+    /// in a state where the variable is clear, added by every effect that deletes the
+    /// variable. That task is the same task written without negative conditions, so its
+    /// relaxation is still a relaxation and the heuristics stay admissible; they now see a
+    /// negative condition that no action can make hold (as heuristics over Fast Downward's
+    /// finite-domain variables do, where "false" is one of a binary variable's values).
+    pub fn with_negations(task: &StateTask) -> Relaxed {
+        Relaxed::build(task, true)
+    }
+
+    fn build(task: &StateTask, negations: bool) -> Relaxed {
         let vars = task.words * 64;
         let (truth, goal) = (vars as u32, vars as u32 + 1);
+        // The variables some condition requires false, and each one's complement fact.
+        let mut negated_mask = vec![0u64; task.words];
+        if negations {
+            let mut or = |m: &[u64]| {
+                for (w, x) in negated_mask.iter_mut().zip(m) {
+                    *w |= x;
+                }
+            };
+            for a in &task.actions {
+                or(&a.pre_neg);
+                for c in &a.cond {
+                    or(&c.neg);
+                }
+            }
+            for (_, neg) in &task.goal {
+                or(neg);
+            }
+        }
+        let negated: Vec<u32> = bits_of(&negated_mask).collect();
+        let mut complement = vec![u32::MAX; vars];
+        for (j, &v) in negated.iter().enumerate() {
+            complement[v as usize] = vars as u32 + 2 + j as u32;
+        }
+        let complements = |m: &[u64]| -> Vec<u32> {
+            bits_of(m)
+                .map(|v| complement[v as usize])
+                .filter(|&f| f != u32::MAX)
+                .collect()
+        };
         let n_actions = task.actions.len();
         let goal_slot = n_actions as u32;
         let mut ops = Vec::new();
         let mut base_cost: Vec<u64> = task.actions.iter().map(|a| a.cost).collect();
         base_cost.push(0);
         for (i, a) in task.actions.iter().enumerate() {
-            let pre: Vec<u32> = std::iter::once(truth).chain(bits_of(&a.pre_pos)).collect();
-            let add: Vec<u32> = bits_of(&a.add).collect();
+            let pre: Vec<u32> = std::iter::once(truth)
+                .chain(bits_of(&a.pre_pos))
+                .chain(complements(&a.pre_neg))
+                .collect();
+            let add: Vec<u32> = bits_of(&a.add).chain(complements(&a.del)).collect();
             if !add.is_empty() {
                 ops.push(Op {
                     pre: pre.clone(),
@@ -254,26 +311,33 @@ impl Relaxed {
                 });
             }
             for c in &a.cond {
-                let add: Vec<u32> = bits_of(&c.add).collect();
+                let add: Vec<u32> = bits_of(&c.add).chain(complements(&c.del)).collect();
                 if add.is_empty() {
                     continue;
                 }
                 let both: Vec<u64> = a.pre_pos.iter().zip(&c.pos).map(|(p, q)| p | q).collect();
+                let either: Vec<u64> = a.pre_neg.iter().zip(&c.neg).map(|(p, q)| p | q).collect();
                 ops.push(Op {
-                    pre: std::iter::once(truth).chain(bits_of(&both)).collect(),
+                    pre: std::iter::once(truth)
+                        .chain(bits_of(&both))
+                        .chain(complements(&either))
+                        .collect(),
                     add,
                     slot: i as u32,
                 });
             }
         }
-        for (pos, _) in &task.goal {
+        for (pos, neg) in &task.goal {
             ops.push(Op {
-                pre: std::iter::once(truth).chain(bits_of(pos)).collect(),
+                pre: std::iter::once(truth)
+                    .chain(bits_of(pos))
+                    .chain(complements(neg))
+                    .collect(),
                 add: vec![goal],
                 slot: goal_slot,
             });
         }
-        let facts = vars + 2;
+        let facts = vars + 2 + negated.len();
         let mut pre_of = vec![Vec::new(); facts];
         let mut add_of = vec![Vec::new(); facts];
         for (o, op) in ops.iter().enumerate() {
@@ -292,6 +356,7 @@ impl Relaxed {
         let small_costs = base_cost.iter().all(|&c| c <= MAX_BUCKET_COST);
         Relaxed {
             vars,
+            negated,
             pre: Rows::new(ops.iter().map(|op| &op.pre[..])),
             add: Rows::new(ops.iter().map(|op| &op.add[..])),
             slot: ops.iter().map(|op| op.slot).collect(),
@@ -339,6 +404,13 @@ impl Relaxed {
         for f in bits_of(state).chain(std::iter::once(truth)) {
             self.fact_cost[f as usize] = 0;
             self.queue.push(0, f);
+        }
+        for (j, &v) in self.negated.iter().enumerate() {
+            if state[v as usize / 64] >> (v % 64) & 1 == 0 {
+                let f = self.vars + 2 + j;
+                self.fact_cost[f] = 0;
+                self.queue.push(0, f as u32);
+            }
         }
     }
 
@@ -463,6 +535,18 @@ impl Relaxed {
     pub fn hadd_steps_until(&mut self, state: &[u64], stop: impl FnMut(usize) -> bool) -> &[u64] {
         self.hadd_steps_pass(state, stop);
         &self.fact_cost
+    }
+
+    /// FF's heuristic of `state` (`INF` for a relaxed dead end): the length of the relaxed
+    /// plan that h^add's supporters give for the goal ([`Relaxed::relaxed_plan`]); its
+    /// helpful actions in `helpful`. Not admissible.
+    pub fn ff(&mut self, state: &[u64], helpful: &mut Vec<u32>) -> u64 {
+        let goal = self.goal();
+        if self.hadd_steps_pass(state, |f| f == goal) == INF {
+            helpful.clear();
+            return INF;
+        }
+        self.relaxed_plan(&[goal], helpful)
     }
 
     /// The index of the goal's fact in [`Relaxed::hadd_steps_until`]'s costs.

@@ -181,6 +181,7 @@ fn astar_is_optimal_and_heuristics_admissible_on_random_tasks() {
         let graph = explore(&task);
         let hstar = cost_to_go(&graph);
         let mut relaxed = Relaxed::new(&task);
+        let mut negations = Relaxed::with_negations(&task);
         for (s, &star) in hstar.iter().enumerate() {
             let state = graph.store.get(s as u32);
             let hm = relaxed.hmax(&state);
@@ -190,6 +191,15 @@ fn astar_is_optimal_and_heuristics_admissible_on_random_tasks() {
                 lm <= star,
                 "{what}: state {s}: LM-cut {lm} > h* {star} (h^max {hm})"
             );
+            // With complement facts: a relaxed plan of it is one of the plain relaxation
+            // (drop the complements), so its h^max is at least as high, and still admissible.
+            let hn = negations.hmax(&state);
+            let ln = negations.lmcut(&state);
+            assert!(
+                hm <= hn && hn <= ln && ln <= star,
+                "{what}: state {s}: h^max {hm}, with negations h^max {hn}, LM-cut {ln}, h* {star}"
+            );
+            seen.negations_above += usize::from(hn > hm);
             if star == INF {
                 seen.dead += 1;
                 seen.dead_found += usize::from(hm == INF);
@@ -271,7 +281,10 @@ fn astar_is_optimal_and_heuristics_admissible_on_random_tasks() {
         seen.hmax_positive >= 300 && seen.lmcut_above >= 10 && seen.dead >= 100,
         "{seen:?}"
     );
-    assert!(seen.dead_found > 0, "{seen:?}");
+    assert!(
+        seen.dead_found > 0 && seen.negations_above >= 50,
+        "{seen:?}"
+    );
     // Some bounded searches end at a plan dearer than the cheapest: they are not A*.
     assert!(seen.within_above > 0, "{seen:?}");
 }
@@ -289,6 +302,7 @@ struct Counts {
     lmcut_exact: usize,
     dead: usize,
     dead_found: usize,
+    negations_above: usize,
     expanded_blind: usize,
     expanded_lmcut: usize,
     within_above: usize,
@@ -701,6 +715,39 @@ fn relaxed_plans_count_each_action_once_and_start_with_helpful_actions() {
             .collect();
         names.sort_unstable();
         assert_eq!(names, want, "from {init}");
+    }
+}
+
+/// Complement facts, by hand: a door that must not be locked. The plain relaxation drops
+/// `(not (locked))` and sees the goal one step away; with complement facts it sees that the
+/// lock must go first (cost 2 + 1), or that nothing can open it (∞: `lock` keeps `locked`
+/// from being static, so the grounder keeps `leave`).
+#[test]
+fn relaxation_with_negations_sees_a_condition_that_must_become_false() {
+    let domain = |unlock: &str| {
+        format!(
+            "(define (domain door) (:requirements :strips :negative-preconditions :action-costs)
+  (:predicates (locked) (out))
+  (:functions (total-cost))
+  (:action leave :parameters () :precondition (not (locked))
+    :effect (and (out) (increase (total-cost) 1)))
+  (:action lock :parameters () :effect (and (locked) (increase (total-cost) 1)))
+  {unlock})"
+        )
+    };
+    let unlock = "(:action unlock :parameters () :precondition (locked)
+    :effect (and (not (locked)) (increase (total-cost) 2)))";
+    let problem = "(define (problem p) (:domain door) (:init (locked) (= (total-cost) 0))
+  (:goal (out)) (:metric minimize (total-cost)))";
+    for (unlock, plain, with) in [(unlock, 1, 3), ("", 1, INF)] {
+        let (_, task) = task_of(&domain(unlock), problem);
+        let h = |mut r: Relaxed| (r.hmax(&task.init), r.lmcut(&task.init));
+        assert_eq!(h(Relaxed::new(&task)), (plain, plain), "plain, {unlock:?}");
+        assert_eq!(
+            h(Relaxed::with_negations(&task)),
+            (with, with),
+            "with negations, {unlock:?}"
+        );
     }
 }
 
