@@ -118,6 +118,19 @@ fn relaxation(task: &StateTask, budget: &Budget, used: bool) -> Result<Option<Re
     Ok(Some(Relaxed::new(task)))
 }
 
+/// [`relaxation`] with complement facts for the negative conditions
+/// ([`Relaxed::with_negations`]).
+fn relaxation_with_negations(
+    task: &StateTask,
+    budget: &Budget,
+) -> Result<Option<Relaxed>, Interrupt> {
+    if !task.axioms.is_empty() {
+        return Ok(None);
+    }
+    budget.reserve(Relaxed::estimate_bytes(task), 0)?;
+    Ok(Some(Relaxed::with_negations(task)))
+}
+
 pub fn astar(task: &StateTask, budget: Budget, which: Heuristic) -> Result<Found, Interrupt> {
     astar_until(task, budget, which, &|s| task.is_goal(s))
 }
@@ -187,22 +200,46 @@ pub fn astar_until(
     Ok(t.found(expanded, goal))
 }
 
-/// Open-list entry of [`greedy_within`]: least h^add first, then least cost, then newest.
+/// Open-list entry of [`greedy_within`]: least h first, then least cost, then newest.
 type GreedyEntry = (Reverse<u64>, Reverse<u64>, u32);
 
-/// A plan costing at most `bound`, if there is one: greedy best-first search on h^add in
-/// steps (goal-directed, not admissible, so it says nothing of the cheapest cost), that
-/// stores no state costing more than `bound` and reopens a state reached more cheaply, so
-/// that when it ends without a goal every state within `bound` has been expanded and no plan
-/// costs `bound` or less. `goal` in the result is the first goal state expanded and its cost.
-/// This answers "is the cheapest cost at most `bound`?" without the cheapest cost: where the
-/// answer is yes, a guided search usually meets such a plan long before A* has expanded
-/// every state cheaper than the optimum.
+/// A plan costing at most `bound`, if there is one: greedy best-first search on FF's
+/// heuristic (goal-directed, not admissible, so it says nothing of the cheapest cost), both
+/// relaxations with complement facts ([`Relaxed::with_negations`]). It does not keep a state
+/// whose cost plus its h^max passes `bound` (h^max is admissible, so no plan within `bound`
+/// passes through it) nor a relaxed dead end, and it reopens a state reached more cheaply, so
+/// that when it ends without a goal every other state within `bound` has been expanded and
+/// no plan costs `bound` or less. `goal` in the result is the first goal state expanded and
+/// its cost. This answers "is the cheapest cost at most `bound`?" without the cheapest
+/// cost: where the answer is yes, a guided search usually meets such a plan long before A*
+/// has expanded every state cheaper than the optimum. With every action free and `bound` 0
+/// it is a complete search for any plan, which is then a cheapest one.
+///
+/// FF, not h^add: the checks of the compiled tasks are a chain (each needs the one before),
+/// and h^add counts the chain again for every check; on an upper-bound task of zenotravel p03
+/// it valued the start at 23,518 steps, FF at 77.
 pub fn greedy_within(task: &StateTask, budget: Budget, bound: u64) -> Result<Found, Interrupt> {
-    let mut relaxed = relaxation(task, &budget, true)?;
+    let mut relaxed = relaxation_with_negations(task, &budget)?;
+    // Per state (by id), h^max: an admissible bound on the cost still to pay, so a state
+    // whose cost plus it passes `bound` leads to no plan within it. Where the rest of every
+    // plan is forced (the checks of an upper-bound task once both models have stopped), the
+    // complement facts make it exact, and the search leaves that pair of final states after
+    // one state instead of walking every check.
+    // With every action free, h^max is 0 or ∞, and FF's ∞ already prunes the same states.
+    let costly = task.actions.iter().any(|a| a.cost > 0);
+    let lower: std::cell::RefCell<Vec<u64>> = Default::default();
+    let mut helpful = Vec::new();
     let mut eval = |s: &[u64]| match relaxed.as_mut() {
-        Some(r) => r.hadd_steps(s),
-        None => 0,
+        Some(r) => {
+            let h = r.ff(s, &mut helpful);
+            let l = if costly && h != INF { r.hmax(s) } else { 0 };
+            lower.borrow_mut().push(l);
+            h
+        }
+        None => {
+            lower.borrow_mut().push(0);
+            0
+        }
     };
     let h0 = eval(&task.init);
     let mut t = Tables::new(task, h0);
@@ -245,7 +282,11 @@ pub fn greedy_within(task: &StateTask, budget: Budget, bound: u64) -> Result<Fou
                 &mut eval,
             )?;
             match reached {
-                Some((nid, h)) if h != INF => open.push((Reverse(h), Reverse(ng), nid)),
+                Some((nid, h))
+                    if h != INF && ng.saturating_add(lower.borrow()[nid as usize]) <= bound =>
+                {
+                    open.push((Reverse(h), Reverse(ng), nid))
+                }
                 _ => {}
             }
         }
