@@ -80,9 +80,9 @@ pub struct SearchConfig {
     /// Cap on the process's live heap for the walk's own structures and the planner's
     /// searches (the engine's searches have their own, in its `Limits`).
     pub memory: MemoryLimit,
-    /// `main`: the states a design task's search stores past which the upper-bound task is
-    /// first searched within a bound (`usize::MAX`: never; tests set 0 to check that path on
-    /// small pairs).
+    /// `main`: the states the optimal search of an upper-bound task may store before it
+    /// stops and the task is searched within the bound k sets (`usize::MAX`: never; tests
+    /// set 0 to check that path on small pairs).
     pub bounded_upper_after: usize,
 }
 

@@ -5,11 +5,15 @@
 //! chooses is then checked for MxGD ≤ k by planning in `M^λ` (upper bound) for that design.
 //! Both planning steps use the built-in optimal planner on the tasks the compiler builds, as
 //! grounding the PDDL text it writes would give them (`compile/direct.rs`), so this is the
-//! paper's pipeline end to end but for writing and reading that text back. One question is
-//! put to the planner more narrowly than the paper does: for a finite k, whether `M^λ` has a
-//! plan counting at most `|F| − k − 1` agreements (then MxGD > k, and the design is out),
-//! asked of a guided search that may stop at the first such plan; the optimal search runs
-//! only for the designs that pass, whose MxGD is reported.
+//! paper's pipeline end to end but for writing and reading that text back. Two questions
+//! are put to a guided search first ([`plan::search_within`]), each falling back to the
+//! optimal search past a cap on its states:
+//!
+//! - for l = 0, a plan of `M^λ_U`, whose actions all cost 0, so that any plan is optimal;
+//! - for a finite k, once the optimal search of `M^λ` passes a few thousand states, whether
+//!   `M^λ` has a plan counting at most `|F| − k − 1` agreements (then MxGD > k, and the
+//!   design is out); the optimal search runs for the designs that pass, whose MxGD is
+//!   reported.
 //!
 //! Generalised beyond the paper: budgets count cost units, so non-unit costs work; for
 //! l > 0 the design task keeps the disagreement checks at cost 1, its optimal cost is the
@@ -47,6 +51,35 @@ fn solve(
     c.search(budget, heuristic).map_err(planner_error)
 }
 
+/// The states the guided search of a design task for l = 0 may store before the blind
+/// search takes over. Where a design of the budget exists it was met after 241–1,316
+/// states on most tasks traced (Depot prob1_copy1, the generated depot p01, zenotravel p03
+/// and logistics 4-0 pairs), and where none does, the relaxation with complement facts
+/// often shows it at once (a human copy that lacks an atom its goal needs, an atom the two
+/// copies can never agree on). Left to search on, it costs 10–25 times the blind search's
+/// time per state: on Blocksworld prob3_copy1's budget 4, which has no design, 919,633
+/// states in 23 s against the blind search's 1,235,121 in 2.4 s; at 5,000 states, a failed
+/// try cost about 95 ms on the generated depot p01 pair, where most blind searches take
+/// 10–150 ms.
+const DESIGN_PROBE_STATES: usize = 1_000;
+
+/// A plan of the design task for l = 0, whose actions all cost 0, so that any plan is a
+/// cheapest one: first a guided search for any plan ([`plan::search_within`] within cost
+/// 0), which either meets one or, having expanded every state but the relaxation's dead
+/// ends, shows there is none; past [`DESIGN_PROBE_STATES`] the blind search answers.
+fn solve_design(c: &Compiled, cfg: &SearchConfig) -> Result<plan::Search, SearchError> {
+    let budget = Budget {
+        max_states: DESIGN_PROBE_STATES,
+        memory: cfg.memory,
+        cancel: cfg.cancel.as_deref(),
+    };
+    match c.search_within(budget, 0) {
+        Ok(s) => Ok(s),
+        Err(Interrupt::StateLimit(_)) => solve(c, cfg, DESIGN_HEURISTIC),
+        Err(i) => Err(planner_error(i)),
+    }
+}
+
 fn planner_error(i: Interrupt) -> SearchError {
     match i {
         Interrupt::Cancelled => EngineError::Cancelled.into(),
@@ -54,18 +87,20 @@ fn planner_error(i: Interrupt) -> SearchError {
     }
 }
 
-/// The default of [`SearchConfig::bounded_upper_after`]: the states a design task's search
-/// stores past which an upper-bound task is first searched within a bound ([`upper_beyond`]).
-/// The upper-bound task's model phases are the same two models, so a small design task means
-/// a small optimal search, where the check would cost more than it saves.
-pub const BOUNDED_UPPER_AFTER: usize = 1_000;
+/// The default of [`SearchConfig::bounded_upper_after`]: the states the optimal search of an
+/// upper-bound task may store before `main` stops it and asks the bounded question
+/// ([`upper_beyond`]). Below it the optimal search answers at one or two microseconds per
+/// state, cheaper than the guided search's two relaxation passes per state. With 20,000, the
+/// generated zenotravel p01 pair spent 474 ms in 16 optimal searches stopped at the cap,
+/// each followed by a guided search that settled the design after about 50 expansions.
+pub const BOUNDED_UPPER_AFTER: usize = 2_000;
 
 /// The states the search within a bound may store before `main` leaves the question to the
-/// optimal search. On the generated IPC pairs (depot p01, zenotravel p02) it met a cheap
-/// enough plan after storing 111–245 states, where the optimal search stores up to 1.8 M; on
-/// the paper's pairs the first design found usually passes, and then these states are spent
-/// for nothing (with 2,000 that cost Depot's pairs about 10 ms of 20).
-const WITHIN_STATES: usize = 300;
+/// optimal search. On the generated IPC pairs it met a cheap enough plan after storing
+/// 200–862 states (zenotravel p01–p03, depot p01–p02, logistics 4-0), where the optimal
+/// search passes 5 million on some; where the design passes, these states are spent for
+/// nothing (about 50 µs each on the paper's Depot prob3 pairs).
+const WITHIN_STATES: usize = 1_000;
 
 /// Whether the upper-bound task `up` has a plan cheap enough to show MxGD > k: counted
 /// agreements at most `|F| − k − 1`. A guided search for such a plan
@@ -88,6 +123,43 @@ fn upper_beyond(up: &Compiled, cfg: &SearchConfig, k: usize) -> Result<bool, Sea
         Err(Interrupt::StateLimit(_)) => Ok(false),
         Err(i) => Err(planner_error(i)),
     }
+}
+
+/// MxGD of the design whose upper-bound task is `up`, or `None` once it is known to pass `k`
+/// (then its exact value is not needed). The optimal search first runs with at most
+/// [`SearchConfig::bounded_upper_after`] states; past them, the bounded question
+/// ([`upper_beyond`]); then the optimal search again, with every state it may store.
+fn upper_bound(
+    up: &Compiled,
+    cfg: &SearchConfig,
+    pair: &crate::pair::Pair,
+    design: &Design,
+) -> Result<Option<usize>, SearchError> {
+    let answer = |s: plan::Search| match s.solution {
+        Some(sol) => Ok(Some(up.bound_from_cost(sol.cost).unwrap_or(usize::MAX))),
+        None => Err(SearchError::Compile(format!(
+            "the upper-bound task has no plan for a design whose design task had one: {:?}",
+            pair.design_names(design)
+        ))),
+    };
+    if let Limit::AtMost(k) = cfg.max_upper {
+        if cfg.bounded_upper_after > 0 {
+            let small = Budget {
+                max_states: cfg.bounded_upper_after.min(DEFAULT_MAX_STATES),
+                memory: cfg.memory,
+                cancel: cfg.cancel.as_deref(),
+            };
+            match up.search(small, plan::DEFAULT_HEURISTIC) {
+                Ok(s) => return answer(s),
+                Err(Interrupt::StateLimit(_)) => {}
+                Err(i) => return Err(planner_error(i)),
+            }
+        }
+        if upper_beyond(up, cfg, k)? {
+            return Ok(None);
+        }
+    }
+    answer(solve(up, cfg, plan::DEFAULT_HEURISTIC)?)
 }
 
 /// Every total cost some subset of the candidates has, in increasing order. With many
@@ -130,7 +202,10 @@ pub(crate) fn main(
                 _ => compile::design_task_counting(pair, tau, &found, flat),
             }
             .map_err(compile_err)?;
-            let searched = solve(&task, cfg, DESIGN_HEURISTIC)?;
+            let searched = match cfg.max_lower {
+                Limit::AtMost(0) => solve_design(&task, cfg)?,
+                _ => solve(&task, cfg, DESIGN_HEURISTIC)?,
+            };
             let Some(sol) = searched.solution else {
                 break;
             };
@@ -147,19 +222,9 @@ pub(crate) fn main(
             found.push(design.clone());
             let up = compile::bound_task(pair, &design, Bound::Upper, flat, Costs::Exact)
                 .map_err(compile_err)?;
-            if let Limit::AtMost(k) = cfg.max_upper
-                && searched.states >= cfg.bounded_upper_after
-                && upper_beyond(&up, cfg, k)?
-            {
-                continue;
-            }
-            let Some(up_sol) = solve(&up, cfg, plan::DEFAULT_HEURISTIC)?.solution else {
-                return Err(SearchError::Compile(format!(
-                    "the upper-bound task has no plan for a design whose design task had one: {:?}",
-                    pair.design_names(&design)
-                )));
+            let Some(upper) = upper_bound(&up, cfg, pair, &design)? else {
+                continue; // MxGD > k
             };
-            let upper = up.bound_from_cost(up_sol.cost).unwrap_or(usize::MAX);
             if cfg.max_upper.allows(upper) {
                 qualifying.push(Found {
                     design,
