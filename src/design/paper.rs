@@ -52,30 +52,48 @@ fn solve(
 }
 
 /// The states the guided search of a design task for l = 0 may store before the blind
-/// search takes over. Where a design of the budget exists it was met after 241–1,316
-/// states on most tasks traced (Depot prob1_copy1, the generated depot p01, zenotravel p03
-/// and logistics 4-0 pairs), and where none does, the relaxation with complement facts
-/// often shows it at once (a human copy that lacks an atom its goal needs, an atom the two
-/// copies can never agree on). Left to search on, it costs 10–25 times the blind search's
-/// time per state: on Blocksworld prob3_copy1's budget 4, which has no design, 919,633
-/// states in 23 s against the blind search's 1,235,121 in 2.4 s; at 5,000 states, a failed
-/// try cost about 95 ms on the generated depot p01 pair, where most blind searches take
-/// 10–150 ms.
-const DESIGN_PROBE_STATES: usize = 1_000;
+/// search takes over, at first and at most: each try that stops at its cap halves it for the
+/// next design task (down to [`DESIGN_PROBE_MIN`]), each that settles its task doubles it.
+/// Where a design of the budget exists it was met after 241–2,374 states on the tasks
+/// traced (the paper's Depot, Blocksworld and Logistics pairs, the generated depot p01,
+/// zenotravel p03 and logistics 4-0 pairs), and where none does, the relaxation with
+/// complement facts often shows it at once (a human copy that lacks an atom its goal needs,
+/// an atom the two copies can never agree on). Left to search on, it costs 10–25 times the
+/// blind search's time per state: on Blocksworld prob3_copy1's budget 4, which has no
+/// design, 919,633 states in 23 s against the blind search's 1,235,121 in 2.4 s. A fixed cap
+/// does not fit both kinds of pair: at 5,000 states a failed try cost about 95 ms on the
+/// generated depot p01 pair, where twelve tries failed and most blind searches take
+/// 10–150 ms; at 1,000, the paper's Logistics prob2_copy1 missed its design and the blind
+/// search took 5.5 s to find it.
+const DESIGN_PROBE_STATES: usize = 8_000;
+
+/// The least cap of the guided search of a design task.
+const DESIGN_PROBE_MIN: usize = 500;
 
 /// A plan of the design task for l = 0, whose actions all cost 0, so that any plan is a
 /// cheapest one: first a guided search for any plan ([`plan::search_within`] within cost
 /// 0), which either meets one or, having expanded every state but the relaxation's dead
-/// ends, shows there is none; past [`DESIGN_PROBE_STATES`] the blind search answers.
-fn solve_design(c: &Compiled, cfg: &SearchConfig) -> Result<plan::Search, SearchError> {
+/// ends, shows there is none; past `cap` states the blind search answers, and `cap` adapts
+/// ([`DESIGN_PROBE_STATES`]).
+fn solve_design(
+    c: &Compiled,
+    cfg: &SearchConfig,
+    cap: &mut usize,
+) -> Result<plan::Search, SearchError> {
     let budget = Budget {
-        max_states: DESIGN_PROBE_STATES,
+        max_states: *cap,
         memory: cfg.memory,
         cancel: cfg.cancel.as_deref(),
     };
     match c.search_within(budget, 0) {
-        Ok(s) => Ok(s),
-        Err(Interrupt::StateLimit(_)) => solve(c, cfg, DESIGN_HEURISTIC),
+        Ok(s) => {
+            *cap = (*cap * 2).min(DESIGN_PROBE_STATES);
+            Ok(s)
+        }
+        Err(Interrupt::StateLimit(_)) => {
+            *cap = (*cap / 2).max(DESIGN_PROBE_MIN);
+            solve(c, cfg, DESIGN_HEURISTIC)
+        }
         Err(i) => Err(planner_error(i)),
     }
 }
@@ -192,6 +210,7 @@ pub(crate) fn main(
     let compile_err = |d: crate::diag::Diagnostic| SearchError::Compile(d.to_string());
     let costs: Vec<u64> = pair.modifications.iter().map(|m| m.cost).collect();
     let mut solvable = false;
+    let mut probe_cap = DESIGN_PROBE_STATES;
     for tau in reachable_costs(&costs, t)? {
         let mut found: Vec<Design> = Vec::new();
         let mut qualifying: Vec<Found> = Vec::new();
@@ -203,7 +222,7 @@ pub(crate) fn main(
             }
             .map_err(compile_err)?;
             let searched = match cfg.max_lower {
-                Limit::AtMost(0) => solve_design(&task, cfg)?,
+                Limit::AtMost(0) => solve_design(&task, cfg, &mut probe_cap)?,
                 _ => solve(&task, cfg, DESIGN_HEURISTIC)?,
             };
             let Some(sol) = searched.solution else {
