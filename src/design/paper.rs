@@ -54,9 +54,10 @@ fn solve(
 /// The states the guided search of a design task for l = 0 may store before the blind
 /// search takes over, at first and at most: each try that stops at its cap halves it for the
 /// next design task (down to [`DESIGN_PROBE_MIN`]), each that settles its task doubles it.
-/// Where a design of the budget exists it was met after 241–2,374 states on the tasks
-/// traced (the paper's Depot, Blocksworld and Logistics pairs, the generated depot p01,
-/// zenotravel p03 and logistics 4-0 pairs), and where none does, the relaxation with
+/// Where a design of the budget exists it was met after 241–2,374 states on most tasks
+/// traced (the paper's Depot prob1, Blocksworld and Logistics pairs, the generated depot
+/// p01, zenotravel p03 and logistics 4-0 pairs; not within 5,000 on Depot prob3_copy1, whose
+/// blind search stores 80,537), and where none does, the relaxation with
 /// complement facts often shows it at once (a human copy that lacks an atom its goal needs,
 /// an atom the two copies can never agree on). Left to search on, it costs 10–25 times the
 /// blind search's time per state: on Blocksworld prob3_copy1's budget 4, which has no
@@ -115,7 +116,7 @@ pub const BOUNDED_UPPER_AFTER: usize = 2_000;
 
 /// The states the search within a bound may store before `main` leaves the question to the
 /// optimal search. On the generated IPC pairs it met a cheap enough plan after storing
-/// 200–862 states (zenotravel p01–p03, depot p01–p02, logistics 4-0), where the optimal
+/// 203–767 states (zenotravel p01–p03, depot p01–p02, logistics 4-0), where the optimal
 /// search passes 5 million on some; where the design passes, these states are spent for
 /// nothing (about 50 µs each on the paper's Depot prob3 pairs).
 const WITHIN_STATES: usize = 1_000;
