@@ -37,18 +37,24 @@ use crate::plan;
 /// the median rose from 415 to 638 ms on Blocksworld and from 27 to 48 ms on Elevator.
 const DESIGN_HEURISTIC: plan::Heuristic = plan::Heuristic::Blind;
 
+/// The planner's budget for one search of `main`: at most `max_states` states, under the
+/// configuration's memory limit and cancellation flag.
+fn budget(cfg: &SearchConfig, max_states: usize) -> Budget<'_> {
+    Budget {
+        max_states,
+        memory: cfg.memory,
+        cancel: cfg.cancel.as_deref(),
+    }
+}
+
 /// An optimal plan of `c` with `heuristic`, and the search's effort.
 fn solve(
     c: &Compiled,
     cfg: &SearchConfig,
     heuristic: plan::Heuristic,
 ) -> Result<plan::Search, SearchError> {
-    let budget = Budget {
-        max_states: DEFAULT_MAX_STATES,
-        memory: cfg.memory,
-        cancel: cfg.cancel.as_deref(),
-    };
-    c.search(budget, heuristic).map_err(planner_error)
+    c.search(budget(cfg, DEFAULT_MAX_STATES), heuristic)
+        .map_err(planner_error)
 }
 
 /// The states the guided search of a design task for l = 0 may store before the blind
@@ -81,12 +87,7 @@ fn solve_design(
     cfg: &SearchConfig,
     cap: &mut usize,
 ) -> Result<plan::Search, SearchError> {
-    let budget = Budget {
-        max_states: *cap,
-        memory: cfg.memory,
-        cancel: cfg.cancel.as_deref(),
-    };
-    match c.search_within(budget, 0) {
+    match c.search_within(budget(cfg, *cap), 0) {
         Ok(s) => {
             *cap = (*cap * 2).min(DESIGN_PROBE_STATES);
             Ok(s)
@@ -131,12 +132,7 @@ fn upper_beyond(up: &Compiled, cfg: &SearchConfig, k: usize) -> Result<bool, Sea
         return Ok(false); // k ≥ |F|: every design passes
     };
     let bound = (count as u64).saturating_mul(up.check_cost);
-    let budget = Budget {
-        max_states: WITHIN_STATES,
-        memory: cfg.memory,
-        cancel: cfg.cancel.as_deref(),
-    };
-    match up.search_within(budget, bound) {
+    match up.search_within(budget(cfg, WITHIN_STATES), bound) {
         Ok(s) => Ok(s.solution.is_some()),
         // Not settled within its states: the optimal search answers.
         Err(Interrupt::StateLimit(_)) => Ok(false),
@@ -163,11 +159,7 @@ fn upper_bound(
     };
     if let Limit::AtMost(k) = cfg.max_upper {
         if cfg.bounded_upper_after > 0 {
-            let small = Budget {
-                max_states: cfg.bounded_upper_after.min(DEFAULT_MAX_STATES),
-                memory: cfg.memory,
-                cancel: cfg.cancel.as_deref(),
-            };
+            let small = budget(cfg, cfg.bounded_upper_after.min(DEFAULT_MAX_STATES));
             match up.search(small, plan::DEFAULT_HEURISTIC) {
                 Ok(s) => return answer(s),
                 Err(Interrupt::StateLimit(_)) => {}
