@@ -351,8 +351,10 @@ static RUNNING: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize:
 /// thread ([`BreadthFirst::run`]): below it, the thread costs more than it saves.
 pub const PARALLEL_AFTER: usize = 50_000;
 
-/// States per job of the second thread.
-const JOB_STATES: usize = 2_048;
+/// States per job of the second thread. Up to four jobs' successors are held at once; with
+/// 2,048 they were about 1 MB of a million-state search's 17 MB (logistics 4-0), and 512 was
+/// as fast on depot p03 and zenotravel p07.
+const JOB_STATES: usize = 512;
 
 /// A slice of the states to expand, packed, for the second thread.
 #[derive(Default)]
