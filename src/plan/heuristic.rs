@@ -89,6 +89,8 @@ pub struct Relaxed {
     /// With [`Relaxed::with_negations`]: the state variables that have a complement fact,
     /// "variable `negated[j]` is false", fact `vars + 2 + j`; empty otherwise.
     negated: Vec<u32>,
+    /// The facts the last pass started from at cost 0.
+    initial: Vec<u32>,
     /// Per operator: its preconditions, its adds and its cost slot (the index of the action
     /// in the task, or the goal slot, of cost 0).
     pre: Rows,
@@ -357,6 +359,7 @@ impl Relaxed {
         Relaxed {
             vars,
             negated,
+            initial: Vec::new(),
             pre: Rows::new(ops.iter().map(|op| &op.pre[..])),
             add: Rows::new(ops.iter().map(|op| &op.add[..])),
             slot: ops.iter().map(|op| op.slot).collect(),
@@ -394,23 +397,27 @@ impl Relaxed {
     }
 
     /// Every fact unreached and every operator waiting for all of its preconditions, then
-    /// `state`'s facts and `TRUE` queued at cost 0 (`small`: the queue in buckets).
-    fn start_pass(&mut self, state: &[u64], small: bool) {
+    /// the facts of `any` (the variables set there), the complement facts of the variables
+    /// clear in `all`, and `TRUE` queued at cost 0 (`small`: the queue in buckets). For one
+    /// state both are the state; for a set of states, `any` is their union and `all` their
+    /// intersection, and every value is then a lower bound for each of them.
+    fn start_pass(&mut self, any: &[u64], all: &[u64], small: bool) {
         self.fact_cost.fill(INF);
         self.done.fill(false);
         self.unsat.copy_from_slice(&self.pre_count);
         self.queue.reset(small);
+        self.initial.clear();
         let truth = self.vars as u32;
-        for f in bits_of(state).chain(std::iter::once(truth)) {
+        self.initial
+            .extend(bits_of(any).chain(std::iter::once(truth)));
+        for (j, &v) in self.negated.iter().enumerate() {
+            if all[v as usize / 64] >> (v % 64) & 1 == 0 {
+                self.initial.push((self.vars + 2 + j) as u32);
+            }
+        }
+        for &f in &self.initial {
             self.fact_cost[f as usize] = 0;
             self.queue.push(0, f);
-        }
-        for (j, &v) in self.negated.iter().enumerate() {
-            if state[v as usize / 64] >> (v % 64) & 1 == 0 {
-                let f = self.vars + 2 + j;
-                self.fact_cost[f] = 0;
-                self.queue.push(0, f as u32);
-            }
         }
     }
 
@@ -418,9 +425,9 @@ impl Relaxed {
     /// `pcf` (`u32::MAX` for an operator never reached). Returns h^max of `GOAL`.
     /// With `stop_at_goal`, the pass stops once `GOAL` leaves the queue: the facts still queued
     /// keep upper bounds, and [`Relaxed::hmax_run`] can finish them.
-    fn hmax_pass(&mut self, state: &[u64], stop_at_goal: bool) -> u64 {
+    fn hmax_pass(&mut self, any: &[u64], all: &[u64], stop_at_goal: bool) -> u64 {
         self.pcf.fill(u32::MAX);
-        self.start_pass(state, self.small_costs);
+        self.start_pass(any, all, self.small_costs);
         self.hmax_run(stop_at_goal)
     }
 
@@ -562,7 +569,7 @@ impl Relaxed {
     fn hadd_steps_pass(&mut self, state: &[u64], mut stop: impl FnMut(usize) -> bool) -> u64 {
         self.op_sum.fill(0);
         // Steps are small integers: buckets.
-        self.start_pass(state, true);
+        self.start_pass(state, state, true);
         let goal = self.goal();
         let goal_slot = self.base_cost.len() as u32 - 1;
         while let Some((c, f)) = self.queue.pop() {
@@ -646,7 +653,7 @@ impl Relaxed {
     /// h^max of `state` (`INF` for a relaxed dead end).
     pub fn hmax(&mut self, state: &[u64]) -> u64 {
         self.cost.clone_from(&self.base_cost);
-        self.hmax_pass(state, true)
+        self.hmax_pass(state, state, true)
     }
 
     /// The goal zone: the facts from which GOAL is reached along zero-cost edges of the
@@ -719,8 +726,14 @@ impl Relaxed {
 
     /// LM-cut of `state` (`INF` for a relaxed dead end).
     pub fn lmcut(&mut self, state: &[u64]) -> u64 {
+        self.lmcut_of_set(state, state)
+    }
+
+    /// LM-cut from the facts of a set of states ([`Relaxed::start_pass`]: `any` their
+    /// union, `all` their intersection): at most the LM-cut of each of them.
+    pub fn lmcut_of_set(&mut self, any: &[u64], all: &[u64]) -> u64 {
         self.cost.clone_from(&self.base_cost);
-        let first = self.hmax_pass(state, true);
+        let first = self.hmax_pass(any, all, true);
         if first == INF || first == 0 {
             return first;
         }
@@ -739,8 +752,10 @@ impl Relaxed {
             // this: smaller cuts, so usually higher values.
             self.before_goal.fill(false);
             self.stack.clear();
-            let truth = self.vars as u32;
-            for f in bits_of(state).chain(std::iter::once(truth)) {
+            // Every fact the pass started from, complement facts included: an operator
+            // whose costliest precondition is one of them is reached from the state too.
+            for k in 0..self.initial.len() {
+                let f = self.initial[k];
                 if !self.goal_zone[f as usize] && !self.before_goal[f as usize] {
                     self.before_goal[f as usize] = true;
                     self.stack.push(f);
@@ -787,7 +802,7 @@ impl Relaxed {
             }
             hg = self.hmax_incremental();
             #[cfg(debug_assertions)]
-            self.check_incremental(state);
+            self.check_incremental(any, all);
         }
         // Without conditional effects the cuts sum to at least h^max. With them, a cut's cost
         // also comes off the action's other effects, which can leave less than h^max (an
@@ -800,13 +815,13 @@ impl Relaxed {
     /// and each reached operator's `pcf` a costliest precondition. The full pass runs on the
     /// side, so the cuts that follow are those a release build finds.
     #[cfg(debug_assertions)]
-    fn check_incremental(&mut self, state: &[u64]) {
+    fn check_incremental(&mut self, any: &[u64], all: &[u64]) {
         let (costs, pcf, supp) = (
             self.fact_cost.clone(),
             self.pcf.clone(),
             self.supp_cost.clone(),
         );
-        self.hmax_pass(state, false);
+        self.hmax_pass(any, all, false);
         assert_eq!(
             costs, self.fact_cost,
             "incremental h^max differs from a full pass"

@@ -751,6 +751,27 @@ fn relaxation_with_negations_sees_a_condition_that_must_become_false() {
     }
 }
 
+/// LM-cut with complement facts, by hand: the cheap way out needs a door that is not locked
+/// (true from the start: a complement fact of the state), the dear one a key. h* = 1
+/// (`leave`); a cut that left `leave` out would give 5 (`climb`).
+#[test]
+fn lmcut_with_negations_starts_its_cuts_from_the_complement_facts() {
+    let domain =
+        "(define (domain door) (:requirements :strips :negative-preconditions :action-costs)
+  (:predicates (locked) (key) (out))
+  (:functions (total-cost))
+  (:action leave :parameters () :precondition (not (locked))
+    :effect (and (out) (increase (total-cost) 1)))
+  (:action climb :parameters () :precondition (key)
+    :effect (and (out) (increase (total-cost) 5)))
+  (:action lock :parameters () :effect (and (locked) (increase (total-cost) 1))))";
+    let problem = "(define (problem p) (:domain door) (:init (key) (= (total-cost) 0))
+  (:goal (out)) (:metric minimize (total-cost)))";
+    let (_, task) = task_of(domain, problem);
+    let mut r = Relaxed::with_negations(&task);
+    assert_eq!((r.hmax(&task.init), r.lmcut(&task.init)), (1, 1));
+}
+
 /// The lazy greedy search's preferred queue. A robot on a line of eight cells must reach the
 /// last, and six one-way switches it may flip anywhere give 64 states per cell. The guide is
 /// flat (1 everywhere), so without preferred actions the search takes states first in, first
