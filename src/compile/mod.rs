@@ -114,6 +114,9 @@ pub struct Compiled {
     task: ir::Task,
     /// [`Compiled::planning_task`], once a search has asked for it.
     planning: OnceLock<(GroundModel, StateTask)>,
+    /// The planning task split into the robot's copy, the human's copy and the rest, once
+    /// a decoupled search has asked for it; `None` where it does not split.
+    split: OnceLock<Option<plan::decoupled::Split>>,
 }
 
 impl Compiled {
@@ -147,6 +150,57 @@ impl Compiled {
     ) -> Result<plan::Search, Interrupt> {
         let (model, task) = self.planning_task(&budget)?;
         plan::search_with(task, model, budget, heuristic)
+    }
+
+    /// A plan by decoupled search ([`plan::decoupled`]) for what `goal` asks (a cheapest one,
+    /// or one within a bound), the robot's and the human's copies as its leaves: the cost,
+    /// and the plan's center actions (design actions, flips and checks) by name, without the
+    /// models' actions between them.
+    /// `memo` keeps leaf sets for the next search of the same task.
+    /// `Ok(None)` where the task does not split that way (model actions that cost, as in
+    /// [`Costs::Paper`]).
+    pub fn search_decoupled(
+        &self,
+        memo: &mut plan::decoupled::Memo,
+        budget: Budget,
+        goal: plan::decoupled::Goal,
+    ) -> Result<Option<plan::Search>, Interrupt> {
+        let (model, task) = self.planning_task(&budget)?;
+        let split = self.split.get_or_init(|| {
+            let (table, _) = self.ground();
+            let mut leaves = vec![vec![0u64; task.words]; 2];
+            for (v, &atom) in table.atom_of_var.iter().enumerate() {
+                let name = table.name(atom).trim_start_matches('(');
+                let leaf = match name.get(..2) {
+                    Some("r-") => 0,
+                    Some("h-") => 1,
+                    _ => continue,
+                };
+                crate::engine::bits::set(&mut leaves[leaf], v);
+            }
+            plan::decoupled::Split::new(task, &leaves)
+        });
+        let Some(split) = split else {
+            return Ok(None);
+        };
+        budget.reserve(plan::heuristic::Relaxed::estimate_bytes(task), 0)?;
+        let mut relaxed = plan::heuristic::Relaxed::with_negations(task);
+        let found = plan::decoupled::search(task, split, Some(&mut relaxed), memo, goal, budget)?;
+        Ok(Some(plan::Search {
+            solution: found.plan.map(|(cost, actions)| plan::Solution {
+                cost,
+                plan: actions
+                    .iter()
+                    .map(|&i| {
+                        model.actions[task.actions[i as usize].index as usize]
+                            .name
+                            .clone()
+                    })
+                    .collect(),
+            }),
+            expanded: found.expanded,
+            states: found.states,
+        }))
     }
 
     /// [`Compiled::search`] for a plan costing at most `bound`, not necessarily a cheapest
@@ -333,6 +387,7 @@ fn finish(pair: &Pair, job: build::Job) -> Compiled {
         design_actions,
         task: built.task,
         planning: OnceLock::new(),
+        split: OnceLock::new(),
     }
 }
 

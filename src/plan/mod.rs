@@ -15,6 +15,7 @@
 //! prunes states whose goal is unreachable in the delete relaxation (h = ∞).
 
 pub mod astar;
+pub mod decoupled;
 pub mod heuristic;
 
 pub use heuristic::Heuristic;

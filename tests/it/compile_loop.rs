@@ -60,6 +60,55 @@ fn solve(c: &Compiled) -> Option<(u64, Vec<String>)> {
         c.domain,
         c.problem
     );
+    // Decoupled search, the two copies as leaves: the same optimal cost, and it applies
+    // to every task whose model actions are free.
+    let decoupled = c
+        .search_decoupled(
+            &mut Default::default(),
+            budget,
+            gsd::plan::decoupled::Goal::Cheapest,
+        )
+        .unwrap_or_else(|e| panic!("decoupled search stopped: {e:?}"));
+    match decoupled {
+        Some(d) => assert_eq!(
+            d.solution.as_ref().map(|d| d.cost),
+            s.solution.as_ref().map(|t| t.cost),
+            "decoupled search's optimal cost differs\n{}{}",
+            c.domain,
+            c.problem
+        ),
+        None => assert_eq!(
+            c.costs,
+            Costs::Paper,
+            "decoupled search refused an exact task"
+        ),
+    }
+    // Within a bound: a plan at the optimum's cost or less, none below it.
+    if let Some(best) = s.solution.as_ref().map(|t| t.cost)
+        && c.costs == Costs::Exact
+    {
+        let within = |bound: u64| {
+            c.search_decoupled(
+                &mut Default::default(),
+                budget,
+                gsd::plan::decoupled::Goal::Within(bound),
+            )
+            .expect("decoupled search within a bound")
+            .expect("splits")
+            .solution
+            .map(|p| p.cost)
+        };
+        let at = within(best);
+        assert!(
+            at.is_some_and(|cost| cost <= best),
+            "within {best}: {at:?}\n{}{}",
+            c.domain,
+            c.problem
+        );
+        if best > 0 {
+            assert_eq!(within(best - 1), None, "a plan below the optimum {best}");
+        }
+    }
     s.solution.map(|s| (s.cost, s.plan))
 }
 

@@ -1,0 +1,639 @@
+//! Decoupled search (Gnad and Hoffmann's star-topology decoupling) for tasks whose state
+//! bits split into a *center* and *leaves* that meet only through it.
+//!
+//! A leaf action changes one leaf and nothing else, reads only the center and that leaf,
+//! and costs 0. Every other action is a center action: it may read any bits and change the
+//! center and any leaves, but a conditional effect whose condition reads a leaf reads no
+//! other leaf and changes only that one. Then, for a fixed path of
+//! center actions, the leaves evolve independently: the global states the path reaches are
+//! the center state times, per leaf, the set of leaf states its free leaf actions reach. A
+//! *decoupled state* is that center state and one set per leaf; the search is uniform-cost
+//! over decoupled states, and its cost is the cost of the center path, which is optimal
+//! because leaf actions are free.
+//!
+//! The compiled tasks of SPEC §4 have this shape with the robot's and the human's copies as
+//! the two leaves (their actions cost 0 under [`crate::compile::Costs::Exact`]), and the
+//! phases, the checks and the design as the center. A blind search stores every pair of the
+//! two models' states; here each model's states are stored once per design, and the checks
+//! split the two sets.
+//!
+//! What is returned is the center plan (design, flips and checks): the leaf actions between
+//! them are not reconstructed.
+
+use crate::engine::bits;
+use crate::engine::codec::Codec;
+use crate::engine::reach::{Budget, Interrupt, StateStore};
+use crate::engine::successors::SuccessorGenerator;
+use crate::engine::task::{MaskAction, StateTask};
+use crate::plan::heuristic::{INF, Relaxed};
+use hashbrown::HashMap;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+use std::hash::BuildHasher;
+use std::rc::Rc;
+use std::sync::Arc;
+
+/// What a decoupled search found.
+#[derive(Clone, Debug)]
+pub struct Found {
+    /// The optimal cost and the center actions of a cheapest plan (indices into the task's
+    /// actions), or `None` where no plan exists.
+    pub plan: Option<(u64, Vec<u32>)>,
+    /// Decoupled states expanded.
+    pub expanded: usize,
+    /// Decoupled states stored plus the leaf states of every distinct leaf set.
+    pub states: usize,
+}
+
+/// One leaf: its bits, and its actions with a successor generator over them.
+#[derive(Clone, Debug)]
+struct Leaf {
+    mask: Vec<u64>,
+    /// The task's bit of each of the leaf's own bits, ascending.
+    bits: Vec<u32>,
+    /// Words of a leaf state in its own bits.
+    words: usize,
+    actions: Vec<MaskAction>,
+    successors: SuccessorGenerator,
+    /// The center bits some leaf action reads: where they agree, the same actions are
+    /// enabled.
+    reads: Vec<u64>,
+}
+
+impl Leaf {
+    fn gather(&self, full: &[u64], out: &mut [u64]) {
+        out.fill(0);
+        for (k, &b) in self.bits.iter().enumerate() {
+            if bits::get(full, b as usize) {
+                bits::set(out, k);
+            }
+        }
+    }
+
+    /// Writes the leaf state `own` into `full`, whose leaf bits must be clear.
+    fn scatter(&self, own: &[u64], full: &mut [u64]) {
+        for k in bits::ones(own) {
+            bits::set(full, self.bits[k] as usize);
+        }
+    }
+
+    /// The leaf part of a condition, in the leaf's own bits.
+    fn own(&self, full: &[u64]) -> Vec<u64> {
+        let mut out = vec![0u64; self.words];
+        self.gather(full, &mut out);
+        out
+    }
+}
+
+/// A condition as positive and negative bit masks.
+type Cond = (Vec<u64>, Vec<u64>);
+
+/// A leaf's part in a center action: its precondition there (own bits), and whether the
+/// action's effects touch the leaf.
+type LeafPart = (Vec<u64>, Vec<u64>, bool);
+
+/// A center action, with its precondition split by part.
+#[derive(Clone, Debug)]
+struct CenterAction {
+    index: u32,
+    pre_pos: Vec<u64>,
+    pre_neg: Vec<u64>,
+    /// Per leaf: its part of the precondition (own bits), and whether the action's effects
+    /// touch it. `None`: neither.
+    leaf: Vec<Option<LeafPart>>,
+}
+
+/// The task split by a factoring.
+#[derive(Clone, Debug)]
+pub struct Split {
+    center: Vec<u64>,
+    leaves: Vec<Leaf>,
+    actions: Vec<CenterAction>,
+    /// Per goal disjunct: its center part and, per leaf, its leaf part (own bits).
+    goal: Vec<(Vec<u64>, Vec<u64>, Vec<Cond>)>,
+}
+
+fn and(a: &[u64], b: &[u64]) -> Vec<u64> {
+    a.iter().zip(b).map(|(x, y)| x & y).collect()
+}
+
+fn or_into(a: &mut [u64], b: &[u64]) {
+    for (x, y) in a.iter_mut().zip(b) {
+        *x |= y;
+    }
+}
+
+fn meets(a: &[u64], b: &[u64]) -> bool {
+    a.iter().zip(b).any(|(x, y)| x & y != 0)
+}
+
+fn within(a: &[u64], b: &[u64]) -> bool {
+    a.iter().zip(b).all(|(x, y)| x & !y == 0)
+}
+
+impl Split {
+    /// `task` split into the center and `leaves` (disjoint bit masks over the task's
+    /// words); `None` where the task does not have the shape the module's doc describes
+    /// (or has derived predicates).
+    pub fn new(task: &StateTask, leaves: &[Vec<u64>]) -> Option<Split> {
+        if !task.axioms.is_empty() || leaves.is_empty() {
+            return None;
+        }
+        let w = task.words;
+        let mut center = vec![u64::MAX; w];
+        for m in leaves {
+            if m.len() != w || meets(m, &center.iter().map(|x| !x).collect::<Vec<_>>()) {
+                return None; // overlapping leaves
+            }
+            for (c, x) in center.iter_mut().zip(m) {
+                *c &= !x;
+            }
+        }
+        let touched = |bits: &[u64]| -> Vec<usize> {
+            (0..leaves.len())
+                .filter(|&j| meets(bits, &leaves[j]))
+                .collect()
+        };
+        let mut leaf_actions: Vec<Vec<MaskAction>> = vec![Vec::new(); leaves.len()];
+        let mut actions = Vec::new();
+        for (i, a) in task.actions.iter().enumerate() {
+            let mut eff = a.add.clone();
+            or_into(&mut eff, &a.del);
+            let mut reads = a.pre_pos.clone();
+            or_into(&mut reads, &a.pre_neg);
+            for c in &a.cond {
+                or_into(&mut eff, &c.add);
+                or_into(&mut eff, &c.del);
+                or_into(&mut reads, &c.pos);
+                or_into(&mut reads, &c.neg);
+            }
+            let changed = touched(&eff);
+            if !meets(&eff, &center) {
+                match changed[..] {
+                    [] => continue, // changes nothing
+                    [j] => {
+                        let mut allowed = center.clone();
+                        or_into(&mut allowed, &leaves[j]);
+                        if !within(&reads, &allowed) || a.cost != 0 {
+                            return None;
+                        }
+                        leaf_actions[j].push(a.clone());
+                        continue;
+                    }
+                    _ => {}
+                }
+            }
+            // A conditional effect that reads a leaf may change only that leaf: each leaf
+            // state then decides it alone.
+            for c in &a.cond {
+                let mut ce = c.add.clone();
+                or_into(&mut ce, &c.del);
+                let mut cc = c.pos.clone();
+                or_into(&mut cc, &c.neg);
+                match touched(&cc)[..] {
+                    [] => {}
+                    [j] if within(&ce, &leaves[j]) => {}
+                    _ => return None,
+                }
+            }
+            actions.push((i, changed));
+        }
+        let mut split_leaves: Vec<Leaf> = leaves
+            .iter()
+            .zip(leaf_actions)
+            .map(|(m, acts)| {
+                let bits: Vec<u32> = bits::ones(m).map(|b| b as u32).collect();
+                let mut reads = vec![0u64; w];
+                for a in &acts {
+                    let conds = a.cond.iter().flat_map(|c| [&c.pos, &c.neg]);
+                    for m in [&a.pre_pos, &a.pre_neg].into_iter().chain(conds) {
+                        or_into(&mut reads, &and(m, &center));
+                    }
+                }
+                Leaf {
+                    reads,
+                    mask: m.clone(),
+                    words: bits.len().div_ceil(64).max(1),
+                    bits,
+                    successors: SuccessorGenerator::new(w * 64, &acts),
+                    actions: acts,
+                }
+            })
+            .collect();
+        let actions = actions
+            .into_iter()
+            .map(|(i, changed)| {
+                let a = &task.actions[i];
+                let leaf = split_leaves
+                    .iter()
+                    .enumerate()
+                    .map(|(j, l)| {
+                        let (p, n) = (and(&a.pre_pos, &l.mask), and(&a.pre_neg, &l.mask));
+                        let touches = changed.contains(&j);
+                        (touches || p.iter().chain(&n).any(|&x| x != 0))
+                            .then(|| (l.own(&p), l.own(&n), touches))
+                    })
+                    .collect();
+                CenterAction {
+                    index: i as u32,
+                    pre_pos: and(&a.pre_pos, &center),
+                    pre_neg: and(&a.pre_neg, &center),
+                    leaf,
+                }
+            })
+            .collect();
+        let goal = task
+            .goal
+            .iter()
+            .map(|(p, n)| {
+                let parts = split_leaves
+                    .iter()
+                    .map(|l| (l.own(&and(p, &l.mask)), l.own(&and(n, &l.mask))))
+                    .collect();
+                (and(p, &center), and(n, &center), parts)
+            })
+            .collect();
+        split_leaves.shrink_to_fit();
+        Some(Split {
+            center,
+            leaves: split_leaves,
+            actions,
+            goal,
+        })
+    }
+}
+
+/// A set of leaf states, each in the leaf's own words, sorted, flat.
+type LeafSet = Rc<Vec<u64>>;
+
+fn states_of(set: &[u64], words: usize) -> std::slice::ChunksExact<'_, u64> {
+    set.chunks_exact(words)
+}
+
+/// The leaf sets met so far, each stored once.
+struct Interned {
+    sets: Vec<LeafSet>,
+    /// Per set, the union and the intersection of its states (own words).
+    any_all: Vec<(Vec<u64>, Vec<u64>)>,
+    by_hash: HashMap<u64, Vec<u32>>,
+    hasher: hashbrown::DefaultHashBuilder,
+    /// Leaf states in all sets.
+    states: usize,
+}
+
+impl Interned {
+    fn new() -> Interned {
+        Interned {
+            sets: Vec::new(),
+            any_all: Vec::new(),
+            by_hash: HashMap::new(),
+            hasher: Default::default(),
+            states: 0,
+        }
+    }
+
+    fn intern(&mut self, set: Vec<u64>, words: usize) -> u32 {
+        let key = self.hasher.hash_one(&set);
+        let ids = self.by_hash.entry(key).or_default();
+        if let Some(&id) = ids.iter().find(|&&id| *self.sets[id as usize] == set) {
+            return id;
+        }
+        let id = self.sets.len() as u32;
+        ids.push(id);
+        self.states += set.len() / words;
+        let mut any = vec![0u64; words];
+        let mut all = vec![u64::MAX; words];
+        for st in states_of(&set, words) {
+            for k in 0..words {
+                any[k] |= st[k];
+                all[k] &= st[k];
+            }
+        }
+        self.any_all.push((any, all));
+        self.sets.push(Rc::new(set));
+        id
+    }
+}
+
+/// The leaf states `leaf`'s actions reach at center state `center` from `roots` (own
+/// words, flat), sorted. They are stored as the engine's searches store states
+/// ([`StateStore`], one bit per leaf bit).
+fn closure(
+    leaf: &Leaf,
+    center: &[u64],
+    roots: &[u64],
+    budget: &Budget,
+    stored: usize,
+) -> Result<Vec<u64>, Interrupt> {
+    let words = leaf.words;
+    let mut store = StateStore::new(Arc::new(Codec::identity(leaf.bits.len())));
+    let reserve = |store: &StateStore| -> Result<(), Interrupt> {
+        let growth = store.growth_bytes();
+        if growth > 0 {
+            budget.reserve(growth, stored + store.len())?;
+        }
+        if stored + store.len() >= budget.max_states {
+            return Err(Interrupt::StateLimit(budget.max_states));
+        }
+        Ok(())
+    };
+    for r in states_of(roots, words) {
+        reserve(&store)?;
+        store.insert(r);
+    }
+    let mut full = vec![0u64; center.len()];
+    let mut next = vec![0u64; center.len()];
+    let mut own = vec![0u64; words];
+    let mut applicable = Vec::new();
+    let mut at = 0usize;
+    while at < store.len() {
+        budget.checkpoint(at, stored + store.len())?;
+        store.get_into(at as u32, &mut own);
+        at += 1;
+        full.copy_from_slice(center);
+        leaf.scatter(&own, &mut full);
+        leaf.successors.applicable(&full, &mut applicable);
+        for &i in &applicable {
+            StateTask::apply(&leaf.actions[i as usize], &full, &mut next);
+            leaf.gather(&next, &mut own);
+            reserve(&store)?;
+            store.insert(&own);
+        }
+    }
+    // Sorted, so that equal sets are equal vectors.
+    let mut flat = vec![0u64; store.len() * words];
+    for (id, out) in flat.chunks_exact_mut(words).enumerate() {
+        store.get_into(id as u32, out);
+    }
+    drop(store);
+    if words == 1 {
+        flat.sort_unstable();
+        return Ok(flat);
+    }
+    let mut order: Vec<u32> = (0..(flat.len() / words) as u32).collect();
+    let at = |k: u32| &flat[k as usize * words..(k as usize + 1) * words];
+    order.sort_unstable_by(|&a, &b| at(a).cmp(at(b)));
+    Ok(order.iter().flat_map(|&k| at(k).iter().copied()).collect())
+}
+
+/// The leaf sets and closures of earlier searches of the same task and split, kept for the
+/// next one: `main` asks an upper-bound task within a bound, then for its optimum, and both
+/// close the same model's copy from the same states.
+#[derive(Default)]
+pub struct Memo {
+    interned: Vec<Interned>,
+    /// Closures of few roots, by leaf, the center bits its actions read, and the roots.
+    cache: HashMap<(usize, Vec<u64>, Vec<u64>), u32>,
+}
+
+/// A decoupled state: the center's bits and one interned set per leaf.
+#[derive(Clone, PartialEq, Eq, Hash)]
+struct Node {
+    center: Vec<u64>,
+    sets: Vec<u32>,
+}
+
+/// What a decoupled search looks for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Goal {
+    /// A cheapest plan: A* (least f first).
+    Cheapest,
+    /// Any plan costing at most this: depth first, dropping every decoupled state whose
+    /// cost and value pass the bound, so that it either finds such a plan or shows there is
+    /// none.
+    Within(u64),
+}
+
+/// A search over the decoupled states of `split` (built from `task`) for what `goal` asks:
+/// a plan's cost and its center actions. With `relaxed` (a relaxation of `task`), a
+/// decoupled state's value is LM-cut from the union of its global states' facts
+/// ([`Relaxed::lmcut_of_set`]), which is at most the cost left from any of them; without,
+/// every value is 0 (uniform-cost search for [`Goal::Cheapest`]).
+pub fn search(
+    task: &StateTask,
+    split: &Split,
+    mut relaxed: Option<&mut Relaxed>,
+    memo: &mut Memo,
+    goal: Goal,
+    budget: Budget,
+) -> Result<Found, Interrupt> {
+    let bound = match goal {
+        Goal::Cheapest => u64::MAX,
+        Goal::Within(b) => b,
+    };
+    // The open list's order, newest first on ties: (f, h) for A*; depth first within a
+    // bound, h serving only to drop states. In an upper-bound task every partial plan of
+    // the checks can be completed, so once a disagreement is taken the first dive ends in
+    // a plan. Greedy on h expanded up to 1,206 states there (the generated depot p01
+    // pair): a disagreement splits both copies' sets, so the checks after it look dearer
+    // than after an agreement, and it took agreements until the bound cut them off. Least
+    // cost first expanded every plan of disagreements alone first (52,778 states).
+    type Key = (Reverse<u64>, Reverse<u64>);
+    let key = |g: u64, h: u64| -> Key {
+        match goal {
+            Goal::Cheapest => (Reverse(g.saturating_add(h)), Reverse(h)),
+            Goal::Within(_) => (Reverse(0), Reverse(0)),
+        }
+    };
+    let w = task.words;
+    let nl = split.leaves.len();
+    if memo.interned.len() != nl {
+        memo.interned = (0..nl).map(|_| Interned::new()).collect();
+        memo.cache.clear();
+    }
+    let Memo { interned, cache } = memo;
+    // Closures of few roots at the same enabled leaf actions: the robot's copy is closed
+    // once for every design, whose center states differ only in the design's bits.
+    let enabled = |leaf: &Leaf, center: &[u64]| and(center, &leaf.reads);
+    let stored = |interned: &[Interned], nodes: usize| -> usize {
+        nodes + interned.iter().map(|i| i.states).sum::<usize>()
+    };
+    let mut close = |j: usize,
+                     center: &[u64],
+                     roots: Vec<u64>,
+                     interned: &mut Vec<Interned>,
+                     nodes: usize|
+     -> Result<u32, Interrupt> {
+        let leaf = &split.leaves[j];
+        let sig = enabled(leaf, center);
+        let small = roots.len() <= 16 * leaf.words;
+        if small && let Some(&id) = cache.get(&(j, sig.clone(), roots.clone())) {
+            return Ok(id);
+        }
+        let set = closure(leaf, center, &roots, &budget, stored(interned, nodes))?;
+        let id = interned[j].intern(set, leaf.words);
+        if small {
+            cache.insert((j, sig, roots), id);
+        }
+        Ok(id)
+    };
+
+    let center0 = and(&task.init, &split.center);
+    let mut sets0 = Vec::with_capacity(nl);
+    for (j, leaf) in split.leaves.iter().enumerate() {
+        let roots = leaf.own(&task.init);
+        sets0.push(close(j, &center0, roots, interned, 1)?);
+    }
+    // The value of a decoupled state: LM-cut from its union and intersection.
+    let (mut any, mut all) = (vec![0u64; w], vec![0u64; w]);
+    let mut value = |node: &Node, interned: &[Interned]| -> u64 {
+        let Some(r) = relaxed.as_deref_mut() else {
+            return 0;
+        };
+        any.copy_from_slice(&node.center);
+        all.copy_from_slice(&node.center);
+        for (j, leaf) in split.leaves.iter().enumerate() {
+            let (a, b) = &interned[j].any_all[node.sets[j] as usize];
+            leaf.scatter(a, &mut any);
+            leaf.scatter(b, &mut all);
+        }
+        r.lmcut_of_set(&any, &all)
+    };
+    let root = Node {
+        center: center0,
+        sets: sets0,
+    };
+    let h0 = value(&root, interned);
+    // Per decoupled state: the state, its cost, its parent and the center action from it,
+    // and its value.
+    let mut nodes: Vec<(Node, u64, u32, u32, u64)> = vec![(root, 0, 0, u32::MAX, h0)];
+    let mut index: HashMap<Node, u32> = HashMap::new();
+    index.insert(nodes[0].0.clone(), 0);
+    let mut closed = vec![false];
+    let mut open: BinaryHeap<(Key, u32)> = BinaryHeap::new();
+    if h0 != INF && h0 <= bound {
+        open.push((key(0, h0), 0));
+    }
+    let mut expanded = 0usize;
+    let mut full = vec![0u64; w];
+    let mut next = vec![0u64; w];
+    while let Some((_, id)) = open.pop() {
+        let i = id as usize;
+        if closed[i] {
+            continue;
+        }
+        let g = nodes[i].1;
+        closed[i] = true;
+        budget.checkpoint(expanded, stored(interned, nodes.len()))?;
+        expanded += 1;
+        let node = nodes[i].0.clone();
+        let sets: Vec<LeafSet> = (0..nl)
+            .map(|j| interned[j].sets[node.sets[j] as usize].clone())
+            .collect();
+        let has = |j: usize, p: &[u64], n: &[u64]| {
+            states_of(&sets[j], split.leaves[j].words).any(|s| bits::holds(s, p, n))
+        };
+        let reached = split.goal.iter().any(|(p, n, parts)| {
+            bits::holds(&node.center, p, n)
+                && parts.iter().enumerate().all(|(j, (lp, ln))| has(j, lp, ln))
+        });
+        if reached {
+            let mut plan = Vec::new();
+            let mut at = i;
+            while nodes[at].3 != u32::MAX {
+                plan.push(nodes[at].3);
+                at = nodes[at].2 as usize;
+            }
+            plan.reverse();
+            return Ok(Found {
+                plan: Some((g, plan)),
+                expanded,
+                states: stored(interned, nodes.len()),
+            });
+        }
+        for ca in &split.actions {
+            if !bits::holds(&node.center, &ca.pre_pos, &ca.pre_neg) {
+                continue;
+            }
+            let a = &task.actions[ca.index as usize];
+            // The center after the action: its center effects read only the center.
+            full.copy_from_slice(&node.center);
+            StateTask::apply(a, &full, &mut next);
+            let center = and(&next, &split.center);
+            let mut roots: Vec<Option<Vec<u64>>> = Vec::with_capacity(nl);
+            let mut dead = false;
+            for (j, part) in ca.leaf.iter().enumerate() {
+                let Some((p, n, touches)) = part else {
+                    roots.push(None);
+                    continue;
+                };
+                let leaf = &split.leaves[j];
+                let mut out: Vec<Vec<u64>> = Vec::new();
+                let mut own = vec![0u64; leaf.words];
+                for s in states_of(&sets[j], leaf.words) {
+                    if !bits::holds(s, p, n) {
+                        continue;
+                    }
+                    if *touches {
+                        full.copy_from_slice(&node.center);
+                        leaf.scatter(s, &mut full);
+                        StateTask::apply(a, &full, &mut next);
+                        leaf.gather(&next, &mut own);
+                        out.push(own.clone());
+                    } else {
+                        out.push(s.to_vec());
+                    }
+                }
+                if out.is_empty() {
+                    dead = true;
+                    break;
+                }
+                out.sort_unstable();
+                out.dedup();
+                roots.push(Some(out.concat()));
+            }
+            if dead {
+                continue;
+            }
+            let mut next_sets = Vec::with_capacity(nl);
+            for (j, r) in roots.into_iter().enumerate() {
+                let leaf = &split.leaves[j];
+                let id = match r {
+                    None if enabled(leaf, &center) == enabled(leaf, &node.center) => node.sets[j],
+                    None => close(j, &center, sets[j].to_vec(), interned, nodes.len())?,
+                    Some(r) => close(j, &center, r, interned, nodes.len())?,
+                };
+                next_sets.push(id);
+            }
+            let child = Node {
+                center,
+                sets: next_sets,
+            };
+            let ng = g.saturating_add(a.cost);
+            match index.get(&child) {
+                Some(&c) if nodes[c as usize].1 <= ng => {}
+                Some(&c) => {
+                    // Reached more cheaply: LM-cut is not consistent, so reopen it.
+                    let c = c as usize;
+                    nodes[c].1 = ng;
+                    nodes[c].2 = id;
+                    nodes[c].3 = ca.index;
+                    closed[c] = false;
+                    let h = nodes[c].4;
+                    if h != INF && ng.saturating_add(h) <= bound {
+                        open.push((key(ng, h), c as u32));
+                    }
+                }
+                None => {
+                    let c = nodes.len() as u32;
+                    budget.reserve(
+                        2 * (std::mem::size_of::<Node>() + 8 * (w + nl)) + 48,
+                        stored(interned, nodes.len()),
+                    )?;
+                    let h = value(&child, interned);
+                    index.insert(child.clone(), c);
+                    nodes.push((child, ng, id, ca.index, h));
+                    closed.push(false);
+                    if h != INF && ng.saturating_add(h) <= bound {
+                        open.push((key(ng, h), c));
+                    }
+                }
+            }
+        }
+    }
+    Ok(Found {
+        plan: None,
+        expanded,
+        states: stored(interned, nodes.len()),
+    })
+}
