@@ -27,6 +27,7 @@ use crate::engine::{DEFAULT_MAX_STATES, Engine, EngineError, interrupt_error};
 use crate::ground::Side;
 use crate::pair::{Design, Limit};
 use crate::plan;
+use crate::plan::decoupled::{Goal, Memo};
 
 /// The heuristic of the design tasks (`M^λ_U`): blind, as for the upper-bound tasks. h^max
 /// was measured here (with l = 0 every action costs 0, so h^max is 0 or ∞ and A* is blind
@@ -47,13 +48,30 @@ fn budget(cfg: &SearchConfig, max_states: usize) -> Budget<'_> {
     }
 }
 
-/// An optimal plan of `c` with `heuristic`, and the search's effort.
+/// An optimal plan of `c`, and the search's effort: by decoupled search where the task
+/// splits, else with `heuristic`.
 fn solve(
     c: &Compiled,
     cfg: &SearchConfig,
     heuristic: plan::Heuristic,
 ) -> Result<plan::Search, SearchError> {
+    if let Some(s) = decoupled(c, cfg, &mut Memo::default(), Goal::Cheapest)? {
+        return Ok(s);
+    }
     c.search(budget(cfg, DEFAULT_MAX_STATES), heuristic)
+        .map_err(planner_error)
+}
+
+/// The decoupled search ([`Compiled::search_decoupled`]), the two copies as its leaves;
+/// `None` where the task does not split so, which it always does here (the models' actions
+/// cost 0 under [`Costs::Exact`]).
+fn decoupled(
+    c: &Compiled,
+    cfg: &SearchConfig,
+    memo: &mut Memo,
+    goal: Goal,
+) -> Result<Option<plan::Search>, SearchError> {
+    c.search_decoupled(memo, budget(cfg, DEFAULT_MAX_STATES), goal)
         .map_err(planner_error)
 }
 
@@ -122,16 +140,22 @@ pub const BOUNDED_UPPER_AFTER: usize = 2_000;
 /// nothing (about 50 µs each on the paper's Depot prob3 pairs).
 const WITHIN_STATES: usize = 1_000;
 
+/// The cost of the upper-bound task's plans that show MxGD > k: counted agreements at most
+/// `|F| − k − 1`; `None` for k ≥ |F|, which every design passes.
+fn beyond_cost(up: &Compiled, k: usize) -> Option<u64> {
+    let count = up.fluents.checked_sub(k.saturating_add(1))?;
+    Some((count as u64).saturating_mul(up.check_cost))
+}
+
 /// Whether the upper-bound task `up` has a plan cheap enough to show MxGD > k: counted
 /// agreements at most `|F| − k − 1`. A guided search for such a plan
 /// ([`plan::search_within`]) usually ends long before the optimal search has expanded every
 /// state cheaper than the optimum, which with the models' actions at cost 0 is every state of
 /// both models' phases; only a design that passes needs its exact MxGD.
 fn upper_beyond(up: &Compiled, cfg: &SearchConfig, k: usize) -> Result<bool, SearchError> {
-    let Some(count) = up.fluents.checked_sub(k.saturating_add(1)) else {
+    let Some(bound) = beyond_cost(up, k) else {
         return Ok(false); // k ≥ |F|: every design passes
     };
-    let bound = (count as u64).saturating_mul(up.check_cost);
     match up.search_within(budget(cfg, WITHIN_STATES), bound) {
         Ok(s) => Ok(s.solution.is_some()),
         // Not settled within its states: the optimal search answers.
@@ -157,18 +181,32 @@ fn upper_bound(
             pair.design_names(design)
         ))),
     };
-    if let Limit::AtMost(k) = cfg.max_upper {
-        if cfg.bounded_upper_after > 0 {
-            let small = budget(cfg, cfg.bounded_upper_after.min(DEFAULT_MAX_STATES));
-            match up.search(small, plan::DEFAULT_HEURISTIC) {
-                Ok(s) => return answer(s),
-                Err(Interrupt::StateLimit(_)) => {}
-                Err(i) => return Err(planner_error(i)),
-            }
+    if let Limit::AtMost(_) = cfg.max_upper
+        && cfg.bounded_upper_after > 0
+    {
+        let small = budget(cfg, cfg.bounded_upper_after.min(DEFAULT_MAX_STATES));
+        match up.search(small, plan::DEFAULT_HEURISTIC) {
+            Ok(s) => return answer(s),
+            Err(Interrupt::StateLimit(_)) => {}
+            Err(i) => return Err(planner_error(i)),
         }
-        if upper_beyond(up, cfg, k)? {
-            return Ok(None);
-        }
+    }
+    // Both decoupled searches close the same copies from the same states: one memo.
+    let mut memo = Memo::default();
+    if let Limit::AtMost(k) = cfg.max_upper
+        && let Some(bound) = beyond_cost(up, k)
+        && let Some(s) = decoupled(up, cfg, &mut memo, Goal::Within(bound))?
+        && s.solution.is_some()
+    {
+        return Ok(None);
+    }
+    if let Some(s) = decoupled(up, cfg, &mut memo, Goal::Cheapest)? {
+        return answer(s);
+    }
+    if let Limit::AtMost(k) = cfg.max_upper
+        && upper_beyond(up, cfg, k)?
+    {
+        return Ok(None);
     }
     answer(solve(up, cfg, plan::DEFAULT_HEURISTIC)?)
 }
