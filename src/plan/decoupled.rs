@@ -51,6 +51,10 @@ struct Leaf {
     mask: Vec<u64>,
     /// The task's bit of each of the leaf's own bits, ascending.
     bits: Vec<u32>,
+    /// The same as runs `(task bit, own bit, length)` of consecutive bits, none crossing a
+    /// word on either side: a copy is one shift and mask per run (the copies' atoms come in
+    /// blocks, one per predicate).
+    runs: Vec<(u32, u32, u32)>,
     /// Words of a leaf state in its own bits.
     words: usize,
     actions: Vec<MaskAction>,
@@ -63,17 +67,17 @@ struct Leaf {
 impl Leaf {
     fn gather(&self, full: &[u64], out: &mut [u64]) {
         out.fill(0);
-        for (k, &b) in self.bits.iter().enumerate() {
-            if bits::get(full, b as usize) {
-                bits::set(out, k);
-            }
+        for &(src, dst, len) in &self.runs {
+            let field = (full[src as usize / 64] >> (src % 64)) & low_bits(len);
+            out[dst as usize / 64] |= field << (dst % 64);
         }
     }
 
     /// Writes the leaf state `own` into `full`, whose leaf bits must be clear.
     fn scatter(&self, own: &[u64], full: &mut [u64]) {
-        for k in bits::ones(own) {
-            bits::set(full, self.bits[k] as usize);
+        for &(src, dst, len) in &self.runs {
+            let field = (own[dst as usize / 64] >> (dst % 64)) & low_bits(len);
+            full[src as usize / 64] |= field << (src % 64);
         }
     }
 
@@ -83,6 +87,32 @@ impl Leaf {
         self.gather(full, &mut out);
         out
     }
+}
+
+/// The `len` low bits set (`len` ≤ 64).
+fn low_bits(len: u32) -> u64 {
+    if len >= 64 {
+        u64::MAX
+    } else {
+        (1u64 << len) - 1
+    }
+}
+
+/// [`Leaf::runs`] of `bits`.
+fn runs_of(bits: &[u32]) -> Vec<(u32, u32, u32)> {
+    let mut runs: Vec<(u32, u32, u32)> = Vec::new();
+    for (k, &b) in bits.iter().enumerate() {
+        let k = k as u32;
+        match runs.last_mut() {
+            Some((src, _, len))
+                if *src + *len == b && !b.is_multiple_of(64) && !k.is_multiple_of(64) =>
+            {
+                *len += 1
+            }
+            _ => runs.push((b, k, 1)),
+        }
+    }
+    runs
 }
 
 /// A condition as positive and negative bit masks.
@@ -212,6 +242,7 @@ impl Split {
                 }
                 Leaf {
                     reads,
+                    runs: runs_of(&bits),
                     mask: m.clone(),
                     words: bits.len().div_ceil(64).max(1),
                     bits,
