@@ -5,15 +5,17 @@
 //! chooses is then checked for MxGD ≤ k by planning in `M^λ` (upper bound) for that design.
 //! Both planning steps use the built-in optimal planner on the tasks the compiler builds, as
 //! grounding the PDDL text it writes would give them (`compile/direct.rs`), so this is the
-//! paper's pipeline end to end but for writing and reading that text back. Two questions
-//! are put to a guided search first ([`plan::search_within`]), each falling back to the
-//! optimal search past a cap on its states:
+//! paper's pipeline end to end but for writing and reading that text back. The planner is
+//! the decoupled search ([`plan::decoupled`]: each model's copy is a leaf, so each model's
+//! states are stored once, not every pair of them), after a small search of the usual kind:
 //!
-//! - for l = 0, a plan of `M^λ_U`, whose actions all cost 0, so that any plan is optimal;
-//! - for a finite k, once the optimal search of `M^λ` passes a few thousand states, whether
-//!   `M^λ` has a plan counting at most `|F| − k − 1` agreements (then MxGD > k, and the
-//!   design is out); the optimal search runs for the designs that pass, whose MxGD is
-//!   reported.
+//! - for l = 0, a plan of `M^λ_U`, whose actions all cost 0, so that any plan is optimal:
+//!   the guided search ([`plan::search_within`]) up to a cap on its states, then the
+//!   decoupled search;
+//! - for the upper bound, the blind search up to [`SearchConfig::bounded_upper_after`]
+//!   states; then, for a finite k, whether `M^λ` has a plan counting at most `|F| − k − 1`
+//!   agreements (then MxGD > k, and the design is out), and for the designs that pass, the
+//!   optimum, whose MxGD is reported.
 //!
 //! Generalised beyond the paper: budgets count cost units, so non-unit costs work; for
 //! l > 0 the design task keeps the disagreement checks at cost 1, its optimal cost is the
@@ -75,7 +77,7 @@ fn decoupled(
         .map_err(planner_error)
 }
 
-/// The states the guided search of a design task for l = 0 may store before the blind
+/// The states the guided search of a design task for l = 0 may store before the decoupled
 /// search takes over, at first and at most: each try that stops at its cap halves it for the
 /// next design task (down to [`DESIGN_PROBE_MIN`]), each that settles its task doubles it.
 /// Where a design of the budget exists it was met after 241–2,374 states on most tasks
@@ -165,9 +167,11 @@ fn upper_beyond(up: &Compiled, cfg: &SearchConfig, k: usize) -> Result<bool, Sea
 }
 
 /// MxGD of the design whose upper-bound task is `up`, or `None` once it is known to pass `k`
-/// (then its exact value is not needed). The optimal search first runs with at most
-/// [`SearchConfig::bounded_upper_after`] states; past them, the bounded question
-/// ([`upper_beyond`]); then the optimal search again, with every state it may store.
+/// (then its exact value is not needed). The blind search first runs with at most
+/// [`SearchConfig::bounded_upper_after`] states; past them, the guided search within the
+/// bound k sets ([`upper_beyond`], capped), the decoupled search within it, and the
+/// decoupled search for the optimum (the blind one where the task does not split, which
+/// here it always does).
 fn upper_bound(
     up: &Compiled,
     cfg: &SearchConfig,
@@ -191,6 +195,14 @@ fn upper_bound(
             Err(i) => return Err(planner_error(i)),
         }
     }
+    // The guided search of the product usually meets two final states far enough apart
+    // long before a decoupled search has closed both models' sets (the generated logistics
+    // pairs: 941,192 states each).
+    if let Limit::AtMost(k) = cfg.max_upper
+        && upper_beyond(up, cfg, k)?
+    {
+        return Ok(None);
+    }
     // Both decoupled searches close the same copies from the same states: one memo.
     let mut memo = Memo::default();
     if let Limit::AtMost(k) = cfg.max_upper
@@ -202,11 +214,6 @@ fn upper_bound(
     }
     if let Some(s) = decoupled(up, cfg, &mut memo, Goal::Cheapest)? {
         return answer(s);
-    }
-    if let Limit::AtMost(k) = cfg.max_upper
-        && upper_beyond(up, cfg, k)?
-    {
-        return Ok(None);
     }
     answer(solve(up, cfg, plan::DEFAULT_HEURISTIC)?)
 }
