@@ -391,7 +391,9 @@ fn closure(
             store.insert(&own);
         }
     }
-    // Sorted, so that equal sets are equal vectors.
+    // Sorted, so that equal sets are equal vectors: the flat copy, the order and the sorted
+    // copy live together for a moment.
+    budget.reserve(store.len() * (16 * words + 4), stored + store.len())?;
     let mut flat = vec![0u64; store.len() * words];
     for (id, out) in flat.chunks_exact_mut(words).enumerate() {
         store.get_into(id as u32, out);
@@ -589,6 +591,11 @@ pub fn search(
                     continue;
                 };
                 let leaf = &split.leaves[j];
+                // The states that meet the precondition, each in its own vector, then flat.
+                budget.reserve(
+                    sets[j].len() * 16 + sets[j].len() / leaf.words * 24,
+                    stored(interned, nodes.len()),
+                )?;
                 let mut out: Vec<Vec<u64>> = Vec::new();
                 let mut own = vec![0u64; leaf.words];
                 for s in states_of(&sets[j], leaf.words) {
