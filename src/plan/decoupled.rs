@@ -357,7 +357,9 @@ fn closure(
     stored: usize,
 ) -> Result<Vec<u64>, Interrupt> {
     let words = leaf.words;
-    let mut store = StateStore::new(Arc::new(Codec::identity(leaf.bits.len())));
+    // At least one bit, so that a leaf whose atoms are all static (one state, no bits)
+    // still has a word per state.
+    let mut store = StateStore::new(Arc::new(Codec::identity(leaf.bits.len().max(1))));
     let reserve = |store: &StateStore| -> Result<(), Interrupt> {
         let growth = store.growth_bytes();
         if growth > 0 {
