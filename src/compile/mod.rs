@@ -183,8 +183,7 @@ impl Compiled {
         let Some(split) = split else {
             return Ok(None);
         };
-        budget.reserve(plan::heuristic::Relaxed::estimate_bytes(task), 0)?;
-        let mut relaxed = plan::heuristic::Relaxed::with_negations(task);
+        let mut relaxed = plan::heuristic::Relaxed::within_budget(task, &budget, 0, true)?;
         let found = plan::decoupled::search(task, split, Some(&mut relaxed), memo, goal, budget)?;
         Ok(Some(plan::Search {
             solution: found.plan.map(|(cost, actions)| plan::Solution {

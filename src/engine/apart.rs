@@ -184,10 +184,7 @@ impl ExplicitEngine {
             memory: self.limits.memory,
             cancel: self.limits.cancel.as_deref(),
         };
-        budget
-            .reserve(Relaxed::estimate_bytes(&task), 1)
-            .map_err(interrupt)?;
-        let mut relaxed = Relaxed::new(&task);
+        let mut relaxed = Relaxed::within_budget(&task, &budget, 1, false).map_err(interrupt)?;
         let (store, end) = targeted::greedy(
             &task,
             budget,

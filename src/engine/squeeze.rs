@@ -448,8 +448,7 @@ pub fn squeeze(input: &Input, budget: Budget) -> Result<Option<Squeezed>, Interr
     let robot = usize::from(!input.identical);
     let mut relaxed = Vec::with_capacity(2);
     for task in &input.tasks[..=robot] {
-        budget.reserve(Relaxed::estimate_bytes(task), 0)?;
-        relaxed.push(Relaxed::new(task));
+        relaxed.push(Relaxed::within_budget(task, &budget, 0, false)?);
     }
     let caps = [0, robot].map(|r| {
         input

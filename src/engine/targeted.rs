@@ -632,8 +632,7 @@ pub fn search(
         store.insert(&task.init);
         return Ok(Outcome::Found(Targeted { store, goals }));
     }
-    budget.reserve(Relaxed::estimate_bytes(task), 1)?;
-    let mut relaxed = Relaxed::new(task);
+    let mut relaxed = Relaxed::within_budget(task, &budget, 1, false)?;
     let mut stopped = false;
     let (store, end) = greedy(
         task,

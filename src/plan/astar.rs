@@ -109,26 +109,19 @@ impl Tables {
 }
 
 /// The delete relaxation of `task` where `used` (and the task has no derived-predicate
-/// rules, which it does not know), its bytes checked against the budget first.
-fn relaxation(task: &StateTask, budget: &Budget, used: bool) -> Result<Option<Relaxed>, Interrupt> {
+/// rules, which it does not know), its bytes checked against the budget first; with
+/// complement facts for the negative conditions where `negations` says so
+/// ([`Relaxed::with_negations`]).
+fn relaxation(
+    task: &StateTask,
+    budget: &Budget,
+    used: bool,
+    negations: bool,
+) -> Result<Option<Relaxed>, Interrupt> {
     if !used || !task.axioms.is_empty() {
         return Ok(None);
     }
-    budget.reserve(Relaxed::estimate_bytes(task), 0)?;
-    Ok(Some(Relaxed::new(task)))
-}
-
-/// [`relaxation`] with complement facts for the negative conditions
-/// ([`Relaxed::with_negations`]).
-fn relaxation_with_negations(
-    task: &StateTask,
-    budget: &Budget,
-) -> Result<Option<Relaxed>, Interrupt> {
-    if !task.axioms.is_empty() {
-        return Ok(None);
-    }
-    budget.reserve(Relaxed::estimate_bytes(task), 0)?;
-    Ok(Some(Relaxed::with_negations(task)))
+    Relaxed::within_budget(task, budget, 0, negations).map(Some)
 }
 
 pub fn astar(task: &StateTask, budget: Budget, which: Heuristic) -> Result<Found, Interrupt> {
@@ -146,7 +139,7 @@ pub fn astar_until(
     wanted: &dyn Fn(&[u64]) -> bool,
 ) -> Result<Found, Interrupt> {
     // With derived-predicate rules, A* runs blind.
-    let mut relaxed = relaxation(task, &budget, which != Heuristic::Blind)?;
+    let mut relaxed = relaxation(task, &budget, which != Heuristic::Blind, false)?;
     let mut eval = |s: &[u64]| match relaxed.as_mut() {
         Some(r) => r.eval(which, s),
         None => 0,
@@ -219,7 +212,7 @@ type GreedyEntry = (Reverse<u64>, Reverse<u64>, u32);
 /// and h^add counts the chain again for every check; on an upper-bound task of zenotravel p03
 /// it valued the start at 23,518 steps, FF at 77.
 pub fn greedy_within(task: &StateTask, budget: Budget, bound: u64) -> Result<Found, Interrupt> {
-    let mut relaxed = relaxation_with_negations(task, &budget)?;
+    let mut relaxed = relaxation(task, &budget, true, true)?;
     // Per state (by id), h^max: an admissible bound on the cost still to pay, so a state
     // whose cost plus it passes `bound` leads to no plan within it. Where the rest of every
     // plan is forced (the checks of an upper-bound task once both models have stopped), the

@@ -28,6 +28,7 @@
 //! first round, h^max is updated incrementally, as Fast Downward's LM-cut does: costs only
 //! fall, so only facts downstream of an operator whose cost fell are visited again.
 
+use crate::engine::reach::{Budget, Interrupt};
 use crate::engine::task::StateTask;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -244,6 +245,19 @@ impl Relaxed {
         ops * (std::mem::size_of::<Op>() + 4 * 8 + 16 + 9)
             + bits * 4 * 3
             + vars * (8 + 2 + 2 * std::mem::size_of::<Vec<u32>>() + 8 + 4)
+    }
+
+    /// [`Relaxed::with_negations`] where `negations` says so, else [`Relaxed::new`], once
+    /// its bytes ([`Relaxed::estimate_bytes`]) fit `budget`; `stored` is the states figure
+    /// a limit reached reports.
+    pub fn within_budget(
+        task: &StateTask,
+        budget: &Budget,
+        stored: usize,
+        negations: bool,
+    ) -> Result<Relaxed, Interrupt> {
+        budget.reserve(Relaxed::estimate_bytes(task), stored)?;
+        Ok(Relaxed::build(task, negations))
     }
 
     /// The delete relaxation that drops negative conditions (see the module's doc).
