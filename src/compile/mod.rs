@@ -113,11 +113,14 @@ pub struct Compiled {
     /// What the text says, before it is written.
     task: ir::Task,
     /// [`Compiled::planning_task`], once a search has asked for it.
-    planning: OnceLock<(GroundModel, StateTask)>,
+    planning: OnceLock<(GroundModel, StateTask, Copies)>,
     /// The planning task split into the robot's copy, the human's copy and the rest, once
     /// a decoupled search has asked for it; `None` where it does not split.
     split: OnceLock<Option<plan::decoupled::Split>>,
 }
+
+/// Per copy (robot's, then human's), a mask of its atoms' state bits.
+type Copies = Vec<Vec<u64>>;
 
 impl Compiled {
     /// The task's atom table and its one model, as grounding [`Compiled::domain`] and
@@ -132,14 +135,29 @@ impl Compiled {
     /// atom: packing them by mutex groups, as `gsd plan` does, made `main` slower on the
     /// paper's pairs (the groups are found anew for every task, and these searches are
     /// small), and would only save memory.
-    fn planning_task(&self, budget: &Budget) -> Result<&(GroundModel, StateTask), Interrupt> {
+    ///
+    /// With them, the state bits of the robot's and the human's copies, which the decoupled
+    /// search takes as its leaves.
+    fn planning_task(
+        &self,
+        budget: &Budget,
+    ) -> Result<&(GroundModel, StateTask, Copies), Interrupt> {
         if let Some(t) = self.planning.get() {
             return Ok(t);
         }
         let (table, model) = self.ground();
         budget.reserve(StateTask::mask_bytes(&table, &model), 0)?;
         let task = StateTask::new(&table, &model, &model.init);
-        Ok(self.planning.get_or_init(|| (model, task)))
+        let mut copies = vec![vec![0u64; task.words]; 2];
+        for (v, &atom) in table.atom_of_var.iter().enumerate() {
+            let copy = match table.name(atom).trim_start_matches('(').get(..2) {
+                Some("r-") => 0,
+                Some("h-") => 1,
+                _ => continue,
+            };
+            crate::engine::bits::set(&mut copies[copy], v);
+        }
+        Ok(self.planning.get_or_init(|| (model, task, copies)))
     }
 
     /// The built-in optimal planner on [`Compiled::ground`]'s task.
@@ -148,7 +166,7 @@ impl Compiled {
         budget: Budget,
         heuristic: plan::Heuristic,
     ) -> Result<plan::Search, Interrupt> {
-        let (model, task) = self.planning_task(&budget)?;
+        let (model, task, _) = self.planning_task(&budget)?;
         plan::search_with(task, model, budget, heuristic)
     }
 
@@ -165,21 +183,10 @@ impl Compiled {
         budget: Budget,
         goal: plan::decoupled::Goal,
     ) -> Result<Option<plan::Search>, Interrupt> {
-        let (model, task) = self.planning_task(&budget)?;
-        let split = self.split.get_or_init(|| {
-            let (table, _) = self.ground();
-            let mut leaves = vec![vec![0u64; task.words]; 2];
-            for (v, &atom) in table.atom_of_var.iter().enumerate() {
-                let name = table.name(atom).trim_start_matches('(');
-                let leaf = match name.get(..2) {
-                    Some("r-") => 0,
-                    Some("h-") => 1,
-                    _ => continue,
-                };
-                crate::engine::bits::set(&mut leaves[leaf], v);
-            }
-            plan::decoupled::Split::new(task, &leaves)
-        });
+        let (model, task, copies) = self.planning_task(&budget)?;
+        let split = self
+            .split
+            .get_or_init(|| plan::decoupled::Split::new(task, copies));
         let Some(split) = split else {
             return Ok(None);
         };
@@ -205,7 +212,7 @@ impl Compiled {
     /// [`Compiled::search`] for a plan costing at most `bound`, not necessarily a cheapest
     /// one ([`plan::search_within`]).
     pub fn search_within(&self, budget: Budget, bound: u64) -> Result<plan::Search, Interrupt> {
-        let (model, task) = self.planning_task(&budget)?;
+        let (model, task, _) = self.planning_task(&budget)?;
         plan::search_within(task, model, budget, bound)
     }
 
