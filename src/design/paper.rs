@@ -31,7 +31,8 @@ use crate::pair::{Design, Limit};
 use crate::plan;
 use crate::plan::decoupled::{Goal, Memo};
 
-/// The heuristic of the design tasks (`M^λ_U`): blind, as for the upper-bound tasks. h^max
+/// The heuristic of the design tasks (`M^λ_U`) where the decoupled search does not apply:
+/// blind, as for the upper-bound tasks. h^max
 /// was measured here (with l = 0 every action costs 0, so h^max is 0 or ∞ and A* is blind
 /// search that prunes relaxed dead ends): on the generated IPC pairs it stores 10–20× fewer
 /// states on some design tasks (37,017 instead of 770,950 on one of depot p01 seed 1) at
@@ -51,13 +52,14 @@ fn budget(cfg: &SearchConfig, max_states: usize) -> Budget<'_> {
 }
 
 /// An optimal plan of `c`, and the search's effort: by decoupled search where the task
-/// splits, else with `heuristic`.
+/// splits (with `memo` from an earlier decoupled search of `c`), else with `heuristic`.
 fn solve(
     c: &Compiled,
     cfg: &SearchConfig,
     heuristic: plan::Heuristic,
+    memo: &mut Memo,
 ) -> Result<plan::Search, SearchError> {
-    if let Some(s) = decoupled(c, cfg, &mut Memo::default(), Goal::Cheapest)? {
+    if let Some(s) = decoupled(c, cfg, memo, Goal::Cheapest)? {
         return Ok(s);
     }
     c.search(budget(cfg, DEFAULT_MAX_STATES), heuristic)
@@ -100,7 +102,7 @@ const DESIGN_PROBE_MIN: usize = 500;
 /// A plan of the design task for l = 0, whose actions all cost 0, so that any plan is a
 /// cheapest one: first a guided search for any plan ([`plan::search_within`] within cost
 /// 0), which either meets one or, having expanded every state but the relaxation's dead
-/// ends, shows there is none; past `cap` states the blind search answers, and `cap` adapts
+/// ends, shows there is none; past `cap` states [`solve`] answers, and `cap` adapts
 /// ([`DESIGN_PROBE_STATES`]).
 fn solve_design(
     c: &Compiled,
@@ -114,7 +116,7 @@ fn solve_design(
         }
         Err(Interrupt::StateLimit(_)) => {
             *cap = (*cap / 2).max(DESIGN_PROBE_MIN);
-            solve(c, cfg, DESIGN_HEURISTIC)
+            solve(c, cfg, DESIGN_HEURISTIC, &mut Memo::default())
         }
         Err(i) => Err(planner_error(i)),
     }
@@ -212,10 +214,7 @@ fn upper_bound(
     {
         return Ok(None);
     }
-    if let Some(s) = decoupled(up, cfg, &mut memo, Goal::Cheapest)? {
-        return answer(s);
-    }
-    answer(solve(up, cfg, plan::DEFAULT_HEURISTIC)?)
+    answer(solve(up, cfg, plan::DEFAULT_HEURISTIC, &mut memo)?)
 }
 
 /// Every total cost some subset of the candidates has, in increasing order. With many
@@ -261,7 +260,7 @@ pub(crate) fn main(
             .map_err(compile_err)?;
             let searched = match cfg.max_lower {
                 Limit::AtMost(0) => solve_design(&task, cfg, &mut probe_cap)?,
-                _ => solve(&task, cfg, DESIGN_HEURISTIC)?,
+                _ => solve(&task, cfg, DESIGN_HEURISTIC, &mut Memo::default())?,
             };
             let Some(sol) = searched.solution else {
                 break;

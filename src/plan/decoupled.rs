@@ -7,9 +7,9 @@
 //! other leaf and changes only that one. Then, for a fixed path of
 //! center actions, the leaves evolve independently: the global states the path reaches are
 //! the center state times, per leaf, the set of leaf states its free leaf actions reach. A
-//! *decoupled state* is that center state and one set per leaf; the search is uniform-cost
-//! over decoupled states, and its cost is the cost of the center path, which is optimal
-//! because leaf actions are free.
+//! *decoupled state* is that center state and one set per leaf; the search runs over
+//! decoupled states (A*, or depth first within a bound: [`Goal`]), and a plan's cost is the
+//! cost of its center path, because leaf actions are free.
 //!
 //! The compiled tasks of SPEC §4 have this shape with the robot's and the human's copies as
 //! the two leaves (their actions cost 0 under [`crate::compile::Costs::Exact`]), and the
