@@ -52,7 +52,7 @@ fn budget(cfg: &SearchConfig, max_states: usize) -> Budget<'_> {
 }
 
 /// An optimal plan of `c`, and the search's effort: by decoupled search where the task
-/// splits (with `memo` from an earlier decoupled search of `c`), else with `heuristic`.
+/// splits (with `memo` from earlier decoupled searches), else with `heuristic`.
 fn solve(
     c: &Compiled,
     cfg: &SearchConfig,
@@ -108,6 +108,7 @@ fn solve_design(
     c: &Compiled,
     cfg: &SearchConfig,
     cap: &mut usize,
+    memo: &mut Memo,
 ) -> Result<plan::Search, SearchError> {
     match c.search_within(budget(cfg, *cap), 0) {
         Ok(s) => {
@@ -116,7 +117,7 @@ fn solve_design(
         }
         Err(Interrupt::StateLimit(_)) => {
             *cap = (*cap / 2).max(DESIGN_PROBE_MIN);
-            solve(c, cfg, DESIGN_HEURISTIC, &mut Memo::default())
+            solve(c, cfg, DESIGN_HEURISTIC, memo)
         }
         Err(i) => Err(planner_error(i)),
     }
@@ -179,6 +180,7 @@ fn upper_bound(
     cfg: &SearchConfig,
     pair: &crate::pair::Pair,
     design: &Design,
+    memo: &mut Memo,
 ) -> Result<Option<usize>, SearchError> {
     let answer = |s: plan::Search| match s.solution {
         Some(sol) => Ok(Some(up.bound_from_cost(sol.cost).unwrap_or(usize::MAX))),
@@ -205,16 +207,14 @@ fn upper_bound(
     {
         return Ok(None);
     }
-    // Both decoupled searches close the same copies from the same states: one memo.
-    let mut memo = Memo::default();
     if let Limit::AtMost(k) = cfg.max_upper
         && let Some(bound) = beyond_cost(up, k)
-        && let Some(s) = decoupled(up, cfg, &mut memo, Goal::Within(bound))?
+        && let Some(s) = decoupled(up, cfg, memo, Goal::Within(bound))?
         && s.solution.is_some()
     {
         return Ok(None);
     }
-    answer(solve(up, cfg, plan::DEFAULT_HEURISTIC, &mut memo)?)
+    answer(solve(up, cfg, plan::DEFAULT_HEURISTIC, memo)?)
 }
 
 /// Every total cost some subset of the candidates has, in increasing order. With many
@@ -248,6 +248,9 @@ pub(crate) fn main(
     let costs: Vec<u64> = pair.modifications.iter().map(|m| m.cost).collect();
     let mut solvable = false;
     let mut probe_cap = DESIGN_PROBE_STATES;
+    // Every decoupled search of the run closes the two models' copies under the designs it
+    // meets, the same in one task as in the next: one memo for all of them.
+    let mut memo = Memo::default();
     for tau in reachable_costs(&costs, t)? {
         let mut found: Vec<Design> = Vec::new();
         let mut qualifying: Vec<Found> = Vec::new();
@@ -259,8 +262,8 @@ pub(crate) fn main(
             }
             .map_err(compile_err)?;
             let searched = match cfg.max_lower {
-                Limit::AtMost(0) => solve_design(&task, cfg, &mut probe_cap)?,
-                _ => solve(&task, cfg, DESIGN_HEURISTIC, &mut Memo::default())?,
+                Limit::AtMost(0) => solve_design(&task, cfg, &mut probe_cap, &mut memo)?,
+                _ => solve(&task, cfg, DESIGN_HEURISTIC, &mut memo)?,
             };
             let Some(sol) = searched.solution else {
                 break;
@@ -278,7 +281,7 @@ pub(crate) fn main(
             found.push(design.clone());
             let up = compile::bound_task(pair, &design, Bound::Upper, flat, Costs::Exact)
                 .map_err(compile_err)?;
-            let Some(upper) = upper_bound(&up, cfg, pair, &design)? else {
+            let Some(upper) = upper_bound(&up, cfg, pair, &design, &mut memo)? else {
                 continue; // MxGD > k
             };
             if cfg.max_upper.allows(upper) {

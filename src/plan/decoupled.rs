@@ -62,6 +62,17 @@ struct Leaf {
     /// The center bits some leaf action reads: where they agree, the same actions are
     /// enabled.
     reads: Vec<u64>,
+    /// Per action, what it does in the leaf's own bits, for [`Leaf::describe`].
+    own_actions: Vec<OwnAction>,
+}
+
+/// A leaf action split into its center conditions and what it does in the leaf's own bits
+/// (precondition, adds and deletes, `4 × words` words), and the same per conditional effect.
+#[derive(Clone, Debug)]
+struct OwnAction {
+    center: Cond,
+    own: Vec<u64>,
+    cond: Vec<(Cond, Vec<u64>)>,
 }
 
 impl Leaf {
@@ -85,6 +96,40 @@ impl Leaf {
     fn own(&self, full: &[u64]) -> Vec<u64> {
         let mut out = vec![0u64; self.words];
         self.gather(full, &mut out);
+        out
+    }
+
+    /// The leaf's own-bit parts of `masks`, one after the other.
+    fn own_all(&self, masks: [&[u64]; 4]) -> Vec<u64> {
+        masks.iter().flat_map(|m| self.own(m)).collect()
+    }
+
+    /// Everything a closure at `center` depends on but its roots, in the leaf's own bits:
+    /// the word count, then per leaf action enabled there its precondition and effects, and
+    /// those of its conditional effects that the center lets fire. Two leaves with the same
+    /// description have the same closure of the same roots, whatever task they come from and
+    /// whatever atoms their bits stand for; empty where no action is enabled.
+    fn describe(&self, center: &[u64]) -> Vec<u64> {
+        let mut out = Vec::new();
+        for a in &self.own_actions {
+            if !bits::holds(center, &a.center.0, &a.center.1) {
+                continue;
+            }
+            let fire: Vec<&Vec<u64>> = a
+                .cond
+                .iter()
+                .filter(|((p, n), _)| bits::holds(center, p, n))
+                .map(|(_, own)| own)
+                .collect();
+            out.extend_from_slice(&a.own);
+            out.push(fire.len() as u64);
+            for own in fire {
+                out.extend_from_slice(own);
+            }
+        }
+        if !out.is_empty() {
+            out.insert(0, self.words as u64);
+        }
         out
     }
 }
@@ -240,15 +285,34 @@ impl Split {
                         or_into(&mut reads, &and(m, &center));
                     }
                 }
-                Leaf {
+                let mut leaf = Leaf {
                     reads,
                     runs: runs_of(&bits),
                     mask: m.clone(),
                     words: bits.len().div_ceil(64).max(1),
                     bits,
                     successors: SuccessorGenerator::new(w * 64, &acts),
-                    actions: acts,
-                }
+                    actions: Vec::new(),
+                    own_actions: Vec::new(),
+                };
+                let on = |m: &[u64]| and(m, &center);
+                leaf.own_actions = acts
+                    .iter()
+                    .map(|a| OwnAction {
+                        center: (on(&a.pre_pos), on(&a.pre_neg)),
+                        own: leaf.own_all([&a.pre_pos, &a.pre_neg, &a.add, &a.del]),
+                        cond: a
+                            .cond
+                            .iter()
+                            .map(|c| {
+                                let own = leaf.own_all([&c.pos, &c.neg, &c.add, &c.del]);
+                                ((on(&c.pos), on(&c.neg)), own)
+                            })
+                            .collect(),
+                    })
+                    .collect();
+                leaf.actions = acts;
+                leaf
             })
             .collect();
         let actions = actions
@@ -302,6 +366,7 @@ fn states_of(set: &[u64], words: usize) -> std::slice::ChunksExact<'_, u64> {
 }
 
 /// The leaf sets met so far, each stored once.
+#[derive(Default)]
 struct Interned {
     sets: Vec<LeafSet>,
     /// Per set, the union and the intersection of its states (own words).
@@ -310,28 +375,25 @@ struct Interned {
     hasher: hashbrown::DefaultHashBuilder,
     /// Leaf states in all sets.
     states: usize,
+    /// Words in all sets.
+    words: usize,
 }
 
 impl Interned {
-    fn new() -> Interned {
-        Interned {
-            sets: Vec::new(),
-            any_all: Vec::new(),
-            by_hash: HashMap::new(),
-            hasher: Default::default(),
-            states: 0,
-        }
-    }
-
+    /// The id of `set`, a sorted set of states of `words` words each; sets of leaves of
+    /// different widths are told apart by their width.
     fn intern(&mut self, set: Vec<u64>, words: usize) -> u32 {
-        let key = self.hasher.hash_one(&set);
+        let key = self.hasher.hash_one((&set, words));
         let ids = self.by_hash.entry(key).or_default();
-        if let Some(&id) = ids.iter().find(|&&id| *self.sets[id as usize] == set) {
+        let same =
+            |id: u32| *self.sets[id as usize] == set && self.any_all[id as usize].0.len() == words;
+        if let Some(&id) = ids.iter().find(|&&id| same(id)) {
             return id;
         }
         let id = self.sets.len() as u32;
         ids.push(id);
         self.states += set.len() / words;
+        self.words += set.len() + 2 * words;
         let mut any = vec![0u64; words];
         let mut all = vec![u64::MAX; words];
         for st in states_of(&set, words) {
@@ -411,15 +473,32 @@ fn closure(
     Ok(order.iter().flat_map(|&k| at(k).iter().copied()).collect())
 }
 
-/// The leaf sets and closures of earlier searches of the same task and split, kept for the
-/// next one: `main` asks an upper-bound task within a bound, then for its optimum, and both
-/// close the same model's copy from the same states.
+/// The leaf sets and closures of earlier searches, kept for the next ones, of the same task
+/// or of others: `main` asks an upper-bound task within a bound, then for its optimum, and
+/// plans in one design task after another, and all of them close each model's copy under
+/// the same designs. A closure is keyed by what it depends on and nothing else
+/// ([`Leaf::describe`] and the roots), so a memo serves every task.
 #[derive(Default)]
 pub struct Memo {
-    interned: Vec<Interned>,
-    /// Closures of few roots, by leaf, the center bits its actions read, and the roots.
-    cache: HashMap<(usize, Vec<u64>, Vec<u64>), u32>,
+    interned: Interned,
+    /// The leaf descriptions met so far, each stored once.
+    descriptions: HashMap<Vec<u64>, u32>,
+    /// Closures of few roots, by description and roots.
+    cache: HashMap<(u32, Vec<u64>), u32>,
 }
+
+impl Memo {
+    /// The bytes the memo holds, about.
+    fn bytes(&self) -> usize {
+        let cached: usize = self.cache.keys().map(|(_, r)| 8 * r.len() + 48).sum();
+        let described: usize = self.descriptions.keys().map(|d| 8 * d.len() + 40).sum();
+        8 * self.interned.words + 64 * self.interned.sets.len() + cached + described
+    }
+}
+
+/// The share of the memory limit a [`Memo`] may keep from one search to the next; past it,
+/// the next search starts with an empty one.
+const MEMO_SHARE: u64 = 4;
 
 /// A decoupled state: the center's bits and one interned set per leaf.
 #[derive(Clone, PartialEq, Eq, Hash)]
@@ -472,33 +551,50 @@ pub fn search(
     };
     let w = task.words;
     let nl = split.leaves.len();
-    if memo.interned.len() != nl {
-        memo.interned = (0..nl).map(|_| Interned::new()).collect();
-        memo.cache.clear();
+    if memo.bytes() as u64 > budget.memory.bytes / MEMO_SHARE {
+        *memo = Memo::default();
     }
-    let Memo { interned, cache } = memo;
-    // Closures of few roots at the same enabled leaf actions: the robot's copy is closed
-    // once for every design, whose center states differ only in the design's bits.
+    let Memo {
+        interned,
+        descriptions,
+        cache,
+    } = memo;
+    // States counted as this search's: those it added to the memo.
+    let before = interned.states;
+    let stored = |interned: &Interned, nodes: usize| nodes + (interned.states - before);
+    // Per leaf and enabled center bits, the description's id, `None` where no leaf action
+    // is enabled (the closure is the roots).
     let enabled = |leaf: &Leaf, center: &[u64]| and(center, &leaf.reads);
-    let stored = |interned: &[Interned], nodes: usize| -> usize {
-        nodes + interned.iter().map(|i| i.states).sum::<usize>()
-    };
+    let mut described: HashMap<(usize, Vec<u64>), Option<u32>> = HashMap::new();
+    // Closures of few roots under the same description: the robot's copy is closed once for
+    // every design, whose center states differ only in the design's bits, and once for
+    // every design task that chooses the same design.
     let mut close = |j: usize,
                      center: &[u64],
                      roots: Vec<u64>,
-                     interned: &mut Vec<Interned>,
+                     interned: &mut Interned,
                      nodes: usize|
      -> Result<u32, Interrupt> {
         let leaf = &split.leaves[j];
-        let sig = enabled(leaf, center);
+        let desc = *described
+            .entry((j, enabled(leaf, center)))
+            .or_insert_with(|| {
+                let d = leaf.describe(center);
+                let next = descriptions.len() as u32;
+                (!d.is_empty()).then(|| *descriptions.entry(d).or_insert(next))
+            });
+        let Some(desc) = desc else {
+            // The roots come sorted and without repeats, as a closure's states.
+            return Ok(interned.intern(roots, leaf.words));
+        };
         let small = roots.len() <= 16 * leaf.words;
-        if small && let Some(&id) = cache.get(&(j, sig.clone(), roots.clone())) {
+        if small && let Some(&id) = cache.get(&(desc, roots.clone())) {
             return Ok(id);
         }
         let set = closure(leaf, center, &roots, &budget, stored(interned, nodes))?;
-        let id = interned[j].intern(set, leaf.words);
+        let id = interned.intern(set, leaf.words);
         if small {
-            cache.insert((j, sig, roots), id);
+            cache.insert((desc, roots), id);
         }
         Ok(id)
     };
@@ -511,14 +607,14 @@ pub fn search(
     }
     // The value of a decoupled state: LM-cut from its union and intersection.
     let (mut any, mut all) = (vec![0u64; w], vec![0u64; w]);
-    let mut value = |node: &Node, interned: &[Interned]| -> u64 {
+    let mut value = |node: &Node, interned: &Interned| -> u64 {
         let Some(r) = relaxed.as_deref_mut() else {
             return 0;
         };
         any.copy_from_slice(&node.center);
         all.copy_from_slice(&node.center);
         for (j, leaf) in split.leaves.iter().enumerate() {
-            let (a, b) = &interned[j].any_all[node.sets[j] as usize];
+            let (a, b) = &interned.any_all[node.sets[j] as usize];
             leaf.scatter(a, &mut any);
             leaf.scatter(b, &mut all);
         }
@@ -553,7 +649,7 @@ pub fn search(
         expanded += 1;
         let node = nodes[i].0.clone();
         let sets: Vec<LeafSet> = (0..nl)
-            .map(|j| interned[j].sets[node.sets[j] as usize].clone())
+            .map(|j| interned.sets[node.sets[j] as usize].clone())
             .collect();
         let has = |j: usize, p: &[u64], n: &[u64]| {
             states_of(&sets[j], split.leaves[j].words).any(|s| bits::holds(s, p, n))

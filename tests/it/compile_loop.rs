@@ -18,6 +18,11 @@ use std::sync::Arc;
 
 const MAX_STATES: usize = 2_000_000;
 
+thread_local! {
+    /// One decoupled-search memo for every compiled task a test thread solves.
+    static SHARED_MEMO: std::cell::RefCell<gsd::plan::decoupled::Memo> = Default::default();
+}
+
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
@@ -69,7 +74,7 @@ fn solve(c: &Compiled) -> Option<(u64, Vec<String>)> {
             gsd::plan::decoupled::Goal::Cheapest,
         )
         .unwrap_or_else(|e| panic!("decoupled search stopped: {e:?}"));
-    match decoupled {
+    match &decoupled {
         Some(d) => assert_eq!(
             d.solution.as_ref().map(|d| d.cost),
             s.solution.as_ref().map(|t| t.cost),
@@ -83,6 +88,20 @@ fn solve(c: &Compiled) -> Option<(u64, Vec<String>)> {
             "decoupled search refused an exact task"
         ),
     }
+    // Again with the memo of every decoupled search this thread ran before, on tasks of
+    // this pair and of others: closures kept from them must be the ones this task needs.
+    SHARED_MEMO.with_borrow_mut(|memo| {
+        let shared = c
+            .search_decoupled(memo, budget, gsd::plan::decoupled::Goal::Cheapest)
+            .unwrap_or_else(|e| panic!("decoupled search stopped: {e:?}"));
+        assert_eq!(
+            shared.map(|d| d.solution.map(|d| d.cost)),
+            decoupled.map(|d| d.solution.map(|d| d.cost)),
+            "with a memo of other tasks, the decoupled search's optimal cost differs\n{}{}",
+            c.domain,
+            c.problem
+        );
+    });
     // Within a bound: a plan at the optimum's cost or less, none below it.
     if let Some(best) = s.solution.as_ref().map(|t| t.cost)
         && c.costs == Costs::Exact
