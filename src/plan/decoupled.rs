@@ -24,7 +24,7 @@ use crate::engine::bits;
 use crate::engine::codec::Codec;
 use crate::engine::reach::{Budget, Interrupt, StateStore};
 use crate::engine::successors::SuccessorGenerator;
-use crate::engine::task::{MaskAction, StateTask};
+use crate::engine::task::{MaskAction, MaskEffect, StateTask};
 use crate::plan::heuristic::{INF, Relaxed};
 use hashbrown::HashMap;
 use std::cmp::Reverse;
@@ -57,8 +57,6 @@ struct Leaf {
     runs: Vec<(u32, u32, u32)>,
     /// Words of a leaf state in its own bits.
     words: usize,
-    actions: Vec<MaskAction>,
-    successors: SuccessorGenerator,
     /// The center bits some leaf action reads: where they agree, the same actions are
     /// enabled.
     reads: Vec<u64>,
@@ -104,13 +102,18 @@ impl Leaf {
         masks.iter().flat_map(|m| self.own(m)).collect()
     }
 
-    /// Everything a closure at `center` depends on but its roots, in the leaf's own bits:
-    /// the word count, then per leaf action enabled there its precondition and effects, and
-    /// those of its conditional effects that the center lets fire. Two leaves with the same
+    /// The leaf's actions at `center`, in its own bits: those enabled there, each with the
+    /// conditional effects the center lets fire, and their description, which is all a
+    /// closure depends on but its roots (the bit and word counts, then per action its precondition
+    /// and effects and those of its conditional effects). Two leaves with the same
     /// description have the same closure of the same roots, whatever task they come from and
-    /// whatever atoms their bits stand for; empty where no action is enabled.
-    fn describe(&self, center: &[u64]) -> Vec<u64> {
-        let mut out = Vec::new();
+    /// whatever atoms their bits stand for. The description is empty where no action is
+    /// enabled.
+    fn specialize(&self, center: &[u64]) -> (Vec<u64>, Vec<MaskAction>) {
+        let w = self.words;
+        let mask = |m: &[u64], k: usize| m[k * w..(k + 1) * w].to_vec();
+        let mut desc = Vec::new();
+        let mut actions = Vec::new();
         for a in &self.own_actions {
             if !bits::holds(center, &a.center.0, &a.center.1) {
                 continue;
@@ -121,16 +124,53 @@ impl Leaf {
                 .filter(|((p, n), _)| bits::holds(center, p, n))
                 .map(|(_, own)| own)
                 .collect();
-            out.extend_from_slice(&a.own);
-            out.push(fire.len() as u64);
-            for own in fire {
-                out.extend_from_slice(own);
+            desc.extend_from_slice(&a.own);
+            desc.push(fire.len() as u64);
+            for own in &fire {
+                desc.extend_from_slice(own);
             }
+            actions.push(MaskAction {
+                index: actions.len() as u32,
+                cost: 0,
+                pre_pos: mask(&a.own, 0),
+                pre_neg: mask(&a.own, 1),
+                add: mask(&a.own, 2),
+                del: mask(&a.own, 3),
+                cond: fire
+                    .iter()
+                    .map(|own| MaskEffect {
+                        pos: mask(own, 0),
+                        neg: mask(own, 1),
+                        add: mask(own, 2),
+                        del: mask(own, 3),
+                    })
+                    .collect(),
+            });
         }
-        if !out.is_empty() {
-            out.insert(0, self.words as u64);
+        if !desc.is_empty() {
+            desc.splice(0..0, [self.bits.len() as u64, w as u64]);
         }
-        out
+        (desc, actions)
+    }
+}
+
+/// A leaf's actions at some center state, in the leaf's own bits
+/// ([`Leaf::specialize`]), with a successor generator over them.
+struct LeafActions {
+    bits: usize,
+    words: usize,
+    actions: Vec<MaskAction>,
+    successors: SuccessorGenerator,
+}
+
+impl LeafActions {
+    fn new(leaf: &Leaf, actions: Vec<MaskAction>) -> LeafActions {
+        LeafActions {
+            bits: leaf.bits.len(),
+            words: leaf.words,
+            successors: SuccessorGenerator::new(leaf.words * 64, &actions),
+            actions,
+        }
     }
 }
 
@@ -291,8 +331,6 @@ impl Split {
                     mask: m.clone(),
                     words: bits.len().div_ceil(64).max(1),
                     bits,
-                    successors: SuccessorGenerator::new(w * 64, &acts),
-                    actions: Vec::new(),
                     own_actions: Vec::new(),
                 };
                 let on = |m: &[u64]| and(m, &center);
@@ -311,7 +349,6 @@ impl Split {
                             .collect(),
                     })
                     .collect();
-                leaf.actions = acts;
                 leaf
             })
             .collect();
@@ -408,12 +445,13 @@ impl Interned {
     }
 }
 
-/// The leaf states `leaf`'s actions reach at center state `center` from `roots` (own
-/// words, flat), sorted. They are stored as the engine's searches store states
-/// ([`StateStore`], one bit per leaf bit).
+/// The states whose successors [`closure`] inserts as one batch.
+const CLOSURE_BATCH: usize = 8;
+
+/// The leaf states `leaf`'s actions reach from `roots` (own words, flat), sorted. They are
+/// stored as the engine's searches store states ([`StateStore`], one bit per leaf bit).
 fn closure(
-    leaf: &Leaf,
-    center: &[u64],
+    leaf: &LeafActions,
     roots: &[u64],
     budget: &Budget,
     stored: usize,
@@ -421,7 +459,7 @@ fn closure(
     let words = leaf.words;
     // At least one bit, so that a leaf whose atoms are all static (one state, no bits)
     // still has a word per state.
-    let mut store = StateStore::new(Arc::new(Codec::identity(leaf.bits.len().max(1))));
+    let mut store = StateStore::new(Arc::new(Codec::identity(leaf.bits.max(1))));
     let reserve = |store: &StateStore| -> Result<(), Interrupt> {
         let growth = store.growth_bytes();
         if growth > 0 {
@@ -436,23 +474,40 @@ fn closure(
         reserve(&store)?;
         store.insert(r);
     }
-    let mut full = vec![0u64; center.len()];
-    let mut next = vec![0u64; center.len()];
     let mut own = vec![0u64; words];
+    let mut next = vec![0u64; words];
     let mut applicable = Vec::new();
+    // The successors of a few states at a time, packed, go into the store as one batch, so
+    // that the cache misses of their probes overlap: most of a closure's time is spent
+    // looking up successors already stored.
+    let mut batch: Vec<u64> = Vec::new();
+    let mut packed = vec![0u64; store.codec().packed_words];
+    let mut ids = Vec::new();
     let mut at = 0usize;
     while at < store.len() {
         budget.checkpoint(at, stored + store.len())?;
-        store.get_into(at as u32, &mut own);
-        at += 1;
-        full.copy_from_slice(center);
-        leaf.scatter(&own, &mut full);
-        leaf.successors.applicable(&full, &mut applicable);
-        for &i in &applicable {
-            StateTask::apply(&leaf.actions[i as usize], &full, &mut next);
-            leaf.gather(&next, &mut own);
-            reserve(&store)?;
-            store.insert(&own);
+        let end = store.len().min(at + CLOSURE_BATCH);
+        batch.clear();
+        for id in at..end {
+            store.get_into(id as u32, &mut own);
+            leaf.successors.applicable(&own, &mut applicable);
+            for &i in &applicable {
+                StateTask::apply(&leaf.actions[i as usize], &own, &mut next);
+                store.codec().pack(&next, &mut packed);
+                batch.extend_from_slice(&packed);
+            }
+        }
+        at = end;
+        let n = batch.len() / packed.len();
+        budget.reserve(store.growth_bytes_for(n), stored + store.len())?;
+        if stored + store.len() + n >= budget.max_states {
+            // Not all new, perhaps: one at a time, to stop at the limit exactly.
+            for p in batch.chunks_exact(packed.len()) {
+                reserve(&store)?;
+                store.insert_packed_batch(p, &mut ids);
+            }
+        } else {
+            store.insert_packed_batch(&batch, &mut ids);
         }
     }
     // Sorted, so that equal sets are equal vectors: the flat copy, the order and the sorted
@@ -481,8 +536,9 @@ fn closure(
 #[derive(Default)]
 pub struct Memo {
     interned: Interned,
-    /// The leaf descriptions met so far, each stored once.
+    /// The leaf descriptions met so far, each stored once, and the actions of each.
     descriptions: HashMap<Vec<u64>, u32>,
+    actions: Vec<LeafActions>,
     /// Closures of few roots, by description and roots.
     cache: HashMap<(u32, Vec<u64>), u32>,
 }
@@ -491,7 +547,8 @@ impl Memo {
     /// The bytes the memo holds, about.
     fn bytes(&self) -> usize {
         let cached: usize = self.cache.keys().map(|(_, r)| 8 * r.len() + 48).sum();
-        let described: usize = self.descriptions.keys().map(|d| 8 * d.len() + 40).sum();
+        // A description, its actions and their successor generator: about three copies.
+        let described: usize = self.descriptions.keys().map(|d| 24 * d.len() + 200).sum();
         8 * self.interned.words + 64 * self.interned.sets.len() + cached + described
     }
 }
@@ -557,6 +614,7 @@ pub fn search(
     let Memo {
         interned,
         descriptions,
+        actions,
         cache,
     } = memo;
     // States counted as this search's: those it added to the memo.
@@ -579,9 +637,16 @@ pub fn search(
         let desc = *described
             .entry((j, enabled(leaf, center)))
             .or_insert_with(|| {
-                let d = leaf.describe(center);
+                let (d, acts) = leaf.specialize(center);
+                if d.is_empty() {
+                    return None;
+                }
                 let next = descriptions.len() as u32;
-                (!d.is_empty()).then(|| *descriptions.entry(d).or_insert(next))
+                let id = *descriptions.entry(d).or_insert(next);
+                if id == next {
+                    actions.push(LeafActions::new(leaf, acts));
+                }
+                Some(id)
             });
         let Some(desc) = desc else {
             // The roots come sorted and without repeats, as a closure's states.
@@ -591,7 +656,12 @@ pub fn search(
         if small && let Some(&id) = cache.get(&(desc, roots.clone())) {
             return Ok(id);
         }
-        let set = closure(leaf, center, &roots, &budget, stored(interned, nodes))?;
+        let set = closure(
+            &actions[desc as usize],
+            &roots,
+            &budget,
+            stored(interned, nodes),
+        )?;
         let id = interned.intern(set, leaf.words);
         if small {
             cache.insert((desc, roots), id);
