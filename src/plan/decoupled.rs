@@ -45,7 +45,8 @@ pub struct Found {
     pub states: usize,
 }
 
-/// One leaf: its bits, and its actions with a successor generator over them.
+/// One leaf: its bits, and its actions in its own bits, split into their center conditions
+/// and the rest ([`Leaf::specialize`]).
 #[derive(Clone, Debug)]
 struct Leaf {
     mask: Vec<u64>,
@@ -483,9 +484,11 @@ fn closure(
     let mut batch: Vec<u64> = Vec::new();
     let mut packed = vec![0u64; store.codec().packed_words];
     let mut ids = Vec::new();
-    let mut at = 0usize;
+    let (mut at, mut rounds) = (0usize, 0usize);
     while at < store.len() {
-        budget.checkpoint(at, stored + store.len())?;
+        // Counted in rounds: `at` need not stay a multiple of the batch.
+        budget.checkpoint(rounds * CLOSURE_BATCH, stored + store.len())?;
+        rounds += 1;
         let end = store.len().min(at + CLOSURE_BATCH);
         batch.clear();
         for id in at..end {
