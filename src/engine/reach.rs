@@ -446,6 +446,23 @@ impl BreadthFirst {
         }
     }
 
+    /// A search from every state of `roots` (`task.words` each, laid end to end) at once:
+    /// they are its first layer, and no parent links are kept.
+    pub fn from_roots(task: &StateTask, roots: &[u64]) -> BreadthFirst {
+        let mut store = StateStore::new(task.codec.clone());
+        for r in roots.chunks_exact(task.words) {
+            store.insert(r);
+        }
+        BreadthFirst {
+            layers: vec![0u32, store.len() as u32],
+            store,
+            parent: None,
+            goals: Vec::new(),
+            next: 0,
+            refuted: !task.goal_relaxed_reachable(),
+        }
+    }
+
     /// States stored so far.
     pub fn len(&self) -> usize {
         self.store.len()

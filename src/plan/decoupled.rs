@@ -22,7 +22,7 @@
 
 use crate::engine::bits;
 use crate::engine::codec::Codec;
-use crate::engine::reach::{Budget, Interrupt, StateStore};
+use crate::engine::reach::{BreadthFirst, Budget, Interrupt};
 use crate::engine::successors::SuccessorGenerator;
 use crate::engine::task::{MaskAction, MaskEffect, StateTask};
 use crate::plan::heuristic::{INF, Relaxed};
@@ -155,22 +155,33 @@ impl Leaf {
     }
 }
 
-/// A leaf's actions at some center state, in the leaf's own bits
-/// ([`Leaf::specialize`]), with a successor generator over them.
+/// A leaf's actions at some center state, in the leaf's own bits ([`Leaf::specialize`]),
+/// as a task of their own for the engine's breadth-first search: one bit per leaf bit (at
+/// least one, so that a leaf whose atoms are all static still has a word per state), and a
+/// goal that only a state with none of them holds, so that the search records next to no
+/// goal states and the delete relaxation does not refute it.
 struct LeafActions {
-    bits: usize,
-    words: usize,
-    actions: Vec<MaskAction>,
-    successors: SuccessorGenerator,
+    task: StateTask,
 }
 
 impl LeafActions {
     fn new(leaf: &Leaf, actions: Vec<MaskAction>) -> LeafActions {
+        let words = leaf.words;
+        let codec = Codec::identity(leaf.bits.len().max(1));
         LeafActions {
-            bits: leaf.bits.len(),
-            words: leaf.words,
-            successors: SuccessorGenerator::new(leaf.words * 64, &actions),
-            actions,
+            task: StateTask {
+                words,
+                init: vec![0; words],
+                successors: SuccessorGenerator::new(words * 64, &actions),
+                packed: codec.packed_actions(&actions),
+                actions,
+                goal: vec![(vec![0; words], vec![u64::MAX; words])],
+                static_true: Vec::new(),
+                codec: Arc::new(codec),
+                axioms: Vec::new(),
+                strata: vec![0],
+                derived: vec![0; words],
+            },
         }
     }
 }
@@ -446,73 +457,24 @@ impl Interned {
     }
 }
 
-/// The states whose successors [`closure`] inserts as one batch.
-const CLOSURE_BATCH: usize = 8;
-
-/// The leaf states `leaf`'s actions reach from `roots` (own words, flat), sorted. They are
-/// stored as the engine's searches store states ([`StateStore`], one bit per leaf bit).
+/// The leaf states `leaf`'s actions reach from `roots` (own words, flat), sorted: the
+/// engine's breadth-first search ([`BreadthFirst`], which may hand successor generation to a
+/// second thread) over the leaf's own task, from all the roots at once.
 fn closure(
     leaf: &LeafActions,
     roots: &[u64],
     budget: &Budget,
     stored: usize,
 ) -> Result<Vec<u64>, Interrupt> {
-    let words = leaf.words;
-    // At least one bit, so that a leaf whose atoms are all static (one state, no bits)
-    // still has a word per state.
-    let mut store = StateStore::new(Arc::new(Codec::identity(leaf.bits.max(1))));
-    let reserve = |store: &StateStore| -> Result<(), Interrupt> {
-        let growth = store.growth_bytes();
-        if growth > 0 {
-            budget.reserve(growth, stored + store.len())?;
-        }
-        if stored + store.len() >= budget.max_states {
-            return Err(Interrupt::StateLimit(budget.max_states));
-        }
-        Ok(())
+    let task = &leaf.task;
+    let words = task.words;
+    let own = Budget {
+        max_states: budget.max_states.saturating_sub(stored),
+        ..*budget
     };
-    for r in states_of(roots, words) {
-        reserve(&store)?;
-        store.insert(r);
-    }
-    let mut own = vec![0u64; words];
-    let mut next = vec![0u64; words];
-    let mut applicable = Vec::new();
-    // The successors of a few states at a time, packed, go into the store as one batch, so
-    // that the cache misses of their probes overlap: most of a closure's time is spent
-    // looking up successors already stored.
-    let mut batch: Vec<u64> = Vec::new();
-    let mut packed = vec![0u64; store.codec().packed_words];
-    let mut ids = Vec::new();
-    let (mut at, mut rounds) = (0usize, 0usize);
-    while at < store.len() {
-        // Counted in rounds: `at` need not stay a multiple of the batch.
-        budget.checkpoint(rounds * CLOSURE_BATCH, stored + store.len())?;
-        rounds += 1;
-        let end = store.len().min(at + CLOSURE_BATCH);
-        batch.clear();
-        for id in at..end {
-            store.get_into(id as u32, &mut own);
-            leaf.successors.applicable(&own, &mut applicable);
-            for &i in &applicable {
-                StateTask::apply(&leaf.actions[i as usize], &own, &mut next);
-                store.codec().pack(&next, &mut packed);
-                batch.extend_from_slice(&packed);
-            }
-        }
-        at = end;
-        let n = batch.len() / packed.len();
-        budget.reserve(store.growth_bytes_for(n), stored + store.len())?;
-        if stored + store.len() + n >= budget.max_states {
-            // Not all new, perhaps: one at a time, to stop at the limit exactly.
-            for p in batch.chunks_exact(packed.len()) {
-                reserve(&store)?;
-                store.insert_packed_batch(p, &mut ids);
-            }
-        } else {
-            store.insert_packed_batch(&batch, &mut ids);
-        }
-    }
+    let mut bfs = BreadthFirst::from_roots(task, roots);
+    bfs.run(task, own, &mut |_| true, usize::MAX)?;
+    let store = bfs.finish().store;
     // Sorted, so that equal sets are equal vectors: the flat copy, the order and the sorted
     // copy live together for a moment.
     budget.reserve(store.len() * (16 * words + 4), stored + store.len())?;
@@ -535,7 +497,7 @@ fn closure(
 /// or of others: `main` asks an upper-bound task within a bound, then for its optimum, and
 /// plans in one design task after another, and all of them close each model's copy under
 /// the same designs. A closure is keyed by what it depends on and nothing else
-/// ([`Leaf::describe`] and the roots), so a memo serves every task.
+/// ([`Leaf::specialize`] and the roots), so a memo serves every task.
 #[derive(Default)]
 pub struct Memo {
     interned: Interned,
