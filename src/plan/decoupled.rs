@@ -165,9 +165,9 @@ struct LeafActions {
 }
 
 impl LeafActions {
-    fn new(leaf: &Leaf, actions: Vec<MaskAction>) -> LeafActions {
-        let words = leaf.words;
-        let codec = Codec::identity(leaf.bits.len().max(1));
+    /// `actions` over a leaf of `bits` bits in `words` words.
+    fn new(bits: usize, words: usize, actions: Vec<MaskAction>) -> LeafActions {
+        let codec = Codec::identity(bits.max(1));
         LeafActions {
             task: StateTask {
                 words,
@@ -609,7 +609,7 @@ pub fn search(
                 let next = descriptions.len() as u32;
                 let id = *descriptions.entry(d).or_insert(next);
                 if id == next {
-                    actions.push(LeafActions::new(leaf, acts));
+                    actions.push(LeafActions::new(leaf.bits.len(), leaf.words, acts));
                 }
                 Some(id)
             });
@@ -807,4 +807,38 @@ pub fn search(
         expanded,
         states: stored(interned, nodes.len()),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn action(pre: u64, add: u64) -> MaskAction {
+        MaskAction {
+            index: 0,
+            cost: 0,
+            pre_pos: vec![pre],
+            pre_neg: vec![0],
+            add: vec![add],
+            del: vec![0],
+            cond: Vec::new(),
+        }
+    }
+
+    /// A closure from several roots is every state reachable from any of them, each once,
+    /// sorted: bit 0 leads to bit 1 and bit 2 to bit 3, so {0} and {2} reach {0, 1} and
+    /// {2, 3}, and the state {0, 2} is not among them.
+    #[test]
+    fn a_closure_of_several_roots_is_the_union_of_their_closures() {
+        let leaf = LeafActions::new(4, 1, vec![action(0b0001, 0b0010), action(0b0100, 0b1000)]);
+        let budget = Budget::states(100, None);
+        let set = closure(&leaf, &[0b0001, 0b0100], &budget, 0).expect("within its budget");
+        assert_eq!(set, vec![0b0001, 0b0011, 0b0100, 0b1100]);
+        let one = closure(&leaf, &[0b0101], &budget, 0).expect("within its budget");
+        assert_eq!(one, vec![0b0101, 0b0111, 0b1101, 0b1111]);
+        assert!(matches!(
+            closure(&leaf, &[0b0101], &Budget::states(3, None), 0),
+            Err(Interrupt::StateLimit(_))
+        ));
+    }
 }
