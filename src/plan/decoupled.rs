@@ -529,6 +529,18 @@ struct Node {
     sets: Vec<u32>,
 }
 
+/// A decoupled state as the search keeps it.
+struct Entry {
+    node: Node,
+    /// The cheapest cost it was reached at so far.
+    cost: u64,
+    /// The state it was reached from that cheaply, and the center action from there
+    /// (`u32::MAX` at the root).
+    parent: u32,
+    action: u32,
+    value: u64,
+}
+
 /// What a decoupled search looks for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Goal {
@@ -660,11 +672,15 @@ pub fn search(
         sets: sets0,
     };
     let h0 = value(&root, interned);
-    // Per decoupled state: the state, its cost, its parent and the center action from it,
-    // and its value.
-    let mut nodes: Vec<(Node, u64, u32, u32, u64)> = vec![(root, 0, 0, u32::MAX, h0)];
+    let mut nodes = vec![Entry {
+        node: root,
+        cost: 0,
+        parent: 0,
+        action: u32::MAX,
+        value: h0,
+    }];
     let mut index: HashMap<Node, u32> = HashMap::new();
-    index.insert(nodes[0].0.clone(), 0);
+    index.insert(nodes[0].node.clone(), 0);
     let mut closed = vec![false];
     let mut open: BinaryHeap<(Key, u32)> = BinaryHeap::new();
     if h0 != INF && h0 <= bound {
@@ -678,11 +694,11 @@ pub fn search(
         if closed[i] {
             continue;
         }
-        let g = nodes[i].1;
+        let g = nodes[i].cost;
         closed[i] = true;
         budget.checkpoint(expanded, stored(interned, nodes.len()))?;
         expanded += 1;
-        let node = nodes[i].0.clone();
+        let node = nodes[i].node.clone();
         let sets: Vec<LeafSet> = (0..nl)
             .map(|j| interned.sets[node.sets[j] as usize].clone())
             .collect();
@@ -696,9 +712,9 @@ pub fn search(
         if reached {
             let mut plan = Vec::new();
             let mut at = i;
-            while nodes[at].3 != u32::MAX {
-                plan.push(nodes[at].3);
-                at = nodes[at].2 as usize;
+            while nodes[at].action != u32::MAX {
+                plan.push(nodes[at].action);
+                at = nodes[at].parent as usize;
             }
             plan.reverse();
             return Ok(Found {
@@ -772,15 +788,15 @@ pub fn search(
             };
             let ng = g.saturating_add(a.cost);
             match index.get(&child) {
-                Some(&c) if nodes[c as usize].1 <= ng => {}
+                Some(&c) if nodes[c as usize].cost <= ng => {}
                 Some(&c) => {
                     // Reached more cheaply: LM-cut is not consistent, so reopen it.
                     let c = c as usize;
-                    nodes[c].1 = ng;
-                    nodes[c].2 = id;
-                    nodes[c].3 = ca.index;
+                    nodes[c].cost = ng;
+                    nodes[c].parent = id;
+                    nodes[c].action = ca.index;
                     closed[c] = false;
-                    let h = nodes[c].4;
+                    let h = nodes[c].value;
                     if h != INF && ng.saturating_add(h) <= bound {
                         open.push((key(ng, h), c as u32));
                     }
@@ -793,7 +809,13 @@ pub fn search(
                     )?;
                     let h = value(&child, interned);
                     index.insert(child.clone(), c);
-                    nodes.push((child, ng, id, ca.index, h));
+                    nodes.push(Entry {
+                        node: child,
+                        cost: ng,
+                        parent: id,
+                        action: ca.index,
+                        value: h,
+                    });
                     closed.push(false);
                     if h != INF && ng.saturating_add(h) <= bound {
                         open.push((key(ng, h), c));
