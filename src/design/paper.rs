@@ -82,19 +82,18 @@ fn decoupled(
 /// The states the guided search of a design task for l = 0 may store before the decoupled
 /// search takes over, at first and at most: each try that stops at its cap halves it for the
 /// next design task (down to [`DESIGN_PROBE_MIN`]), each that settles its task doubles it.
-/// Where a design of the budget exists it was met after 241–2,374 states on most tasks
-/// traced (the paper's Depot prob1, Blocksworld and Logistics pairs, the generated depot
-/// p01, zenotravel p03 and logistics 4-0 pairs; not within 5,000 on Depot prob3_copy1, whose
-/// blind search stores 80,537), and where none does, the relaxation with
-/// complement facts often shows it at once (a human copy that lacks an atom its goal needs,
-/// an atom the two copies can never agree on). Left to search on, it costs 10–25 times the
-/// blind search's time per state: on Blocksworld prob3_copy1's budget 4, which has no
-/// design, 919,633 states in 23 s against the blind search's 1,235,121 in 2.4 s. A fixed cap
-/// does not fit both kinds of pair: at 5,000 states a failed try cost about 95 ms on the
-/// generated depot p01 pair, where twelve tries failed and most blind searches take
-/// 10–150 ms; at 1,000, the paper's Logistics prob2_copy1 missed its design and the blind
-/// search took 5.5 s to find it.
-const DESIGN_PROBE_STATES: usize = 8_000;
+/// Where a design of the budget exists the guided search met it after 241–2,374 states on
+/// most tasks traced (the paper's Depot prob1, Blocksworld and Logistics pairs, the
+/// generated depot p01, zenotravel p03 and logistics 4-0 pairs), and where none does, the
+/// relaxation with complement facts often shows it at once (a human copy that lacks an atom
+/// its goal needs, an atom the two copies can never agree on). Left to search on, it costs
+/// 10–25 times the blind search's time per state, and a failed try is spent for nothing.
+/// Measured against 8,000 (two rounds) and 500 (one) as the start, in whole runs of `gsd
+/// bench --methods auto,main` and `--ipc-pairs`: with 2,000 the Depot median fell from 261–273
+/// to 205–223 ms and the generated depot p01 pairs from 680–1,307 to 210–753 ms, the others
+/// within the noise; with 500 the Logistics median rose from 620–639 to 1,015 ms, where the
+/// guided search misses designs that it meets between 1,000 and 2,000 states.
+const DESIGN_PROBE_STATES: usize = 2_000;
 
 /// The least cap of the guided search of a design task.
 const DESIGN_PROBE_MIN: usize = 500;
