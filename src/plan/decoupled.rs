@@ -61,7 +61,7 @@ struct Leaf {
     /// The center bits some leaf action reads: where they agree, the same actions are
     /// enabled.
     reads: Vec<u64>,
-    /// Per action, what it does in the leaf's own bits, for [`Leaf::describe`].
+    /// Per action, what it does in the leaf's own bits, for [`Leaf::specialize`].
     own_actions: Vec<OwnAction>,
 }
 
@@ -105,11 +105,11 @@ impl Leaf {
 
     /// The leaf's actions at `center`, in its own bits: those enabled there, each with the
     /// conditional effects the center lets fire, and their description, which is all a
-    /// closure depends on but its roots (the bit and word counts, then per action its precondition
-    /// and effects and those of its conditional effects). Two leaves with the same
-    /// description have the same closure of the same roots, whatever task they come from and
-    /// whatever atoms their bits stand for. The description is empty where no action is
-    /// enabled.
+    /// closure depends on but its roots (the bit and word counts, then per action its
+    /// precondition and effects and those of its conditional effects). Two leaves with the
+    /// same description have the same closure of the same roots, whatever task they come
+    /// from and whatever atoms their bits stand for. The description is empty where no action
+    /// is enabled.
     fn specialize(&self, center: &[u64]) -> (Vec<u64>, Vec<MaskAction>) {
         let w = self.words;
         let mask = |m: &[u64], k: usize| m[k * w..(k + 1) * w].to_vec();
@@ -473,7 +473,21 @@ fn closure(
         ..*budget
     };
     let mut bfs = BreadthFirst::from_roots(task, roots);
-    bfs.run(task, own, &mut |_| true, usize::MAX)?;
+    // Reported as the whole search's figures, not the closure's.
+    bfs.run(task, own, &mut |_| true, usize::MAX)
+        .map_err(|e| match e {
+            Interrupt::StateLimit(_) => Interrupt::StateLimit(budget.max_states),
+            Interrupt::MemoryLimit {
+                live,
+                states,
+                limit,
+            } => Interrupt::MemoryLimit {
+                live,
+                states: stored + states,
+                limit,
+            },
+            e => e,
+        })?;
     let store = bfs.finish().store;
     // Sorted, so that equal sets are equal vectors: the flat copy, the order and the sorted
     // copy live together for a moment.
@@ -849,7 +863,8 @@ mod tests {
 
     /// A closure from several roots is every state reachable from any of them, each once,
     /// sorted: bit 0 leads to bit 1 and bit 2 to bit 3, so {0} and {2} reach {0, 1} and
-    /// {2, 3}, and the state {0, 2} is not among them.
+    /// {2, 3}, and the state {0, 2} is not among them. The state limit counts the states
+    /// stored before the closure.
     #[test]
     fn a_closure_of_several_roots_is_the_union_of_their_closures() {
         let leaf = LeafActions::new(4, 1, vec![action(0b0001, 0b0010), action(0b0100, 0b1000)]);
@@ -860,7 +875,14 @@ mod tests {
         assert_eq!(one, vec![0b0101, 0b0111, 0b1101, 0b1111]);
         assert!(matches!(
             closure(&leaf, &[0b0101], &Budget::states(3, None), 0),
-            Err(Interrupt::StateLimit(_))
+            Err(Interrupt::StateLimit(3))
+        ));
+        // Two states stored before: the four of the closure pass a limit of five, which is
+        // the limit reported.
+        assert!(closure(&leaf, &[0b0101], &Budget::states(6, None), 2).is_ok());
+        assert!(matches!(
+            closure(&leaf, &[0b0101], &Budget::states(5, None), 2),
+            Err(Interrupt::StateLimit(5))
         ));
     }
 }
