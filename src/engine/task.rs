@@ -223,6 +223,31 @@ impl StateTask {
         }
     }
 
+    /// A task of `num_vars` variables, one bit each, with no ground model behind it:
+    /// `actions` and the goal disjuncts `goal`, no derived predicates and no static atoms,
+    /// the initial state empty (a search sets its own roots).
+    pub fn from_actions(
+        num_vars: usize,
+        actions: Vec<MaskAction>,
+        goal: Vec<(Vec<u64>, Vec<u64>)>,
+    ) -> StateTask {
+        let words = words_for(num_vars);
+        let codec = Codec::identity(num_vars);
+        StateTask {
+            words,
+            init: vec![0; words],
+            successors: SuccessorGenerator::new(num_vars, &actions),
+            packed: codec.packed_actions(&actions),
+            actions,
+            goal,
+            static_true: Vec::new(),
+            codec: Arc::new(codec),
+            axioms: Vec::new(),
+            strata: vec![0],
+            derived: vec![0; words],
+        }
+    }
+
     /// The same task, its states stored through `codec` (which must keep every state
     /// reachable from `init` intact: built from mutex groups that hold there).
     pub fn with_codec(mut self, codec: Codec) -> StateTask {

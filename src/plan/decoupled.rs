@@ -21,9 +21,7 @@
 //! them are not reconstructed.
 
 use crate::engine::bits;
-use crate::engine::codec::Codec;
 use crate::engine::reach::{BreadthFirst, Budget, Interrupt};
-use crate::engine::successors::SuccessorGenerator;
 use crate::engine::task::{MaskAction, MaskEffect, StateTask};
 use crate::plan::heuristic::{INF, Relaxed};
 use hashbrown::HashMap;
@@ -31,7 +29,6 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::hash::BuildHasher;
 use std::rc::Rc;
-use std::sync::Arc;
 
 /// What a decoupled search found.
 #[derive(Clone, Debug)]
@@ -160,30 +157,9 @@ impl Leaf {
 /// least one, so that a leaf whose atoms are all static still has a word per state), and a
 /// goal that only a state with none of them holds, so that the search records next to no
 /// goal states and the delete relaxation does not refute it.
-struct LeafActions {
-    task: StateTask,
-}
-
-impl LeafActions {
-    /// `actions` over a leaf of `bits` bits in `words` words.
-    fn new(bits: usize, words: usize, actions: Vec<MaskAction>) -> LeafActions {
-        let codec = Codec::identity(bits.max(1));
-        LeafActions {
-            task: StateTask {
-                words,
-                init: vec![0; words],
-                successors: SuccessorGenerator::new(words * 64, &actions),
-                packed: codec.packed_actions(&actions),
-                actions,
-                goal: vec![(vec![0; words], vec![u64::MAX; words])],
-                static_true: Vec::new(),
-                codec: Arc::new(codec),
-                axioms: Vec::new(),
-                strata: vec![0],
-                derived: vec![0; words],
-            },
-        }
-    }
+fn leaf_task(bits: usize, words: usize, actions: Vec<MaskAction>) -> StateTask {
+    let goal = vec![(vec![0; words], vec![u64::MAX; words])];
+    StateTask::from_actions(bits.max(1), actions, goal)
 }
 
 /// The `len` low bits set (`len` ≤ 64).
@@ -457,16 +433,15 @@ impl Interned {
     }
 }
 
-/// The leaf states `leaf`'s actions reach from `roots` (own words, flat), sorted: the
-/// engine's breadth-first search ([`BreadthFirst`], which may hand successor generation to a
-/// second thread) over the leaf's own task, from all the roots at once.
+/// The leaf states `task` ([`leaf_task`]) reaches from `roots` (own words, flat), sorted:
+/// the engine's breadth-first search ([`BreadthFirst`], which may hand successor generation
+/// to a second thread), from all the roots at once.
 fn closure(
-    leaf: &LeafActions,
+    task: &StateTask,
     roots: &[u64],
     budget: &Budget,
     stored: usize,
 ) -> Result<Vec<u64>, Interrupt> {
-    let task = &leaf.task;
     let words = task.words;
     let own = Budget {
         max_states: budget.max_states.saturating_sub(stored),
@@ -517,7 +492,7 @@ pub struct Memo {
     interned: Interned,
     /// The leaf descriptions met so far, each stored once, and the actions of each.
     descriptions: HashMap<Vec<u64>, u32>,
-    actions: Vec<LeafActions>,
+    actions: Vec<StateTask>,
     /// Closures of few roots, by description and roots.
     cache: HashMap<(u32, Vec<u64>), u32>,
 }
@@ -635,7 +610,7 @@ pub fn search(
                 let next = descriptions.len() as u32;
                 let id = *descriptions.entry(d).or_insert(next);
                 if id == next {
-                    actions.push(LeafActions::new(leaf.bits.len(), leaf.words, acts));
+                    actions.push(leaf_task(leaf.bits.len(), leaf.words, acts));
                 }
                 Some(id)
             });
@@ -867,7 +842,7 @@ mod tests {
     /// stored before the closure.
     #[test]
     fn a_closure_of_several_roots_is_the_union_of_their_closures() {
-        let leaf = LeafActions::new(4, 1, vec![action(0b0001, 0b0010), action(0b0100, 0b1000)]);
+        let leaf = leaf_task(4, 1, vec![action(0b0001, 0b0010), action(0b0100, 0b1000)]);
         let budget = Budget::states(100, None);
         let set = closure(&leaf, &[0b0001, 0b0100], &budget, 0).expect("within its budget");
         assert_eq!(set, vec![0b0001, 0b0011, 0b0100, 0b1100]);
