@@ -36,7 +36,8 @@ pub struct SearchLimits {
     /// machine's memory].
     #[arg(long, value_name = "SIZE", global = true)]
     pub max_memory: Option<MemoryLimit>,
-    /// Cap on the states a search stores per model [default: none; memory is the limit].
+    /// Cap on the states a search stores: per model, and per search of `main`'s planner on a
+    /// compiled task [default: none; memory is the limit].
     #[arg(long, value_name = "N", global = true)]
     pub max_states: Option<usize>,
 }

@@ -166,6 +166,7 @@ fn reach_rate(pair: &Arc<Pair>) -> Option<ReachRate> {
                 Search {
                     reachability: Reachability::Explicit,
                     targeted_after: usize::MAX,
+                    max_states: gsd::engine::DEFAULT_MAX_STATES,
                 },
             );
             let (f, t) = time(|| e.final_states(side, &Design::empty()));
@@ -190,11 +191,14 @@ fn time<T>(f: impl FnOnce() -> T) -> (T, Duration) {
 pub(super) struct Search {
     pub reachability: Reachability,
     pub targeted_after: usize,
+    /// `--max-states`: per model search, and per search of `main`'s planner.
+    pub max_states: usize,
 }
 
 impl Search {
-    pub fn of(args: &BenchArgs) -> Search {
+    pub fn of(args: &BenchArgs, limits: &SearchLimits) -> Search {
         Search {
+            max_states: limits.states(),
             reachability: args.engine.into(),
             targeted_after: if args.exhaustive {
                 usize::MAX
@@ -207,6 +211,7 @@ impl Search {
         Limits {
             reachability: self.reachability,
             targeted_after: self.targeted_after,
+            max_states: self.max_states,
             ..Limits::default()
         }
     }
@@ -263,6 +268,7 @@ pub(super) fn timed_search(
         max_upper: pair.max_upper.unwrap_or(gsd::pair::Limit::AtMost(0)),
         cancel: Some(cancel.clone()),
         memory,
+        max_states: search.max_states,
         ..Default::default()
     };
     let done = Arc::new(AtomicBool::new(false));
@@ -362,11 +368,12 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, limits: &SearchLimits) -> Resu
     let methods: Vec<Method> = args.methods.iter().map(|&m| m.into()).collect();
     let memory = limits.memory();
     let limit = Duration::from_secs_f64(args.limit_s.max(0.001));
+    let search = Search::of(args, limits);
     if args.ipc_pairs {
-        return super::bench_ipc::run(out, args, limit, memory);
+        return super::bench_ipc::run(out, args, limit, memory, search);
     }
     if args.candidates_scale {
-        return super::bench_ipc::run_scale(out, args, limit, memory);
+        return super::bench_ipc::run_scale(out, args, limit, memory, search);
     }
     if args.toggles {
         return super::bench_toggles::run(out, args, memory);
@@ -385,13 +392,7 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, limits: &SearchLimits) -> Resu
         let pair = load_manifest(&s, &Disk)?;
         let name = pair.name.clone();
         rows.push(measure(
-            "samples",
-            &name,
-            pair,
-            &methods,
-            limit,
-            memory,
-            Search::of(args),
+            "samples", &name, pair, &methods, limit, memory, search,
         ));
     }
     if args.paper.is_dir() {
@@ -412,7 +413,7 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, limits: &SearchLimits) -> Resu
                         &methods,
                         limit,
                         memory,
-                        Search::of(args),
+                        search,
                     ));
                 }
             }

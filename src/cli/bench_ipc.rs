@@ -89,6 +89,7 @@ pub fn run(
     args: &BenchArgs,
     limit: Duration,
     memory: MemoryLimit,
+    search: Search,
 ) -> Result<(), Failure> {
     if !ipc_present(args) {
         return Ok(());
@@ -124,8 +125,8 @@ pub fn run(
             }
             let n = CANDIDATES.start() + (i + seed as usize) % span;
             let pair = Arc::new(ipc_pair(domain, problem, seed, n)?);
-            let (a, ta) = timed_search(&pair, Method::Auto, limit, memory, Search::of(args));
-            let (m, tm) = timed_search(&pair, Method::Main, limit, memory, Search::of(args));
+            let (a, ta) = timed_search(&pair, Method::Auto, limit, memory, search);
+            let (m, tm) = timed_search(&pair, Method::Main, limit, memory, search);
             let ratio = match (&a, &m) {
                 (Ok(_), Ok(_)) if ta.as_secs_f64() > 0.0 => {
                     format!("{:.1}", tm.as_secs_f64() / ta.as_secs_f64())
@@ -154,6 +155,7 @@ pub fn run_scale(
     args: &BenchArgs,
     limit: Duration,
     memory: MemoryLimit,
+    search: Search,
 ) -> Result<(), Failure> {
     if !ipc_present(args) {
         return Ok(());
@@ -195,9 +197,8 @@ pub fn run_scale(
                     continue;
                 }
                 let pair = Arc::new(ipc_pair_scaled(&domain, &problem, seed, n)?);
-                let (a, ta) = timed_search(&pair, Method::Auto, limit, memory, Search::of(args));
-                let (s, ts) =
-                    timed_search(&pair, Method::Symbolic, limit, memory, Search::of(args));
+                let (a, ta) = timed_search(&pair, Method::Auto, limit, memory, search);
+                let (s, ts) = timed_search(&pair, Method::Symbolic, limit, memory, search);
                 let checked = a
                     .as_ref()
                     .map_or("–".into(), |r| r.designs_checked.to_string());

@@ -26,6 +26,7 @@ pub fn run(out: &mut dyn Write, args: &DesignArgs, limits: &SearchLimits) -> Res
         cancel: None,
         max_designs: args.max_designs,
         memory: limits.memory(),
+        max_states: limits.states(),
         ..SearchConfig::default()
     };
     let engine = ExplicitEngine::new(

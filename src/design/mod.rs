@@ -84,6 +84,9 @@ pub struct SearchConfig {
     /// stops and the task is searched within the bound k sets (`usize::MAX`: never; tests
     /// set 0 to check that path on small pairs).
     pub bounded_upper_after: usize,
+    /// `main`: the states each of the planner's searches on a compiled task may store
+    /// (`--max-states`); past it the search stops with a limit.
+    pub max_states: usize,
 }
 
 /// Designs checked before the walk gives up, unless `--max-designs` says otherwise.
@@ -100,6 +103,7 @@ impl Default for SearchConfig {
             max_designs: DEFAULT_MAX_DESIGNS,
             memory: MemoryLimit::process_default(),
             bounded_upper_after: paper::BOUNDED_UPPER_AFTER,
+            max_states: crate::engine::DEFAULT_MAX_STATES,
         }
     }
 }

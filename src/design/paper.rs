@@ -25,7 +25,7 @@
 use super::{Found, Outcome, SearchConfig, SearchError, Ticker, finish, order::CostOrder};
 use crate::compile::{self, Bound, Compiled, Costs};
 use crate::engine::reach::{Budget, Interrupt};
-use crate::engine::{DEFAULT_MAX_STATES, Engine, EngineError, interrupt_error};
+use crate::engine::{Engine, EngineError, interrupt_error};
 use crate::ground::Side;
 use crate::pair::{Design, Limit};
 use crate::plan;
@@ -62,7 +62,7 @@ fn solve(
     if let Some(s) = decoupled(c, cfg, memo, Goal::Cheapest)? {
         return Ok(s);
     }
-    c.search(budget(cfg, DEFAULT_MAX_STATES), heuristic)
+    c.search(budget(cfg, cfg.max_states), heuristic)
         .map_err(planner_error)
 }
 
@@ -75,7 +75,7 @@ fn decoupled(
     memo: &mut Memo,
     goal: Goal,
 ) -> Result<Option<plan::Search>, SearchError> {
-    c.search_decoupled(memo, budget(cfg, DEFAULT_MAX_STATES), goal)
+    c.search_decoupled(memo, budget(cfg, cfg.max_states), goal)
         .map_err(planner_error)
 }
 
@@ -191,7 +191,7 @@ fn upper_bound(
     if let Limit::AtMost(_) = cfg.max_upper
         && cfg.bounded_upper_after > 0
     {
-        let small = budget(cfg, cfg.bounded_upper_after.min(DEFAULT_MAX_STATES));
+        let small = budget(cfg, cfg.bounded_upper_after.min(cfg.max_states));
         match up.search(small, plan::DEFAULT_HEURISTIC) {
             Ok(s) => return answer(s),
             Err(Interrupt::StateLimit(_)) => {}

@@ -46,6 +46,7 @@ impl App {
             all: true,
             cancel: Some(self.cancel.clone()),
             memory: self.memory,
+            max_states: self.limits.max_states,
             ..SearchConfig::default()
         };
         if matches!(self.frontier, FrontierState::Running { .. }) {

@@ -140,6 +140,37 @@ fn max_states_still_caps_the_states_stored() {
         .stdout(predicate::str::contains("MnGD (lower) 0   MxGD (upper) 0"));
 }
 
+#[test]
+fn max_states_caps_the_planner_of_main() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    // 2^10 = 1,024 states in each model's copy of the compiled tasks, more than 100; the
+    // human starts with one switch on, so the pair has a candidate and a design task.
+    switches(dir.path(), 10);
+    let problem = std::fs::read_to_string(dir.path().join("problem.pddl")).expect("read");
+    let human = dir.path().join("human.pddl");
+    std::fs::write(&human, problem.replace("(:init)", "(:init (on s0))")).expect("write");
+    let mut files = direct_files(dir.path());
+    let last = files.len() - 1;
+    files[last] = human.display().to_string();
+    let design = || {
+        let mut c = gsd();
+        c.arg("design").args(&files).args(["--method", "main"]);
+        c
+    };
+    design()
+        .args(["--max-states", "100"])
+        .assert()
+        .code(3)
+        .stderr(predicate::str::contains(
+            "more than 100 states stored by the planner",
+        ))
+        .stderr(predicate::str::contains("--max-states 100"));
+    design()
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("cheapest cost 0"));
+}
+
 /// A robot that knows something the human does not and no action can change, with `n`
 /// candidates that change nothing that matters: no design qualifies (MnGD is 1 whatever is
 /// applied), so the walk checks all 2^n designs.
