@@ -58,6 +58,12 @@ impl<'a> Budget<'a> {
         if !expanded.is_multiple_of(4096) {
             return Ok(());
         }
+        self.check(states)
+    }
+
+    /// The checkpoint's check, made now: for searches whose every step is long enough that
+    /// 4,096 of them would keep a cancelled search running for seconds.
+    pub fn check(&self, states: usize) -> Result<(), Interrupt> {
         if self.cancelled() {
             return Err(Interrupt::Cancelled);
         }

@@ -685,7 +685,8 @@ pub fn search(
         }
         let g = nodes[i].cost;
         closed[i] = true;
-        budget.checkpoint(expanded, stored(interned, nodes.len()))?;
+        // Every expansion: one can close both copies and scan sets of a million states.
+        budget.check(stored(interned, nodes.len()))?;
         expanded += 1;
         let node = nodes[i].node.clone();
         let sets: Vec<LeafSet> = (0..nl)
@@ -716,6 +717,7 @@ pub fn search(
             if !bits::holds(&node.center, &ca.pre_pos, &ca.pre_neg) {
                 continue;
             }
+            budget.check(stored(interned, nodes.len()))?;
             let a = &task.actions[ca.index as usize];
             // The center after the action: its center effects read only the center.
             full.copy_from_slice(&node.center);
