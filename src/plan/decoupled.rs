@@ -482,6 +482,87 @@ fn closure(
     Ok(order.iter().flat_map(|&k| at(k).iter().copied()).collect())
 }
 
+/// Whether `set` (sorted states of `words` words each) holds `state`.
+fn contains(set: &[u64], words: usize, state: &[u64]) -> bool {
+    if words == 1 {
+        return set.binary_search(&state[0]).is_ok();
+    }
+    let (mut lo, mut hi) = (0, set.len() / words);
+    while lo < hi {
+        let mid = (lo + hi) / 2;
+        match set[mid * words..(mid + 1) * words].cmp(state) {
+            std::cmp::Ordering::Less => lo = mid + 1,
+            std::cmp::Ordering::Greater => hi = mid,
+            std::cmp::Ordering::Equal => return true,
+        }
+    }
+    false
+}
+
+/// Whether every state of `targets` is reachable from `roots` (both own words, flat) by
+/// `task`'s actions: a greedy best-first search toward each target in turn, the state with
+/// the fewest bits unlike the target's first, storing at most `cap` states. `false` where
+/// one stops at the cap, which says nothing about reachability.
+fn reaches(
+    task: &StateTask,
+    roots: &[u64],
+    targets: &[u64],
+    cap: usize,
+    budget: &Budget,
+    stored: usize,
+) -> Result<bool, Interrupt> {
+    let w = task.words;
+    // A stored state costs its words, a heap entry and the set's slot, about.
+    budget.reserve(cap * (16 * w + 48), stored)?;
+    let mut applicable = Vec::new();
+    let mut next = vec![0u64; w];
+    'targets: for target in targets.chunks_exact(w) {
+        let far = |st: &[u64]| -> u32 {
+            st.iter()
+                .zip(target)
+                .map(|(a, b)| (a ^ b).count_ones())
+                .sum()
+        };
+        let mut seen: hashbrown::HashSet<Vec<u64>> = hashbrown::HashSet::new();
+        let mut states: Vec<u64> = Vec::new();
+        let mut open: BinaryHeap<(Reverse<u32>, u32)> = BinaryHeap::new();
+        for r in roots.chunks_exact(w) {
+            if r == target {
+                continue 'targets;
+            }
+            if seen.insert(r.to_vec()) {
+                open.push((Reverse(far(r)), (states.len() / w) as u32));
+                states.extend_from_slice(r);
+            }
+        }
+        while let Some((_, id)) = open.pop() {
+            budget.checkpoint(seen.len(), stored)?;
+            let at = id as usize * w;
+            let st = states[at..at + w].to_vec();
+            task.applicable_actions(&st, &mut applicable);
+            for &a in &applicable {
+                task.successor(&task.actions[a as usize], &st, &mut next);
+                if next == target {
+                    continue 'targets;
+                }
+                if seen.len() >= cap {
+                    return Ok(false);
+                }
+                if seen.insert(next.clone()) {
+                    open.push((Reverse(far(&next)), (states.len() / w) as u32));
+                    states.extend_from_slice(&next);
+                }
+            }
+        }
+        return Ok(false);
+    }
+    Ok(true)
+}
+
+/// The states [`reaches`] may store toward one earlier closure's roots, a share of that
+/// closure's size: past it the closure is searched again in full.
+const PATH_BACK_SHARE: usize = 16;
+
 /// The leaf sets and closures of earlier searches, kept for the next ones, of the same task
 /// or of others: `main` asks an upper-bound task within a bound, then for its optimum, and
 /// plans in one design task after another, and all of them close each model's copy under
@@ -495,12 +576,16 @@ pub struct Memo {
     actions: Vec<StateTask>,
     /// Closures of few roots, by description and roots.
     cache: HashMap<(u32, Vec<u64>), u32>,
+    /// Per description, the roots and the set of each closure of few roots, oldest first: a
+    /// closure of other roots inside one of them is that closure too if its roots reach the
+    /// earlier roots back ([`reaches`]).
+    closed: HashMap<u32, Vec<(Vec<u64>, u32)>>,
 }
 
 impl Memo {
     /// The bytes the memo holds, about.
     fn bytes(&self) -> usize {
-        let cached: usize = self.cache.keys().map(|(_, r)| 8 * r.len() + 48).sum();
+        let cached: usize = self.cache.keys().map(|(_, r)| 16 * r.len() + 96).sum();
         // A description, its actions and their successor generator: about three copies.
         let described: usize = self.descriptions.keys().map(|d| 24 * d.len() + 200).sum();
         8 * self.interned.words + 64 * self.interned.sets.len() + cached + described
@@ -582,6 +667,7 @@ pub fn search(
         descriptions,
         actions,
         cache,
+        closed,
     } = memo;
     // States counted as this search's: those it added to the memo.
     let before = interned.states;
@@ -622,15 +708,35 @@ pub fn search(
         if small && let Some(&id) = cache.get(&(desc, roots.clone())) {
             return Ok(id);
         }
-        let set = closure(
-            &actions[desc as usize],
-            &roots,
-            &budget,
-            stored(interned, nodes),
-        )?;
+        let task = &actions[desc as usize];
+        // In the reversible models of the benchmarks, designs that keep the initial state
+        // inside an earlier design's closure mostly have that closure again.
+        if small {
+            // The smallest: the closure is inside each of them.
+            let earlier = closed.get(&desc).and_then(|c| {
+                c.iter()
+                    .filter(|(_, id)| {
+                        let set = &interned.sets[*id as usize];
+                        roots
+                            .chunks_exact(leaf.words)
+                            .all(|r| contains(set, leaf.words, r))
+                    })
+                    .min_by_key(|(_, id)| interned.sets[*id as usize].len())
+            });
+            if let Some((back, id)) = earlier {
+                let cap = interned.sets[*id as usize].len() / leaf.words / PATH_BACK_SHARE;
+                if reaches(task, &roots, back, cap, &budget, stored(interned, nodes))? {
+                    let id = *id;
+                    cache.insert((desc, roots), id);
+                    return Ok(id);
+                }
+            }
+        }
+        let set = closure(task, &roots, &budget, stored(interned, nodes))?;
         let id = interned.intern(set, leaf.words);
         if small {
-            cache.insert((desc, roots), id);
+            cache.insert((desc, roots.clone()), id);
+            closed.entry(desc).or_default().push((roots, id));
         }
         Ok(id)
     };
@@ -835,6 +941,53 @@ mod tests {
             add: vec![add],
             del: vec![0],
             cond: Vec::new(),
+        }
+    }
+
+    fn mv(from: u64, to: u64) -> MaskAction {
+        MaskAction {
+            del: vec![from],
+            ..action(from, to)
+        }
+    }
+
+    /// One bit of four set at a time: 0 → 1 → 2 → 0 in a cycle, and 0 → 3, from which
+    /// nothing leads back. A path back is found where there is one, within the cap; none
+    /// from 3; and the cap stops a search that would need more states.
+    #[test]
+    fn a_path_back_is_found_where_one_exists() {
+        let leaf = leaf_task(4, 1, vec![mv(1, 2), mv(2, 4), mv(4, 1), mv(1, 8)]);
+        let budget = Budget::states(100, None);
+        let reach = |from: u64, to: &[u64], cap: usize| {
+            reaches(&leaf, &[from], to, cap, &budget, 0).expect("within its budget")
+        };
+        assert!(reach(2, &[1], 100));
+        assert!(reach(2, &[4, 1, 8], 100));
+        assert!(reach(1, &[1], 0));
+        assert!(!reach(8, &[1], 100));
+        assert!(reach(2, &[8], 100));
+        // 2 → 4 → 1: two states stored on the way (2 and 4) before 1 is met.
+        assert!(reach(2, &[1], 2));
+        assert!(!reach(2, &[1], 1));
+        assert!(!reach(4, &[2], 1));
+    }
+
+    #[test]
+    fn contains_finds_exactly_the_states_of_a_sorted_set() {
+        let one = [1u64, 5, 9];
+        for x in 0..12 {
+            assert_eq!(contains(&one, 1, &[x]), one.contains(&x), "{x}");
+        }
+        let two = [0u64, 7, 1, 0, 1, 3, 4, 4];
+        let all: Vec<&[u64]> = two.chunks_exact(2).collect();
+        for a in 0..6 {
+            for b in 0..8 {
+                assert_eq!(
+                    contains(&two, 2, &[a, b]),
+                    all.contains(&&[a, b][..]),
+                    "{a} {b}"
+                );
+            }
         }
     }
 
