@@ -10,6 +10,20 @@ fn gsd() -> Command {
     Command::cargo_bin("gsd").expect("the gsd binary")
 }
 
+/// Exit 3, with every one of `says` in the message.
+trait StopsAtLimit {
+    fn stops_at_limit(&mut self, says: &[&str]);
+}
+
+impl StopsAtLimit for Command {
+    fn stops_at_limit(&mut self, says: &[&str]) {
+        let mut out = self.assert().code(3);
+        for text in says {
+            out = out.stderr(predicate::str::contains(*text));
+        }
+    }
+}
+
 /// `n` independent switches: 2^n reachable states. The goal (every switch on) is reached
 /// only at depth `n`, so both the engine's search and the planner's store nearly all of
 /// them first.
@@ -61,11 +75,11 @@ fn a_huge_state_space_stops_at_the_memory_limit() {
         .args(direct_files(dir.path()))
         .args(["--max-memory", "32M", "--exhaustive"])
         .timeout(std::time::Duration::from_secs(120))
-        .assert()
-        .code(3)
-        .stderr(predicate::str::contains("memory limit reached"))
-        .stderr(predicate::str::contains("states stored"))
-        .stderr(predicate::str::contains("--max-memory 32.0 MiB"));
+        .stops_at_limit(&[
+            "memory limit reached",
+            "states stored",
+            "--max-memory 32.0 MiB",
+        ]);
 }
 
 /// The same 2^28 states with the targeted search: the goal (every switch on) pins one final
@@ -110,11 +124,11 @@ fn the_planner_stops_at_the_memory_limit() {
         .arg(dir.path().join("problem.pddl"))
         .args(["--max-memory", "32M"])
         .timeout(std::time::Duration::from_secs(120))
-        .assert()
-        .code(3)
-        .stderr(predicate::str::contains("memory limit reached"))
-        .stderr(predicate::str::contains("by the planner"))
-        .stderr(predicate::str::contains("--max-memory 32.0 MiB"));
+        .stops_at_limit(&[
+            "memory limit reached",
+            "by the planner",
+            "--max-memory 32.0 MiB",
+        ]);
 }
 
 #[test]
@@ -126,10 +140,7 @@ fn max_states_still_caps_the_states_stored() {
         .arg("bounds")
         .args(direct_files(dir.path()))
         .args(["--max-states", "100"])
-        .assert()
-        .code(3)
-        .stderr(predicate::str::contains("more than 100 states stored"))
-        .stderr(predicate::str::contains("--max-states 100"));
+        .stops_at_limit(&["more than 100 states stored", "--max-states 100"]);
     // Without the cap, the same pair finishes: both models are the same task, so both
     // bounds are 0.
     gsd()
@@ -157,14 +168,10 @@ fn max_states_caps_the_planner_of_main() {
         c.arg("design").args(&files).args(["--method", "main"]);
         c
     };
-    design()
-        .args(["--max-states", "100"])
-        .assert()
-        .code(3)
-        .stderr(predicate::str::contains(
-            "more than 100 states stored by the planner",
-        ))
-        .stderr(predicate::str::contains("--max-states 100"));
+    design().args(["--max-states", "100"]).stops_at_limit(&[
+        "more than 100 states stored by the planner",
+        "--max-states 100",
+    ]);
     design()
         .assert()
         .success()
@@ -214,12 +221,10 @@ fn the_design_walk_stops_at_max_designs() {
         .arg("design")
         .arg(dir.path())
         .args(["--max-designs", "5"])
-        .assert()
-        .code(3)
-        .stderr(predicate::str::contains(
+        .stops_at_limit(&[
             "designs limit reached: 5 designs checked",
-        ))
-        .stderr(predicate::str::contains("--max-designs 5"));
+            "--max-designs 5",
+        ]);
     // Without it the walk finishes: every one of the 2^8 = 256 subsets is checked.
     gsd()
         .arg("design")
@@ -290,12 +295,12 @@ fn many_atoms_and_actions_stop_at_the_memory_limit_before_the_masks_are_built() 
         .args(direct_files(dir.path()))
         .args(["--max-memory", "64M"])
         .timeout(std::time::Duration::from_secs(120))
-        .assert()
-        .code(3)
-        .stderr(predicate::str::contains("memory limit reached"))
-        .stderr(predicate::str::contains("20,748 ground actions"))
-        .stderr(predicate::str::contains("bit masks"))
-        .stderr(predicate::str::contains("--max-memory 64.0 MiB"));
+        .stops_at_limit(&[
+            "memory limit reached",
+            "20,748 ground actions",
+            "bit masks",
+            "--max-memory 64.0 MiB",
+        ]);
 }
 
 /// Grounding honours `--max-memory` too (it once stopped only at a count of 2 M ground actions,
@@ -309,10 +314,7 @@ fn grounding_stops_at_the_memory_limit_with_exit_3() {
         .args(direct_files(dir.path()))
         .args(["--max-memory", "8M"])
         .timeout(std::time::Duration::from_secs(120))
-        .assert()
-        .code(3)
-        .stderr(predicate::str::contains("while grounding"))
-        .stderr(predicate::str::contains("--max-memory"));
+        .stops_at_limit(&["while grounding", "--max-memory"]);
 }
 
 /// A pair of one model (robot and human alike) with a 4-ary predicate over `objects` objects:
