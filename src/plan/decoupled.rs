@@ -535,8 +535,10 @@ fn reaches(
                 states.extend_from_slice(r);
             }
         }
+        let mut expanded = 0usize;
         while let Some((_, id)) = open.pop() {
-            budget.checkpoint(seen.len(), stored)?;
+            budget.checkpoint(expanded, stored)?;
+            expanded += 1;
             let at = id as usize * w;
             let st = states[at..at + w].to_vec();
             task.applicable_actions(&st, &mut applicable);
@@ -579,7 +581,7 @@ pub struct Memo {
     /// Per description, the roots and the set of each closure of few roots, oldest first: a
     /// closure of other roots inside one of them is that closure too if its roots reach the
     /// earlier roots back ([`reaches`]).
-    closed: HashMap<u32, Vec<(Vec<u64>, u32)>>,
+    closures: HashMap<u32, Vec<(Vec<u64>, u32)>>,
 }
 
 impl Memo {
@@ -667,7 +669,7 @@ pub fn search(
         descriptions,
         actions,
         cache,
-        closed,
+        closures,
     } = memo;
     // States counted as this search's: those it added to the memo.
     let before = interned.states;
@@ -713,7 +715,7 @@ pub fn search(
         // inside an earlier design's closure mostly have that closure again.
         if small {
             // The smallest: the closure is inside each of them.
-            let earlier = closed.get(&desc).and_then(|c| {
+            let earlier = closures.get(&desc).and_then(|c| {
                 c.iter()
                     .filter(|(_, id)| {
                         let set = &interned.sets[*id as usize];
@@ -736,7 +738,7 @@ pub fn search(
         let id = interned.intern(set, leaf.words);
         if small {
             cache.insert((desc, roots.clone()), id);
-            closed.entry(desc).or_default().push((roots, id));
+            closures.entry(desc).or_default().push((roots, id));
         }
         Ok(id)
     };
