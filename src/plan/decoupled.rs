@@ -472,14 +472,40 @@ fn closure(
         store.get_into(id as u32, out);
     }
     drop(store);
-    if words == 1 {
-        flat.sort_unstable();
-        return Ok(flat);
+    Ok(sorted_unique(flat, words))
+}
+
+/// `flat` (states of `words` words each) sorted, each state once. States of up to four words
+/// are sorted as arrays in place of their own: sorting indices into them instead read two
+/// states at random for every comparison, about a minute for 22 million states.
+fn sorted_unique(flat: Vec<u64>, words: usize) -> Vec<u64> {
+    fn as_arrays<const W: usize>(flat: Vec<u64>) -> Vec<u64> {
+        let mut v: Vec<[u64; W]> = flat
+            .chunks_exact(W)
+            .map(|c| {
+                let mut a = [0u64; W];
+                a.copy_from_slice(c);
+                a
+            })
+            .collect();
+        drop(flat);
+        v.sort_unstable();
+        v.dedup();
+        v.into_iter().flatten().collect()
     }
-    let mut order: Vec<u32> = (0..(flat.len() / words) as u32).collect();
-    let at = |k: u32| &flat[k as usize * words..(k as usize + 1) * words];
-    order.sort_unstable_by(|&a, &b| at(a).cmp(at(b)));
-    Ok(order.iter().flat_map(|&k| at(k).iter().copied()).collect())
+    match words {
+        1 => as_arrays::<1>(flat),
+        2 => as_arrays::<2>(flat),
+        3 => as_arrays::<3>(flat),
+        4 => as_arrays::<4>(flat),
+        _ => {
+            let mut order: Vec<u32> = (0..(flat.len() / words) as u32).collect();
+            let at = |k: u32| &flat[k as usize * words..(k as usize + 1) * words];
+            order.sort_unstable_by(|&a, &b| at(a).cmp(at(b)));
+            order.dedup_by(|a, b| at(*a) == at(*b));
+            order.iter().flat_map(|&k| at(k).iter().copied()).collect()
+        }
+    }
 }
 
 /// Whether `set` (sorted states of `words` words each) holds `state`.
@@ -839,14 +865,15 @@ pub fn search(
                     continue;
                 };
                 let leaf = &split.leaves[j];
-                // The states that meet the precondition, each in its own vector, then flat.
-                budget.reserve(
-                    sets[j].len() * 16 + sets[j].len() / leaf.words * 24,
-                    stored(interned, nodes.len()),
-                )?;
-                let mut out: Vec<Vec<u64>> = Vec::new();
+                // The states that meet the precondition, flat, then sorted (two copies at
+                // most, beside the set).
+                budget.reserve(sets[j].len() * 16 + 64, stored(interned, nodes.len()))?;
+                let mut out: Vec<u64> = Vec::new();
                 let mut own = vec![0u64; leaf.words];
-                for s in states_of(&sets[j], leaf.words) {
+                for (k, s) in states_of(&sets[j], leaf.words).enumerate() {
+                    if k % 65_536 == 65_535 {
+                        budget.check(stored(interned, nodes.len()))?;
+                    }
                     if !bits::holds(s, p, n) {
                         continue;
                     }
@@ -855,18 +882,21 @@ pub fn search(
                         leaf.scatter(s, &mut full);
                         StateTask::apply(a, &full, &mut next);
                         leaf.gather(&next, &mut own);
-                        out.push(own.clone());
+                        out.extend_from_slice(&own);
                     } else {
-                        out.push(s.to_vec());
+                        out.extend_from_slice(s);
                     }
                 }
                 if out.is_empty() {
                     dead = true;
                     break;
                 }
-                out.sort_unstable();
-                out.dedup();
-                roots.push(Some(out.concat()));
+                // A set is sorted and each of its states is there once, so the states
+                // kept as they are stay so.
+                if *touches {
+                    out = sorted_unique(out, leaf.words);
+                }
+                roots.push(Some(out));
             }
             if dead {
                 continue;
@@ -972,6 +1002,28 @@ mod tests {
         assert!(reach(2, &[1], 2));
         assert!(!reach(2, &[1], 1));
         assert!(!reach(4, &[2], 1));
+    }
+
+    /// Against sorting each state as a vector of its own: every width, with repeats.
+    #[test]
+    fn states_are_sorted_and_unique_at_every_width() {
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        for words in 1..=6 {
+            let mut flat = Vec::new();
+            for _ in 0..200 {
+                // Small values, so that states repeat and compare on later words.
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                flat.push(x % 3);
+            }
+            let n = flat.len() / words * words;
+            flat.truncate(n);
+            let mut want: Vec<Vec<u64>> = flat.chunks_exact(words).map(<[u64]>::to_vec).collect();
+            want.sort_unstable();
+            want.dedup();
+            assert_eq!(sorted_unique(flat, words), want.concat(), "{words} words");
+        }
     }
 
     #[test]
