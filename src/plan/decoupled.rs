@@ -476,8 +476,9 @@ fn closure(
 }
 
 /// `flat` (states of `words` words each) sorted, each state once. States of up to four words
-/// are sorted as arrays in place of their own: sorting indices into them instead read two
-/// states at random for every comparison, about a minute for 22 million states.
+/// are sorted as arrays, moved as they are compared: sorting indices into them instead reads
+/// two states at random for every comparison, which for closures of millions of states is a
+/// cache miss each.
 fn sorted_unique(flat: Vec<u64>, words: usize) -> Vec<u64> {
     fn as_arrays<const W: usize>(flat: Vec<u64>) -> Vec<u64> {
         let mut v: Vec<[u64; W]> = flat
