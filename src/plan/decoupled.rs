@@ -21,7 +21,7 @@
 //! them are not reconstructed.
 
 use crate::engine::bits;
-use crate::engine::reach::{BreadthFirst, Budget, Interrupt};
+use crate::engine::reach::{BreadthFirst, Budget, Interrupt, StateStore};
 use crate::engine::task::{MaskAction, MaskEffect, StateTask};
 use crate::plan::heuristic::{INF, Relaxed};
 use hashbrown::HashMap;
@@ -464,8 +464,8 @@ fn closure(
             e => e,
         })?;
     let store = bfs.finish().store;
-    // Sorted, so that equal sets are equal vectors: the flat copy, the order and the sorted
-    // copy live together for a moment.
+    // Sorted, so that equal sets are equal vectors: two copies of the states live together
+    // for a moment ([`sorted_unique`]; wider states an order of `u32` besides).
     budget.reserve(store.len() * (16 * words + 4), stored + store.len())?;
     let mut flat = vec![0u64; store.len() * words];
     for (id, out) in flat.chunks_exact_mut(words).enumerate() {
@@ -511,9 +511,6 @@ fn sorted_unique(flat: Vec<u64>, words: usize) -> Vec<u64> {
 
 /// Whether `set` (sorted states of `words` words each) holds `state`.
 fn contains(set: &[u64], words: usize, state: &[u64]) -> bool {
-    if words == 1 {
-        return set.binary_search(&state[0]).is_ok();
-    }
     let (mut lo, mut hi) = (0, set.len() / words);
     while lo < hi {
         let mid = (lo + hi) / 2;
@@ -539,9 +536,11 @@ fn reaches(
     stored: usize,
 ) -> Result<bool, Interrupt> {
     let w = task.words;
-    // A stored state costs its words, a heap entry and the set's slot, about.
+    // A stored state costs at most its words in the store's arena, its slots in the
+    // store's table and a heap entry: within this.
     budget.reserve(cap * (16 * w + 48), stored)?;
     let mut applicable = Vec::new();
+    let mut st = vec![0u64; w];
     let mut next = vec![0u64; w];
     'targets: for target in targets.chunks_exact(w) {
         let far = |st: &[u64]| -> u32 {
@@ -550,24 +549,21 @@ fn reaches(
                 .map(|(a, b)| (a ^ b).count_ones())
                 .sum()
         };
-        let mut seen: hashbrown::HashSet<Vec<u64>> = hashbrown::HashSet::new();
-        let mut states: Vec<u64> = Vec::new();
+        let mut seen = StateStore::new(task.codec.clone());
         let mut open: BinaryHeap<(Reverse<u32>, u32)> = BinaryHeap::new();
         for r in roots.chunks_exact(w) {
             if r == target {
                 continue 'targets;
             }
-            if seen.insert(r.to_vec()) {
-                open.push((Reverse(far(r)), (states.len() / w) as u32));
-                states.extend_from_slice(r);
+            if let (id, true) = seen.insert(r) {
+                open.push((Reverse(far(r)), id));
             }
         }
         let mut expanded = 0usize;
         while let Some((_, id)) = open.pop() {
             budget.checkpoint(expanded, stored)?;
             expanded += 1;
-            let at = id as usize * w;
-            let st = states[at..at + w].to_vec();
+            seen.get_into(id, &mut st);
             task.applicable_actions(&st, &mut applicable);
             for &a in &applicable {
                 task.successor(&task.actions[a as usize], &st, &mut next);
@@ -577,9 +573,8 @@ fn reaches(
                 if seen.len() >= cap {
                     return Ok(false);
                 }
-                if seen.insert(next.clone()) {
-                    open.push((Reverse(far(&next)), (states.len() / w) as u32));
-                    states.extend_from_slice(&next);
+                if let (id, true) = seen.insert(&next) {
+                    open.push((Reverse(far(&next)), id));
                 }
             }
         }
@@ -614,6 +609,7 @@ pub struct Memo {
 impl Memo {
     /// The bytes the memo holds, about.
     fn bytes(&self) -> usize {
+        // A closure of few roots is kept twice: in the cache, and by its description.
         let cached: usize = self.cache.keys().map(|(_, r)| 16 * r.len() + 96).sum();
         // A description, its actions and their successor generator: about three copies.
         let described: usize = self.descriptions.keys().map(|d| 24 * d.len() + 200).sum();
