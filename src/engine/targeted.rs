@@ -118,6 +118,12 @@ impl Invariants {
     /// atom, add what the first action that breaks the candidate adds, an atom or a family of
     /// atoms ([`Families`]), up to [`MAX_COVER_STEPS`] times.
     pub fn add_covers(&mut self, task: &StateTask, table: &FluentTable) {
+        self.add_covers_keyed(task, &atom_keys(table));
+    }
+
+    /// [`Invariants::add_covers`] for a task with no atom table of its own: `keys` gives
+    /// each variable's predicate and arguments ([`atom_keys`]).
+    pub fn add_covers_keyed(&mut self, task: &StateTask, keys: &[AtomKey]) {
         let mut seeds = BTreeSet::new();
         for (pos, neg) in &task.goal {
             let (mut t, mut f) = (pos.clone(), neg.clone());
@@ -133,7 +139,7 @@ impl Invariants {
         if seeds.is_empty() {
             return;
         }
-        let families = Families::new(table, self.words);
+        let families = Families::new(keys, self.words);
         let mut found: BTreeSet<Vec<u64>> = BTreeSet::new();
         let mut tests = MAX_COVER_ACTION_TESTS;
         let live_actions = self.live.iter().filter(|&&l| l).count().max(1);
@@ -472,18 +478,32 @@ struct Families {
     masks: Vec<Vec<u64>>,
 }
 
+/// A variable's atom as [`Families`] reads it: its predicate and its arguments.
+pub type AtomKey = (u32, Vec<u32>);
+
+/// Each state variable's [`AtomKey`], in variable order.
+pub fn atom_keys(table: &FluentTable) -> Vec<AtomKey> {
+    table
+        .atom_of_var
+        .iter()
+        .map(|&atom| {
+            let ga = &table.atoms[atom as usize];
+            (ga.predicate, ga.args.clone())
+        })
+        .collect()
+}
+
 impl Families {
-    fn new(table: &FluentTable, words: usize) -> Families {
+    fn new(keys: &[AtomKey], words: usize) -> Families {
         let mut index: HashMap<(u32, usize, Vec<u32>), usize> = HashMap::new();
         let mut members: Vec<Vec<usize>> = Vec::new();
-        let mut of_var = vec![Vec::new(); table.atom_of_var.len()];
-        for (v, &atom) in table.atom_of_var.iter().enumerate() {
-            let ga = &table.atoms[atom as usize];
-            for c in 0..ga.args.len() {
-                let mut rest = ga.args.clone();
+        let mut of_var = vec![Vec::new(); keys.len()];
+        for (v, (predicate, args)) in keys.iter().enumerate() {
+            for c in 0..args.len() {
+                let mut rest = args.clone();
                 rest.remove(c);
                 let next = members.len();
-                let id = *index.entry((ga.predicate, c, rest)).or_insert(next);
+                let id = *index.entry((*predicate, c, rest)).or_insert(next);
                 if id == next {
                     members.push(Vec::new());
                 }
@@ -521,7 +541,16 @@ pub fn targets(
     table: &FluentTable,
     invariants: &mut Invariants,
 ) -> Option<Vec<Vec<u64>>> {
-    invariants.add_covers(task, table);
+    targets_keyed(task, &atom_keys(table), invariants)
+}
+
+/// [`targets`] for a task with no atom table of its own ([`Invariants::add_covers_keyed`]).
+pub fn targets_keyed(
+    task: &StateTask,
+    keys: &[AtomKey],
+    invariants: &mut Invariants,
+) -> Option<Vec<Vec<u64>>> {
+    invariants.add_covers_keyed(task, keys);
     let all = invariants.completions(task, MAX_COMPLETIONS)?;
     Some(
         all.into_iter()

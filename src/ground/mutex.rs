@@ -173,6 +173,11 @@ impl MutexGroups {
             <= 1
     }
 
+    /// Every group over the table's state variables.
+    pub fn vars(&self, table: &crate::ground::FluentTable) -> Vec<Vec<u32>> {
+        to_vars(table, self.groups.clone())
+    }
+
     /// Every group that holds from `init` (not a partition: groups overlap), over the table's
     /// state variables.
     pub fn vars_holding_in(
