@@ -29,7 +29,9 @@ mod ir;
 
 use crate::diag::Diagnostic;
 use crate::engine::reach::{Budget, Interrupt};
+use crate::engine::targeted::atom_keys;
 use crate::engine::task::StateTask;
+use crate::ground::mutex::MutexGroups;
 use crate::ground::{FluentTable, GroundModel};
 use crate::pair::{Design, Modification, Pair};
 use crate::plan;
@@ -113,7 +115,7 @@ pub struct Compiled {
     /// What the text says, before it is written.
     task: ir::Task,
     /// [`Compiled::planning_task`], once a search has asked for it.
-    planning: OnceLock<(GroundModel, StateTask, Copies)>,
+    planning: OnceLock<Planning>,
     /// The planning task split into the robot's copy, the human's copy and the rest, once
     /// a decoupled search has asked for it; `None` where it does not split.
     split: OnceLock<Option<plan::decoupled::Split>>,
@@ -121,6 +123,9 @@ pub struct Compiled {
 
 /// Per copy (robot's, then human's), a mask of its atoms' state bits.
 type Copies = Vec<Vec<u64>>;
+
+/// [`Compiled::planning_task`]'s model, task, copies and atom table.
+type Planning = (GroundModel, StateTask, Copies, FluentTable);
 
 impl Compiled {
     /// The task's atom table and its one model, as grounding [`Compiled::domain`] and
@@ -137,11 +142,9 @@ impl Compiled {
     /// small), and would only save memory.
     ///
     /// With them, the state bits of the robot's and the human's copies, which the decoupled
-    /// search takes as its leaves.
-    fn planning_task(
-        &self,
-        budget: &Budget,
-    ) -> Result<&(GroundModel, StateTask, Copies), Interrupt> {
+    /// search takes as its leaves, and each state variable's predicate and arguments, from
+    /// which its targeted searches grow covers.
+    fn planning_task(&self, budget: &Budget) -> Result<&Planning, Interrupt> {
         if let Some(t) = self.planning.get() {
             return Ok(t);
         }
@@ -157,7 +160,7 @@ impl Compiled {
             };
             crate::engine::bits::set(&mut copies[copy], v);
         }
-        Ok(self.planning.get_or_init(|| (model, task, copies)))
+        Ok(self.planning.get_or_init(|| (model, task, copies, table)))
     }
 
     /// The built-in optimal planner on [`Compiled::ground`]'s task.
@@ -166,7 +169,7 @@ impl Compiled {
         budget: Budget,
         heuristic: plan::Heuristic,
     ) -> Result<plan::Search, Interrupt> {
-        let (model, task, _) = self.planning_task(&budget)?;
+        let (model, task, _, _) = self.planning_task(&budget)?;
         plan::search_with(task, model, budget, heuristic)
     }
 
@@ -183,10 +186,11 @@ impl Compiled {
         budget: Budget,
         goal: plan::decoupled::Goal,
     ) -> Result<Option<plan::Search>, Interrupt> {
-        let (model, task, copies) = self.planning_task(&budget)?;
-        let split = self
-            .split
-            .get_or_init(|| plan::decoupled::Split::new(task, copies));
+        let (model, task, copies, table) = self.planning_task(&budget)?;
+        let split = self.split.get_or_init(|| {
+            plan::decoupled::Split::new(task, copies)
+                .map(|s| s.with_atom_keys(&atom_keys(table), &copy_groups(table, model, copies)))
+        });
         let Some(split) = split else {
             return Ok(None);
         };
@@ -212,7 +216,7 @@ impl Compiled {
     /// [`Compiled::search`] for a plan costing at most `bound`, not necessarily a cheapest
     /// one ([`plan::search_within`]).
     pub fn search_within(&self, budget: Budget, bound: u64) -> Result<plan::Search, Interrupt> {
-        let (model, task, _) = self.planning_task(&budget)?;
+        let (model, task, _, _) = self.planning_task(&budget)?;
         plan::search_within(task, model, budget, bound)
     }
 
@@ -264,6 +268,33 @@ pub fn check_initial_states_only<'a>(
         ))
         .help("`gsd bounds` and `gsd design --method auto` (or naive) handle it")),
     }
+}
+
+/// Mutex groups over the copies' state variables, balanced for the models' actions in them
+/// (the actions that change copy atoms and nothing else: not the design actions, which
+/// change initial-state copies, nor the checks and flips).
+fn copy_groups(table: &FluentTable, model: &GroundModel, copies: &Copies) -> Vec<Vec<u32>> {
+    let in_copy = |a: &u32| {
+        table.var_of[*a as usize].is_some_and(|v| {
+            copies
+                .iter()
+                .any(|m| crate::engine::bits::get(m, v as usize))
+        })
+    };
+    // Only the actions matter to the balance check (the compiled tasks have no axioms).
+    let of_models = GroundModel {
+        actions: model
+            .actions
+            .iter()
+            .filter(|a| {
+                let effects = a.cond.iter().flat_map(|c| c.add.iter().chain(&c.del));
+                a.add.iter().chain(&a.del).chain(effects).all(in_copy)
+            })
+            .cloned()
+            .collect(),
+        ..GroundModel::default()
+    };
+    MutexGroups::find(table, &[of_models, GroundModel::default()]).vars(table)
 }
 
 /// The largest plan cost allowed in paper mode: planners keep costs in 32-bit signed ints.

@@ -17,11 +17,18 @@
 //! two models' states; here each model's states are stored once per design, and the checks
 //! split the two sets.
 //!
+//! A leaf's set keeps only the states that can leave it: where every center action
+//! applicable at the center state (and every goal disjunct that holds there) reads the
+//! leaf, the states meeting none of their leaf parts lead nowhere and are dropped
+//! ([`Split::exits`]), and past [`crate::engine::TARGETED_AFTER`] states the closure is searched toward those
+//! exits instead of in full ([`exit_closure`]).
+//!
 //! What is returned is the center plan (design, flips and checks): the leaf actions between
 //! them are not reconstructed.
 
 use crate::engine::bits;
-use crate::engine::reach::{BreadthFirst, Budget, Interrupt, StateStore};
+use crate::engine::reach::{BreadthFirst, Budget, Interrupt, StateStore, Step};
+use crate::engine::targeted::{self, AtomKey, Invariants};
 use crate::engine::task::{MaskAction, MaskEffect, StateTask};
 use crate::plan::heuristic::{INF, Relaxed};
 use hashbrown::HashMap;
@@ -60,6 +67,13 @@ struct Leaf {
     reads: Vec<u64>,
     /// Per action, what it does in the leaf's own bits, for [`Leaf::specialize`].
     own_actions: Vec<OwnAction>,
+    /// Per own bit, its atom's predicate and arguments, where the task's atoms are known
+    /// ([`Split::with_atom_keys`]): what the targeted search's covers are grown from. Empty
+    /// where they are not.
+    keys: Vec<AtomKey>,
+    /// Mutex groups over the leaf's own bits, balanced for its actions (each holds from a
+    /// root that holds at most one of its atoms).
+    groups: Vec<Vec<u32>>,
 }
 
 /// A leaf action split into its center conditions and what it does in the leaf's own bits
@@ -235,6 +249,67 @@ fn within(a: &[u64], b: &[u64]) -> bool {
 }
 
 impl Split {
+    /// The same split, told each task variable's predicate and arguments (`keys`, in
+    /// variable order) and mutex groups over the task's variables that every action
+    /// changing a leaf keeps balanced (`groups`), so that a leaf's closure toward its exits
+    /// may be searched for by the targeted search ([`exit_closure`]). A group not inside
+    /// one leaf is ignored.
+    pub fn with_atom_keys(mut self, keys: &[AtomKey], groups: &[Vec<u32>]) -> Split {
+        for leaf in &mut self.leaves {
+            let known = leaf.bits.iter().all(|&b| (b as usize) < keys.len());
+            leaf.keys = if known {
+                leaf.bits
+                    .iter()
+                    .map(|&b| keys[b as usize].clone())
+                    .collect()
+            } else {
+                Vec::new()
+            };
+            let own = |v: &u32| leaf.bits.binary_search(v).ok().map(|k| k as u32);
+            leaf.groups = groups
+                .iter()
+                .filter_map(|g| g.iter().map(own).collect::<Option<Vec<u32>>>())
+                .filter(|g| g.len() > 1)
+                .collect();
+        }
+        self
+    }
+
+    /// The conditions on leaf `j` (own bits) under which its states matter at `center`: the
+    /// leaf parts of every center action applicable there, and of every goal disjunct whose
+    /// center part holds there. Every successor of a decoupled state at `center` comes from
+    /// such an action, which keeps only the leaf states meeting its part, so the states
+    /// meeting none of them lead nowhere. `None` where some applicable center action does
+    /// not read the leaf, or reads nothing of it (it passes the whole set on), or where
+    /// nothing is applicable.
+    fn exits(&self, j: usize, center: &[u64]) -> Option<Vec<Cond>> {
+        let trivial = |p: &[u64], n: &[u64]| p.iter().chain(n).all(|&x| x == 0);
+        let mut out: Vec<Cond> = Vec::new();
+        for ca in &self.actions {
+            if !bits::holds(center, &ca.pre_pos, &ca.pre_neg) {
+                continue;
+            }
+            let (p, n, _) = ca.leaf[j].as_ref()?;
+            if trivial(p, n) {
+                return None;
+            }
+            out.push((p.clone(), n.clone()));
+        }
+        for (cp, cn, parts) in &self.goal {
+            if !bits::holds(center, cp, cn) {
+                continue;
+            }
+            let (p, n) = &parts[j];
+            if trivial(p, n) {
+                return None;
+            }
+            out.push((p.clone(), n.clone()));
+        }
+        out.sort();
+        out.dedup();
+        (!out.is_empty()).then_some(out)
+    }
+
     /// `task` split into the center and `leaves` (disjoint bit masks over the task's
     /// words); `None` where the task does not have the shape the module's doc describes
     /// (or has derived predicates).
@@ -320,6 +395,8 @@ impl Split {
                     words: bits.len().div_ceil(64).max(1),
                     bits,
                     own_actions: Vec::new(),
+                    keys: Vec::new(),
+                    groups: Vec::new(),
                 };
                 let on = |m: &[u64]| and(m, &center);
                 leaf.own_actions = acts
@@ -450,19 +527,7 @@ fn closure(
     let mut bfs = BreadthFirst::from_roots(task, roots);
     // Reported as the whole search's figures, not the closure's.
     bfs.run(task, own, &mut |_| true, usize::MAX)
-        .map_err(|e| match e {
-            Interrupt::StateLimit(_) => Interrupt::StateLimit(budget.max_states),
-            Interrupt::MemoryLimit {
-                live,
-                states,
-                limit,
-            } => Interrupt::MemoryLimit {
-                live,
-                states: stored + states,
-                limit,
-            },
-            e => e,
-        })?;
+        .map_err(|e| closure_interrupt(e, budget, stored))?;
     let store = bfs.finish().store;
     // Sorted, so that equal sets are equal vectors: two copies of the states live together
     // for a moment ([`sorted_unique`]; wider states an order of `u32` besides).
@@ -473,6 +538,120 @@ fn closure(
     }
     drop(store);
     Ok(sorted_unique(flat, words))
+}
+
+/// Roots a closure toward exits may have for the targeted search to be tried, one search
+/// per root.
+const EXIT_TARGETED_ROOTS: usize = 4;
+
+/// The states of the closure of `roots` under `task` ([`leaf_task`]) that meet one of
+/// `exits`, sorted: breadth-first up to `targeted_after` states, then, where the leaf's atoms
+/// are known (`keys`), a targeted search from each root toward the exits as its goal
+/// ([`targeted::search`]), which stops once it has stored every completion of the exits the
+/// invariants leave; where that gives up, the breadth-first search goes on to the end. The
+/// states are those a full closure would give, filtered: only fewer are stored on the way.
+fn exit_closure(
+    task: &StateTask,
+    exits: &[Cond],
+    leaf: &Leaf,
+    roots: &[u64],
+    targeted_after: usize,
+    budget: &Budget,
+    stored: usize,
+) -> Result<Vec<u64>, Interrupt> {
+    let words = task.words;
+    let own = Budget {
+        max_states: budget.max_states.saturating_sub(stored),
+        ..*budget
+    };
+    let meets_exit = |s: &[u64]| exits.iter().any(|(p, n)| bits::holds(s, p, n));
+    let mut bfs = BreadthFirst::from_roots(task, roots);
+    let step = bfs
+        .run(task, own, &mut |_| true, targeted_after)
+        .map_err(|e| closure_interrupt(e, budget, stored))?;
+    let n_roots = roots.len() / words;
+    if step == Step::Paused && !leaf.keys.is_empty() && n_roots <= EXIT_TARGETED_ROOTS {
+        let cap = if targeted_after == 0 {
+            crate::engine::TARGETED_AFTER
+        } else {
+            (targeted_after / 20).max(1_000)
+        };
+        if let Some(found) = exit_targeted(task, exits, leaf, roots, cap, own)? {
+            return Ok(sorted_unique(found, words));
+        }
+        bfs.run(task, own, &mut |_| true, usize::MAX)
+            .map_err(|e| closure_interrupt(e, budget, stored))?;
+    }
+    let store = bfs.finish().store;
+    let mut flat = Vec::new();
+    let mut s = vec![0u64; words];
+    for id in 0..store.len() {
+        store.get_into(id as u32, &mut s);
+        if meets_exit(&s) {
+            flat.extend_from_slice(&s);
+        }
+    }
+    drop(store);
+    Ok(sorted_unique(flat, words))
+}
+
+/// The exit states reachable from each root ([`exit_closure`]), flat, by one targeted search
+/// per root with the exits as its goal; `None` where one cannot be tried or gives up.
+fn exit_targeted(
+    task: &StateTask,
+    exits: &[Cond],
+    leaf: &Leaf,
+    roots: &[u64],
+    cap: usize,
+    budget: Budget,
+) -> Result<Option<Vec<u64>>, Interrupt> {
+    let words = task.words;
+    let mut found = Vec::new();
+    let mut s = vec![0u64; words];
+    for root in roots.chunks_exact(words) {
+        let mut t = task.clone();
+        t.init = root.to_vec();
+        t.goal = exits.to_vec();
+        let holding: Vec<Vec<u32>> = leaf
+            .groups
+            .iter()
+            .filter(|g| g.iter().filter(|&&v| bits::get(root, v as usize)).count() <= 1)
+            .cloned()
+            .collect();
+        let Some(mut inv) = Invariants::new(&t, leaf.keys.len(), &holding) else {
+            return Ok(None);
+        };
+        let Some(targets) = targeted::targets_keyed(&t, &leaf.keys, &mut inv) else {
+            return Ok(None);
+        };
+        match targeted::search(&t, Some(targets.len()), cap, budget, &mut |_| true)? {
+            targeted::Outcome::Found(tg) => {
+                for &id in &tg.goals {
+                    tg.store.get_into(id, &mut s);
+                    found.extend_from_slice(&s);
+                }
+            }
+            targeted::Outcome::Stopped | targeted::Outcome::GaveUp => return Ok(None),
+        }
+    }
+    Ok(Some(found))
+}
+
+/// A closure's interrupt as the whole search reports it.
+fn closure_interrupt(e: Interrupt, budget: &Budget, stored: usize) -> Interrupt {
+    match e {
+        Interrupt::StateLimit(_) => Interrupt::StateLimit(budget.max_states),
+        Interrupt::MemoryLimit {
+            live,
+            states,
+            limit,
+        } => Interrupt::MemoryLimit {
+            live,
+            states: stored + states,
+            limit,
+        },
+        e => e,
+    }
 }
 
 /// `flat` (states of `words` words each) sorted, each state once. States of up to four words
@@ -592,21 +771,48 @@ const PATH_BACK_SHARE: usize = 16;
 /// plans in one design task after another, and all of them close each model's copy under
 /// the same designs. A closure is keyed by what it depends on and nothing else
 /// ([`Leaf::specialize`] and the roots), so a memo serves every task.
-#[derive(Default)]
 pub struct Memo {
     interned: Interned,
-    /// The leaf descriptions met so far, each stored once, and the actions of each.
+    /// The leaf descriptions met so far, each stored once, and the actions of each. A
+    /// description with exits ([`Split::exits`]) has an id of its own, its closures being
+    /// only their exit states: `exits` holds them per id (empty for a whole closure).
     descriptions: HashMap<Vec<u64>, u32>,
-    actions: Vec<StateTask>,
+    with_exits: HashMap<(u32, Vec<Cond>), u32>,
+    actions: Vec<Rc<StateTask>>,
+    exits: Vec<Rc<Vec<Cond>>>,
     /// Closures of few roots, by description and roots.
     cache: HashMap<(u32, Vec<u64>), u32>,
     /// Per description, the roots and the set of each closure of few roots, oldest first: a
     /// closure of other roots inside one of them is that closure too if its roots reach the
     /// earlier roots back ([`reaches`]).
     closures: HashMap<u32, Vec<(Vec<u64>, u32)>>,
+    /// States a closure toward exits stores breadth first before a targeted search is
+    /// tried ([`exit_closure`]).
+    targeted_after: usize,
+}
+
+impl Default for Memo {
+    fn default() -> Memo {
+        Memo::with_targeted_after(crate::engine::TARGETED_AFTER)
+    }
 }
 
 impl Memo {
+    /// An empty memo whose closures toward exits try the targeted search past
+    /// `targeted_after` states (0: at once; `usize::MAX`: never).
+    pub fn with_targeted_after(targeted_after: usize) -> Memo {
+        Memo {
+            interned: Interned::default(),
+            descriptions: HashMap::new(),
+            with_exits: HashMap::new(),
+            actions: Vec::new(),
+            exits: Vec::new(),
+            cache: HashMap::new(),
+            closures: HashMap::new(),
+            targeted_after,
+        }
+    }
+
     /// The bytes the memo holds, about.
     fn bytes(&self) -> usize {
         // A closure of few roots is kept twice: in the cache, and by its description.
@@ -685,15 +891,19 @@ pub fn search(
     let w = task.words;
     let nl = split.leaves.len();
     if memo.bytes() as u64 > budget.memory.bytes / MEMO_SHARE {
-        *memo = Memo::default();
+        *memo = Memo::with_targeted_after(memo.targeted_after);
     }
     let Memo {
         interned,
         descriptions,
+        with_exits,
         actions,
+        exits,
         cache,
         closures,
+        targeted_after,
     } = memo;
+    let targeted_after = *targeted_after;
     // States counted as this search's: those it added to the memo.
     let before = interned.states;
     let stored = |interned: &Interned, nodes: usize| nodes + (interned.states - before);
@@ -701,6 +911,8 @@ pub fn search(
     // is enabled (the closure is the roots).
     let enabled = |leaf: &Leaf, center: &[u64]| and(center, &leaf.reads);
     let mut described: HashMap<(usize, Vec<u64>), Option<u32>> = HashMap::new();
+    // Per leaf and center state, the id of the description with the leaf's exits there.
+    let mut exited: HashMap<(usize, Vec<u64>), u32> = HashMap::new();
     // Closures of few roots under the same description: the robot's copy is closed once for
     // every design, whose center states differ only in the design's bits, and once for
     // every design task that chooses the same design.
@@ -718,22 +930,39 @@ pub fn search(
                 if d.is_empty() {
                     return None;
                 }
-                let next = descriptions.len() as u32;
+                let next = actions.len() as u32;
                 let id = *descriptions.entry(d).or_insert(next);
                 if id == next {
-                    actions.push(leaf_task(leaf.bits.len(), leaf.words, acts));
+                    actions.push(Rc::new(leaf_task(leaf.bits.len(), leaf.words, acts)));
+                    exits.push(Rc::new(Vec::new()));
                 }
                 Some(id)
             });
-        let Some(desc) = desc else {
+        let Some(mut desc) = desc else {
             // The roots come sorted and without repeats, as a closure's states.
             return Ok(interned.intern(roots, leaf.words));
         };
+        if let Some(&id) = exited.get(&(j, center.to_vec())) {
+            desc = id;
+        } else if let Some(ex) = split.exits(j, center) {
+            let next = actions.len() as u32;
+            let id = *with_exits.entry((desc, ex.clone())).or_insert(next);
+            if id == next {
+                actions.push(actions[desc as usize].clone());
+                exits.push(Rc::new(ex));
+            }
+            exited.insert((j, center.to_vec()), id);
+            desc = id;
+        } else {
+            exited.insert((j, center.to_vec()), desc);
+        }
         let small = roots.len() <= 16 * leaf.words;
         if small && let Some(&id) = cache.get(&(desc, roots.clone())) {
             return Ok(id);
         }
-        let task = &actions[desc as usize];
+        let task = actions[desc as usize].clone();
+        let task = &*task;
+        let ex = exits[desc as usize].clone();
         // In the reversible models of the benchmarks, designs that keep the initial state
         // inside an earlier design's closure mostly have that closure again.
         if small {
@@ -757,7 +986,12 @@ pub fn search(
                 }
             }
         }
-        let set = closure(task, &roots, &budget, stored(interned, nodes))?;
+        let set = if ex.is_empty() {
+            closure(task, &roots, &budget, stored(interned, nodes))?
+        } else {
+            let at = stored(interned, nodes);
+            exit_closure(task, &ex, leaf, &roots, targeted_after, &budget, at)?
+        };
         let id = interned.intern(set, leaf.words);
         if small {
             cache.insert((desc, roots.clone()), id);
@@ -1065,5 +1299,154 @@ mod tests {
             closure(&leaf, &[0b0101], &Budget::states(5, None), 2),
             Err(Interrupt::StateLimit(5))
         ));
+    }
+
+    /// A random star-shaped task over 12 bits: bits 0–3 the center, 4–7 and 8–11 the two
+    /// leaves. Leaf actions are free, read the center and their own leaf and change only
+    /// their leaf; center actions cost 1–3, read any bits and change the center and, some of
+    /// them, a leaf; the goal has one or two disjuncts over any bits. So several center
+    /// actions read a leaf at once, and goal disjuncts do too: the exits have several parts.
+    fn random_star(seed: u64) -> (StateTask, Vec<Vec<u64>>) {
+        let mut x = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let (center, leaves) = (0x00fu64, [0x0f0u64, 0xf00u64]);
+        let sparse = |mask: u64, next: &mut dyn FnMut() -> u64| next() & next() & mask;
+        let mut actions = Vec::new();
+        for &leaf in &leaves {
+            for _ in 0..5 {
+                let pre_pos = sparse(center | leaf, &mut next);
+                let pre_neg = sparse(leaf, &mut next) & !pre_pos;
+                let add = next() & leaf & !(next() & next());
+                let del = sparse(leaf, &mut next) | (pre_pos & leaf & next());
+                actions.push(MaskAction {
+                    index: actions.len() as u32,
+                    cost: 0,
+                    pre_pos: vec![pre_pos],
+                    pre_neg: vec![pre_neg],
+                    add: vec![add],
+                    del: vec![del & !add],
+                    cond: Vec::new(),
+                });
+            }
+        }
+        for _ in 0..6 {
+            let pre_pos = sparse(0xfff, &mut next);
+            let pre_neg = sparse(0xfff, &mut next) & !pre_pos;
+            let touched = if next() % 3 == 0 {
+                leaves[(next() % 2) as usize]
+            } else {
+                0
+            };
+            let add = sparse(center | touched, &mut next) | (next() & center & !pre_pos);
+            let del = sparse(center | touched, &mut next) & !add;
+            actions.push(MaskAction {
+                index: actions.len() as u32,
+                cost: 1 + next() % 3,
+                pre_pos: vec![pre_pos],
+                pre_neg: vec![pre_neg],
+                add: vec![add],
+                del: vec![del],
+                cond: Vec::new(),
+            });
+        }
+        let goal = (0..1 + next() % 2)
+            .map(|_| {
+                let pos = sparse(0xfff, &mut next);
+                (vec![pos], vec![sparse(0xfff, &mut next) & !pos])
+            })
+            .collect();
+        let mut task = StateTask::from_actions(12, actions, goal);
+        task.init = vec![next() & 0xfff];
+        (task, leaves.iter().map(|&m| vec![m]).collect())
+    }
+
+    /// The cheapest plan's cost by Dijkstra over whole states: what the decoupled search
+    /// must find, computed without it.
+    fn cheapest(task: &StateTask) -> Option<u64> {
+        let mut best: HashMap<u64, u64> = HashMap::from_iter([(task.init[0], 0)]);
+        let mut open = BinaryHeap::from([(Reverse(0u64), task.init[0])]);
+        let mut out = [0u64];
+        while let Some((Reverse(g), s)) = open.pop() {
+            if best[&s] < g {
+                continue; // reached more cheaply since
+            }
+            if task.goal.iter().any(|(p, n)| bits::holds(&[s], p, n)) {
+                return Some(g);
+            }
+            for a in task
+                .actions
+                .iter()
+                .filter(|a| StateTask::applicable(a, &[s]))
+            {
+                StateTask::apply(a, &[s], &mut out);
+                let ng = g + a.cost;
+                if best.get(&out[0]).is_none_or(|&b| ng < b) {
+                    best.insert(out[0], ng);
+                    open.push((Reverse(ng), out[0]));
+                }
+            }
+        }
+        None
+    }
+
+    /// On random star-shaped tasks, the decoupled search (whose leaf sets keep only their
+    /// exits, with and without LM-cut over the sets, and with the targeted search toward
+    /// the exits tried at once) finds the cheapest cost Dijkstra finds, and within that
+    /// cost a plan, within one less none.
+    #[test]
+    fn leaf_sets_kept_as_their_exits_keep_the_optimal_cost() {
+        let budget = Budget::states(1_000_000, None);
+        let keys: Vec<AtomKey> = (0..12).map(|b| (b, Vec::new())).collect();
+        let (mut split_tasks, mut several_exits) = (0, 0);
+        for seed in 1..=400u64 {
+            let (task, leaves) = random_star(seed);
+            let Some(split) = Split::new(&task, &leaves) else {
+                continue;
+            };
+            split_tasks += 1;
+            let split = split.with_atom_keys(&keys, &[]);
+            let center = and(&task.init, &split.center);
+            if (0..2).any(|j| split.exits(j, &center).is_some_and(|e| e.len() > 1)) {
+                several_exits += 1;
+            }
+            let expected = cheapest(&task);
+            for (targeted_after, heuristic) in [
+                (crate::engine::TARGETED_AFTER, false),
+                (0, true),
+                (0, false),
+            ] {
+                let mut relaxed = Relaxed::within_budget(&task, &budget, 0, true).unwrap();
+                let relaxed = heuristic.then_some(&mut relaxed);
+                let mut memo = Memo::with_targeted_after(targeted_after);
+                let found =
+                    search(&task, &split, relaxed, &mut memo, Goal::Cheapest, budget).unwrap();
+                let cost = found.plan.map(|(c, _)| c);
+                assert_eq!(cost, expected, "seed {seed}, heuristic {heuristic}");
+                if let Some(best) = expected {
+                    let within = |bound| {
+                        let mut memo = Memo::with_targeted_after(targeted_after);
+                        search(&task, &split, None, &mut memo, Goal::Within(bound), budget)
+                            .unwrap()
+                            .plan
+                            .map(|(c, _)| c)
+                    };
+                    assert!(within(best).is_some_and(|c| c <= best), "seed {seed}");
+                    if best > 0 {
+                        assert_eq!(within(best - 1), None, "seed {seed}");
+                    }
+                }
+            }
+        }
+        // The generator must give the case this test is for.
+        assert!(split_tasks >= 200, "{split_tasks} of 400 tasks split");
+        assert!(
+            several_exits >= 20,
+            "{several_exits} tasks with several exits at the start"
+        );
     }
 }

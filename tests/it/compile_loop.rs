@@ -88,6 +88,25 @@ fn solve(c: &Compiled) -> Option<(u64, Vec<String>)> {
             "decoupled search refused an exact task"
         ),
     }
+    // Again with every closure that stops at its exits searched for by the targeted search
+    // at once, not only past `engine::TARGETED_AFTER` states (which these tasks rarely
+    // reach): the exit states it finds must be every one the breadth-first search keeps.
+    let targeted = c
+        .search_decoupled(
+            &mut gsd::plan::decoupled::Memo::with_targeted_after(0),
+            budget,
+            gsd::plan::decoupled::Goal::Cheapest,
+        )
+        .unwrap_or_else(|e| panic!("decoupled search stopped: {e:?}"));
+    assert_eq!(
+        targeted.map(|d| d.solution.map(|d| d.cost)),
+        decoupled
+            .as_ref()
+            .map(|d| d.solution.as_ref().map(|d| d.cost)),
+        "with targeted closures, the decoupled search's optimal cost differs\n{}{}",
+        c.domain,
+        c.problem
+    );
     // Again with the memo of every decoupled search this thread ran before, on tasks of
     // this pair and of others: closures kept from them must be the ones this task needs.
     SHARED_MEMO.with_borrow_mut(|memo| {
