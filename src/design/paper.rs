@@ -7,15 +7,13 @@
 //! grounding the PDDL text it writes would give them (`compile/direct.rs`), so this is the
 //! paper's pipeline end to end but for writing and reading that text back. The planner is
 //! the decoupled search ([`plan::decoupled`]: each model's copy is a leaf, so each model's
-//! states are stored once, not every pair of them), after a small search of the usual kind:
-//!
-//! - for l = 0, a plan of `M^λ_U`, whose actions all cost 0, so that any plan is optimal:
-//!   the guided search ([`plan::search_within`]) up to a cap on its states, then the
-//!   decoupled search;
-//! - for the upper bound, the blind search up to [`SearchConfig::bounded_upper_after`]
-//!   states; then, for a finite k, whether `M^λ` has a plan counting at most `|F| − k − 1`
-//!   agreements (then MxGD > k, and the design is out), and for the designs that pass, the
-//!   optimum, whose MxGD is reported.
+//! states are stored once, not every pair of them). The design tasks go to it directly;
+//! the upper-bound tasks after a small search of the usual kind: the blind search up to
+//! [`SearchConfig::bounded_upper_after`] states; then, for a finite k, whether `M^λ` has a
+//! plan counting at most `|F| − k − 1` agreements (then MxGD > k, and the design is out),
+//! and for the designs that pass, the optimum, whose MxGD is reported. (A guided search
+//! once went first on the design tasks too, for l = 0; once the decoupled search kept
+//! closures as their exits, it cost more than it saved: see docs/benchmarks.md.)
 //!
 //! Generalised beyond the paper: budgets count cost units, so non-unit costs work; for
 //! l > 0 the design task keeps the disagreement checks at cost 1, its optimal cost is the
@@ -77,49 +75,6 @@ fn decoupled(
 ) -> Result<Option<plan::Search>, SearchError> {
     c.search_decoupled(memo, budget(cfg, cfg.max_states), goal)
         .map_err(planner_error)
-}
-
-/// The states the guided search of a design task for l = 0 may store before the decoupled
-/// search takes over, at first and at most: each try that stops at its cap halves it for the
-/// next design task (down to [`DESIGN_PROBE_MIN`]), each that settles its task doubles it.
-/// Where a design of the budget exists the guided search met it after 241–2,374 states on
-/// most tasks traced (the paper's Depot prob1, Blocksworld and Logistics pairs, the
-/// generated depot p01, zenotravel p03 and logistics 4-0 pairs), and where none does, the
-/// relaxation with complement facts often shows it at once (a human copy that lacks an atom
-/// its goal needs, an atom the two copies can never agree on). Left to search on, it costs
-/// 10–25 times the blind search's time per state, and a failed try is spent for nothing.
-/// Measured against 8,000 (two rounds) and 500 (one) as the start, in whole runs of `gsd
-/// bench --methods auto,main` and `--ipc-pairs`: with 2,000 the Depot median fell from 261–273
-/// to 205–223 ms and the generated depot p01 pairs from 680–1,307 to 210–753 ms, the others
-/// within the noise; with 500 the Logistics median rose from 620–639 to 1,015 ms, where the
-/// guided search misses designs that it meets between 1,000 and 2,000 states.
-const DESIGN_PROBE_STATES: usize = 2_000;
-
-/// The least cap of the guided search of a design task.
-const DESIGN_PROBE_MIN: usize = 500;
-
-/// A plan of the design task for l = 0, whose actions all cost 0, so that any plan is a
-/// cheapest one: first a guided search for any plan ([`plan::search_within`] within cost
-/// 0), which either meets one or, having expanded every state but the relaxation's dead
-/// ends, shows there is none; past `cap` states [`solve`] answers, and `cap` adapts
-/// ([`DESIGN_PROBE_STATES`]).
-fn solve_design(
-    c: &Compiled,
-    cfg: &SearchConfig,
-    cap: &mut usize,
-    memo: &mut Memo,
-) -> Result<plan::Search, SearchError> {
-    match c.search_within(budget(cfg, *cap), 0) {
-        Ok(s) => {
-            *cap = (*cap * 2).min(DESIGN_PROBE_STATES);
-            Ok(s)
-        }
-        Err(Interrupt::StateLimit(_)) => {
-            *cap = (*cap / 2).max(DESIGN_PROBE_MIN);
-            solve(c, cfg, DESIGN_HEURISTIC, memo)
-        }
-        Err(i) => Err(planner_error(i)),
-    }
 }
 
 fn planner_error(i: Interrupt) -> SearchError {
@@ -246,7 +201,6 @@ pub(crate) fn main(
     let compile_err = |d: crate::diag::Diagnostic| SearchError::Compile(d.to_string());
     let costs: Vec<u64> = pair.modifications.iter().map(|m| m.cost).collect();
     let mut solvable = false;
-    let mut probe_cap = DESIGN_PROBE_STATES;
     // Every decoupled search of the run closes the two models' copies under the designs it
     // meets, the same in one task as in the next: one memo for all of them.
     let mut memo = Memo::default();
@@ -260,10 +214,7 @@ pub(crate) fn main(
                 _ => compile::design_task_counting(pair, tau, &found, flat),
             }
             .map_err(compile_err)?;
-            let searched = match cfg.max_lower {
-                Limit::AtMost(0) => solve_design(&task, cfg, &mut probe_cap, &mut memo)?,
-                _ => solve(&task, cfg, DESIGN_HEURISTIC, &mut memo)?,
-            };
+            let searched = solve(&task, cfg, DESIGN_HEURISTIC, &mut memo)?;
             let Some(sol) = searched.solution else {
                 break;
             };
