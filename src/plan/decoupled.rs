@@ -520,10 +520,7 @@ fn closure(
     stored: usize,
 ) -> Result<Vec<u64>, Interrupt> {
     let words = task.words;
-    let own = Budget {
-        max_states: budget.max_states.saturating_sub(stored),
-        ..*budget
-    };
+    let own = closure_budget(budget, stored);
     let mut bfs = BreadthFirst::from_roots(task, roots);
     // Reported as the whole search's figures, not the closure's.
     bfs.run(task, own, &mut |_| true, usize::MAX)
@@ -560,10 +557,7 @@ fn exit_closure(
     stored: usize,
 ) -> Result<Vec<u64>, Interrupt> {
     let words = task.words;
-    let own = Budget {
-        max_states: budget.max_states.saturating_sub(stored),
-        ..*budget
-    };
+    let own = closure_budget(budget, stored);
     let meets_exit = |s: &[u64]| exits.iter().any(|(p, n)| bits::holds(s, p, n));
     let mut bfs = BreadthFirst::from_roots(task, roots);
     let step = bfs
@@ -635,6 +629,14 @@ fn exit_targeted(
         }
     }
     Ok(Some(found))
+}
+
+/// The budget of a closure within a search that has stored `stored` states.
+fn closure_budget<'a>(budget: &Budget<'a>, stored: usize) -> Budget<'a> {
+    Budget {
+        max_states: budget.max_states.saturating_sub(stored),
+        ..*budget
+    }
 }
 
 /// A closure's interrupt as the whole search reports it.
