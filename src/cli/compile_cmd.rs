@@ -83,8 +83,8 @@ pub fn run(out: &mut dyn Write, args: &CompileArgs) -> Result<(), Failure> {
     let compiled = compiled(args, &pair, costs)?;
     let domain = args.out.join("domain.pddl");
     let problem = args.out.join("problem.pddl");
-    write(&args.out, &domain, &compiled.domain)?;
-    write(&args.out, &problem, &compiled.problem)?;
+    write(&args.out, &domain, compiled.domain())?;
+    write(&args.out, &problem, compiled.problem())?;
     if args.json {
         let s = |p: &Path| serde_json::to_string(&p.display().to_string()).unwrap_or_default();
         writeln!(

@@ -31,10 +31,11 @@ use crate::diag::Diagnostic;
 use crate::engine::reach::{Budget, Interrupt};
 use crate::engine::targeted::atom_keys;
 use crate::engine::task::StateTask;
-use crate::ground::mutex::MutexGroups;
-use crate::ground::{FluentTable, GroundModel};
+use crate::ground::mutex::{MutexGroups, NamedGroups};
+use crate::ground::{AtomId, FluentTable, GroundAction, GroundModel};
 use crate::pair::{Design, Modification, Pair};
 use crate::plan;
+use hashbrown::HashMap;
 use std::sync::OnceLock;
 
 /// Which bound the optimal cost gives.
@@ -101,8 +102,9 @@ pub enum Kind {
 /// A compiled task: the two PDDL files and how to read a plan of it back.
 #[derive(Clone, Debug)]
 pub struct Compiled {
-    pub domain: String,
-    pub problem: String,
+    /// [`Compiled::domain`] and [`Compiled::problem`], written on the first call: `main`
+    /// plans on the task itself and never reads them.
+    text: OnceLock<(String, String)>,
     /// `|F|`: the atoms compared, static ones included.
     pub fluents: usize,
     pub kind: Kind,
@@ -128,6 +130,20 @@ type Copies = Vec<Vec<u64>>;
 type Planning = (GroundModel, StateTask, Copies, FluentTable);
 
 impl Compiled {
+    /// The compiled domain's PDDL text.
+    pub fn domain(&self) -> &str {
+        &self.text().0
+    }
+
+    /// The compiled problem's PDDL text.
+    pub fn problem(&self) -> &str {
+        &self.text().1
+    }
+
+    fn text(&self) -> &(String, String) {
+        (self.text).get_or_init(|| (self.task.domain_text(), self.task.problem_text()))
+    }
+
     /// The task's atom table and its one model, as grounding [`Compiled::domain`] and
     /// [`Compiled::problem`] would give them, without the text (`compile/direct.rs`).
     pub fn ground(&self) -> (FluentTable, GroundModel) {
@@ -188,8 +204,9 @@ impl Compiled {
     ) -> Result<Option<plan::Search>, Interrupt> {
         let (model, task, copies, table) = self.planning_task(&budget)?;
         let split = self.split.get_or_init(|| {
-            plan::decoupled::Split::new(task, copies)
-                .map(|s| s.with_atom_keys(&atom_keys(table), &copy_groups(table, model, copies)))
+            plan::decoupled::Split::new(task, copies).map(|s| {
+                s.with_atom_keys(&atom_keys(table), &copy_groups(table, model, copies, memo))
+            })
         });
         let Some(split) = split else {
             return Ok(None);
@@ -273,7 +290,12 @@ pub fn check_initial_states_only<'a>(
 /// Mutex groups over the copies' state variables, balanced for the models' actions in them
 /// (the actions that change copy atoms and nothing else: not the design actions, which
 /// change initial-state copies, nor the checks and flips).
-fn copy_groups(table: &FluentTable, model: &GroundModel, copies: &Copies) -> Vec<Vec<u32>> {
+fn copy_groups(
+    table: &FluentTable,
+    model: &GroundModel,
+    copies: &Copies,
+    memo: &mut plan::decoupled::Memo,
+) -> Vec<Vec<u32>> {
     let in_copy = |a: &u32| {
         table.var_of[*a as usize].is_some_and(|v| {
             copies
@@ -282,19 +304,60 @@ fn copy_groups(table: &FluentTable, model: &GroundModel, copies: &Copies) -> Vec
         })
     };
     // Only the actions matter to the balance check (the compiled tasks have no axioms).
-    let of_models = GroundModel {
-        actions: model
-            .actions
-            .iter()
-            .filter(|a| {
-                let effects = a.cond.iter().flat_map(|c| c.add.iter().chain(&c.del));
-                a.add.iter().chain(&a.del).chain(effects).all(in_copy)
+    let of_models: Vec<&GroundAction> = (model.actions.iter())
+        .filter(|a| {
+            let effects = a.cond.iter().flat_map(|c| c.add.iter().chain(&c.del));
+            a.add.iter().chain(&a.del).chain(effects).all(in_copy)
+        })
+        .collect();
+    let name = |a: AtomId| Box::<str>::from(table.name(a));
+    let mut over: Vec<Box<str>> = (table.atom_of_var.iter())
+        .copied()
+        .filter(in_copy)
+        .map(name)
+        .collect();
+    over.sort_unstable();
+    // The tasks of one run ground the same models' actions over the same copy atoms, most
+    // of them, with numbers of their own: the groups found for one are checked for the next
+    // (a few checks where finding them makes thousands).
+    if let Some(kept) = memo.named_groups(&over) {
+        let id: HashMap<&str, AtomId> = (table.atom_of_var.iter())
+            .map(|&a| (table.name(a), a))
+            .collect();
+        let groups: Option<Vec<Vec<AtomId>>> = (kept.groups.iter())
+            .map(|g| {
+                let mut ids: Vec<AtomId> = g
+                    .iter()
+                    .map(|n| id.get(&**n).copied())
+                    .collect::<Option<_>>()?;
+                ids.sort_unstable();
+                Some(ids)
             })
-            .cloned()
-            .collect(),
+            .collect();
+        if let Some(groups) = groups
+            && MutexGroups::all_balanced(&groups, &of_models)
+        {
+            return MutexGroups { groups }.vars(table);
+        }
+    }
+    let actions = GroundModel {
+        actions: of_models.into_iter().cloned().collect(),
         ..GroundModel::default()
     };
-    MutexGroups::find(table, &[of_models, GroundModel::default()]).vars(table)
+    let found = MutexGroups::find(table, &[actions, GroundModel::default()]);
+    // The decoupled search keeps only the groups inside one copy (`Split::with_atom_keys`).
+    let found = MutexGroups {
+        groups: (found.groups.into_iter())
+            .filter(|g| g.iter().all(in_copy))
+            .collect(),
+    };
+    memo.keep_named_groups(NamedGroups {
+        over,
+        groups: (found.groups.iter())
+            .map(|g| g.iter().copied().map(name).collect())
+            .collect(),
+    });
+    found.vars(table)
 }
 
 /// The largest plan cost allowed in paper mode: planners keep costs in 32-bit signed ints.
@@ -414,8 +477,7 @@ fn finish(pair: &Pair, job: build::Job) -> Compiled {
     let mut design_actions = built.design_actions;
     design_actions.sort();
     Compiled {
-        domain: built.task.domain_text(),
-        problem: built.task.problem_text(),
+        text: OnceLock::new(),
         fluents: pair.grounding.table.len(),
         kind: job.kind,
         flat: job.flat,

@@ -34,34 +34,21 @@ pub struct MutexGroups {
 const MAX_EXTENSIONS: usize = 3;
 const MAX_CHECKS: usize = 200_000;
 
-/// One way an action may add an atom: the atoms it surely holds first (its precondition,
-/// plus the condition of a conditional effect) and those it deletes along with the add.
-struct Adder<'a> {
-    sure: Vec<&'a [AtomId]>,
-    dels: Vec<&'a [AtomId]>,
+/// Groups by atom name, with the names of the state variables they were found over: kept
+/// from one grounding for another grounding of the same atoms, where
+/// [`MutexGroups::all_balanced`] checks them instead of finding them again.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct NamedGroups {
+    /// The state variables' atom names, sorted.
+    pub over: Vec<Box<str>>,
+    pub groups: Vec<Vec<Box<str>>>,
 }
 
 impl MutexGroups {
     /// The balanced groups of both models' actions.
     pub fn find(table: &FluentTable, models: &[GroundModel; 2]) -> MutexGroups {
         let actions: Vec<&GroundAction> = models.iter().flat_map(|m| &m.actions).collect();
-        let mut adders: HashMap<AtomId, Vec<usize>> = HashMap::new();
-        // Per action, every atom it may add (unconditionally or not), sorted.
-        let mut all_adds: Vec<Vec<AtomId>> = Vec::with_capacity(actions.len());
-        for (i, a) in actions.iter().enumerate() {
-            let mut added: Vec<AtomId> = a
-                .add
-                .iter()
-                .chain(a.cond.iter().flat_map(|c| &c.add))
-                .copied()
-                .collect();
-            added.sort_unstable();
-            added.dedup();
-            for &g in &added {
-                adders.entry(g).or_default().push(i);
-            }
-            all_adds.push(added);
-        }
+        let (all_adds, adders) = adds_of(&actions);
         // Base candidates: a predicate's atoms with every argument but one fixed.
         let mut base: HashMap<(u32, usize, Vec<u32>), Vec<AtomId>> = HashMap::new();
         // Derived atoms change through their rules, which the balance check does not see.
@@ -154,6 +141,19 @@ impl MutexGroups {
             }
         }
         MutexGroups { groups: kept }
+    }
+
+    /// Whether each of `groups` (sorted atoms) is balanced for `actions`: the check
+    /// [`MutexGroups::find`] makes of each candidate, for groups found on another grounding.
+    pub fn all_balanced(groups: &[Vec<AtomId>], actions: &[&GroundAction]) -> bool {
+        let (all_adds, adders) = adds_of(actions);
+        let mut seen = vec![0u32; actions.len()];
+        groups.iter().zip(1u32..).all(|(g, stamp)| {
+            matches!(
+                check(g, actions, &all_adds, &adders, &mut seen, stamp),
+                Verdict::Balanced
+            )
+        })
     }
 
     /// A partition of some state variables into groups that hold from `init` (sorted atom
@@ -278,6 +278,30 @@ fn to_vars(table: &crate::ground::FluentTable, groups: Vec<Vec<AtomId>>) -> Vec<
         .collect()
 }
 
+/// Per action, every atom it may add (unconditionally or not), sorted; per atom, the actions
+/// that may add it.
+type Adds = (Vec<Vec<AtomId>>, HashMap<AtomId, Vec<usize>>);
+
+fn adds_of(actions: &[&GroundAction]) -> Adds {
+    let mut adders: HashMap<AtomId, Vec<usize>> = HashMap::new();
+    let mut all_adds: Vec<Vec<AtomId>> = Vec::with_capacity(actions.len());
+    for (i, a) in actions.iter().enumerate() {
+        let mut added: Vec<AtomId> = a
+            .add
+            .iter()
+            .chain(a.cond.iter().flat_map(|c| &c.add))
+            .copied()
+            .collect();
+        added.sort_unstable();
+        added.dedup();
+        for &g in &added {
+            adders.entry(g).or_default().push(i);
+        }
+        all_adds.push(added);
+    }
+    (all_adds, adders)
+}
+
 fn is_subset(small: &[AtomId], big: &[AtomId]) -> bool {
     small.iter().all(|a| big.binary_search(a).is_ok())
 }
@@ -329,28 +353,21 @@ fn check(
             let Some(added) = added else {
                 continue;
             };
-            // Every way the action adds it must be balanced on its own.
-            let mut ways = Vec::new();
-            if act.add.contains(&added) {
-                ways.push(Adder {
-                    sure: vec![&act.pre_pos],
-                    dels: vec![&act.del],
-                });
+            // Every way the action adds it must be balanced on its own: it surely holds an
+            // atom of the group first (its precondition, plus the condition of a conditional
+            // effect) that it deletes along with the add, or the added atom itself.
+            let balanced = |sure: &[&[AtomId]], dels: &[&[AtomId]]| {
+                sure.iter()
+                    .flat_map(|s| s.iter())
+                    .any(|x| *x == added || (in_g(x) && dels.iter().any(|d| d.contains(x))))
+            };
+            if act.add.contains(&added) && !balanced(&[&act.pre_pos], &[&act.del]) {
+                return Verdict::Unbalanced(i);
             }
             for c in act.cond.iter().filter(|c| c.add.contains(&added)) {
-                ways.push(Adder {
-                    sure: vec![&act.pre_pos, &c.pos],
-                    dels: vec![&act.del, &c.del],
-                });
-            }
-            let balanced = |w: &Adder| {
-                w.sure
-                    .iter()
-                    .flat_map(|s| s.iter())
-                    .any(|x| *x == added || (in_g(x) && w.dels.iter().any(|d| d.contains(x))))
-            };
-            if !ways.iter().all(balanced) {
-                return Verdict::Unbalanced(i);
+                if !balanced(&[&act.pre_pos, &c.pos], &[&act.del, &c.del]) {
+                    return Verdict::Unbalanced(i);
+                }
             }
         }
     }
@@ -401,5 +418,77 @@ mod tests {
             .to_vec();
         assert!(holding.contains(&box1), "{holding:?}");
         assert!(holding.contains(&box2), "{holding:?}");
+    }
+
+    /// Groups found on one grounding, checked against another's actions: they pass where the
+    /// actions are the same, and fail where an action adds an atom of a group without
+    /// deleting the one it requires (`drop` keeps `(held ?o)` here).
+    #[test]
+    fn groups_found_elsewhere_are_checked_against_these_actions() {
+        let domain = |drop_effect: &str| {
+            format!(
+                "(define (domain mover) (:requirements :strips :typing) (:types obj loc)
+                (:predicates (at ?o - obj ?l - loc) (held ?o - obj) (robot-at ?l - loc))
+                (:action go :parameters (?a ?b - loc) :precondition (robot-at ?a)
+                  :effect (and (not (robot-at ?a)) (robot-at ?b)))
+                (:action pick :parameters (?o - obj ?l - loc)
+                  :precondition (and (at ?o ?l) (robot-at ?l))
+                  :effect (and (not (at ?o ?l)) (held ?o)))
+                (:action drop :parameters (?o - obj ?l - loc)
+                  :precondition (and (held ?o) (robot-at ?l)) :effect {drop_effect}))"
+            )
+        };
+        let problem = "(define (problem p) (:domain mover) (:objects o1 - obj l1 l2 - loc)
+            (:init (robot-at l1) (at o1 l1)) (:goal (at o1 l2)))";
+        let ground = |d: &str| {
+            let d = crate::pddl::parse_domain(&Source::new(Path::new("d.pddl"), d));
+            let p = crate::pddl::parse_problem(&Source::new(Path::new("p.pddl"), problem));
+            crate::plan::ground_task(&d.expect("domain"), &p.expect("problem")).expect("grounds")
+        };
+        let good = ground(&domain("(and (at ?o ?l) (not (held ?o)))"));
+        let bad = ground(&domain("(at ?o ?l)"));
+        let groups = super::MutexGroups::find(&good.table, &good.models).groups;
+        let named = |g: &Vec<super::AtomId>| -> Vec<String> {
+            g.iter().map(|&a| good.table.name(a).to_string()).collect()
+        };
+        let object = ["(at o1 l1)", "(at o1 l2)", "(held o1)"];
+        assert!(groups.iter().any(|g| named(g) == object), "{groups:?}");
+        // The groups by name, numbered as the other grounding numbers its atoms.
+        let in_bad = |gs: &[Vec<super::AtomId>]| -> Vec<Vec<super::AtomId>> {
+            let id =
+                |n: &str| (0..bad.table.len() as super::AtomId).find(|&a| bad.table.name(a) == n);
+            gs.iter()
+                .map(|g| {
+                    let mut ids: Vec<_> = named(g)
+                        .iter()
+                        .map(|n| id(n).expect("same atoms"))
+                        .collect();
+                    ids.sort_unstable();
+                    ids
+                })
+                .collect()
+        };
+        fn actions(g: &super::GroundModel) -> Vec<&super::GroundAction> {
+            g.actions.iter().collect()
+        }
+        assert!(super::MutexGroups::all_balanced(
+            &groups,
+            &actions(&good.models[0])
+        ));
+        assert!(!super::MutexGroups::all_balanced(
+            &in_bad(&groups),
+            &actions(&bad.models[0])
+        ));
+        // The robot's place alone stays balanced under the other actions.
+        let place: Vec<Vec<super::AtomId>> = groups
+            .iter()
+            .filter(|g| named(g).iter().all(|n| n.starts_with("(robot-at")))
+            .cloned()
+            .collect();
+        assert!(!place.is_empty());
+        assert!(super::MutexGroups::all_balanced(
+            &in_bad(&place),
+            &actions(&bad.models[0])
+        ));
     }
 }

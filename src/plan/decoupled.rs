@@ -30,6 +30,7 @@ use crate::engine::bits;
 use crate::engine::reach::{BreadthFirst, Budget, Interrupt, StateStore, Step};
 use crate::engine::targeted::{self, AtomKey, Invariants};
 use crate::engine::task::{MaskAction, MaskEffect, StateTask};
+use crate::ground::mutex::NamedGroups;
 use crate::plan::heuristic::{INF, Relaxed};
 use hashbrown::HashMap;
 use std::cmp::Reverse;
@@ -791,6 +792,9 @@ pub struct Memo {
     /// States a closure toward exits stores breadth first before a targeted search is
     /// tried ([`exit_closure`]).
     targeted_after: usize,
+    /// Mutex groups found over the copies of earlier tasks, by atom name, for the tasks
+    /// grounded over the same copy atoms (`compile::copy_groups`).
+    named_groups: Vec<NamedGroups>,
 }
 
 impl Default for Memo {
@@ -812,7 +816,19 @@ impl Memo {
             cache: HashMap::new(),
             closures: HashMap::new(),
             targeted_after,
+            named_groups: Vec::new(),
         }
+    }
+
+    /// The groups kept for a task whose copy variables' atom names are `over` (sorted).
+    pub fn named_groups(&self, over: &[Box<str>]) -> Option<&NamedGroups> {
+        self.named_groups.iter().find(|g| *g.over == *over)
+    }
+
+    /// Keeps `groups` for the next task over the same copy atoms.
+    pub fn keep_named_groups(&mut self, groups: NamedGroups) {
+        self.named_groups.retain(|g| g.over != groups.over);
+        self.named_groups.push(groups);
     }
 
     /// The bytes the memo holds, about.
@@ -821,7 +837,12 @@ impl Memo {
         let cached: usize = self.cache.keys().map(|(_, r)| 16 * r.len() + 96).sum();
         // A description, its actions and their successor generator: about three copies.
         let described: usize = self.descriptions.keys().map(|d| 24 * d.len() + 200).sum();
-        8 * self.interned.words + 64 * self.interned.sets.len() + cached + described
+        // A boxed name: its pointer and length, and its text.
+        let names = |n: &[Box<str>]| n.iter().map(|x| 16 + x.len()).sum::<usize>();
+        let named: usize = (self.named_groups.iter())
+            .map(|g| names(&g.over) + g.groups.iter().map(|x| 24 + names(x)).sum::<usize>())
+            .sum();
+        8 * self.interned.words + 64 * self.interned.sets.len() + cached + described + named
     }
 }
 
@@ -904,6 +925,7 @@ pub fn search(
         cache,
         closures,
         targeted_after,
+        named_groups: _,
     } = memo;
     let targeted_after = *targeted_after;
     // States counted as this search's: those it added to the memo.

@@ -48,12 +48,12 @@ fn engine(pair: Pair) -> ExplicitEngine {
 fn solve(c: &Compiled) -> Option<(u64, Vec<String>)> {
     let budget = gsd::engine::reach::Budget::states(MAX_STATES, None);
     let s = gsd::plan::solve_text(
-        &c.domain,
-        &c.problem,
+        c.domain(),
+        c.problem(),
         (Path::new("domain.pddl"), Path::new("problem.pddl")),
         budget,
     )
-    .unwrap_or_else(|e| panic!("the compiled task does not solve: {e}\n{}", c.domain));
+    .unwrap_or_else(|e| panic!("the compiled task does not solve: {e}\n{}", c.domain()));
     let direct = c
         .search(budget, gsd::plan::DEFAULT_HEURISTIC)
         .unwrap_or_else(|e| panic!("the task built without text does not solve: {e:?}"));
@@ -62,8 +62,8 @@ fn solve(c: &Compiled) -> Option<(u64, Vec<String>)> {
         (direct.solution.as_ref().map(|d| d.cost), direct.expanded),
         (s.solution.as_ref().map(|t| t.cost), s.expanded),
         "built without text and from the text, the optimal costs or the searches differ\n{}{}",
-        c.domain,
-        c.problem
+        c.domain(),
+        c.problem()
     );
     // Decoupled search, the two copies as leaves: the same optimal cost, and it applies
     // to every task whose model actions are free.
@@ -79,8 +79,8 @@ fn solve(c: &Compiled) -> Option<(u64, Vec<String>)> {
             d.solution.as_ref().map(|d| d.cost),
             s.solution.as_ref().map(|t| t.cost),
             "decoupled search's optimal cost differs\n{}{}",
-            c.domain,
-            c.problem
+            c.domain(),
+            c.problem()
         ),
         None => assert_eq!(
             c.costs,
@@ -104,8 +104,8 @@ fn solve(c: &Compiled) -> Option<(u64, Vec<String>)> {
             .as_ref()
             .map(|d| d.solution.as_ref().map(|d| d.cost)),
         "with targeted closures, the decoupled search's optimal cost differs\n{}{}",
-        c.domain,
-        c.problem
+        c.domain(),
+        c.problem()
     );
     // Again with the memo of every decoupled search this thread ran before, on tasks of
     // this pair and of others: closures kept from them must be the ones this task needs.
@@ -117,8 +117,8 @@ fn solve(c: &Compiled) -> Option<(u64, Vec<String>)> {
             shared.map(|d| d.solution.map(|d| d.cost)),
             decoupled.map(|d| d.solution.map(|d| d.cost)),
             "with a memo of other tasks, the decoupled search's optimal cost differs\n{}{}",
-            c.domain,
-            c.problem
+            c.domain(),
+            c.problem()
         );
     });
     // Within a bound: a plan at the optimum's cost or less, none below it.
@@ -140,8 +140,8 @@ fn solve(c: &Compiled) -> Option<(u64, Vec<String>)> {
         assert!(
             at.is_some_and(|cost| cost <= best),
             "within {best}: {at:?}\n{}{}",
-            c.domain,
-            c.problem
+            c.domain(),
+            c.problem()
         );
         if best > 0 {
             assert_eq!(within(best - 1), None, "a plan below the optimum {best}");
@@ -300,11 +300,11 @@ fn output_is_deterministic() {
                 for bound in [Bound::Lower, Bound::Upper] {
                     let c = compile::bound_task(&pair, &all, bound, flat, Costs::Exact)
                         .expect("compiles");
-                    v.push(c.domain + &c.problem);
+                    v.push(c.domain().to_string() + c.problem());
                 }
                 let c = compile::design_task(&pair, 2, &[Design::new(vec![0])], flat)
                     .expect("compiles");
-                v.push(c.domain + &c.problem);
+                v.push(c.domain().to_string() + c.problem());
             }
             v
         };
@@ -684,8 +684,8 @@ fn cli_bad_input_and_limits() {
 fn fd_check(tool: &Path, dir: &Path, c: &Compiled) -> Result<Option<u64>, String> {
     std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
     let (d, p) = (dir.join("domain.pddl"), dir.join("problem.pddl"));
-    std::fs::write(&d, &c.domain).map_err(|e| e.to_string())?;
-    std::fs::write(&p, &c.problem).map_err(|e| e.to_string())?;
+    std::fs::write(&d, c.domain()).map_err(|e| e.to_string())?;
+    std::fs::write(&p, c.problem()).map_err(|e| e.to_string())?;
     let out = std::process::Command::new(tool)
         .arg(&d)
         .arg(&p)

@@ -463,8 +463,8 @@ fn root() -> PathBuf {
 
 fn solve(c: &Compiled, h: Heuristic) -> Search {
     plan::solve_text_with(
-        &c.domain,
-        &c.problem,
+        c.domain(),
+        c.problem(),
         (Path::new("domain.pddl"), Path::new("problem.pddl")),
         budget(),
         h,
@@ -475,7 +475,7 @@ fn solve(c: &Compiled, h: Heuristic) -> Search {
 /// The plan of `s` replayed on the compiled task's own grounding.
 fn replay_compiled(c: &Compiled, s: &Search, what: &str) {
     let Some(sol) = &s.solution else { return };
-    let (g, task) = task_of(&c.domain, &c.problem);
+    let (g, task) = task_of(c.domain(), c.problem());
     replay(&task, &g.models[0], &sol.plan, sol.cost, what);
 }
 
