@@ -10,10 +10,12 @@
 //! states are stored once, not every pair of them). The design tasks go to it directly;
 //! the upper-bound tasks after a small search of the usual kind: the blind search up to
 //! [`SearchConfig::bounded_upper_after`] states; then, for a finite k, whether `M^λ` has a
-//! plan counting at most `|F| − k − 1` agreements (then MxGD > k, and the design is out),
-//! and for the designs that pass, the optimum, whose MxGD is reported. (A guided search
-//! once went first on the design tasks too, for l = 0; once the decoupled search kept
-//! closures as their exits, it cost more than it saved: see docs/benchmarks.md.)
+//! plan counting at most `|F| − k − 1` agreements (then MxGD > k, and the design is out;
+//! once a design of the run has failed so, a guided search asks first), and for the
+//! designs that pass with k > 0, the optimum, whose MxGD is reported (for k = 0 it is 0).
+//! (A guided search once went first on the design tasks too, for l = 0; once the decoupled
+//! search kept closures as their exits, it cost more than it saved: see
+//! docs/benchmarks.md.)
 //!
 //! Generalised beyond the paper: budgets count cost units, so non-unit costs work; for
 //! l > 0 the design task keeps the disagreement checks at cost 1, its optimal cost is the
@@ -123,18 +125,19 @@ fn upper_beyond(up: &Compiled, cfg: &SearchConfig, k: usize) -> Result<bool, Sea
     }
 }
 
-/// MxGD of the design whose upper-bound task is `up`, or `None` once it is known to pass `k`
-/// (then its exact value is not needed). The blind search first runs with at most
-/// [`SearchConfig::bounded_upper_after`] states; past them, the guided search within the
-/// bound k sets ([`upper_beyond`], capped), the decoupled search within it, and the
-/// decoupled search for the optimum (the blind one where the task does not split, which
-/// here it always does).
+/// MxGD of the design whose upper-bound task is `up`, or `None` once it is known to exceed
+/// `k` (then its exact value is not needed). The blind search first runs with at most
+/// [`SearchConfig::bounded_upper_after`] states; past them, with `guided` the guided search
+/// within the bound k sets ([`upper_beyond`], capped), then the decoupled search within it,
+/// which for k = 0 settles MxGD, and for k > 0 the decoupled search for the optimum (the
+/// blind one where the task does not split, which here it always does).
 fn upper_bound(
     up: &Compiled,
     cfg: &SearchConfig,
     pair: &crate::pair::Pair,
     design: &Design,
     memo: &mut Memo,
+    guided: bool,
 ) -> Result<Option<usize>, SearchError> {
     let answer = |s: plan::Search| match s.solution {
         Some(sol) => Ok(Some(up.bound_from_cost(sol.cost).unwrap_or(usize::MAX))),
@@ -153,10 +156,8 @@ fn upper_bound(
             Err(i) => return Err(planner_error(i)),
         }
     }
-    // The guided search of the product usually meets two final states far enough apart
-    // long before a decoupled search has closed both models' sets (the generated logistics
-    // pairs: 941,192 states each).
     if let Limit::AtMost(k) = cfg.max_upper
+        && guided
         && upper_beyond(up, cfg, k)?
     {
         return Ok(None);
@@ -164,9 +165,15 @@ fn upper_bound(
     if let Limit::AtMost(k) = cfg.max_upper
         && let Some(bound) = beyond_cost(up, k)
         && let Some(s) = decoupled(up, cfg, memo, Goal::Within(bound))?
-        && s.solution.is_some()
     {
-        return Ok(None);
+        if s.solution.is_some() {
+            return Ok(None);
+        }
+        // No plan counts at most |F| − k − 1 agreements, so MxGD ≤ k: for k = 0 that is
+        // its value, and the optimum would add nothing.
+        if k == 0 {
+            return Ok(Some(0));
+        }
     }
     answer(solve(up, cfg, plan::DEFAULT_HEURISTIC, memo)?)
 }
@@ -204,6 +211,14 @@ pub(crate) fn main(
     // Every decoupled search of the run closes the two models' copies under the designs it
     // meets, the same in one task as in the next: one memo for all of them.
     let mut memo = Memo::default();
+    // Whether a design of this run has failed MxGD ≤ k: from then on the guided search goes
+    // first on the upper-bound tasks ([`upper_beyond`]). Before, the decoupled search within
+    // the bound answers from the closures the design task left (on the paper's pairs the
+    // guided search, first, ran out of states on 84 of their 85 upper-bound tasks, at 8–32
+    // ms each, where the decoupled search answered in 1–2.4 ms); where designs fail, the
+    // guided search usually shows it first (Logistics prob1_copy2, whose every design
+    // fails: 2.2 s with it first, 4.7 s without).
+    let mut failed_upper = false;
     for tau in reachable_costs(&costs, t)? {
         let mut found: Vec<Design> = Vec::new();
         let mut qualifying: Vec<Found> = Vec::new();
@@ -231,9 +246,11 @@ pub(crate) fn main(
             found.push(design.clone());
             let up = compile::bound_task(pair, &design, Bound::Upper, flat, Costs::Exact)
                 .map_err(compile_err)?;
-            let Some(upper) = upper_bound(&up, cfg, pair, &design, &mut memo)? else {
+            let Some(upper) = upper_bound(&up, cfg, pair, &design, &mut memo, failed_upper)? else {
+                failed_upper = true;
                 continue; // MxGD > k
             };
+            failed_upper |= !cfg.max_upper.allows(upper);
             if cfg.max_upper.allows(upper) {
                 qualifying.push(Found {
                     design,
