@@ -114,6 +114,20 @@ fn all_methods_agree_with_brute_force_on_random_design_problems() {
                 "seed {seed} {} (l {l}, k {k})",
                 method.name()
             );
+            // The bounds each design is reported with are its own, as the engine computes
+            // them for it alone.
+            if let Outcome::Found { designs, .. } = &r.outcome {
+                for f in designs {
+                    let b = engine.bounds(&f.design).expect("small");
+                    assert_eq!(
+                        (Some(f.lower), Some(f.upper)),
+                        (b.lower_value(), b.upper_value()),
+                        "seed {seed} {} (l {l}, k {k}): {:?}",
+                        method.name(),
+                        pair.design_names(&f.design)
+                    );
+                }
+            }
             // Without --all: one design, of the cheapest cost, among the cheapest.
             let one = design::search(&engine, &SearchConfig { all: false, ..cfg }, &mut |_| {})
                 .expect("search");
