@@ -324,7 +324,7 @@ fn copy_groups(
         let id: HashMap<&str, AtomId> = (table.atom_of_var.iter())
             .map(|&a| (table.name(a), a))
             .collect();
-        let groups: Option<Vec<Vec<AtomId>>> = (kept.groups.iter())
+        let groups: Option<Vec<Vec<AtomId>>> = (kept.iter())
             .map(|g| {
                 let mut ids: Vec<AtomId> = g
                     .iter()

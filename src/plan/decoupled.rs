@@ -794,7 +794,7 @@ pub struct Memo {
     targeted_after: usize,
     /// Mutex groups found over the copies of earlier tasks, by atom name, for the tasks
     /// grounded over the same copy atoms (`compile::copy_groups`).
-    named_groups: Vec<NamedGroups>,
+    named_groups: HashMap<Vec<Box<str>>, Vec<Vec<Box<str>>>>,
 }
 
 impl Default for Memo {
@@ -816,19 +816,18 @@ impl Memo {
             cache: HashMap::new(),
             closures: HashMap::new(),
             targeted_after,
-            named_groups: Vec::new(),
+            named_groups: HashMap::new(),
         }
     }
 
     /// The groups kept for a task whose copy variables' atom names are `over` (sorted).
-    pub fn named_groups(&self, over: &[Box<str>]) -> Option<&NamedGroups> {
-        self.named_groups.iter().find(|g| *g.over == *over)
+    pub fn named_groups(&self, over: &[Box<str>]) -> Option<&[Vec<Box<str>>]> {
+        self.named_groups.get(over).map(Vec::as_slice)
     }
 
     /// Keeps `groups` for the next task over the same copy atoms.
     pub fn keep_named_groups(&mut self, groups: NamedGroups) {
-        self.named_groups.retain(|g| g.over != groups.over);
-        self.named_groups.push(groups);
+        self.named_groups.insert(groups.over, groups.groups);
     }
 
     /// The bytes the memo holds, about.
@@ -840,7 +839,7 @@ impl Memo {
         // A boxed name: its pointer and length, and its text.
         let names = |n: &[Box<str>]| n.iter().map(|x| 16 + x.len()).sum::<usize>();
         let named: usize = (self.named_groups.iter())
-            .map(|g| names(&g.over) + g.groups.iter().map(|x| 24 + names(x)).sum::<usize>())
+            .map(|(over, g)| names(over) + g.iter().map(|x| 24 + names(x)).sum::<usize>())
             .sum();
         8 * self.interned.words + 64 * self.interned.sets.len() + cached + described + named
     }
