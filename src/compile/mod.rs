@@ -31,7 +31,7 @@ use crate::diag::Diagnostic;
 use crate::engine::reach::{Budget, Interrupt};
 use crate::engine::targeted::atom_keys;
 use crate::engine::task::StateTask;
-use crate::ground::mutex::{MutexGroups, NamedGroups};
+use crate::ground::mutex::MutexGroups;
 use crate::ground::{AtomId, FluentTable, GroundAction, GroundModel};
 use crate::pair::{Design, Modification, Pair};
 use crate::plan;
@@ -351,12 +351,10 @@ fn copy_groups(
             .filter(|g| g.iter().all(in_copy))
             .collect(),
     };
-    memo.keep_named_groups(NamedGroups {
-        over,
-        groups: (found.groups.iter())
-            .map(|g| g.iter().copied().map(name).collect())
-            .collect(),
-    });
+    let named = (found.groups.iter())
+        .map(|g| g.iter().copied().map(name).collect())
+        .collect();
+    memo.keep_named_groups(over, named);
     found.vars(table)
 }
 

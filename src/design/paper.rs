@@ -250,16 +250,17 @@ pub(crate) fn main(
                 failed_upper = true;
                 continue; // MxGD > k
             };
-            failed_upper |= !cfg.max_upper.allows(upper);
-            if cfg.max_upper.allows(upper) {
-                qualifying.push(Found {
-                    design,
-                    lower,
-                    upper,
-                });
-                if !cfg.all {
-                    break;
-                }
+            if !cfg.max_upper.allows(upper) {
+                failed_upper = true;
+                continue;
+            }
+            qualifying.push(Found {
+                design,
+                lower,
+                upper,
+            });
+            if !cfg.all {
+                break;
             }
         }
         if !qualifying.is_empty() {

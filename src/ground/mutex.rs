@@ -34,16 +34,6 @@ pub struct MutexGroups {
 const MAX_EXTENSIONS: usize = 3;
 const MAX_CHECKS: usize = 200_000;
 
-/// Groups by atom name, with the names of the state variables they were found over: kept
-/// from one grounding for another grounding of the same atoms, where
-/// [`MutexGroups::all_balanced`] checks them instead of finding them again.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct NamedGroups {
-    /// The state variables' atom names, sorted.
-    pub over: Vec<Box<str>>,
-    pub groups: Vec<Vec<Box<str>>>,
-}
-
 impl MutexGroups {
     /// The balanced groups of both models' actions.
     pub fn find(table: &FluentTable, models: &[GroundModel; 2]) -> MutexGroups {

@@ -30,7 +30,6 @@ use crate::engine::bits;
 use crate::engine::reach::{BreadthFirst, Budget, Interrupt, StateStore, Step};
 use crate::engine::targeted::{self, AtomKey, Invariants};
 use crate::engine::task::{MaskAction, MaskEffect, StateTask};
-use crate::ground::mutex::NamedGroups;
 use crate::plan::heuristic::{INF, Relaxed};
 use hashbrown::HashMap;
 use std::cmp::Reverse;
@@ -825,9 +824,10 @@ impl Memo {
         self.named_groups.get(over).map(Vec::as_slice)
     }
 
-    /// Keeps `groups` for the next task over the same copy atoms.
-    pub fn keep_named_groups(&mut self, groups: NamedGroups) {
-        self.named_groups.insert(groups.over, groups.groups);
+    /// Keeps `groups` (by atom name) for the next task whose copy variables' atom names are
+    /// `over`.
+    pub fn keep_named_groups(&mut self, over: Vec<Box<str>>, groups: Vec<Vec<Box<str>>>) {
+        self.named_groups.insert(over, groups);
     }
 
     /// The bytes the memo holds, about.
