@@ -53,7 +53,8 @@ pub struct Invariants {
 
 struct Invariant {
     mask: Vec<u64>,
-    at_most_one: bool,
+    /// No reachable state holds more of its atoms than this.
+    at_most: Option<u32>,
     at_least_one: bool,
 }
 
@@ -79,9 +80,12 @@ fn held(state: &[u64], mask: &[u64]) -> u32 {
 }
 
 impl Invariants {
-    /// `groups` (over the task's variables) must hold in the task's initial state (at most
-    /// one atom each) and be balanced for its actions, as [`crate::ground::mutex`]'s are. A
-    /// set is a cover when the initial state holds one of its atoms and every action that
+    /// `groups` (over the task's variables) must be balanced for its actions, as
+    /// [`crate::ground::mutex`]'s are: an action that adds one of a group's atoms requires one
+    /// that it deletes (or the one it adds), so no action raises how many of them hold, and no
+    /// reachable state holds more of a group's atoms than the initial state does, or more
+    /// than one (a group the initial state holds two of, which a design can make, still
+    /// bounds the states). A set is a cover when the initial state holds one of its atoms and every action that
     /// deletes one surely adds one or requires one it keeps. `None` for tasks with
     /// conditional effects or derived predicates, which these invariants do not look into,
     /// and for tasks too large for h^2.
@@ -96,9 +100,10 @@ impl Invariants {
             .map(|g| {
                 let mask = bits::from_indices(words, g.iter().map(|&v| v as usize));
                 let at_least_one = is_cover(task, &h2.live, &mask);
+                let at_most = Some(held(&task.init, &mask).max(1));
                 Invariant {
                     mask,
-                    at_most_one: true,
+                    at_most,
                     at_least_one,
                 }
             })
@@ -163,7 +168,7 @@ impl Invariants {
         }
         self.sets.extend(found.into_iter().map(|mask| Invariant {
             mask,
-            at_most_one: false,
+            at_most: None,
             at_least_one: true,
         }));
     }
@@ -250,10 +255,10 @@ impl Invariants {
             }
             for s in &self.sets {
                 let n = held(t, &s.mask);
-                if s.at_most_one && n > 1 {
+                if s.at_most.is_some_and(|m| n > m) {
                     return false;
                 }
-                if s.at_most_one && n == 1 {
+                if s.at_most == Some(n) {
                     for k in 0..self.words {
                         let open = s.mask[k] & !t[k] & !f[k];
                         if open != 0 {
@@ -801,6 +806,48 @@ mod tests {
         let vars = groups.vars_holding_in(&g.table, init);
         let mut inv = Invariants::new(&t, g.table.num_vars(), &vars).expect("small");
         targets(&t, &g.table, &mut inv).expect("few completions")
+    }
+
+    /// A group the initial state holds two atoms of (a design can make such a state) bounds
+    /// the states by two, not one: the goal's completions are the package at l3 alone or
+    /// with one other place, and they are exactly the goal states breadth-first search
+    /// reaches (with the group taken as at most one, only the first would be a target).
+    #[test]
+    fn a_group_held_twice_bounds_the_completions_by_two() {
+        let domain = "(define (domain mv) (:predicates (at ?p ?l) (pkg ?p) (loc ?l))
+            (:action move :parameters (?p ?a ?b)
+             :precondition (and (pkg ?p) (loc ?b) (at ?p ?a))
+             :effect (and (not (at ?p ?a)) (at ?p ?b))))";
+        let problem = "(define (problem p) (:domain mv) (:objects pk l1 l2 l3)
+            (:init (pkg pk) (loc l1) (loc l2) (loc l3) (at pk l1) (at pk l2))
+            (:goal (at pk l3)))";
+        let (g, t) = task(domain, problem);
+        let groups = crate::ground::mutex::MutexGroups::find(&g.table, &g.models);
+        let vars = groups.vars(&g.table);
+        assert!(
+            vars.iter().any(|v| v.len() >= 3),
+            "the package's places form a group: {vars:?}"
+        );
+        let mut inv = Invariants::new(&t, g.table.num_vars(), &vars).expect("small");
+        let got: BTreeSet<Vec<u64>> = targets(&t, &g.table, &mut inv)
+            .expect("few completions")
+            .into_iter()
+            .collect();
+        let mut seen: BTreeSet<Vec<u64>> = BTreeSet::from([t.init.clone()]);
+        let mut queue = vec![t.init.clone()];
+        let (mut applicable, mut next) = (Vec::new(), vec![0u64; t.words]);
+        while let Some(s) = queue.pop() {
+            t.applicable_actions(&s, &mut applicable);
+            for &a in &applicable {
+                t.successor(&t.actions[a as usize], &s, &mut next);
+                if seen.insert(next.clone()) {
+                    queue.push(next.clone());
+                }
+            }
+        }
+        let goals: BTreeSet<Vec<u64>> = seen.into_iter().filter(|s| t.is_goal(s)).collect();
+        assert_eq!(goals.len(), 3);
+        assert_eq!(got, goals);
     }
 
     /// A set no action empties is no cover unless the initial state holds one of its atoms:

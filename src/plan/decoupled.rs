@@ -606,13 +606,8 @@ fn exit_targeted(
         let mut t = task.clone();
         t.init = root.to_vec();
         t.goal = exits.to_vec();
-        let holding: Vec<Vec<u32>> = leaf
-            .groups
-            .iter()
-            .filter(|g| g.iter().filter(|&&v| bits::get(root, v as usize)).count() <= 1)
-            .cloned()
-            .collect();
-        let Some(mut inv) = Invariants::new(&t, leaf.keys.len(), &holding) else {
+        // A group the root holds two atoms of bounds the states by that count.
+        let Some(mut inv) = Invariants::new(&t, leaf.keys.len(), &leaf.groups) else {
             return Ok(None);
         };
         let Some(targets) = targeted::targets_keyed(&t, &leaf.keys, &mut inv) else {
