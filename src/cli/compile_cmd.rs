@@ -45,6 +45,24 @@ impl From<CostsArg> for Costs {
     }
 }
 
+/// `--design TAU` or `--design priced`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DesignArg {
+    /// Modifications costing exactly τ.
+    Budget(u64),
+    /// No budget; each design action at its modification's cost.
+    Priced,
+}
+
+fn design_arg(s: &str) -> Result<DesignArg, String> {
+    if s.eq_ignore_ascii_case("priced") {
+        return Ok(DesignArg::Priced);
+    }
+    s.parse().map(DesignArg::Budget).map_err(|_| {
+        format!("expected a budget (a whole number of cost units) or `priced`, got `{s}`")
+    })
+}
+
 #[derive(Args, Debug)]
 pub struct CompileArgs {
     #[command(flatten)]
@@ -56,9 +74,11 @@ pub struct CompileArgs {
     /// The flattened variant: human and robot actions interleave.
     #[arg(long)]
     pub flat: bool,
-    /// The design compilation M^λ_U for this budget (in cost units).
-    #[arg(long, value_name = "TAU")]
-    pub design: Option<u64>,
+    /// The design compilation M^λ_U for this budget (in cost units); `priced`: without a
+    /// budget, each design action at its modification's cost (the optimal cost is the
+    /// cheapest design's, as `gsd design --method main` uses it for MnGD ≤ 0).
+    #[arg(long, value_name = "TAU|priced", value_parser = design_arg)]
+    pub design: Option<DesignArg>,
     /// A design already found, to exclude (with --design): modification names separated by
     /// commas; repeatable; an empty value is the empty design.
     #[arg(long, value_name = "NAME,NAME...")]
@@ -100,8 +120,14 @@ pub fn run(out: &mut dyn Write, args: &CompileArgs) -> Result<(), Failure> {
     }
     writeln!(out, "wrote {} and {}", domain.display(), problem.display())?;
     let what = match compiled.kind {
-        compile::Kind::Design { budget } => format!(
+        compile::Kind::Design {
+            budget: Some(budget),
+        } => format!(
             "design compilation M^lambda_U, budget {budget}, {} design(s) excluded: a plan exists iff a design of cost {budget} gives MnGD = 0",
+            args.exclude.len()
+        ),
+        compile::Kind::Design { budget: None } => format!(
+            "design compilation M^lambda_U, priced, {} design(s) excluded: the optimal cost is the least cost of a design that gives MnGD = 0",
             args.exclude.len()
         ),
         compile::Kind::Bound(b) => format!(
@@ -139,7 +165,10 @@ fn compiled(args: &CompileArgs, pair: &Pair, costs: Costs) -> Result<Compiled, D
                 .iter()
                 .map(|e| exclusion(pair, e))
                 .collect::<Result<Vec<Design>, Diagnostic>>()?;
-            compile::design_task(pair, budget, &excluded, args.flat)
+            match budget {
+                DesignArg::Budget(tau) => compile::design_task(pair, tau, &excluded, args.flat),
+                DesignArg::Priced => compile::design_task_priced(pair, &excluded, args.flat),
+            }
         }
         None => {
             if !args.exclude.is_empty() {

@@ -147,9 +147,10 @@ impl Builder<'_> {
     fn is_design(&self) -> bool {
         matches!(self.job.kind, Kind::Design { .. })
     }
+    /// The budget's steps: none in a priced design task, whose design actions carry the costs.
     fn budget(&self) -> u64 {
         match self.job.kind {
-            Kind::Design { budget } => budget,
+            Kind::Design { budget } => budget.unwrap_or(0),
             Kind::Bound(_) => 0,
         }
     }
@@ -213,7 +214,18 @@ impl Builder<'_> {
                     Costs::Paper => format!("MxGD = {n} - floor(optimal plan cost / {p})."),
                 });
             }
-            Kind::Design { budget } => {
+            Kind::Design { budget: None } => {
+                h.push(
+                    "M^lambda_U, priced: each design action costs its modification's cost (no budget), then the two models; agreement checks only, at cost 0.".into(),
+                );
+                h.push(format!(
+                    "The optimal cost is the least cost of a design, other than the {} excluded, that gives MnGD = 0; its design actions name the design.",
+                    j.excluded.len()
+                ));
+            }
+            Kind::Design {
+                budget: Some(budget),
+            } => {
                 h.push(format!(
                     "M^lambda_U, the design compilation: modifications costing exactly {budget} in total, then the two models; agreement checks only."
                 ));

@@ -12,7 +12,9 @@
 //!   `⌊cost / P⌋` (or `|F|` minus it). Refused when a plan's cost could pass 2^31 − 1.
 //! - [`design_task`]: the design phase first (modifications costing exactly τ), then the
 //!   models, agreement checks only: a plan exists iff some design of cost τ, not excluded,
-//!   gives MnGD = 0; [`design_of_plan`] reads the design back.
+//!   gives MnGD = 0; [`design_of_plan`] reads the design back. [`design_task_priced`] is the
+//!   same without a budget, each design action at its modification's cost: the optimal cost
+//!   is the cheapest such design's.
 //!
 //! Non-unit costs in the design compilation: the budget τ is counted in cost units, one pair
 //! of fluents `budget_t`/`spent_t` per unit. A modification of cost c consumes c consecutive
@@ -93,9 +95,11 @@ impl Costs {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Kind {
     Bound(Bound),
-    /// The design compilation for a budget τ (in cost units).
+    /// The design compilation for a budget τ (in cost units), or, with `None`, priced: no
+    /// budget, each design action costs its modification's cost, so the optimal cost is the
+    /// cheapest design's ([`design_task_priced`]).
     Design {
-        budget: u64,
+        budget: Option<u64>,
     },
 }
 
@@ -421,6 +425,33 @@ pub fn design_task_counting(
     design_task_with(pair, budget, excluded, flat, 1)
 }
 
+/// `M^λ_U` without a budget: each design action costs its modification's cost (model actions
+/// and agreement checks 0, no disagreement checks), so its optimal cost is the least cost of
+/// a design, not excluded, that gives MnGD = 0, and one search replaces the paper's loop
+/// over budgets τ = 0, 1, … for l = 0 (`Main` asks it once per design it takes).
+pub fn design_task_priced(
+    pair: &Pair,
+    excluded: &[Design],
+    flat: bool,
+) -> Result<Compiled, Diagnostic> {
+    check_goal(pair)?;
+    check_ids(pair, excluded)?;
+    check_initial_states_only(pair.modifications.iter())?;
+    let empty = Design::empty();
+    Ok(finish(
+        pair,
+        build::Job {
+            pair,
+            kind: Kind::Design { budget: None },
+            design: &empty,
+            excluded,
+            flat,
+            costs: Costs::Exact,
+            check_cost: 0,
+        },
+    ))
+}
+
 fn design_task_with(
     pair: &Pair,
     budget: u64,
@@ -460,7 +491,9 @@ fn design_task_with(
         pair,
         build::Job {
             pair,
-            kind: Kind::Design { budget },
+            kind: Kind::Design {
+                budget: Some(budget),
+            },
             design: &empty,
             excluded,
             flat,

@@ -1,7 +1,12 @@
 //! Algorithm 1 of the paper (`Main`, and `Main-fl` over the flattened compilation).
 //!
-//! For each budget τ (in cost units; with unit costs the paper's design size), the inner
-//! step plans in `M^λ_U` with the designs already found excluded; every design a plan
+//! The paper's outer loop takes each budget τ in turn (in cost units; with unit costs the
+//! paper's design size) and plans in `M^λ_U` with the designs already found at τ excluded.
+//! For l = 0 that loop is one search per design instead: the priced design task
+//! ([`compile::design_task_priced`]) has no budget and gives each design action its
+//! modification's cost, so its optimal plan is a cheapest design with MnGD = 0 not yet
+//! excluded, and the budgets below the answer, which the paper's loop asks one task each
+//! (all without a plan), are passed over inside that one search. Every design a plan
 //! chooses is then checked for MxGD ≤ k by planning in `M^λ` (upper bound) for that design.
 //! Both planning steps use the built-in optimal planner on the tasks the compiler builds, as
 //! grounding the PDDL text it writes would give them (`compile/direct.rs`), so this is the
@@ -18,9 +23,9 @@
 //! docs/benchmarks.md.)
 //!
 //! Generalised beyond the paper: budgets count cost units, so non-unit costs work; for
-//! l > 0 the design task keeps the disagreement checks at cost 1, its optimal cost is the
-//! least MnGD among the remaining designs of cost τ, and the inner loop stops at τ once that
-//! exceeds l.
+//! l > 0 the loop over budgets stays, and the design task of budget τ keeps the disagreement
+//! checks at cost 1: its optimal cost is the least MnGD among the remaining designs of cost
+//! τ, and the inner loop stops at τ once that exceeds l.
 
 use super::{Found, Outcome, SearchConfig, SearchError, Ticker, finish, order::CostOrder};
 use crate::compile::{self, Bound, Compiled, Costs};
@@ -198,6 +203,141 @@ fn reachable_costs(costs: &[u64], t: &Ticker) -> Result<Vec<u64>, SearchError> {
     Ok(sums.into_iter().collect())
 }
 
+/// What `main` carries from one compiled task to the next.
+struct Run<'a> {
+    pair: &'a crate::pair::Pair,
+    cfg: &'a SearchConfig,
+    flat: bool,
+    /// Every decoupled search of the run closes the two models' copies under the designs it
+    /// meets, the same in one task as in the next: one memo for all of them.
+    memo: Memo,
+    /// Whether a design of this run has failed MxGD ≤ k: from then on the guided search goes
+    /// first on the upper-bound tasks ([`upper_beyond`]). Before, the decoupled search within
+    /// the bound answers from the closures the design task left (on the paper's pairs the
+    /// guided search, first, ran out of states on 84 of their 85 upper-bound tasks, at 8–32
+    /// ms each, where the decoupled search answered in 1–2.4 ms); where designs fail, the
+    /// guided search usually shows it first (Logistics prob1_copy2, whose every design
+    /// fails: 2.2 s with it first, 4.7 s without).
+    failed_upper: bool,
+    /// Whether some design task had a plan (then some design gives both models one).
+    solvable: bool,
+}
+
+impl Run<'_> {
+    /// The design a plan of the design task `task` chooses, and that design with its
+    /// bounds if its MxGD is within k.
+    fn take(
+        &mut self,
+        task: &Compiled,
+        plan: &[String],
+        lower: usize,
+    ) -> Result<(Design, Option<Found>), SearchError> {
+        self.solvable = true;
+        let design = compile::design_of_plan(task, plan);
+        let up = compile::bound_task(self.pair, &design, Bound::Upper, self.flat, Costs::Exact)
+            .map_err(compile_err)?;
+        let upper = upper_bound(
+            &up,
+            self.cfg,
+            self.pair,
+            &design,
+            &mut self.memo,
+            self.failed_upper,
+        )?;
+        match upper {
+            Some(upper) if self.cfg.max_upper.allows(upper) => {
+                let found = Found {
+                    design: design.clone(),
+                    lower,
+                    upper,
+                };
+                Ok((design, Some(found)))
+            }
+            // MxGD > k.
+            _ => {
+                self.failed_upper = true;
+                Ok((design, None))
+            }
+        }
+    }
+}
+
+fn compile_err(d: crate::diag::Diagnostic) -> SearchError {
+    SearchError::Compile(d.to_string())
+}
+
+/// The cheapest designs with MnGD = 0 and MxGD ≤ k, from the priced design task
+/// ([`compile::design_task_priced`]): its optimal plan is a cheapest design not yet
+/// excluded, so each search takes the next design in order of cost, where the paper's loop
+/// asks one task per budget τ, most of them (every τ below the answer) without a plan.
+/// `None` once no design is left.
+fn by_price(run: &mut Run, t: &mut Ticker) -> Result<Option<(u64, Vec<Found>)>, SearchError> {
+    let mut found: Vec<Design> = Vec::new();
+    let mut qualifying: Vec<Found> = Vec::new();
+    let mut best = None;
+    let mut cost = 0;
+    loop {
+        t.tick(cost, crate::engine::reach::vec_growth(&found, 1))?;
+        let task = compile::design_task_priced(run.pair, &found, run.flat).map_err(compile_err)?;
+        let searched = solve(&task, run.cfg, DESIGN_HEURISTIC, &mut run.memo)?;
+        let Some(sol) = searched.solution else {
+            break;
+        };
+        cost = sol.cost;
+        if best.is_some_and(|b| cost > b) {
+            break; // every cheapest design has been taken
+        }
+        let (design, qualifies) = run.take(&task, &sol.plan, 0)?;
+        debug_assert_eq!(run.pair.design_cost(&design), cost);
+        found.push(design);
+        if let Some(q) = qualifies {
+            qualifying.push(q);
+            best = Some(cost);
+            if !run.cfg.all {
+                break;
+            }
+        }
+    }
+    Ok(best.map(|b| (b, qualifying)))
+}
+
+/// The paper's loop over budgets τ, for l > 0: the design task of budget τ keeps the
+/// disagreement checks at cost 1, so its optimal cost is the least MnGD among the designs of
+/// cost τ not yet excluded.
+fn by_budget(run: &mut Run, t: &mut Ticker) -> Result<Option<(u64, Vec<Found>)>, SearchError> {
+    let costs: Vec<u64> = run.pair.modifications.iter().map(|m| m.cost).collect();
+    for tau in reachable_costs(&costs, t)? {
+        let mut found: Vec<Design> = Vec::new();
+        let mut qualifying: Vec<Found> = Vec::new();
+        loop {
+            t.tick(tau, crate::engine::reach::vec_growth(&found, 1))?;
+            let task = compile::design_task_counting(run.pair, tau, &found, run.flat)
+                .map_err(compile_err)?;
+            let searched = solve(&task, run.cfg, DESIGN_HEURISTIC, &mut run.memo)?;
+            let Some(sol) = searched.solution else {
+                break;
+            };
+            let lower = sol.cost as usize;
+            if !run.cfg.max_lower.allows(lower) {
+                // Optimal: no design of this cost left has a small enough MnGD.
+                break;
+            }
+            let (design, qualifies) = run.take(&task, &sol.plan, lower)?;
+            found.push(design);
+            if let Some(q) = qualifies {
+                qualifying.push(q);
+                if !run.cfg.all {
+                    break;
+                }
+            }
+        }
+        if !qualifying.is_empty() {
+            return Ok(Some((tau, qualifying)));
+        }
+    }
+    Ok(None)
+}
+
 pub(crate) fn main(
     engine: &dyn Engine,
     cfg: &SearchConfig,
@@ -205,68 +345,23 @@ pub(crate) fn main(
     t: &mut Ticker,
 ) -> Result<Outcome, SearchError> {
     let pair = engine.pair();
-    let compile_err = |d: crate::diag::Diagnostic| SearchError::Compile(d.to_string());
-    let costs: Vec<u64> = pair.modifications.iter().map(|m| m.cost).collect();
-    let mut solvable = false;
-    // Every decoupled search of the run closes the two models' copies under the designs it
-    // meets, the same in one task as in the next: one memo for all of them.
-    let mut memo = Memo::default();
-    // Whether a design of this run has failed MxGD ≤ k: from then on the guided search goes
-    // first on the upper-bound tasks ([`upper_beyond`]). Before, the decoupled search within
-    // the bound answers from the closures the design task left (on the paper's pairs the
-    // guided search, first, ran out of states on 84 of their 85 upper-bound tasks, at 8–32
-    // ms each, where the decoupled search answered in 1–2.4 ms); where designs fail, the
-    // guided search usually shows it first (Logistics prob1_copy2, whose every design
-    // fails: 2.2 s with it first, 4.7 s without).
-    let mut failed_upper = false;
-    for tau in reachable_costs(&costs, t)? {
-        let mut found: Vec<Design> = Vec::new();
-        let mut qualifying: Vec<Found> = Vec::new();
-        loop {
-            t.tick(tau, crate::engine::reach::vec_growth(&found, 1))?;
-            let task = match cfg.max_lower {
-                Limit::AtMost(0) => compile::design_task(pair, tau, &found, flat),
-                _ => compile::design_task_counting(pair, tau, &found, flat),
-            }
-            .map_err(compile_err)?;
-            let searched = solve(&task, cfg, DESIGN_HEURISTIC, &mut memo)?;
-            let Some(sol) = searched.solution else {
-                break;
-            };
-            let lower = match cfg.max_lower {
-                Limit::AtMost(0) => 0,
-                _ => sol.cost as usize,
-            };
-            if !cfg.max_lower.allows(lower) {
-                // Optimal: no design of this cost left has a small enough MnGD.
-                break;
-            }
-            solvable = true;
-            let design = compile::design_of_plan(&task, &sol.plan);
-            found.push(design.clone());
-            let up = compile::bound_task(pair, &design, Bound::Upper, flat, Costs::Exact)
-                .map_err(compile_err)?;
-            let Some(upper) = upper_bound(&up, cfg, pair, &design, &mut memo, failed_upper)? else {
-                failed_upper = true;
-                continue; // MxGD > k
-            };
-            if !cfg.max_upper.allows(upper) {
-                failed_upper = true;
-                continue;
-            }
-            qualifying.push(Found {
-                design,
-                lower,
-                upper,
-            });
-            if !cfg.all {
-                break;
-            }
-        }
-        if !qualifying.is_empty() {
-            return Ok(finish(engine, Some(tau), qualifying, true));
-        }
+    let mut run = Run {
+        pair,
+        cfg,
+        flat,
+        memo: Memo::default(),
+        failed_upper: false,
+        solvable: false,
+    };
+    let answer = match cfg.max_lower {
+        Limit::AtMost(0) => by_price(&mut run, t)?,
+        _ => by_budget(&mut run, t)?,
+    };
+    if let Some((cost, qualifying)) = answer {
+        return Ok(finish(engine, Some(cost), qualifying, true));
     }
+    let costs: Vec<u64> = pair.modifications.iter().map(|m| m.cost).collect();
+    let mut solvable = run.solvable;
     // Whether any design gives both models a plan decides the reason; the engine answers
     // that (a design with MnGD > l is invisible to the design task).
     if !solvable {

@@ -2,7 +2,9 @@
 //! equals the engine's bound (an independent computation: explicit final-state sets), for
 //! every sample and for random small pairs, ordered and flattened; the design compilation has
 //! a plan iff brute force over the designs finds one of cost τ with MnGD = 0, and with
-//! exclusions it enumerates exactly those designs. Fast Downward (`../shared/tools/fd-check`)
+//! exclusions it enumerates exactly those designs; the priced design task's optimal cost is
+//! the least cost of such a design, and with exclusions it enumerates every one of them in
+//! order of cost. Fast Downward (`../shared/tools/fd-check`)
 //! agrees on the samples where it can be installed.
 
 use crate::common;
@@ -236,7 +238,43 @@ fn check_design(eng: &ExplicitEngine, max_budget: u64, flats: &[bool], what: &st
             found_total += found.len();
         }
     }
+    check_priced(eng, &want, flats, what);
     found_total
+}
+
+/// The priced design task (no budget, each design action at its modification's cost), with
+/// the designs it found excluded one after another: each optimal cost is the least cost of a
+/// qualifying design left, the plan chooses one of that cost, and the loop ends with every
+/// qualifying design of every cost found once.
+fn check_priced(
+    eng: &ExplicitEngine,
+    want: &HashMap<u64, BTreeSet<Design>>,
+    flats: &[bool],
+    what: &str,
+) {
+    let pair = eng.pair();
+    let all: BTreeSet<&Design> = want.values().flatten().collect();
+    for &flat in flats {
+        let mut excluded: Vec<Design> = Vec::new();
+        loop {
+            let c = compile::design_task_priced(pair, &excluded, flat).expect("compiles");
+            let left = all.iter().filter(|d| !excluded.contains(d));
+            let cheapest = left.map(|d| pair.design_cost(d)).min();
+            let Some((cost, plan)) = solve(&c) else {
+                assert_eq!(cheapest, None, "{what}: flat={flat}: no plan, designs left");
+                break;
+            };
+            let d = compile::design_of_plan(&c, &plan);
+            assert_eq!(Some(cost), cheapest, "{what}: flat={flat}: optimal cost");
+            assert!(
+                all.contains(&d) && !excluded.contains(&d) && pair.design_cost(&d) == cost,
+                "{what}: flat={flat}: the plan chose {:?} at cost {cost}",
+                pair.design_names(&d)
+            );
+            excluded.push(d);
+        }
+        assert_eq!(excluded.len(), all.len(), "{what}: flat={flat}");
+    }
 }
 
 #[test]
@@ -645,6 +683,25 @@ fn cli_design_compilation_with_exclusions() {
             assert_eq!(chosen.len(), want[want.len() - 1].len(), "{p}");
         }
     }
+    // `--design priced`: the plan costs the cheapest design with MnGD = 0, by brute force.
+    let cheapest = *qualifying(&eng).keys().min().expect("a design");
+    let dir = tmp.path().join("priced");
+    gsd()
+        .args(["compile", "samples/greenhouse", "--design", "priced", "-o"])
+        .arg(&dir)
+        .assert()
+        .success();
+    let p = plan_json(&dir.join("domain.pddl"), &dir.join("problem.pddl"));
+    assert_eq!(p["cost"], cheapest, "{p}");
+    let out = gsd()
+        .args(["compile", "samples/greenhouse", "--design", "cheap", "-o"])
+        .arg(&dir)
+        .assert()
+        .failure()
+        .get_output()
+        .clone();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("`priced`"), "{err}");
 }
 
 #[test]
@@ -754,5 +811,10 @@ fn fast_downward_agrees_on_the_samples() {
             let got = fd_check(&tool, &dir, &c).unwrap_or_else(|o| panic!("{name}: {o}"));
             assert_eq!(got.is_some(), want.contains_key(&tau), "{name} tau={tau}");
         }
+        // Priced: Fast Downward's optimal cost is the cheapest qualifying design's.
+        let c = compile::design_task_priced(pair, &[], false).expect("compiles");
+        let dir = tmp.path().join(format!("{name}-design-priced"));
+        let got = fd_check(&tool, &dir, &c).unwrap_or_else(|o| panic!("{name}: {o}"));
+        assert_eq!(got, want.keys().min().copied(), "{name} priced");
     }
 }

@@ -30,11 +30,13 @@ impl Builder<'_> {
     /// the steps t..t+c-1, right after the steps already spent, and modifications are chosen
     /// in index order (not chosen after a later one), so each design has exactly one design
     /// phase; first steps that the earlier modifications cannot reach, or that leave more
-    /// budget than the later ones can spend, get no action. A modification of cost 0 has one action and takes no step. The action applies
-    /// the modification's removes; its adds happen in `design_completed`, after every remove,
-    /// so adds win over removes (SPEC 3) whatever the order.
+    /// budget than the later ones can spend, get no action. A modification of cost 0 has one
+    /// action and takes no step. Without a budget (priced) each modification has one action,
+    /// at its cost. The action applies the modification's removes; its adds happen in
+    /// `design_completed`, after every remove, so adds win over removes (SPEC 3) whatever the
+    /// order.
     pub(super) fn design_block(&self) -> Option<(Block, Vec<u32>)> {
-        let Kind::Design { budget: tau } = self.job.kind else {
+        let Kind::Design { budget: limit } = self.job.kind else {
             return None;
         };
         let mods = &self.job.pair.modifications;
@@ -59,11 +61,14 @@ impl Builder<'_> {
                 .iter()
                 .map(|x| x.cost)
                 .fold(0, u64::saturating_add);
-            let starts: Vec<Option<u64>> = if md.cost == 0 {
-                vec![None]
-            } else {
-                first_steps(tau, md.cost, before, after).map(Some).collect()
+            // Priced (no budget): one action per modification, at its cost.
+            let starts: Vec<Option<u64>> = match limit {
+                Some(tau) if md.cost > 0 => {
+                    first_steps(tau, md.cost, before, after).map(Some).collect()
+                }
+                _ => vec![None],
             };
+            let cost = if limit.is_none() { md.cost } else { 0 };
             for start in starts {
                 let mut pre = base.clone();
                 let mut eff = vec![Lit::pos(&chosen(m))];
@@ -83,6 +88,7 @@ impl Builder<'_> {
                     }
                 };
                 let steps = match start {
+                    None if limit.is_none() => format!("action cost {cost}"),
                     None => "no budget step".to_string(),
                     Some(t) if md.cost == 1 => format!("budget step {t}"),
                     Some(t) => format!("budget steps {t}..{}", t + md.cost - 1),
@@ -98,17 +104,18 @@ impl Builder<'_> {
                     pre,
                     eff,
                     when: Vec::new(),
-                    cost: 0,
+                    cost,
                 });
                 ids.push(m as u32);
             }
         }
-        let block = Block {
-            title: format!(
+        let title = match limit {
+            Some(tau) => format!(
                 "Design actions, cost 0: choose modifications costing exactly {tau} in total (in index order, budget steps in order); each applies its removes to the initial copies it targets."
             ),
-            actions,
+            None => "Design actions, each at its modification's cost: choose modifications (in index order); each applies its removes to the initial copies it targets.".to_string(),
         };
+        let block = Block { title, actions };
         Some((block, ids))
     }
 
@@ -157,7 +164,7 @@ impl Builder<'_> {
             .map(|d| format!("[{}]", self.job.pair.design_names(d).join(", ")))
             .collect();
         Block {
-            title: "design_completed, cost 0: the whole budget spent; the chosen modifications' adds (one conditional effect each), then one conditional effect per design found before, which deletes unseen_design.".into(),
+            title: "design_completed, cost 0: the whole budget spent (if there is one); the chosen modifications' adds (one conditional effect each), then one conditional effect per design found before, which deletes unseen_design.".into(),
             actions: vec![Action {
                 name: "design_completed".into(),
                 note: if excluded.is_empty() {
