@@ -20,8 +20,8 @@
 //! A leaf's set keeps only the states that can leave it: where every center action
 //! applicable at the center state (and every goal disjunct that holds there) reads the
 //! leaf, the states meeting none of their leaf parts lead nowhere and are dropped
-//! ([`Split::exits`]), and past [`crate::engine::TARGETED_AFTER`] states the closure is searched toward those
-//! exits instead of in full ([`exit_closure`]).
+//! ([`Split::exits`]), and past [`EXIT_TARGETED_AFTER`] states the closure is searched toward
+//! those exits instead of in full ([`exit_closure`]).
 //!
 //! What is returned is the center plan (design, flips and checks): the leaf actions between
 //! them are not reconstructed.
@@ -537,6 +537,14 @@ fn closure(
     Ok(sorted_unique(flat, words))
 }
 
+/// States a closure toward exits stores breadth first before the targeted search is tried
+/// ([`exit_closure`]), a tenth of the engine's [`crate::engine::TARGETED_AFTER`]: on the
+/// paper's pairs, `main`'s medians with 2,000 against 20,000, same binary, two rounds each
+/// (2026-12-25): Blocksworld 15.6, 14.0 against 20.4, 24.3 ms; Logistics 10.0, 9.2 against
+/// 23.1, 26.2; Zenotravel 5.8, 6.6 against 10.4, 13.3; Depot, whose targeted searches give
+/// up, 87.8, 80.2 against 73.7, 69.4.
+pub const EXIT_TARGETED_AFTER: usize = 2_000;
+
 /// Roots a closure toward exits may have for the targeted search to be tried, one search
 /// per root.
 const EXIT_TARGETED_ROOTS: usize = 4;
@@ -793,7 +801,7 @@ pub struct Memo {
 
 impl Default for Memo {
     fn default() -> Memo {
-        Memo::with_targeted_after(crate::engine::TARGETED_AFTER)
+        Memo::with_targeted_after(EXIT_TARGETED_AFTER)
     }
 }
 
@@ -1433,11 +1441,8 @@ mod tests {
                 several_exits += 1;
             }
             let expected = cheapest(&task);
-            for (targeted_after, heuristic) in [
-                (crate::engine::TARGETED_AFTER, false),
-                (0, true),
-                (0, false),
-            ] {
+            for (targeted_after, heuristic) in [(EXIT_TARGETED_AFTER, false), (0, true), (0, false)]
+            {
                 let mut relaxed = Relaxed::within_budget(&task, &budget, 0, true).unwrap();
                 let relaxed = heuristic.then_some(&mut relaxed);
                 let mut memo = Memo::with_targeted_after(targeted_after);
