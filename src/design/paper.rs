@@ -349,7 +349,11 @@ pub(crate) fn main(
         pair,
         cfg,
         flat,
-        memo: Memo::default(),
+        // Where the engine stores every reachable state (`--exhaustive`), so do the closures.
+        memo: match engine.targeted() {
+            true => Memo::default(),
+            false => Memo::with_targeted_after(usize::MAX),
+        },
         failed_upper: false,
         solvable: false,
     };

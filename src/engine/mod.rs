@@ -287,6 +287,12 @@ pub trait Engine: Send + Sync {
         self.name().to_string()
     }
     fn pair(&self) -> &Pair;
+    /// Whether searches may stop before every reachable state is stored, where a targeted
+    /// search finds what they look for ([`Limits::targeted_after`] below `usize::MAX`):
+    /// `main`'s closures follow the engine in this.
+    fn targeted(&self) -> bool {
+        true
+    }
     /// Which plans' final states count.
     fn plans(&self) -> PlanSet {
         PlanSet::All
@@ -1334,6 +1340,9 @@ impl ExplicitEngine {
 impl Engine for ExplicitEngine {
     fn name(&self) -> &'static str {
         self.limits.reachability.name()
+    }
+    fn targeted(&self) -> bool {
+        self.limits.targeted_after != usize::MAX
     }
     /// Per side, how its answers came: `explicit`, `symbolic-joint` (cofactors of the
     /// fixpoint over every design, with its BDD nodes), `symbolic` (per design, with why

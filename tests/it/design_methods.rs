@@ -162,7 +162,8 @@ fn all_methods_agree_with_brute_force_on_random_design_problems() {
 /// The search stops when its cancellation flag is set, also inside a model's search: a
 /// Logistics pair of the paper's set where no design qualifies (every subset is searched,
 /// several seconds of work when every reachable state is stored: the targeted search, which
-/// answers it in tens of milliseconds, is off) is cancelled shortly after it starts.
+/// answers it in tens of milliseconds, is off, for the engine and for `main`'s closures,
+/// which follow it) is cancelled shortly after it starts.
 #[test]
 #[ignore = "needs ../shared"]
 fn a_running_search_stops_when_cancelled() {
