@@ -411,7 +411,7 @@ pub fn design_task(
     excluded: &[Design],
     flat: bool,
 ) -> Result<Compiled, Diagnostic> {
-    design_task_with(pair, budget, excluded, flat, 0)
+    design_task_with(pair, Some(budget), excluded, flat, 0)
 }
 
 /// `M^λ_U` that keeps the disagreement checks at cost 1: its optimal cost is the least MnGD
@@ -422,7 +422,7 @@ pub fn design_task_counting(
     excluded: &[Design],
     flat: bool,
 ) -> Result<Compiled, Diagnostic> {
-    design_task_with(pair, budget, excluded, flat, 1)
+    design_task_with(pair, Some(budget), excluded, flat, 1)
 }
 
 /// `M^λ_U` without a budget: each design action costs its modification's cost (model actions
@@ -434,27 +434,13 @@ pub fn design_task_priced(
     excluded: &[Design],
     flat: bool,
 ) -> Result<Compiled, Diagnostic> {
-    check_goal(pair)?;
-    check_ids(pair, excluded)?;
-    check_initial_states_only(pair.modifications.iter())?;
-    let empty = Design::empty();
-    Ok(finish(
-        pair,
-        build::Job {
-            pair,
-            kind: Kind::Design { budget: None },
-            design: &empty,
-            excluded,
-            flat,
-            costs: Costs::Exact,
-            check_cost: 0,
-        },
-    ))
+    design_task_with(pair, None, excluded, flat, 0)
 }
 
+/// `M^λ_U` for a budget τ, or priced without one (`None`).
 fn design_task_with(
     pair: &Pair,
-    budget: u64,
+    budget: Option<u64>,
     excluded: &[Design],
     flat: bool,
     check_cost: u64,
@@ -462,6 +448,26 @@ fn design_task_with(
     check_goal(pair)?;
     check_ids(pair, excluded)?;
     check_initial_states_only(pair.modifications.iter())?;
+    if let Some(budget) = budget {
+        check_budget(pair, budget)?;
+    }
+    let empty = Design::empty();
+    Ok(finish(
+        pair,
+        build::Job {
+            pair,
+            kind: Kind::Design { budget },
+            design: &empty,
+            excluded,
+            flat,
+            costs: Costs::Exact,
+            check_cost,
+        },
+    ))
+}
+
+/// A budget whose fluents and design actions stay within [`MAX_DESIGN_ACTIONS`].
+fn check_budget(pair: &Pair, budget: u64) -> Result<(), Diagnostic> {
     if budget > MAX_DESIGN_ACTIONS {
         return Err(Diagnostic::plain(format!(
             "a design budget of {budget} needs {budget} pairs of budget fluents, more than {MAX_DESIGN_ACTIONS}"
@@ -486,21 +492,7 @@ fn design_task_with(
         ))
         .help("the budget is in cost units: give a smaller one"));
     }
-    let empty = Design::empty();
-    Ok(finish(
-        pair,
-        build::Job {
-            pair,
-            kind: Kind::Design {
-                budget: Some(budget),
-            },
-            design: &empty,
-            excluded,
-            flat,
-            costs: Costs::Exact,
-            check_cost,
-        },
-    ))
+    Ok(())
 }
 
 fn finish(pair: &Pair, job: build::Job) -> Compiled {

@@ -82,11 +82,11 @@ fn held(state: &[u64], mask: &[u64]) -> u32 {
 impl Invariants {
     /// `groups` (over the task's variables) must be balanced for its actions, as
     /// [`crate::ground::mutex`]'s are: an action that adds one of a group's atoms requires one
-    /// that it deletes (or the one it adds), so no action raises how many of them hold, and no
-    /// reachable state holds more of a group's atoms than the initial state does, or more
-    /// than one (a group the initial state holds two of, which a design can make, still
-    /// bounds the states). A set is a cover when the initial state holds one of its atoms and every action that
-    /// deletes one surely adds one or requires one it keeps. `None` for tasks with
+    /// that it deletes (or the one it adds), so no action raises how many of them hold. So no
+    /// reachable state holds more of a group's atoms than the initial state does, or than
+    /// one where it holds none: a group the initial state holds two of (a design can make
+    /// one) still bounds the states. A set is a cover when the initial state holds one of its
+    /// atoms and every action that deletes one surely adds one or requires one it keeps. `None` for tasks with
     /// conditional effects or derived predicates, which these invariants do not look into,
     /// and for tasks too large for h^2.
     pub fn new(task: &StateTask, num_vars: usize, groups: &[Vec<u32>]) -> Option<Invariants> {
