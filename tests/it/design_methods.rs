@@ -80,8 +80,9 @@ fn all_methods_agree_with_brute_force_on_random_design_problems() {
         }
         // `main` twice: as configured, and with every upper-bound task first searched within
         // its bound (by default only once its optimal search passes 2,000 states, which these
-        // small pairs never reach). Both runs search every design task for l = 0 with the
-        // guided search first, which must show "no plan" exactly where there is none.
+        // small pairs never reach). For l = 0 both runs take designs from the priced design
+        // task, whose plans must come in order of cost and end exactly where no design is
+        // left.
         let runs = Method::ALL
             .into_iter()
             .map(|m| (m, SearchConfig::default().bounded_upper_after))
