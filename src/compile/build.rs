@@ -13,11 +13,6 @@ use crate::ground::{AtomId, Side};
 use crate::pair::{Design, Pair};
 pub(super) use design::first_steps;
 
-const ROBOT_CAN_ACT: &str = "(robot_can_act)";
-const HUMAN_CAN_ACT: &str = "(human_can_act)";
-const DESIGN_ALLOWED: &str = "(design_allowed)";
-const UNSEEN: &str = "(unseen_design)";
-
 /// What to build; checked by the caller (conjunctive goal, costs that fit, ids in range).
 pub(super) struct Job<'a> {
     pub pair: &'a Pair,
@@ -38,19 +33,71 @@ pub(super) struct Built {
     pub design_actions: Vec<(String, u32)>,
 }
 
-/// The robot, human and compare copy of every atom, as written.
-struct Copies {
-    r: Vec<String>,
-    h: Vec<String>,
-    k: Vec<String>,
+/// The task's atoms, numbered: the robot's, the human's and the compare copy of every atom
+/// of F (`0..n`, `n..2n`, `2n..3n`, in the table's order), the four flags, then the design
+/// task's budget steps (`budget_t`, `spent_t` in turn) and one `chosen_m` per modification.
+/// Fixed positions, so that a literal costs no lookup.
+struct Fluents {
+    n: u32,
+    steps: u32,
 }
 
-impl Copies {
-    fn of(pair: &Pair) -> Copies {
+impl Fluents {
+    const FLAGS: [&str; 4] = [
+        "(robot_can_act)",
+        "(human_can_act)",
+        "(design_allowed)",
+        "(unseen_design)",
+    ];
+
+    fn copy(&self, side: Side) -> u32 {
+        match side {
+            Side::Robot => 0,
+            Side::Human => self.n,
+        }
+    }
+    fn r(&self, a: usize) -> u32 {
+        a as u32
+    }
+    fn h(&self, a: usize) -> u32 {
+        self.n + a as u32
+    }
+    fn k(&self, a: usize) -> u32 {
+        2 * self.n + a as u32
+    }
+    fn robot_can_act(&self) -> u32 {
+        3 * self.n
+    }
+    fn human_can_act(&self) -> u32 {
+        3 * self.n + 1
+    }
+    fn can_act(&self, side: Side) -> u32 {
+        match side {
+            Side::Robot => self.robot_can_act(),
+            Side::Human => self.human_can_act(),
+        }
+    }
+    fn design_allowed(&self) -> u32 {
+        3 * self.n + 2
+    }
+    fn unseen(&self) -> u32 {
+        3 * self.n + 3
+    }
+    fn budget(&self, t: u64) -> u32 {
+        3 * self.n + 4 + 2 * (t as u32 - 1)
+    }
+    fn spent(&self, t: u64) -> u32 {
+        self.budget(t) + 1
+    }
+    fn chosen(&self, m: usize) -> u32 {
+        3 * self.n + 4 + 2 * self.steps + m as u32
+    }
+
+    /// The atoms' names, as [`ir::Task::atoms`] holds them.
+    fn names(&self, pair: &Pair) -> Vec<String> {
         let g = &pair.grounding;
         let sym = &g.universe.symbols;
-        let name = |prefix: &str, a: AtomId| {
-            let atom = &g.table.atoms[a as usize];
+        let name = |prefix: &str, atom: &crate::ground::GroundAtom| {
             let mut s = format!("({prefix}-{}", sym.predicates[atom.predicate as usize]);
             for &o in &atom.args {
                 s.push(' ');
@@ -59,24 +106,24 @@ impl Copies {
             s.push(')');
             s
         };
-        let ids = 0..g.table.len() as AtomId;
-        Copies {
-            r: ids.clone().map(|a| name("r", a)).collect(),
-            h: ids.clone().map(|a| name("h", a)).collect(),
-            k: ids.map(|a| name("k", a)).collect(),
+        let mut out = Vec::with_capacity(self.chosen(pair.modifications.len()) as usize);
+        for prefix in ["r", "h", "k"] {
+            out.extend(g.table.atoms.iter().map(|a| name(prefix, a)));
         }
-    }
-    fn side(&self, side: Side) -> &[String] {
-        match side {
-            Side::Robot => &self.r,
-            Side::Human => &self.h,
+        out.extend(Self::FLAGS.iter().map(|f| f.to_string()));
+        for t in 1..=u64::from(self.steps) {
+            out.push(budget(t));
+            out.push(spent(t));
         }
+        out.extend((0..pair.modifications.len()).map(chosen));
+        out
     }
 }
 
-fn lits<'a>(copy: &'a [String], atoms: &'a [AtomId], pos: bool) -> impl Iterator<Item = Lit> + 'a {
+/// The literals of `atoms` in the copy that starts at `copy`.
+fn lits(copy: u32, atoms: &[AtomId], pos: bool) -> impl Iterator<Item = Lit> + '_ {
     atoms.iter().map(move |&a| Lit {
-        atom: copy[a as usize].clone(),
+        atom: copy + a,
         pos,
     })
 }
@@ -93,14 +140,20 @@ fn chosen(m: usize) -> String {
 
 struct Builder<'a> {
     job: &'a Job<'a>,
-    c: Copies,
+    f: Fluents,
     model_cost: u64,
 }
 
 pub(super) fn build(job: &Job) -> Built {
     let b = Builder {
         job,
-        c: Copies::of(job.pair),
+        f: Fluents {
+            n: job.pair.grounding.table.len() as u32,
+            steps: match job.kind {
+                Kind::Design { budget } => budget.unwrap_or(0) as u32,
+                Kind::Bound(_) => 0,
+            },
+        },
         model_cost: match job.costs {
             Costs::Exact => 0,
             Costs::Paper => 1,
@@ -133,6 +186,7 @@ pub(super) fn build(job: &Job) -> Built {
         problem_name: names.1,
         constants: job.pair.grounding.universe.symbols.objects.clone(),
         predicates: b.predicates(),
+        atoms: b.f.names(job.pair),
         blocks,
         init: b.init(),
         goal: b.goal(),
@@ -278,11 +332,12 @@ impl Builder<'_> {
             },
             Group {
                 title: "Phases: which model may act.".into(),
-                items: vec![ROBOT_CAN_ACT.into(), HUMAN_CAN_ACT.into()],
+                items: Fluents::FLAGS[..2].iter().map(|f| f.to_string()).collect(),
             },
         ];
         if self.is_design() {
-            let mut items = vec![DESIGN_ALLOWED.to_string(), UNSEEN.to_string()];
+            let mut items: Vec<String> =
+                Fluents::FLAGS[2..].iter().map(|f| f.to_string()).collect();
             for t in 1..=self.budget() {
                 items.push(budget(t));
                 items.push(spent(t));
@@ -300,10 +355,11 @@ impl Builder<'_> {
 
     /// The ground actions of one model over its copy, guarded by its can-act fluent.
     fn model_block(&self, side: Side) -> Block {
-        let copy = self.c.side(side);
-        let (can, prefix) = match side {
-            Side::Robot => (ROBOT_CAN_ACT, "r"),
-            Side::Human => (HUMAN_CAN_ACT, "h"),
+        let copy = self.f.copy(side);
+        let can = self.f.can_act(side);
+        let prefix = match side {
+            Side::Robot => "r",
+            Side::Human => "h",
         };
         let model = self.job.pair.grounding.model(side);
         let actions = model
@@ -343,7 +399,7 @@ impl Builder<'_> {
                 "The {}'s ground actions over F^{}, enabled by {}; cost {} each.",
                 side.name(),
                 if side == Side::Robot { "R" } else { "H" },
-                &can[1..can.len() - 1],
+                Fluents::FLAGS[side as usize].trim_matches(['(', ')']),
                 self.model_cost
             ),
             actions,
@@ -353,17 +409,19 @@ impl Builder<'_> {
     /// `flip_H` and `flip_R`: a model stops, in a goal state.
     fn flips(&self) -> Block {
         let (gp, gn) = &self.job.pair.grounding.model(Side::Robot).goal.disjuncts[0];
-        let goal = |copy: &[String]| -> Vec<Lit> {
+        let goal = |side: Side| -> Vec<Lit> {
+            let copy = self.f.copy(side);
             lits(copy, gp, true).chain(lits(copy, gn, false)).collect()
         };
-        let mut pre_h = vec![Lit::pos(HUMAN_CAN_ACT)];
-        pre_h.extend(goal(&self.c.h));
-        let mut eff_h = vec![Lit::neg(HUMAN_CAN_ACT)];
+        let (robot, human) = (self.f.robot_can_act(), self.f.human_can_act());
+        let mut pre_h = vec![Lit::pos(human)];
+        pre_h.extend(goal(Side::Human));
+        let mut eff_h = vec![Lit::neg(human)];
         if !self.job.flat {
-            eff_h.push(Lit::pos(ROBOT_CAN_ACT));
+            eff_h.push(Lit::pos(robot));
         }
-        let mut pre_r = vec![Lit::pos(ROBOT_CAN_ACT)];
-        pre_r.extend(goal(&self.c.r));
+        let mut pre_r = vec![Lit::pos(robot)];
+        pre_r.extend(goal(Side::Robot));
         let actions = vec![
             Action {
                 name: "flip_h".into(),
@@ -381,7 +439,7 @@ impl Builder<'_> {
                 name: "flip_r".into(),
                 note: "the robot's model stops in a goal state".into(),
                 pre: pre_r,
-                eff: vec![Lit::neg(ROBOT_CAN_ACT)],
+                eff: vec![Lit::neg(robot)],
                 when: Vec::new(),
                 cost: 0,
             },
@@ -405,19 +463,19 @@ impl Builder<'_> {
         let names = &self.job.pair.grounding.table.names;
         let mut actions = Vec::new();
         for (i, name) in names.iter().enumerate() {
-            let (r, h, k) = (&self.c.r[i], &self.c.h[i], &self.c.k[i]);
+            let (r, h, k) = (self.f.r(i), self.f.h(i), self.f.k(i));
             let mut common = vec![
-                Lit::neg(ROBOT_CAN_ACT),
-                Lit::neg(HUMAN_CAN_ACT),
+                Lit::neg(self.f.robot_can_act()),
+                Lit::neg(self.f.human_can_act()),
                 Lit::neg(k),
             ];
             if i > 0 {
-                common.push(Lit::pos(&self.c.k[i - 1]));
+                common.push(Lit::pos(self.f.k(i - 1)));
             } else if self.is_design() {
                 // Neither model can act before the design phase ends either: without this
                 // guard (absent from the paper's formulation) the checks could compare the
                 // undesigned initial states.
-                common.push(Lit::neg(DESIGN_ALLOWED));
+                common.push(Lit::neg(self.f.design_allowed()));
             }
             let mut kinds = vec![
                 ("agree-true", "true in both", true, true, agree_cost),
@@ -429,14 +487,8 @@ impl Builder<'_> {
             }
             for (tag, what, rv, hv, cost) in kinds {
                 let mut pre = common.clone();
-                pre.push(Lit {
-                    atom: r.clone(),
-                    pos: rv,
-                });
-                pre.push(Lit {
-                    atom: h.clone(),
-                    pos: hv,
-                });
+                pre.push(Lit { atom: r, pos: rv });
+                pre.push(Lit { atom: h, pos: hv });
                 actions.push(Action {
                     name: format!("check{i}-{tag}"),
                     note: format!("atom {i} {name}: {what}"),
@@ -457,7 +509,7 @@ impl Builder<'_> {
         Block { title, actions }
     }
 
-    fn init(&self) -> Vec<Group<String>> {
+    fn init(&self) -> Vec<Group<u32>> {
         let pair = self.job.pair;
         let mut out = Vec::new();
         let design = self.is_design();
@@ -467,7 +519,7 @@ impl Builder<'_> {
             } else {
                 pair.initial_state(side, self.job.design)
             };
-            let copy = self.c.side(side);
+            let copy = self.f.copy(side);
             out.push(Group {
                 title: format!(
                     "The {}'s initial state{}, {} copy.",
@@ -479,18 +531,18 @@ impl Builder<'_> {
                     },
                     side.name()
                 ),
-                items: atoms.iter().map(|&a| copy[a as usize].clone()).collect(),
+                items: atoms.iter().map(|&a| copy + a).collect(),
             });
         }
         let mut flags = Vec::new();
         if design {
-            flags.push(DESIGN_ALLOWED.to_string());
-            flags.push(UNSEEN.to_string());
-            flags.extend((1..=self.budget()).map(budget));
+            flags.push(self.f.design_allowed());
+            flags.push(self.f.unseen());
+            flags.extend((1..=self.budget()).map(|t| self.f.budget(t)));
         } else {
-            flags.push(HUMAN_CAN_ACT.to_string());
+            flags.push(self.f.human_can_act());
             if self.job.flat {
-                flags.push(ROBOT_CAN_ACT.to_string());
+                flags.push(self.f.robot_can_act());
             }
         }
         out.push(Group {
@@ -508,27 +560,31 @@ impl Builder<'_> {
 
     fn goal(&self) -> Vec<Group<Lit>> {
         let (gp, gn) = &self.job.pair.grounding.model(Side::Robot).goal.disjuncts[0];
-        let goal = |copy: &[String]| -> Vec<Lit> {
+        let goal = |side: Side| -> Vec<Lit> {
+            let copy = self.f.copy(side);
             lits(copy, gp, true).chain(lits(copy, gn, false)).collect()
         };
+        let n = self.job.pair.grounding.table.len();
         let mut out = vec![
             Group {
                 title: "G over the robot's copy.".into(),
-                items: goal(&self.c.r),
+                items: goal(Side::Robot),
             },
             Group {
                 title: "G over the human's copy.".into(),
-                items: goal(&self.c.h),
+                items: goal(Side::Human),
             },
             Group {
                 title: "F^kappa: every atom compared.".into(),
-                items: self.c.k.iter().map(|k| Lit::pos(k)).collect(),
+                items: (0..n).map(|i| Lit::pos(self.f.k(i))).collect(),
             },
         ];
         if self.is_design() {
-            let mut items: Vec<Lit> = (1..=self.budget()).map(|t| Lit::pos(&spent(t))).collect();
-            items.push(Lit::pos(UNSEEN));
-            items.push(Lit::neg(DESIGN_ALLOWED));
+            let mut items: Vec<Lit> = (1..=self.budget())
+                .map(|t| Lit::pos(self.f.spent(t)))
+                .collect();
+            items.push(Lit::pos(self.f.unseen()));
+            items.push(Lit::neg(self.f.design_allowed()));
             out.push(Group {
                 title: "F^tau+: the whole budget spent; unseen_design: not a design found before; the design phase over (also when F is empty)."
                     .into(),

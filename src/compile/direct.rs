@@ -53,50 +53,42 @@ impl<'a> Atoms<'a> {
     }
 }
 
-/// Sorted, without repeats.
-fn ids(table: &FluentTable, atoms: &Atoms, lits: &[Lit], pos: bool) -> Vec<AtomId> {
-    let mut out: Vec<AtomId> = lits
-        .iter()
-        .filter(|l| l.pos == pos)
-        .filter_map(|l| atoms.parsed.get(l.atom.as_str()))
-        .filter_map(|a| table.id(a))
-        .collect();
-    out.sort_unstable();
-    out.dedup();
-    out
+/// Whether every positive literal names a reached atom.
+fn holds(reached: &[bool], lits: &[Lit]) -> bool {
+    lits.iter().all(|l| !l.pos || reached[l.atom as usize])
 }
 
 /// The atoms the delete relaxation reaches from the initial state: an action counts once its
 /// positive preconditions are reached, a conditional effect once its positive conditions
 /// are too (negative literals ignored), as in the grounder.
-fn reached(task: &Task) -> HashSet<&str> {
-    let mut have: HashSet<&str> = task
-        .init
-        .iter()
-        .flat_map(|g| &g.items)
-        .map(String::as_str)
-        .collect();
-    let holds = |have: &HashSet<&str>, lits: &[Lit]| {
-        lits.iter()
-            .all(|l| !l.pos || have.contains(l.atom.as_str()))
-    };
+fn reached(task: &Task) -> Vec<bool> {
+    let mut have = vec![false; task.atoms.len()];
+    for &a in task.init.iter().flat_map(|g| &g.items) {
+        have[a as usize] = true;
+    }
     loop {
-        let before = have.len();
+        let mut grew = false;
         for a in task.blocks.iter().flat_map(|b| &b.actions) {
             if !holds(&have, &a.pre) {
                 continue;
             }
-            let whens = a.when.iter().filter(|w| holds(&have, &w.cond));
-            let adds: Vec<&str> = a
-                .eff
-                .iter()
-                .chain(whens.flat_map(|w| &w.eff))
-                .filter(|l| l.pos)
-                .map(|l| l.atom.as_str())
-                .collect();
-            have.extend(adds);
+            // Adding as we go only reaches the fixpoint sooner.
+            let mut add = |have: &mut [bool], eff: &[Lit]| {
+                for l in eff {
+                    if l.pos && !have[l.atom as usize] {
+                        have[l.atom as usize] = true;
+                        grew = true;
+                    }
+                }
+            };
+            add(&mut have, &a.eff);
+            for w in &a.when {
+                if holds(&have, &w.cond) {
+                    add(&mut have, &w.eff);
+                }
+            }
         }
-        if have.len() == before {
+        if !grew {
             return have;
         }
     }
@@ -109,42 +101,56 @@ fn reached(task: &Task) -> HashSet<&str> {
 /// is static unless a kept action changes it. Actions are sorted by name and named as a plan
 /// prints them.
 pub(super) fn ground(task: &Task) -> (FluentTable, GroundModel) {
+    let n = task.atoms.len();
     let reached = reached(task);
-    let kept: Vec<&Action> = task
-        .blocks
-        .iter()
+    let kept: Vec<&Action> = (task.blocks.iter())
         .flat_map(|b| &b.actions)
-        .filter(|a| {
-            a.pre
-                .iter()
-                .all(|l| !l.pos || reached.contains(l.atom.as_str()))
-        })
+        .filter(|a| holds(&reached, &a.pre))
         .collect();
-    let mut atoms = Atoms::default();
-    let mut changed: HashSet<&str> = HashSet::new();
-    for &a in &reached {
-        atoms.note(a);
+    let goal: Vec<Lit> = (task.goal.iter())
+        .flat_map(|g| g.items.iter().copied())
+        .collect();
+    // The table's atoms: the reached ones and the goal's.
+    let mut listed = reached.clone();
+    for l in &goal {
+        listed[l.atom as usize] = true;
     }
-    for l in task.goal.iter().flat_map(|g| &g.items) {
-        atoms.note(&l.atom);
-    }
+    let mut changed = vec![false; n];
     for a in &kept {
         for l in a.eff.iter().chain(a.when.iter().flat_map(|w| &w.eff)) {
-            if reached.contains(l.atom.as_str()) {
-                changed.insert(&l.atom);
+            if reached[l.atom as usize] {
+                changed[l.atom as usize] = true;
             }
         }
     }
-    let changed: HashSet<GroundAtom> = changed
-        .iter()
-        .filter_map(|a| atoms.parsed.get(a).cloned())
+    let mut atoms = Atoms::default();
+    for (i, name) in task.atoms.iter().enumerate() {
+        if listed[i] {
+            atoms.note(name);
+        }
+    }
+    let changed: HashSet<&GroundAtom> = (0..n)
+        .filter(|&i| changed[i])
+        .filter_map(|i| atoms.parsed.get(task.atoms[i].as_str()))
         .collect();
     let table = FluentTable::new(
         &atoms.symbols,
         atoms.parsed.values().cloned().collect(),
         |a| changed.contains(a),
     );
-    let ids = |lits: &[Lit], pos: bool| ids(&table, &atoms, lits, pos);
+    let atom_id: Vec<Option<AtomId>> = (task.atoms.iter())
+        .map(|name| atoms.parsed.get(name.as_str()).and_then(|a| table.id(a)))
+        .collect();
+    // Sorted, without repeats.
+    let ids = |lits: &[Lit], pos: bool| {
+        let mut out: Vec<AtomId> = (lits.iter())
+            .filter(|l| l.pos == pos)
+            .filter_map(|l| atom_id[l.atom as usize])
+            .collect();
+        out.sort_unstable();
+        out.dedup();
+        out
+    };
     let mut actions: Vec<GroundAction> = kept
         .iter()
         .filter_map(|a| {
@@ -155,11 +161,7 @@ pub(super) fn ground(task: &Task) -> (FluentTable, GroundModel) {
             let cond = a
                 .when
                 .iter()
-                .filter(|w| {
-                    w.cond
-                        .iter()
-                        .all(|l| !l.pos || reached.contains(l.atom.as_str()))
-                })
+                .filter(|w| holds(&reached, &w.cond))
                 .map(|w| CondEffect {
                     pos: ids(&w.cond, true),
                     neg: ids(&w.cond, false),
@@ -183,20 +185,12 @@ pub(super) fn ground(task: &Task) -> (FluentTable, GroundModel) {
     // In the grounder's order (by name), which is the order a search tries them in: on a
     // design task's plateau of zero-cost actions that decides how soon it meets a plan.
     actions.sort_by(|a, b| a.name.cmp(&b.name));
-    let mut init: Vec<AtomId> = task
-        .init
-        .iter()
+    let mut init: Vec<AtomId> = (task.init.iter())
         .flat_map(|g| &g.items)
-        .filter_map(|a| atoms.parsed.get(a.as_str()))
-        .filter_map(|a| table.id(a))
+        .filter_map(|&a| atom_id[a as usize])
         .collect();
     init.sort_unstable();
     init.dedup();
-    let goal: Vec<Lit> = task
-        .goal
-        .iter()
-        .flat_map(|g| g.items.iter().cloned())
-        .collect();
     let goal = Goal {
         disjuncts: vec![(ids(&goal, true), ids(&goal, false))],
     };

@@ -7,31 +7,27 @@
 
 use std::fmt::Write;
 
-/// A literal: an atom as written (`(r-on a b)`) and its sign.
-#[derive(Clone, Debug, PartialEq, Eq)]
+/// A literal: an atom, by its index in [`Task::atoms`], and its sign. Numbers, not names, so
+/// that building a task and grounding it ([`super::direct`]) hash and copy no strings.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Lit {
-    pub atom: String,
+    pub atom: u32,
     pub pos: bool,
 }
 
 impl Lit {
-    pub fn pos(atom: &str) -> Lit {
-        Lit {
-            atom: atom.to_string(),
-            pos: true,
-        }
+    pub fn pos(atom: u32) -> Lit {
+        Lit { atom, pos: true }
     }
-    pub fn neg(atom: &str) -> Lit {
-        Lit {
-            atom: atom.to_string(),
-            pos: false,
-        }
+    pub fn neg(atom: u32) -> Lit {
+        Lit { atom, pos: false }
     }
-    fn write(&self, out: &mut String) {
+    fn write(&self, atoms: &[String], out: &mut String) {
+        let name = &atoms[self.atom as usize];
         if self.pos {
-            out.push_str(&self.atom);
+            out.push_str(name);
         } else {
-            let _ = write!(out, "(not {})", self.atom);
+            let _ = write!(out, "(not {name})");
         }
     }
 }
@@ -76,8 +72,10 @@ pub struct Task {
     pub problem_name: String,
     pub constants: Vec<String>,
     pub predicates: Vec<Group<String>>,
+    /// Every atom a literal or the initial state names, as written (`(r-on a b)`).
+    pub atoms: Vec<String>,
     pub blocks: Vec<Block>,
-    pub init: Vec<Group<String>>,
+    pub init: Vec<Group<u32>>,
     pub goal: Vec<Group<Lit>>,
 }
 
@@ -88,15 +86,11 @@ pub fn comment(s: &str) -> String {
         .collect()
 }
 
-fn conj(out: &mut String, lits: &[Lit], extra: Option<&str>) {
+fn conj(out: &mut String, atoms: &[String], lits: &[Lit]) {
     out.push_str("(and");
     for l in lits {
         out.push(' ');
-        l.write(out);
-    }
-    if let Some(e) = extra {
-        out.push(' ');
-        out.push_str(e);
+        l.write(atoms, out);
     }
     out.push(')');
 }
@@ -142,17 +136,17 @@ impl Task {
                 let _ = writeln!(out, "  ; {}", comment(&a.note));
                 let _ = writeln!(out, "  (:action {}", a.name);
                 out.push_str("    :parameters ()\n    :precondition ");
-                conj(&mut out, &a.pre, None);
+                conj(&mut out, &self.atoms, &a.pre);
                 out.push_str("\n    :effect (and");
                 for l in &a.eff {
                     out.push(' ');
-                    l.write(&mut out);
+                    l.write(&self.atoms, &mut out);
                 }
                 for w in &a.when {
                     out.push_str("\n      (when ");
-                    conj(&mut out, &w.cond, None);
+                    conj(&mut out, &self.atoms, &w.cond);
                     out.push(' ');
-                    conj(&mut out, &w.eff, None);
+                    conj(&mut out, &self.atoms, &w.eff);
                     out.push(')');
                 }
                 let _ = writeln!(out, "\n      (increase (total-cost) {})))", a.cost);
@@ -170,8 +164,8 @@ impl Task {
         out.push_str("  (:init\n");
         for g in &self.init {
             let _ = writeln!(out, "    ;; {}", comment(&g.title));
-            for a in &g.items {
-                let _ = writeln!(out, "    {a}");
+            for &a in &g.items {
+                let _ = writeln!(out, "    {}", self.atoms[a as usize]);
             }
         }
         out.push_str("    (= (total-cost) 0))\n  (:goal (and\n");
@@ -179,7 +173,7 @@ impl Task {
             let _ = writeln!(out, "    ;; {}", comment(&g.title));
             for l in &g.items {
                 out.push_str("    ");
-                l.write(&mut out);
+                l.write(&self.atoms, &mut out);
                 out.push('\n');
             }
         }

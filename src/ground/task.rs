@@ -55,21 +55,26 @@ impl FluentTable {
         mut atoms: Vec<GroundAtom>,
         changed: impl Fn(&GroundAtom) -> bool,
     ) -> Self {
+        // By name: predicate, then arguments. Ranking the names once keeps the comparisons
+        // free of allocation (the compiled tasks of `main` build a table per task).
+        let rank = |names: &[String]| {
+            let mut order: Vec<u32> = (0..names.len() as u32).collect();
+            order.sort_by(|&x, &y| names[x as usize].cmp(&names[y as usize]));
+            let mut rank = vec![0u32; names.len()];
+            for (r, &i) in order.iter().enumerate() {
+                rank[i as usize] = r as u32;
+            }
+            rank
+        };
+        let (pred_rank, obj_rank) = (rank(&symbols.predicates), rank(&symbols.objects));
         atoms.sort_by(|a, b| {
-            (
-                &symbols.predicates[a.predicate as usize],
-                a.args
-                    .iter()
-                    .map(|&o| &symbols.objects[o as usize])
-                    .collect::<Vec<_>>(),
+            (pred_rank[a.predicate as usize].cmp(&pred_rank[b.predicate as usize])).then_with(
+                || {
+                    let (x, y) = (a.args.iter(), b.args.iter());
+                    x.map(|&o| obj_rank[o as usize])
+                        .cmp(y.map(|&o| obj_rank[o as usize]))
+                },
             )
-                .cmp(&(
-                    &symbols.predicates[b.predicate as usize],
-                    b.args
-                        .iter()
-                        .map(|&o| &symbols.objects[o as usize])
-                        .collect::<Vec<_>>(),
-                ))
         });
         atoms.dedup();
         let names = atoms.iter().map(|a| symbols.atom_name(a)).collect();

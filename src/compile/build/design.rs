@@ -1,8 +1,6 @@
 //! The design phase of `M^λ_U` (SPEC §4.3): design actions and `design_completed`.
 
-use super::{
-    Builder, DESIGN_ALLOWED, HUMAN_CAN_ACT, ROBOT_CAN_ACT, UNSEEN, budget, chosen, lits, spent,
-};
+use super::{Builder, lits};
 use crate::compile::Kind;
 use crate::compile::ir::{Action, Block, Lit, When, ident};
 use crate::ground::Side;
@@ -43,12 +41,13 @@ impl Builder<'_> {
         let mut actions = Vec::new();
         let mut ids = Vec::new();
         for (m, md) in mods.iter().enumerate() {
-            let mut base = vec![Lit::pos(DESIGN_ALLOWED), Lit::neg(&chosen(m))];
-            base.extend((m + 1..mods.len()).map(|later| Lit::neg(&chosen(later))));
+            let f = &self.f;
+            let mut base = vec![Lit::pos(f.design_allowed()), Lit::neg(f.chosen(m))];
+            base.extend((m + 1..mods.len()).map(|later| Lit::neg(f.chosen(later))));
             let mut removes = Vec::new();
             for side in Side::BOTH {
                 if md.target.applies_to(side) {
-                    removes.extend(lits(self.c.side(side), &md.remove, false));
+                    removes.extend(lits(f.copy(side), &md.remove, false));
                 }
             }
             // Steps already spent can only be the earlier modifications' (index order), and
@@ -71,18 +70,18 @@ impl Builder<'_> {
             let cost = if limit.is_none() { md.cost } else { 0 };
             for start in starts {
                 let mut pre = base.clone();
-                let mut eff = vec![Lit::pos(&chosen(m))];
+                let mut eff = vec![Lit::pos(f.chosen(m))];
                 eff.extend(removes.iter().cloned());
                 let name = match start {
                     None => format!("design{m}-{}", ident(&md.name)),
                     Some(t) => {
                         if t > 1 {
-                            pre.push(Lit::pos(&spent(t - 1)));
+                            pre.push(Lit::pos(f.spent(t - 1)));
                         }
                         for s in t..t + md.cost {
-                            pre.push(Lit::pos(&budget(s)));
-                            eff.push(Lit::neg(&budget(s)));
-                            eff.push(Lit::pos(&spent(s)));
+                            pre.push(Lit::pos(f.budget(s)));
+                            eff.push(Lit::neg(f.budget(s)));
+                            eff.push(Lit::pos(f.spent(s)));
                         }
                         format!("design{m}-step{t}-{}", ident(&md.name))
                     }
@@ -124,23 +123,24 @@ impl Builder<'_> {
     pub(super) fn design_completed(&self) -> Block {
         let tau = self.budget();
         let mods = &self.job.pair.modifications;
-        let mut pre = vec![Lit::pos(DESIGN_ALLOWED)];
-        pre.extend((1..=tau).map(|t| Lit::pos(&spent(t))));
-        let mut eff = vec![Lit::neg(DESIGN_ALLOWED), Lit::pos(HUMAN_CAN_ACT)];
+        let f = &self.f;
+        let mut pre = vec![Lit::pos(f.design_allowed())];
+        pre.extend((1..=tau).map(|t| Lit::pos(f.spent(t))));
+        let mut eff = vec![Lit::neg(f.design_allowed()), Lit::pos(f.human_can_act())];
         if self.job.flat {
-            eff.push(Lit::pos(ROBOT_CAN_ACT));
+            eff.push(Lit::pos(f.robot_can_act()));
         }
         let mut when = Vec::new();
         for (m, md) in mods.iter().enumerate() {
             let mut adds = Vec::new();
             for side in Side::BOTH {
                 if md.target.applies_to(side) {
-                    adds.extend(lits(self.c.side(side), &md.add, true));
+                    adds.extend(lits(f.copy(side), &md.add, true));
                 }
             }
             if !adds.is_empty() {
                 when.push(When {
-                    cond: vec![Lit::pos(&chosen(m))],
+                    cond: vec![Lit::pos(f.chosen(m))],
                     eff: adds,
                 });
             }
@@ -148,13 +148,13 @@ impl Builder<'_> {
         for d in self.job.excluded {
             let cond = (0..mods.len())
                 .map(|m| Lit {
-                    atom: chosen(m),
+                    atom: f.chosen(m),
                     pos: d.contains(m as u32),
                 })
                 .collect();
             when.push(When {
                 cond,
-                eff: vec![Lit::neg(UNSEEN)],
+                eff: vec![Lit::neg(f.unseen())],
             });
         }
         let excluded: Vec<String> = self
