@@ -546,7 +546,7 @@ pub fn targets(
     table: &FluentTable,
     invariants: &mut Invariants,
 ) -> Option<Vec<Vec<u64>>> {
-    targets_keyed(task, &atom_keys(table), invariants)
+    targets_keyed(task, &atom_keys(table), invariants, MAX_COMPLETIONS)
 }
 
 /// [`targets`] for a task with no atom table of its own ([`Invariants::add_covers_keyed`]).
@@ -554,9 +554,10 @@ pub fn targets_keyed(
     task: &StateTask,
     keys: &[AtomKey],
     invariants: &mut Invariants,
+    max_completions: usize,
 ) -> Option<Vec<Vec<u64>>> {
     invariants.add_covers_keyed(task, keys);
-    let all = invariants.completions(task, MAX_COMPLETIONS)?;
+    let all = invariants.completions(task, max_completions)?;
     Some(
         all.into_iter()
             .filter(|c| *c == task.init || has_predecessor(task, &invariants.live, c))

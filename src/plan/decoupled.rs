@@ -549,6 +549,18 @@ pub const EXIT_TARGETED_AFTER: usize = 2_000;
 /// per root.
 const EXIT_TARGETED_ROOTS: usize = 4;
 
+/// The most completions a closure's exits may have for its targeted search to be tried:
+/// more than the engine's [`targeted::MAX_COMPLETIONS`]. A design task's goal often leaves
+/// the human's vehicles free, so its copy's exits have hundreds of completions (392 to
+/// 2,744 on the generated logistics pairs), where the full closure stores millions of
+/// states.
+const EXIT_MAX_COMPLETIONS: usize = 4_096;
+
+/// States the targeted search of a closure may store per completion it has to find, where
+/// that is more than its cap: each found completion is a goal state stored, with the states
+/// on its way.
+const EXIT_STATES_PER_TARGET: usize = 20;
+
 /// The states of the closure of `roots` under `task` ([`leaf_task`]) that meet one of
 /// `exits`, sorted: breadth-first up to `targeted_after` states, then, where the leaf's atoms
 /// are known (`keys`), a targeted search from each root toward the exits as its goal
@@ -618,9 +630,11 @@ fn exit_targeted(
         let Some(mut inv) = Invariants::new(&t, leaf.keys.len(), &leaf.groups) else {
             return Ok(None);
         };
-        let Some(targets) = targeted::targets_keyed(&t, &leaf.keys, &mut inv) else {
+        let Some(targets) = targeted::targets_keyed(&t, &leaf.keys, &mut inv, EXIT_MAX_COMPLETIONS)
+        else {
             return Ok(None);
         };
+        let cap = cap.max(EXIT_STATES_PER_TARGET * targets.len());
         match targeted::search(&t, Some(targets.len()), cap, budget, &mut |_| true)? {
             targeted::Outcome::Found(tg) => {
                 for &id in &tg.goals {
@@ -1325,6 +1339,42 @@ mod tests {
             closure(&leaf, &[0b0101], &Budget::states(5, None), 2),
             Err(Interrupt::StateLimit(5))
         ));
+    }
+
+    /// Twelve bits, each set and cleared freely; the exits want bits 0 and 1, which leaves
+    /// 1,024 completions, all reachable. The targeted search must be tried past the engine's
+    /// 64 completions and be given states enough for 1,024 goal states, past its cap of
+    /// 1,000; what it finds must be the breadth-first closure's exit states.
+    #[test]
+    fn a_closure_with_a_thousand_exit_states_is_searched_toward_them() {
+        let mut actions = Vec::new();
+        for b in 0..12 {
+            actions.push(action(0, 1 << b));
+            actions.push(MaskAction {
+                del: vec![1 << b],
+                ..action(1 << b, 0)
+            });
+        }
+        let task = leaf_task(12, 1, actions);
+        let exits: Vec<Cond> = vec![(vec![0b11], vec![0])];
+        let leaf = Leaf {
+            mask: vec![(1 << 12) - 1],
+            bits: (0..12).collect(),
+            runs: vec![(0, 0, 12)],
+            words: 1,
+            reads: vec![0],
+            own_actions: Vec::new(),
+            keys: (0..12).map(|b| (b, Vec::new())).collect(),
+            groups: Vec::new(),
+        };
+        let budget = Budget::states(1_000_000, None);
+        let full = exit_closure(&task, &exits, &leaf, &[0], usize::MAX, &budget, 0).unwrap();
+        assert_eq!(full.len(), 1024);
+        assert!(full.iter().all(|s| s & 0b11 == 0b11));
+        let found = exit_targeted(&task, &exits, &leaf, &[0], 1_000, budget)
+            .unwrap()
+            .expect("the targeted search finds every exit state");
+        assert_eq!(sorted_unique(found, 1), full);
     }
 
     /// A random star-shaped task over 12 bits: bits 0–3 the center, 4–7 and 8–11 the two
