@@ -65,11 +65,15 @@ impl Fluents {
     fn k(&self, a: usize) -> u32 {
         2 * self.n + a as u32
     }
+    /// The flag at index `i` of [`Fluents::FLAGS`].
+    fn flag(&self, i: usize) -> u32 {
+        3 * self.n + i as u32
+    }
     fn robot_can_act(&self) -> u32 {
-        3 * self.n
+        self.flag(0)
     }
     fn human_can_act(&self) -> u32 {
-        3 * self.n + 1
+        self.flag(1)
     }
     fn can_act(&self, side: Side) -> u32 {
         match side {
@@ -78,37 +82,29 @@ impl Fluents {
         }
     }
     fn design_allowed(&self) -> u32 {
-        3 * self.n + 2
+        self.flag(2)
     }
     fn unseen(&self) -> u32 {
-        3 * self.n + 3
+        self.flag(3)
     }
     fn budget(&self, t: u64) -> u32 {
-        3 * self.n + 4 + 2 * (t as u32 - 1)
+        self.flag(Self::FLAGS.len()) + 2 * (t as u32 - 1)
     }
     fn spent(&self, t: u64) -> u32 {
         self.budget(t) + 1
     }
     fn chosen(&self, m: usize) -> u32 {
-        3 * self.n + 4 + 2 * self.steps + m as u32
+        self.flag(Self::FLAGS.len()) + 2 * self.steps + m as u32
     }
 
     /// The atoms' names, as [`ir::Task::atoms`] holds them.
     fn names(&self, pair: &Pair) -> Vec<String> {
-        let g = &pair.grounding;
-        let sym = &g.universe.symbols;
-        let name = |prefix: &str, atom: &crate::ground::GroundAtom| {
-            let mut s = format!("({prefix}-{}", sym.predicates[atom.predicate as usize]);
-            for &o in &atom.args {
-                s.push(' ');
-                s.push_str(&sym.objects[o as usize]);
-            }
-            s.push(')');
-            s
-        };
+        let table = &pair.grounding.table;
         let mut out = Vec::with_capacity(self.chosen(pair.modifications.len()) as usize);
         for prefix in ["r", "h", "k"] {
-            out.extend(g.table.atoms.iter().map(|a| name(prefix, a)));
+            // `(on a b)` becomes `(r-on a b)`.
+            let copy = |n: &String| format!("({prefix}-{}", n.strip_prefix('(').unwrap_or(n));
+            out.extend(table.names.iter().map(copy));
         }
         out.extend(Self::FLAGS.iter().map(|f| f.to_string()));
         for t in 1..=u64::from(self.steps) {
@@ -149,6 +145,7 @@ pub(super) fn build(job: &Job) -> Built {
         job,
         f: Fluents {
             n: job.pair.grounding.table.len() as u32,
+            // The caller keeps a budget within MAX_DESIGN_ACTIONS.
             steps: match job.kind {
                 Kind::Design { budget } => budget.unwrap_or(0) as u32,
                 Kind::Bound(_) => 0,
@@ -203,10 +200,7 @@ impl Builder<'_> {
     }
     /// The budget's steps: none in a priced design task, whose design actions carry the costs.
     fn budget(&self) -> u64 {
-        match self.job.kind {
-            Kind::Design { budget } => budget.unwrap_or(0),
-            Kind::Bound(_) => 0,
-        }
+        u64::from(self.f.steps)
     }
 
     fn names(&self) -> (String, String) {

@@ -350,9 +350,10 @@ pub(crate) fn main(
         cfg,
         flat,
         // Where the engine stores every reachable state (`--exhaustive`), so do the closures.
-        memo: match engine.targeted() {
-            true => Memo::default(),
-            false => Memo::with_targeted_after(usize::MAX),
+        memo: if engine.targeted() {
+            Memo::default()
+        } else {
+            Memo::with_targeted_after(usize::MAX)
         },
         failed_upper: false,
         solvable: false,

@@ -86,9 +86,9 @@ impl Invariants {
     /// reachable state holds more of a group's atoms than the initial state does, or than
     /// one where it holds none: a group the initial state holds two of (a design can make
     /// one) still bounds the states. A set is a cover when the initial state holds one of its
-    /// atoms and every action that deletes one surely adds one or requires one it keeps. `None` for tasks with
-    /// conditional effects or derived predicates, which these invariants do not look into,
-    /// and for tasks too large for h^2.
+    /// atoms and every action that deletes one surely adds one or requires one it keeps.
+    /// `None` for tasks with conditional effects or derived predicates, which these
+    /// invariants do not look into, and for tasks too large for h^2.
     pub fn new(task: &StateTask, num_vars: usize, groups: &[Vec<u32>]) -> Option<Invariants> {
         if !task.axioms.is_empty() || task.actions.iter().any(|a| !a.cond.is_empty()) {
             return None;
