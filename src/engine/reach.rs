@@ -469,6 +469,11 @@ impl BreadthFirst {
         }
     }
 
+    /// Goal states expanded so far: each was shown to `keep_going` ([`BreadthFirst::run`]).
+    pub fn goals_expanded(&self) -> usize {
+        self.goals.len()
+    }
+
     /// States stored so far.
     pub fn len(&self) -> usize {
         self.store.len()

@@ -34,8 +34,16 @@ pub const MAX_COMPLETIONS: usize = 64;
 /// States A* may store on its way to a final state before breadth-first search takes over.
 const ASTAR_MAX_STATES: usize = 20_000;
 
-/// Branches the enumeration of completions may take before it gives up.
-const MAX_BRANCHES: usize = 10_000;
+/// Branches the enumeration of completions may take before it gives up: this many at
+/// least, and [`BRANCHES_PER_COMPLETION`] per completion its cap allows.
+const MIN_BRANCHES: usize = 10_000;
+
+/// Branches the enumeration of completions may take per completion its cap allows. On the
+/// design tasks of the generated logistics 4-0 pair (seed 1), exits with 224 to 21,168
+/// completions took 3.5 to 11.4 branches per completion; with 10,000 branches in all, the
+/// enumeration gave up from the exits of 2,352 completions on (10,935 branches; traced
+/// 2026-12-25).
+const BRANCHES_PER_COMPLETION: usize = 16;
 
 /// Sets of state variables of which no reachable state holds two atoms (mutex groups), or
 /// of which every reachable state holds at least one (covers), or both.
@@ -174,15 +182,17 @@ impl Invariants {
     }
 
     /// Every state over the variables that satisfies one of `task`'s goal disjuncts and
-    /// breaks no invariant, or `None` if there are more than `cap` (or too many to tell).
+    /// breaks no invariant, or `None` if there are more than `cap` (or too many to tell: past
+    /// [`MIN_BRANCHES`] and [`BRANCHES_PER_COMPLETION`] times `cap` branches).
     pub fn completions(&self, task: &StateTask, cap: usize) -> Option<Vec<Vec<u64>>> {
         let mut found = BTreeSet::new();
         let mut branches = 0usize;
+        let max_branches = MIN_BRANCHES.max(BRANCHES_PER_COMPLETION.saturating_mul(cap));
         for (pos, neg) in &task.goal {
             let mut stack = vec![(pos.clone(), neg.clone())];
             while let Some((mut t, mut f)) = stack.pop() {
                 branches += 1;
-                if branches > MAX_BRANCHES {
+                if branches > max_branches {
                     return None;
                 }
                 if !self.propagate(&mut t, &mut f) {

@@ -551,10 +551,10 @@ const EXIT_TARGETED_ROOTS: usize = 4;
 
 /// The most completions a closure's exits may have for its targeted search to be tried:
 /// more than the engine's [`targeted::MAX_COMPLETIONS`]. A design task's goal often leaves
-/// the human's vehicles free, so its copy's exits have hundreds of completions (392 to
-/// 2,744 on the generated logistics pairs), where the full closure stores millions of
-/// states.
-const EXIT_MAX_COMPLETIONS: usize = 4_096;
+/// the human's vehicles free, so its copy's exits have thousands of completions (224 to
+/// 21,168 on the generated logistics 4-0 pair, 112,896 on one closure of zenotravel p05),
+/// where the full closure stores millions of states.
+const EXIT_MAX_COMPLETIONS: usize = 262_144;
 
 /// States the targeted search of a closure may store per completion it has to find, where
 /// that is more than its cap: each found completion is a goal state stored, with the states
@@ -565,8 +565,9 @@ const EXIT_STATES_PER_TARGET: usize = 20;
 /// `exits`, sorted: breadth-first up to `targeted_after` states, then, where the leaf's atoms
 /// are known (`keys`), a targeted search from each root toward the exits as its goal
 /// ([`targeted::search`]), which stops once it has stored every completion of the exits the
-/// invariants leave; where that gives up, the breadth-first search goes on to the end. The
-/// states are those a full closure would give, filtered: only fewer are stored on the way.
+/// invariants leave. Otherwise the breadth-first search goes on ([`exits_breadth_first`]).
+/// The states are those a full closure would give, filtered: only fewer are stored on the
+/// way.
 fn exit_closure(
     task: &StateTask,
     exits: &[Cond],
@@ -576,41 +577,83 @@ fn exit_closure(
     budget: &Budget,
     stored: usize,
 ) -> Result<Vec<u64>, Interrupt> {
-    let words = task.words;
     let own = closure_budget(budget, stored);
-    let meets_exit = |s: &[u64]| exits.iter().any(|(p, n)| bits::holds(s, p, n));
     let mut bfs = BreadthFirst::from_roots(task, roots);
+    // The same search with the exits as its goal, so that it shows each exit state it
+    // expands. (Built from `task`: `from_roots` asks the relaxation whether the goal can be
+    // reached from the task's own initial state, which is not a root.)
+    let toward = StateTask {
+        goal: exits.to_vec(),
+        ..task.clone()
+    };
     let step = bfs
-        .run(task, own, &mut |_| true, targeted_after)
+        .run(&toward, own, &mut |_| true, targeted_after)
         .map_err(|e| closure_interrupt(e, budget, stored))?;
-    let n_roots = roots.len() / words;
-    if step == Step::Paused && !leaf.keys.is_empty() && n_roots <= EXIT_TARGETED_ROOTS {
+    let mut completions = None;
+    if step == Step::Paused
+        && !leaf.keys.is_empty()
+        && roots.len() / task.words <= EXIT_TARGETED_ROOTS
+    {
         let cap = if targeted_after == 0 {
             crate::engine::TARGETED_AFTER
         } else {
             (targeted_after / 20).max(1_000)
         };
-        if let Some(found) = exit_targeted(task, exits, leaf, roots, cap, own)? {
-            return Ok(sorted_unique(found, words));
+        match exit_targeted(task, exits, leaf, roots, cap, own)? {
+            Toward::Found(found) => return Ok(sorted_unique(found, task.words)),
+            Toward::GaveUp { completions: c } => completions = c,
         }
-        bfs.run(task, own, &mut |_| true, usize::MAX)
-            .map_err(|e| closure_interrupt(e, budget, stored))?;
+    }
+    exits_breadth_first(bfs, &toward, completions, own)
+        .map_err(|e| closure_interrupt(e, budget, stored))
+}
+
+/// The exit states of the closure that `bfs` has begun over `toward` (a leaf task whose goal
+/// is the exits), sorted: it runs on to the end, or, given how many `completions` the exits
+/// have, until it has expanded that many exit states, since every reachable exit state is a
+/// completion.
+fn exits_breadth_first(
+    mut bfs: BreadthFirst,
+    toward: &StateTask,
+    completions: Option<usize>,
+    budget: Budget,
+) -> Result<Vec<u64>, Interrupt> {
+    let mut left = completions.map(|n| n.saturating_sub(bfs.goals_expanded()));
+    if left != Some(0) {
+        let mut keep_going = |_: &[u64]| match left.as_mut() {
+            Some(n) => {
+                *n = n.saturating_sub(1);
+                *n > 0
+            }
+            None => true,
+        };
+        bfs.run(toward, budget, &mut keep_going, usize::MAX)?;
     }
     let store = bfs.finish().store;
     let mut flat = Vec::new();
-    let mut s = vec![0u64; words];
+    let mut s = vec![0u64; toward.words];
     for id in 0..store.len() {
         store.get_into(id as u32, &mut s);
-        if meets_exit(&s) {
+        if toward.is_goal(&s) {
             flat.extend_from_slice(&s);
         }
     }
     drop(store);
-    Ok(sorted_unique(flat, words))
+    Ok(sorted_unique(flat, toward.words))
 }
 
-/// The exit states reachable from each root ([`exit_closure`]), flat, by one targeted search
-/// per root with the exits as its goal; `None` where one cannot be tried or gives up.
+/// How the targeted search of a closure ([`exit_targeted`]) ended.
+enum Toward {
+    /// Every exit state reachable from the roots, flat.
+    Found(Vec<u64>),
+    /// It could not be tried or gave up. `completions`: where every root's were found, how
+    /// many distinct states they are together, at least as many as the reachable exit
+    /// states.
+    GaveUp { completions: Option<usize> },
+}
+
+/// The exit states reachable from each root ([`exit_closure`]), by one targeted search per
+/// root with the exits as its goal.
 fn exit_targeted(
     task: &StateTask,
     exits: &[Cond],
@@ -618,34 +661,45 @@ fn exit_targeted(
     roots: &[u64],
     cap: usize,
     budget: Budget,
-) -> Result<Option<Vec<u64>>, Interrupt> {
+) -> Result<Toward, Interrupt> {
     let words = task.words;
-    let mut found = Vec::new();
-    let mut s = vec![0u64; words];
+    let mut searches = Vec::new();
+    let mut all = std::collections::BTreeSet::new();
     for root in roots.chunks_exact(words) {
         let mut t = task.clone();
         t.init = root.to_vec();
         t.goal = exits.to_vec();
         // A group the root holds two atoms of bounds the states by that count.
         let Some(mut inv) = Invariants::new(&t, leaf.keys.len(), &leaf.groups) else {
-            return Ok(None);
+            return Ok(Toward::GaveUp { completions: None });
         };
         let Some(targets) = targeted::targets_keyed(&t, &leaf.keys, &mut inv, EXIT_MAX_COMPLETIONS)
         else {
-            return Ok(None);
+            return Ok(Toward::GaveUp { completions: None });
         };
-        let cap = cap.max(EXIT_STATES_PER_TARGET * targets.len());
-        match targeted::search(&t, Some(targets.len()), cap, budget, &mut |_| true)? {
+        let n = targets.len();
+        all.extend(targets);
+        searches.push((t, n));
+    }
+    let completions = Some(all.len());
+    drop(all);
+    let mut found = Vec::new();
+    let mut s = vec![0u64; words];
+    for (t, n) in searches {
+        let cap = cap.max(EXIT_STATES_PER_TARGET * n);
+        match targeted::search(&t, Some(n), cap, budget, &mut |_| true)? {
             targeted::Outcome::Found(tg) => {
                 for &id in &tg.goals {
                     tg.store.get_into(id, &mut s);
                     found.extend_from_slice(&s);
                 }
             }
-            targeted::Outcome::Stopped | targeted::Outcome::GaveUp => return Ok(None),
+            targeted::Outcome::Stopped | targeted::Outcome::GaveUp => {
+                return Ok(Toward::GaveUp { completions });
+            }
         }
     }
-    Ok(Some(found))
+    Ok(Toward::Found(found))
 }
 
 /// The budget of a closure within a search that has stored `stored` states.
@@ -1347,34 +1401,98 @@ mod tests {
     /// 1,000; what it finds must be the breadth-first closure's exit states.
     #[test]
     fn a_closure_with_a_thousand_exit_states_is_searched_toward_them() {
+        let (task, leaf) = free_bits(12);
+        let exits: Vec<Cond> = vec![(vec![0b11], vec![0])];
+        let budget = Budget::states(1_000_000, None);
+        let full = exit_closure(&task, &exits, &leaf, &[0], usize::MAX, &budget, 0).unwrap();
+        assert_eq!(full.len(), 1024);
+        assert!(full.iter().all(|s| s & 0b11 == 0b11));
+        let Toward::Found(found) =
+            exit_targeted(&task, &exits, &leaf, &[0], 1_000, budget).unwrap()
+        else {
+            panic!("the targeted search gave up");
+        };
+        assert_eq!(sorted_unique(found, 1), full);
+    }
+
+    /// A leaf of `n` bits, each set and cleared freely, with its atoms known.
+    fn free_bits(n: u32) -> (StateTask, Leaf) {
         let mut actions = Vec::new();
-        for b in 0..12 {
+        for b in 0..n {
             actions.push(action(0, 1 << b));
             actions.push(MaskAction {
                 del: vec![1 << b],
                 ..action(1 << b, 0)
             });
         }
-        let task = leaf_task(12, 1, actions);
-        let exits: Vec<Cond> = vec![(vec![0b11], vec![0])];
         let leaf = Leaf {
-            mask: vec![(1 << 12) - 1],
-            bits: (0..12).collect(),
-            runs: vec![(0, 0, 12)],
+            mask: vec![(1 << n) - 1],
+            bits: (0..n).collect(),
+            runs: vec![(0, 0, n)],
             words: 1,
             reads: vec![0],
             own_actions: Vec::new(),
-            keys: (0..12).map(|b| (b, Vec::new())).collect(),
+            keys: (0..n).map(|b| (b, Vec::new())).collect(),
             groups: Vec::new(),
         };
+        (leaf_task(n as usize, 1, actions), leaf)
+    }
+
+    /// Sixteen free bits; the exits want bits 0 and 1, which leaves 16,384 completions.
+    /// Enumerating them takes about twice as many branches, past the 10,000 the enumeration
+    /// once had in all, and they are more than the 4,096 completions the targeted search
+    /// was once tried with: it must be tried, and find the breadth-first closure's exits.
+    #[test]
+    fn exits_with_sixteen_thousand_completions_are_searched_toward() {
+        let (task, leaf) = free_bits(16);
+        let exits: Vec<Cond> = vec![(vec![0b11], vec![0])];
         let budget = Budget::states(1_000_000, None);
         let full = exit_closure(&task, &exits, &leaf, &[0], usize::MAX, &budget, 0).unwrap();
-        assert_eq!(full.len(), 1024);
-        assert!(full.iter().all(|s| s & 0b11 == 0b11));
-        let found = exit_targeted(&task, &exits, &leaf, &[0], 1_000, budget)
-            .unwrap()
-            .expect("the targeted search finds every exit state");
+        assert_eq!(full.len(), 16_384);
+        let Toward::Found(found) =
+            exit_targeted(&task, &exits, &leaf, &[0], 1_000, budget).unwrap()
+        else {
+            panic!("the targeted search gave up or was not tried");
+        };
         assert_eq!(sorted_unique(found, 1), full);
+    }
+
+    /// Twelve free bits, from five roots: more than the targeted search takes, so once the
+    /// breadth-first search pauses (after 10 states here) it must go on to the end. (Until
+    /// 2026-12-25 it did not: the closure was the states stored at the pause.)
+    #[test]
+    fn a_closure_of_many_roots_goes_on_past_its_pause() {
+        let (task, leaf) = free_bits(12);
+        let exits: Vec<Cond> = vec![(vec![0b11], vec![0])];
+        let roots = [0, 1 << 4, 1 << 5, 1 << 6, 1 << 7];
+        assert!(roots.len() > EXIT_TARGETED_ROOTS);
+        let budget = Budget::states(1_000_000, None);
+        let full = exit_closure(&task, &exits, &leaf, &roots, usize::MAX, &budget, 0).unwrap();
+        assert_eq!(full.len(), 1024);
+        let paused = exit_closure(&task, &exits, &leaf, &roots, 10, &budget, 0).unwrap();
+        assert_eq!(paused, full);
+    }
+
+    /// Twelve free bits; the exits want bits 0–9 clear, so they have four completions (bits
+    /// 10 and 11 free), all within two steps of the root. Told so, the breadth-first search
+    /// stops once it has expanded four exit states, a few hundred states in, well within a
+    /// cap of 400 that the whole closure (4,096 states) passes; it keeps those four.
+    #[test]
+    fn the_breadth_first_search_stops_at_the_last_completion() {
+        let (task, _) = free_bits(12);
+        let toward = StateTask {
+            goal: vec![(vec![0], vec![(1 << 10) - 1])],
+            ..task.clone()
+        };
+        let budget = Budget::states(400, None);
+        let bfs = BreadthFirst::from_roots(&task, &[0]);
+        let exits = exits_breadth_first(bfs, &toward, Some(4), budget).unwrap();
+        assert_eq!(exits, vec![0, 1 << 10, 1 << 11, 3 << 10]);
+        let bfs = BreadthFirst::from_roots(&task, &[0]);
+        assert!(matches!(
+            exits_breadth_first(bfs, &toward, None, budget),
+            Err(Interrupt::StateLimit(_))
+        ));
     }
 
     /// A random star-shaped task over 12 bits: bits 0–3 the center, 4–7 and 8–11 the two
