@@ -453,7 +453,8 @@ impl BreadthFirst {
     }
 
     /// A search from every state of `roots` (`task.words` each, laid end to end) at once:
-    /// they are its first layer, and no parent links are kept.
+    /// they are its first layer, and no parent links are kept. Nothing is refuted by the
+    /// delete relaxation, which would start from the task's own initial state, not a root.
     pub fn from_roots(task: &StateTask, roots: &[u64]) -> BreadthFirst {
         let mut store = StateStore::new(task.codec.clone());
         for r in roots.chunks_exact(task.words) {
@@ -465,7 +466,7 @@ impl BreadthFirst {
             parent: None,
             goals: Vec::new(),
             next: 0,
-            refuted: !task.goal_relaxed_reachable(),
+            refuted: false,
         }
     }
 

@@ -561,8 +561,8 @@ const EXIT_MAX_COMPLETIONS: usize = 262_144;
 /// on its way.
 const EXIT_STATES_PER_TARGET: usize = 20;
 
-/// The states of the closure of `roots` under `task` ([`leaf_task`]) that meet one of
-/// `exits`, sorted: breadth-first up to `targeted_after` states, then, where the leaf's atoms
+/// The states of the closure of `roots` under `task` (a [`leaf_task`] whose goal is the
+/// exits) that meet one of the exits, sorted: breadth-first up to `targeted_after` states, then, where the leaf's atoms
 /// are known (`keys`), a targeted search from each root toward the exits as its goal
 /// ([`targeted::search`]), which stops once it has stored every completion of the exits the
 /// invariants leave. Otherwise the breadth-first search goes on ([`exits_breadth_first`]).
@@ -570,7 +570,6 @@ const EXIT_STATES_PER_TARGET: usize = 20;
 /// way.
 fn exit_closure(
     task: &StateTask,
-    exits: &[Cond],
     leaf: &Leaf,
     roots: &[u64],
     targeted_after: usize,
@@ -579,15 +578,8 @@ fn exit_closure(
 ) -> Result<Vec<u64>, Interrupt> {
     let own = closure_budget(budget, stored);
     let mut bfs = BreadthFirst::from_roots(task, roots);
-    // The same search with the exits as its goal, so that it shows each exit state it
-    // expands. (Built from `task`: `from_roots` asks the relaxation whether the goal can be
-    // reached from the task's own initial state, which is not a root.)
-    let toward = StateTask {
-        goal: exits.to_vec(),
-        ..task.clone()
-    };
     let step = bfs
-        .run(&toward, own, &mut |_| true, targeted_after)
+        .run(task, own, &mut |_| true, targeted_after)
         .map_err(|e| closure_interrupt(e, budget, stored))?;
     let mut completions = None;
     if step == Step::Paused
@@ -599,12 +591,12 @@ fn exit_closure(
         } else {
             (targeted_after / 20).max(1_000)
         };
-        match exit_targeted(task, exits, leaf, roots, cap, own)? {
+        match exit_targeted(task, leaf, roots, cap, own)? {
             Toward::Found(found) => return Ok(sorted_unique(found, task.words)),
             Toward::GaveUp { completions: c } => completions = c,
         }
     }
-    exits_breadth_first(bfs, &toward, completions, own)
+    exits_breadth_first(bfs, task, completions, own)
         .map_err(|e| closure_interrupt(e, budget, stored))
 }
 
@@ -652,11 +644,10 @@ enum Toward {
     GaveUp { completions: Option<usize> },
 }
 
-/// The exit states reachable from each root ([`exit_closure`]), by one targeted search per
-/// root with the exits as its goal.
+/// The exit states reachable from each root ([`exit_closure`]; `task`'s goal is the exits),
+/// by one targeted search per root.
 fn exit_targeted(
     task: &StateTask,
-    exits: &[Cond],
     leaf: &Leaf,
     roots: &[u64],
     cap: usize,
@@ -668,7 +659,6 @@ fn exit_targeted(
     for root in roots.chunks_exact(words) {
         let mut t = task.clone();
         t.init = root.to_vec();
-        t.goal = exits.to_vec();
         // A group the root holds two atoms of bounds the states by that count.
         let Some(mut inv) = Invariants::new(&t, leaf.keys.len(), &leaf.groups) else {
             return Ok(Toward::GaveUp { completions: None });
@@ -1042,7 +1032,13 @@ pub fn search(
             let next = actions.len() as u32;
             let id = *with_exits.entry((desc, ex.clone())).or_insert(next);
             if id == next {
-                actions.push(actions[desc as usize].clone());
+                // The same actions, with the exits as the goal, which the closure's searches
+                // look for.
+                let toward = StateTask {
+                    goal: ex.clone(),
+                    ..(*actions[desc as usize]).clone()
+                };
+                actions.push(Rc::new(toward));
                 exits.push(Rc::new(ex));
             }
             exited.insert((j, center.to_vec()), id);
@@ -1084,7 +1080,7 @@ pub fn search(
             closure(task, &roots, &budget, stored(interned, nodes))?
         } else {
             let at = stored(interned, nodes);
-            exit_closure(task, &ex, leaf, &roots, targeted_after, &budget, at)?
+            exit_closure(task, leaf, &roots, targeted_after, &budget, at)?
         };
         let id = interned.intern(set, leaf.words);
         if small {
@@ -1402,17 +1398,23 @@ mod tests {
     #[test]
     fn a_closure_with_a_thousand_exit_states_is_searched_toward_them() {
         let (task, leaf) = free_bits(12);
-        let exits: Vec<Cond> = vec![(vec![0b11], vec![0])];
+        let task = toward(&task, vec![(vec![0b11], vec![0])]);
         let budget = Budget::states(1_000_000, None);
-        let full = exit_closure(&task, &exits, &leaf, &[0], usize::MAX, &budget, 0).unwrap();
+        let full = exit_closure(&task, &leaf, &[0], usize::MAX, &budget, 0).unwrap();
         assert_eq!(full.len(), 1024);
         assert!(full.iter().all(|s| s & 0b11 == 0b11));
-        let Toward::Found(found) =
-            exit_targeted(&task, &exits, &leaf, &[0], 1_000, budget).unwrap()
-        else {
+        let Toward::Found(found) = exit_targeted(&task, &leaf, &[0], 1_000, budget).unwrap() else {
             panic!("the targeted search gave up");
         };
         assert_eq!(sorted_unique(found, 1), full);
+    }
+
+    /// `task` with `exits` as its goal, as a closure toward them gets it.
+    fn toward(task: &StateTask, exits: Vec<Cond>) -> StateTask {
+        StateTask {
+            goal: exits,
+            ..task.clone()
+        }
     }
 
     /// A leaf of `n` bits, each set and cleared freely, with its atoms known.
@@ -1445,13 +1447,11 @@ mod tests {
     #[test]
     fn exits_with_sixteen_thousand_completions_are_searched_toward() {
         let (task, leaf) = free_bits(16);
-        let exits: Vec<Cond> = vec![(vec![0b11], vec![0])];
+        let task = toward(&task, vec![(vec![0b11], vec![0])]);
         let budget = Budget::states(1_000_000, None);
-        let full = exit_closure(&task, &exits, &leaf, &[0], usize::MAX, &budget, 0).unwrap();
+        let full = exit_closure(&task, &leaf, &[0], usize::MAX, &budget, 0).unwrap();
         assert_eq!(full.len(), 16_384);
-        let Toward::Found(found) =
-            exit_targeted(&task, &exits, &leaf, &[0], 1_000, budget).unwrap()
-        else {
+        let Toward::Found(found) = exit_targeted(&task, &leaf, &[0], 1_000, budget).unwrap() else {
             panic!("the targeted search gave up or was not tried");
         };
         assert_eq!(sorted_unique(found, 1), full);
@@ -1463,13 +1463,13 @@ mod tests {
     #[test]
     fn a_closure_of_many_roots_goes_on_past_its_pause() {
         let (task, leaf) = free_bits(12);
-        let exits: Vec<Cond> = vec![(vec![0b11], vec![0])];
+        let task = toward(&task, vec![(vec![0b11], vec![0])]);
         let roots = [0, 1 << 4, 1 << 5, 1 << 6, 1 << 7];
         assert!(roots.len() > EXIT_TARGETED_ROOTS);
         let budget = Budget::states(1_000_000, None);
-        let full = exit_closure(&task, &exits, &leaf, &roots, usize::MAX, &budget, 0).unwrap();
+        let full = exit_closure(&task, &leaf, &roots, usize::MAX, &budget, 0).unwrap();
         assert_eq!(full.len(), 1024);
-        let paused = exit_closure(&task, &exits, &leaf, &roots, 10, &budget, 0).unwrap();
+        let paused = exit_closure(&task, &leaf, &roots, 10, &budget, 0).unwrap();
         assert_eq!(paused, full);
     }
 
@@ -1480,17 +1480,14 @@ mod tests {
     #[test]
     fn the_breadth_first_search_stops_at_the_last_completion() {
         let (task, _) = free_bits(12);
-        let toward = StateTask {
-            goal: vec![(vec![0], vec![(1 << 10) - 1])],
-            ..task.clone()
-        };
+        let task = toward(&task, vec![(vec![0], vec![(1 << 10) - 1])]);
         let budget = Budget::states(400, None);
         let bfs = BreadthFirst::from_roots(&task, &[0]);
-        let exits = exits_breadth_first(bfs, &toward, Some(4), budget).unwrap();
+        let exits = exits_breadth_first(bfs, &task, Some(4), budget).unwrap();
         assert_eq!(exits, vec![0, 1 << 10, 1 << 11, 3 << 10]);
         let bfs = BreadthFirst::from_roots(&task, &[0]);
         assert!(matches!(
-            exits_breadth_first(bfs, &toward, None, budget),
+            exits_breadth_first(bfs, &task, None, budget),
             Err(Interrupt::StateLimit(_))
         ));
     }
