@@ -470,9 +470,15 @@ impl BreadthFirst {
         }
     }
 
-    /// Goal states expanded so far: each was shown to `keep_going` ([`BreadthFirst::run`]).
-    pub fn goals_expanded(&self) -> usize {
-        self.goals.len()
+    /// How many of the states expanded so far `pred` holds of.
+    pub fn expanded_where(&self, pred: impl Fn(&[u64]) -> bool) -> usize {
+        let mut s = vec![0u64; self.store.codec().words];
+        (0..self.next)
+            .filter(|&id| {
+                self.store.get_into(id as u32, &mut s);
+                pred(&s)
+            })
+            .count()
     }
 
     /// States stored so far.

@@ -561,8 +561,8 @@ const EXIT_MAX_COMPLETIONS: usize = 262_144;
 /// on its way.
 const EXIT_STATES_PER_TARGET: usize = 20;
 
-/// The states of the closure of `roots` under `task` (a [`leaf_task`] whose goal is the
-/// exits) that meet one of the exits, sorted: breadth-first up to `targeted_after` states, then, where the leaf's atoms
+/// The states of the closure of `roots` under `task` ([`leaf_task`]) that meet one of
+/// `exits`, sorted: breadth-first up to `targeted_after` states, then, where the leaf's atoms
 /// are known (`keys`), a targeted search from each root toward the exits as its goal
 /// ([`targeted::search`]), which stops once it has stored every completion of the exits the
 /// invariants leave. Otherwise the breadth-first search goes on ([`exits_breadth_first`]).
@@ -570,6 +570,7 @@ const EXIT_STATES_PER_TARGET: usize = 20;
 /// way.
 fn exit_closure(
     task: &StateTask,
+    exits: &[Cond],
     leaf: &Leaf,
     roots: &[u64],
     targeted_after: usize,
@@ -581,36 +582,43 @@ fn exit_closure(
     let step = bfs
         .run(task, own, &mut |_| true, targeted_after)
         .map_err(|e| closure_interrupt(e, budget, stored))?;
+    if step != Step::Paused {
+        return Ok(exit_states(bfs, exits, task.words));
+    }
+    // The task with the exits as its goal, for the searches past the pause: built only
+    // there, since most closures end before it.
+    let toward = StateTask {
+        goal: exits.to_vec(),
+        ..task.clone()
+    };
     let mut completions = None;
-    if step == Step::Paused
-        && !leaf.keys.is_empty()
-        && roots.len() / task.words <= EXIT_TARGETED_ROOTS
-    {
+    if !leaf.keys.is_empty() && roots.len() / task.words <= EXIT_TARGETED_ROOTS {
         let cap = if targeted_after == 0 {
             crate::engine::TARGETED_AFTER
         } else {
             (targeted_after / 20).max(1_000)
         };
-        match exit_targeted(task, leaf, roots, cap, own)? {
+        match exit_targeted(&toward, leaf, roots, cap, own)? {
             Toward::Found(found) => return Ok(sorted_unique(found, task.words)),
             Toward::GaveUp { completions: c } => completions = c,
         }
     }
-    exits_breadth_first(bfs, task, completions, own)
+    exits_breadth_first(bfs, &toward, completions, own)
         .map_err(|e| closure_interrupt(e, budget, stored))
 }
 
-/// The exit states of the closure that `bfs` has begun over `toward` (a leaf task whose goal
-/// is the exits), sorted: it runs on to the end, or, given how many `completions` the exits
-/// have, until it has expanded that many exit states, since every reachable exit state is a
-/// completion.
+/// The exit states of the closure that `bfs` has begun (over the same actions as `toward`,
+/// a leaf task whose goal is the exits), sorted: it runs on to the end, or, given how many
+/// `completions` the exits have, until it has expanded that many exit states, since every
+/// reachable exit state is a completion.
 fn exits_breadth_first(
     mut bfs: BreadthFirst,
     toward: &StateTask,
     completions: Option<usize>,
     budget: Budget,
 ) -> Result<Vec<u64>, Interrupt> {
-    let mut left = completions.map(|n| n.saturating_sub(bfs.goals_expanded()));
+    let expanded = completions.map(|_| bfs.expanded_where(|s| toward.is_goal(s)));
+    let mut left = completions.zip(expanded).map(|(n, e)| n.saturating_sub(e));
     if left != Some(0) {
         let mut keep_going = |_: &[u64]| match left.as_mut() {
             Some(n) => {
@@ -621,17 +629,22 @@ fn exits_breadth_first(
         };
         bfs.run(toward, budget, &mut keep_going, usize::MAX)?;
     }
+    Ok(exit_states(bfs, &toward.goal, toward.words))
+}
+
+/// The states `bfs` stored that meet one of `exits`, sorted.
+fn exit_states(bfs: BreadthFirst, exits: &[Cond], words: usize) -> Vec<u64> {
     let store = bfs.finish().store;
     let mut flat = Vec::new();
-    let mut s = vec![0u64; toward.words];
+    let mut s = vec![0u64; words];
     for id in 0..store.len() {
         store.get_into(id as u32, &mut s);
-        if toward.is_goal(&s) {
+        if exits.iter().any(|(p, n)| bits::holds(&s, p, n)) {
             flat.extend_from_slice(&s);
         }
     }
     drop(store);
-    Ok(sorted_unique(flat, toward.words))
+    sorted_unique(flat, words)
 }
 
 /// How the targeted search of a closure ([`exit_targeted`]) ended.
@@ -1032,13 +1045,7 @@ pub fn search(
             let next = actions.len() as u32;
             let id = *with_exits.entry((desc, ex.clone())).or_insert(next);
             if id == next {
-                // The same actions, with the exits as the goal, which the closure's searches
-                // look for.
-                let toward = StateTask {
-                    goal: ex.clone(),
-                    ..(*actions[desc as usize]).clone()
-                };
-                actions.push(Rc::new(toward));
+                actions.push(actions[desc as usize].clone());
                 exits.push(Rc::new(ex));
             }
             exited.insert((j, center.to_vec()), id);
@@ -1080,7 +1087,7 @@ pub fn search(
             closure(task, &roots, &budget, stored(interned, nodes))?
         } else {
             let at = stored(interned, nodes);
-            exit_closure(task, leaf, &roots, targeted_after, &budget, at)?
+            exit_closure(task, &ex, leaf, &roots, targeted_after, &budget, at)?
         };
         let id = interned.intern(set, leaf.words);
         if small {
@@ -1398,12 +1405,14 @@ mod tests {
     #[test]
     fn a_closure_with_a_thousand_exit_states_is_searched_toward_them() {
         let (task, leaf) = free_bits(12);
-        let task = toward(&task, vec![(vec![0b11], vec![0])]);
+        let exits: Vec<Cond> = vec![(vec![0b11], vec![0])];
         let budget = Budget::states(1_000_000, None);
-        let full = exit_closure(&task, &leaf, &[0], usize::MAX, &budget, 0).unwrap();
+        let full = exit_closure(&task, &exits, &leaf, &[0], usize::MAX, &budget, 0).unwrap();
         assert_eq!(full.len(), 1024);
         assert!(full.iter().all(|s| s & 0b11 == 0b11));
-        let Toward::Found(found) = exit_targeted(&task, &leaf, &[0], 1_000, budget).unwrap() else {
+        let Toward::Found(found) =
+            exit_targeted(&toward(&task, exits.clone()), &leaf, &[0], 1_000, budget).unwrap()
+        else {
             panic!("the targeted search gave up");
         };
         assert_eq!(sorted_unique(found, 1), full);
@@ -1447,11 +1456,13 @@ mod tests {
     #[test]
     fn exits_with_sixteen_thousand_completions_are_searched_toward() {
         let (task, leaf) = free_bits(16);
-        let task = toward(&task, vec![(vec![0b11], vec![0])]);
+        let exits: Vec<Cond> = vec![(vec![0b11], vec![0])];
         let budget = Budget::states(1_000_000, None);
-        let full = exit_closure(&task, &leaf, &[0], usize::MAX, &budget, 0).unwrap();
+        let full = exit_closure(&task, &exits, &leaf, &[0], usize::MAX, &budget, 0).unwrap();
         assert_eq!(full.len(), 16_384);
-        let Toward::Found(found) = exit_targeted(&task, &leaf, &[0], 1_000, budget).unwrap() else {
+        let Toward::Found(found) =
+            exit_targeted(&toward(&task, exits.clone()), &leaf, &[0], 1_000, budget).unwrap()
+        else {
             panic!("the targeted search gave up or was not tried");
         };
         assert_eq!(sorted_unique(found, 1), full);
@@ -1463,13 +1474,13 @@ mod tests {
     #[test]
     fn a_closure_of_many_roots_goes_on_past_its_pause() {
         let (task, leaf) = free_bits(12);
-        let task = toward(&task, vec![(vec![0b11], vec![0])]);
+        let exits: Vec<Cond> = vec![(vec![0b11], vec![0])];
         let roots = [0, 1 << 4, 1 << 5, 1 << 6, 1 << 7];
         assert!(roots.len() > EXIT_TARGETED_ROOTS);
         let budget = Budget::states(1_000_000, None);
-        let full = exit_closure(&task, &leaf, &roots, usize::MAX, &budget, 0).unwrap();
+        let full = exit_closure(&task, &exits, &leaf, &roots, usize::MAX, &budget, 0).unwrap();
         assert_eq!(full.len(), 1024);
-        let paused = exit_closure(&task, &leaf, &roots, 10, &budget, 0).unwrap();
+        let paused = exit_closure(&task, &exits, &leaf, &roots, 10, &budget, 0).unwrap();
         assert_eq!(paused, full);
     }
 
