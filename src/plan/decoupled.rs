@@ -617,8 +617,7 @@ fn exits_breadth_first(
     completions: Option<usize>,
     budget: Budget,
 ) -> Result<Vec<u64>, Interrupt> {
-    let expanded = completions.map(|_| bfs.expanded_where(|s| toward.is_goal(s)));
-    let mut left = completions.zip(expanded).map(|(n, e)| n.saturating_sub(e));
+    let mut left = completions.map(|n| n.saturating_sub(bfs.expanded_where(|s| toward.is_goal(s))));
     if left != Some(0) {
         let mut keep_going = |_: &[u64]| match left.as_mut() {
             Some(n) => {
@@ -1404,18 +1403,26 @@ mod tests {
     /// 1,000; what it finds must be the breadth-first closure's exit states.
     #[test]
     fn a_closure_with_a_thousand_exit_states_is_searched_toward_them() {
-        let (task, leaf) = free_bits(12);
+        let full = targeted_finds_the_closures_exits(12);
+        assert_eq!(full.len(), 1024);
+        assert!(full.iter().all(|s| s & 0b11 == 0b11));
+    }
+
+    /// `n` free bits and exits that want bits 0 and 1, from the root with none: the exit
+    /// states of the full breadth-first closure, after checking that [`exit_targeted`]
+    /// (with a cap of 1,000 states) is tried, does not give up, and finds the same states.
+    fn targeted_finds_the_closures_exits(n: u32) -> Vec<u64> {
+        let (task, leaf) = free_bits(n);
         let exits: Vec<Cond> = vec![(vec![0b11], vec![0])];
         let budget = Budget::states(1_000_000, None);
         let full = exit_closure(&task, &exits, &leaf, &[0], usize::MAX, &budget, 0).unwrap();
-        assert_eq!(full.len(), 1024);
-        assert!(full.iter().all(|s| s & 0b11 == 0b11));
         let Toward::Found(found) =
-            exit_targeted(&toward(&task, exits.clone()), &leaf, &[0], 1_000, budget).unwrap()
+            exit_targeted(&toward(&task, exits), &leaf, &[0], 1_000, budget).unwrap()
         else {
-            panic!("the targeted search gave up");
+            panic!("the targeted search gave up or was not tried");
         };
         assert_eq!(sorted_unique(found, 1), full);
+        full
     }
 
     /// `task` with `exits` as its goal, as a closure toward them gets it.
@@ -1455,17 +1462,7 @@ mod tests {
     /// was once tried with: it must be tried, and find the breadth-first closure's exits.
     #[test]
     fn exits_with_sixteen_thousand_completions_are_searched_toward() {
-        let (task, leaf) = free_bits(16);
-        let exits: Vec<Cond> = vec![(vec![0b11], vec![0])];
-        let budget = Budget::states(1_000_000, None);
-        let full = exit_closure(&task, &exits, &leaf, &[0], usize::MAX, &budget, 0).unwrap();
-        assert_eq!(full.len(), 16_384);
-        let Toward::Found(found) =
-            exit_targeted(&toward(&task, exits.clone()), &leaf, &[0], 1_000, budget).unwrap()
-        else {
-            panic!("the targeted search gave up or was not tried");
-        };
-        assert_eq!(sorted_unique(found, 1), full);
+        assert_eq!(targeted_finds_the_closures_exits(16).len(), 16_384);
     }
 
     /// Twelve free bits, from five roots: more than the targeted search takes, so once the
