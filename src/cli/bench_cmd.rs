@@ -43,6 +43,10 @@ pub struct BenchArgs {
     /// Stop a design method after this many seconds on one instance (reported as `>N s`).
     #[arg(long, default_value_t = 20.0)]
     pub limit_s: f64,
+    /// Design methods on an instance whose first run of every method takes under 250 ms in
+    /// all: run them this many times, interleaved, and report each one's median (1: one run).
+    #[arg(long, default_value_t = 5, value_name = "N")]
+    pub runs: usize,
     /// Instead of the samples and the paper's pairs: time `auto` and `main` side by side on
     /// pairs generated from the IPC problems (depot p01–p03, logistics, zenotravel p01–p05;
     /// see `gsd::pair::generate`), one table row per pair.
@@ -101,6 +105,10 @@ pub struct BenchArgs {
     )]
     pub toggle_engines: Vec<super::args::EngineArg>,
 }
+
+/// Instances whose first round of the design methods takes less than this are run
+/// `--runs` times: a run of a millisecond or two is mostly the machine's noise.
+const REPEAT_UNDER: Duration = Duration::from_millis(250);
 
 const COLUMNS: [&str; 4] = ["MnGD", "MnGD+design", "MxGD", "toggle→redraw"];
 
@@ -288,20 +296,69 @@ pub(super) fn timed_search(
     (r, t)
 }
 
+/// How the design methods are timed on one instance ([`measure`]).
+#[derive(Clone, Copy)]
+struct Timing {
+    limit: Duration,
+    memory: MemoryLimit,
+    /// `--runs`.
+    runs: usize,
+}
+
+/// Each of `times` (one run of each of `methods`, all finished) replaced by the median of
+/// `timing.runs` runs, where the round took under [`REPEAT_UNDER`]: the methods take turns,
+/// so that each sees the same noise. A run that does not finish the second time (it cannot:
+/// the search is the same) is left out of its median. Returns whether it repeated them.
+fn medians(
+    pair: &Arc<Pair>,
+    methods: &[Method],
+    times: &mut [Cell],
+    timing: Timing,
+    reach: Search,
+) -> bool {
+    let firsts: Vec<Duration> = times
+        .iter()
+        .filter_map(|c| match c {
+            Cell::Took(d) => Some(*d),
+            _ => None,
+        })
+        .collect();
+    if timing.runs <= 1
+        || firsts.len() != methods.len()
+        || firsts.iter().sum::<Duration>() >= REPEAT_UNDER
+    {
+        return false;
+    }
+    let mut runs: Vec<Vec<Duration>> = firsts.iter().map(|&d| vec![d]).collect();
+    for _ in 1..timing.runs {
+        for (&m, r) in methods.iter().zip(&mut runs) {
+            let (res, t) = timed_search(pair, m, timing.limit, timing.memory, reach);
+            if res.is_ok() {
+                r.push(t);
+            }
+        }
+    }
+    for (cell, mut r) in times.iter_mut().zip(runs) {
+        r.sort();
+        *cell = Cell::Took(r[r.len() / 2]);
+    }
+    true
+}
+
 fn measure(
     group: &str,
     name: &str,
     pair: Pair,
     methods: &[Method],
-    limit: Duration,
-    memory: MemoryLimit,
+    timing: Timing,
     reach: Search,
 ) -> Row {
+    let Timing { limit, memory, .. } = timing;
     let pair = Arc::new(pair);
     let mut times = Vec::new();
     let mut cheapest = Design::empty();
     let mut outcome = String::new();
-    let mut failures: Vec<String> = Vec::new();
+    let mut notes: Vec<String> = Vec::new();
     for &m in methods {
         let (r, t) = timed_search(&pair, m, limit, memory, reach);
         match r {
@@ -324,10 +381,13 @@ fn measure(
             }
             Err(SearchError::Engine(EngineError::Cancelled)) => times.push(Cell::OverLimit),
             Err(err) => {
-                failures.push(format!("{}: {err}", m.name()));
+                notes.push(format!("{}: {err}", m.name()));
                 times.push(Cell::Failed);
             }
         }
+    }
+    if medians(&pair, methods, &mut times, timing, reach) {
+        notes.push(format!("median of {} runs", timing.runs));
     }
     for t in [
         lower_only(&pair, &Design::empty(), reach),
@@ -345,7 +405,7 @@ fn measure(
         times,
         reach: reach_rate(&pair),
         note: std::iter::once(outcome)
-            .chain(failures)
+            .chain(notes)
             .filter(|s| !s.is_empty())
             .collect::<Vec<_>>()
             .join("; "),
@@ -378,6 +438,11 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, limits: &SearchLimits) -> Resu
     if args.toggles {
         return super::bench_toggles::run(out, args, memory);
     }
+    let timing = Timing {
+        limit,
+        memory,
+        runs: args.runs,
+    };
     let mut rows = Vec::new();
     let mut samples: Vec<PathBuf> = std::fs::read_dir(&args.samples)
         .map(|rd| {
@@ -391,9 +456,7 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, limits: &SearchLimits) -> Resu
     for s in samples {
         let pair = load_manifest(&s, &Disk)?;
         let name = pair.name.clone();
-        rows.push(measure(
-            "samples", &name, pair, &methods, limit, memory, search,
-        ));
+        rows.push(measure("samples", &name, pair, &methods, timing, search));
     }
     if args.paper.is_dir() {
         for domain in PAPER_DOMAINS {
@@ -411,8 +474,7 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, limits: &SearchLimits) -> Resu
                         &format!("prob{i}_copy{k}"),
                         pair,
                         &methods,
-                        limit,
-                        memory,
+                        timing,
                         search,
                     ));
                 }
@@ -455,6 +517,15 @@ pub fn run(out: &mut dyn Write, args: &BenchArgs, limits: &SearchLimits) -> Resu
         out,
         "Milliseconds per instance, median / max over each group (fresh engine per measurement)."
     )?;
+    if args.runs > 1 {
+        writeln!(
+            out,
+            "Design methods: each instance's time is the median of {} runs, the methods taking \
+             turns, where one run of each took under {} ms in all; else one run.",
+            args.runs,
+            REPEAT_UNDER.as_millis()
+        )?;
+    }
     writeln!(out)?;
     writeln!(
         out,

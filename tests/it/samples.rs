@@ -214,3 +214,47 @@ fn design_search_finds_the_hand_derived_cheapest_designs_with_every_method() {
         }
     }
 }
+
+/// `gsd bench --runs N` times each sample's design methods N times and says so; `--runs 1`
+/// keeps one run and does not claim medians. Every sample's row has a time for both methods.
+#[test]
+fn bench_times_the_samples_with_the_runs_asked_for() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for runs in [1, 3] {
+        let out = assert_cmd::Command::cargo_bin("gsd")
+            .expect("the gsd binary")
+            .current_dir(root)
+            .args([
+                "bench",
+                "--paper",
+                "no-such-folder",
+                "--methods",
+                "auto,main",
+            ])
+            .args(["--instances", "--runs", &runs.to_string()])
+            .output()
+            .expect("gsd bench runs");
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8_lossy(&out.stdout);
+        let claims = text.contains(&format!("the median of {runs} runs"));
+        assert_eq!(claims, runs > 1, "{text}");
+        for sample in ["greenhouse", "locked-stockroom", "many-finals"] {
+            let row = text
+                .lines()
+                .find(|l| l.starts_with(&format!("| samples | {sample} |")))
+                .unwrap_or_else(|| panic!("no row for {sample}:\n{text}"));
+            let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+            for c in &cells[3..5] {
+                assert!(c.parse::<f64>().is_ok(), "{sample}: {c:?} in {row}");
+            }
+            // A sample's methods take well under the 250 ms that a round may take to be
+            // repeated, so each row says it was.
+            let note = cells[cells.len() - 2];
+            assert_eq!(note.contains("median of 3 runs"), runs > 1, "{row}");
+        }
+    }
+}
