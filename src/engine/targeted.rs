@@ -183,8 +183,16 @@ impl Invariants {
 
     /// Every state over the variables that satisfies one of `task`'s goal disjuncts and
     /// breaks no invariant, or `None` if there are more than `cap` (or too many to tell: past
-    /// [`MIN_BRANCHES`] and [`BRANCHES_PER_COMPLETION`] times `cap` branches).
-    pub fn completions(&self, task: &StateTask, cap: usize) -> Option<Vec<Vec<u64>>> {
+    /// [`MIN_BRANCHES`] and [`BRANCHES_PER_COMPLETION`] times `cap` branches). Every 4,096
+    /// branches `budget`'s cancel flag and memory limit are checked: with a cap of 262,144
+    /// (a closure's exits, [`crate::plan::decoupled`]) the enumeration may take millions of
+    /// branches and hold tens of megabytes of completions.
+    pub fn completions(
+        &self,
+        task: &StateTask,
+        cap: usize,
+        budget: &Budget,
+    ) -> Result<Option<Vec<Vec<u64>>>, Interrupt> {
         let mut found = BTreeSet::new();
         let mut branches = 0usize;
         let max_branches = MIN_BRANCHES.max(BRANCHES_PER_COMPLETION.saturating_mul(cap));
@@ -193,8 +201,9 @@ impl Invariants {
             while let Some((mut t, mut f)) = stack.pop() {
                 branches += 1;
                 if branches > max_branches {
-                    return None;
+                    return Ok(None);
                 }
+                budget.checkpoint(branches, 0)?;
                 if !self.propagate(&mut t, &mut f) {
                     continue;
                 }
@@ -202,7 +211,7 @@ impl Invariants {
                     Branch::Done => {
                         found.insert(t);
                         if found.len() > cap {
-                            return None;
+                            return Ok(None);
                         }
                     }
                     Branch::OneOf(vars) => {
@@ -222,7 +231,7 @@ impl Invariants {
                 }
             }
         }
-        Some(found.into_iter().collect())
+        Ok(Some(found.into_iter().collect()))
     }
 
     /// The variables no reachable state holds together with `v` (h^2), where known.
@@ -556,23 +565,37 @@ pub fn targets(
     table: &FluentTable,
     invariants: &mut Invariants,
 ) -> Option<Vec<Vec<u64>>> {
-    targets_keyed(task, &atom_keys(table), invariants, MAX_COMPLETIONS)
+    // At most [`MAX_COMPLETIONS`]: [`MIN_BRANCHES`] branches, too few to need a budget.
+    let unlimited = Budget::states(usize::MAX, None);
+    targets_keyed(
+        task,
+        &atom_keys(table),
+        invariants,
+        MAX_COMPLETIONS,
+        &unlimited,
+    )
+    .ok()
+    .flatten()
 }
 
-/// [`targets`] for a task with no atom table of its own ([`Invariants::add_covers_keyed`]).
+/// [`targets`] for a task with no atom table of its own ([`Invariants::add_covers_keyed`]),
+/// with up to `max_completions`, within `budget` ([`Invariants::completions`]).
 pub fn targets_keyed(
     task: &StateTask,
     keys: &[AtomKey],
     invariants: &mut Invariants,
     max_completions: usize,
-) -> Option<Vec<Vec<u64>>> {
+    budget: &Budget,
+) -> Result<Option<Vec<Vec<u64>>>, Interrupt> {
     invariants.add_covers_keyed(task, keys);
-    let all = invariants.completions(task, max_completions)?;
-    Some(
+    let Some(all) = invariants.completions(task, max_completions, budget)? else {
+        return Ok(None);
+    };
+    Ok(Some(
         all.into_iter()
             .filter(|c| *c == task.init || has_predecessor(task, &invariants.live, c))
             .collect(),
-    )
+    ))
 }
 
 /// What a targeted search stored: the goal states among them are every reachable goal state.

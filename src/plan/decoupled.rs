@@ -675,7 +675,8 @@ fn exit_targeted(
         let Some(mut inv) = Invariants::new(&t, leaf.keys.len(), &leaf.groups) else {
             return Ok(Toward::GaveUp { completions: None });
         };
-        let Some(targets) = targeted::targets_keyed(&t, &leaf.keys, &mut inv, EXIT_MAX_COMPLETIONS)
+        let Some(targets) =
+            targeted::targets_keyed(&t, &leaf.keys, &mut inv, EXIT_MAX_COMPLETIONS, &budget)?
         else {
             return Ok(Toward::GaveUp { completions: None });
         };
@@ -1463,6 +1464,25 @@ mod tests {
     #[test]
     fn exits_with_sixteen_thousand_completions_are_searched_toward() {
         assert_eq!(targeted_finds_the_closures_exits(16).len(), 16_384);
+    }
+
+    /// Sixteen free bits; the exits' 16,384 completions take about twice as many branches to
+    /// enumerate. A cancelled closure must stop in the enumeration (it checks every 4,096
+    /// branches) rather than finish it first; not cancelled, it finds all 16,384.
+    #[test]
+    fn a_cancelled_closure_stops_while_it_counts_completions() {
+        let (task, leaf) = free_bits(16);
+        let t = toward(&task, vec![(vec![0b11], vec![0])]);
+        let inv = Invariants::new(&t, leaf.keys.len(), &leaf.groups).unwrap();
+        let cancel = std::sync::atomic::AtomicBool::new(true);
+        let cancelled = Budget::states(usize::MAX, Some(&cancel));
+        assert!(matches!(
+            inv.completions(&t, EXIT_MAX_COMPLETIONS, &cancelled),
+            Err(Interrupt::Cancelled)
+        ));
+        let free = Budget::states(usize::MAX, None);
+        let all = inv.completions(&t, EXIT_MAX_COMPLETIONS, &free).unwrap();
+        assert_eq!(all.map(|c| c.len()), Some(16_384));
     }
 
     /// Twelve free bits, from five roots: more than the targeted search takes, so once the
