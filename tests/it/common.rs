@@ -378,8 +378,18 @@ where
     I: IntoIterator<Item = S>,
     S: AsRef<std::ffi::OsStr>,
 {
+    serde_json::from_slice(&gsd_stdout(args)).expect("json")
+}
+
+/// What `gsd ARGS` prints, from the crate's folder, after checking that it succeeded.
+pub fn gsd_stdout<I, S>(args: I) -> Vec<u8>
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<std::ffi::OsStr>,
+{
     let out = assert_cmd::Command::cargo_bin("gsd")
         .expect("binary")
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
         .args(args)
         .output()
         .expect("runs");
@@ -388,7 +398,7 @@ where
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    serde_json::from_slice(&out.stdout).expect("json")
+    out.stdout
 }
 
 /// A design search's outcome as what the methods must agree on: the cost and the set of

@@ -219,27 +219,19 @@ fn design_search_finds_the_hand_derived_cheapest_designs_with_every_method() {
 /// keeps one run and does not claim medians. Every sample's row has a time for both methods.
 #[test]
 fn bench_times_the_samples_with_the_runs_asked_for() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     for runs in [1, 3] {
-        let out = assert_cmd::Command::cargo_bin("gsd")
-            .expect("the gsd binary")
-            .current_dir(root)
-            .args([
-                "bench",
-                "--paper",
-                "no-such-folder",
-                "--methods",
-                "auto,main",
-            ])
-            .args(["--instances", "--runs", &runs.to_string()])
-            .output()
-            .expect("gsd bench runs");
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let text = String::from_utf8_lossy(&out.stdout);
+        let runs_arg = runs.to_string();
+        let out = crate::common::gsd_stdout([
+            "bench",
+            "--paper",
+            "no-such-folder",
+            "--methods",
+            "auto,main",
+            "--instances",
+            "--runs",
+            &runs_arg,
+        ]);
+        let text = String::from_utf8_lossy(&out);
         let claims = text.contains(&format!("the median of {runs} runs"));
         assert_eq!(claims, runs > 1, "{text}");
         for sample in ["greenhouse", "locked-stockroom", "many-finals"] {
