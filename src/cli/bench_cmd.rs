@@ -307,8 +307,9 @@ struct Timing {
 
 /// Each of `times` (one run of each of `methods`, all finished) replaced by the median of
 /// `timing.runs` runs, where the round took under [`REPEAT_UNDER`]: the methods take turns,
-/// so that each sees the same noise. A run that does not finish the second time (it cannot:
-/// the search is the same) is left out of its median. Returns whether it repeated them.
+/// so that each sees the same noise. A repeat that does not finish (the same search as the
+/// first run, so only a time limit reached by noise can stop it) is left out of its median.
+/// Returns whether it repeated them.
 fn medians(
     pair: &Arc<Pair>,
     methods: &[Method],
