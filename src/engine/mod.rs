@@ -1093,7 +1093,7 @@ impl ExplicitEngine {
         } else {
             (after / 20).max(TARGETED_MIN_STATES)
         };
-        targeted::search(task, targets, cap, budget, keep_going)
+        targeted::search(task, targets, cap, None, budget, keep_going)
     }
 
     /// One design's final states as a cofactor of the joint fixpoint `j`.

@@ -679,16 +679,24 @@ pub fn greedy(
 /// Greedy best-first search with h^add from `task`'s initial state until it has stored
 /// `targets` goal states (every completion of the goal, [`targets`]; `None`: never) or has
 /// nothing left to expand; [`Outcome::GaveUp`] if it stores more than `max_states` states
-/// first. Each goal state is shown to `keep_going` when stored; when that returns false the
-/// search stops.
+/// first, or, with `stall` set and fewer than half the targets found, more than twice the
+/// states it had stored when it stored its latest goal state plus `stall`: it has stopped
+/// finding goal states, so the completions it has not found are most likely unreachable,
+/// and the caller's breadth-first search settles that more cheaply. (Goal states come in
+/// bursts: in one of `main`'s closures on the generated logistics 6-9 pair, the 1,152nd of
+/// 1,232 came at 5,485 states stored, the 1,216th at 14,044; in one on depot p02, where the
+/// invariants leave 15,228 completions and the model reaches 990, the 512th came at 24,149
+/// and the 576th at 246,765.) Each goal state is shown to `keep_going` when stored; when
+/// that returns false the search stops.
 pub fn search(
     task: &StateTask,
     targets: Option<usize>,
     max_states: usize,
+    stall: Option<usize>,
     budget: Budget,
     keep_going: &mut dyn FnMut(&[u64]) -> bool,
 ) -> Result<Outcome, Interrupt> {
-    let mut goals = Vec::new();
+    let mut goals: Vec<u32> = Vec::new();
     if task.is_goal(&task.init) {
         if !keep_going(&task.init) {
             return Ok(Outcome::Stopped);
@@ -702,6 +710,7 @@ pub fn search(
     }
     let mut relaxed = Relaxed::within_budget(task, &budget, 1, false)?;
     let mut stopped = false;
+    let mut stalled = false;
     let (store, end) = greedy(
         task,
         budget,
@@ -709,6 +718,14 @@ pub fn search(
         &mut |s| relaxed.hadd_steps(s),
         &mut |id, s| {
             if !task.is_goal(s) {
+                let last = goals.last().map_or(0, |&g| g as usize);
+                if let Some(slack) = stall
+                    && targets.is_some_and(|n| 2 * goals.len() < n)
+                    && id as usize > 2 * last + slack
+                {
+                    stalled = true;
+                    return false;
+                }
                 return true;
             }
             if !keep_going(s) {
@@ -721,6 +738,7 @@ pub fn search(
     )?;
     Ok(match end {
         GreedyEnd::Stopped if stopped => Outcome::Stopped,
+        GreedyEnd::Stopped if stalled => Outcome::GaveUp,
         GreedyEnd::Capped => Outcome::GaveUp,
         _ => Outcome::Found(Targeted { store, goals }),
     })
@@ -905,5 +923,56 @@ mod tests {
             (:init (ontable a) (ontable b) (ontable c) (clear a) (clear b) (clear c) (handempty))
             (:goal (and (on a b) (on b c))))";
         assert_eq!(targets_of(domain, problem).len(), 1);
+    }
+
+    /// A walk back and forth along a line of 301 places from its first, where `goal` holds.
+    fn line(goal: &str) -> StateTask {
+        let domain = "(define (domain line) (:predicates (at ?p) (next ?a ?b) (ok))
+            (:action step :parameters (?a ?b) :precondition (and (next ?a ?b) (at ?a))
+             :effect (and (not (at ?a)) (at ?b))))";
+        let places: Vec<String> = (0..=300).map(|i| format!("p{i}")).collect();
+        let next: String = (0..300)
+            .map(|i| format!("(next p{i} p{}) (next p{} p{i})", i + 1, i + 1))
+            .collect();
+        let problem = format!(
+            "(define (problem l) (:domain line) (:objects {}) (:init (ok) (at p0) {next})
+             (:goal {goal}))",
+            places.join(" ")
+        );
+        task(domain, &problem).1
+    }
+
+    /// The stall rule: a search told of three targets that finds one at once and then none
+    /// gives up after twice its states at that goal plus the slack, where without the rule,
+    /// or with half its targets found, it walks the whole line; one that keeps finding goal
+    /// states is never stopped by it.
+    #[test]
+    fn a_search_that_stops_finding_goal_states_gives_up() {
+        let budget = Budget::states(usize::MAX, None);
+        let lone = line("(at p0)");
+        let mut seen = 0;
+        let outcome = search(&lone, Some(3), 1_000, Some(10), budget, &mut |_| {
+            seen += 1;
+            true
+        });
+        assert!(matches!(outcome, Ok(Outcome::GaveUp)));
+        assert_eq!(seen, 1);
+        for (targets, stall) in [(3, None), (2, Some(10))] {
+            match search(&lone, Some(targets), 1_000, stall, budget, &mut |_| true) {
+                Ok(Outcome::Found(t)) => assert_eq!((t.store.len(), t.goals.len()), (301, 1)),
+                _ => panic!("{targets} targets, stall {stall:?}: the walk ends at the line's end"),
+            }
+        }
+        match search(
+            &line("(ok)"),
+            Some(301),
+            1_000,
+            Some(10),
+            budget,
+            &mut |_| true,
+        ) {
+            Ok(Outcome::Found(t)) => assert_eq!(t.goals.len(), 301),
+            _ => panic!("a search finding a goal state at every step is not stalled"),
+        }
     }
 }

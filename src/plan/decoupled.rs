@@ -558,7 +558,8 @@ const EXIT_MAX_COMPLETIONS: usize = 262_144;
 
 /// States the targeted search of a closure may store per completion it has to find, where
 /// that is more than its cap: each found completion is a goal state stored, with the states
-/// on its way.
+/// on its way. Where it stops finding exit states it gives up long before this many (the
+/// stall rule of [`targeted::search`], with the cap as its slack).
 const EXIT_STATES_PER_TARGET: usize = 20;
 
 /// The states of the closure of `roots` under `task` ([`leaf_task`]) that meet one of
@@ -689,8 +690,8 @@ fn exit_targeted(
     let mut found = Vec::new();
     let mut s = vec![0u64; words];
     for (t, n) in searches {
-        let cap = cap.max(EXIT_STATES_PER_TARGET * n);
-        match targeted::search(&t, Some(n), cap, budget, &mut |_| true)? {
+        let most = cap.max(EXIT_STATES_PER_TARGET.saturating_mul(n));
+        match targeted::search(&t, Some(n), most, Some(cap), budget, &mut |_| true)? {
             targeted::Outcome::Found(tg) => {
                 for &id in &tg.goals {
                     tg.store.get_into(id, &mut s);
