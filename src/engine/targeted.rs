@@ -718,10 +718,9 @@ pub fn search(
         &mut |s| relaxed.hadd_steps(s),
         &mut |id, s| {
             if !task.is_goal(s) {
-                let last = goals.last().map_or(0, |&g| g as usize);
                 if let Some(slack) = stall
                     && targets.is_some_and(|n| 2 * goals.len() < n)
-                    && id as usize > 2 * last + slack
+                    && id as usize > 2 * goals.last().map_or(0, |&g| g as usize) + slack
                 {
                     stalled = true;
                     return false;
